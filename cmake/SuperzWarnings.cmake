@@ -1,0 +1,54 @@
+# Compiler warnings and build flavours, applied through one INTERFACE target.
+add_library(superz_warnings INTERFACE)
+target_compile_options(superz_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+                       -Wno-unused-parameter)
+if(SUPERZ_WARNINGS_AS_ERRORS)
+  target_compile_options(superz_warnings INTERFACE -Werror)
+endif()
+if(SUPERZ_NATIVE)
+  target_compile_options(superz_warnings INTERFACE -march=native)
+endif()
+if(SUPERZ_SANITIZE)
+  target_compile_options(superz_warnings INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer)
+  target_link_options(superz_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# superz_add_library(NAME FOLDER [OPTIONAL_STUBS ...]) collects FOLDER/*.cpp into superz_NAME
+# with alias superz::NAME.
+function(superz_add_library name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX "(_osmesa|_no_osmesa|_glfw|_no_glfw|main)\\.cpp$")
+  add_library(superz_${name} STATIC ${sources})
+  add_library(superz::${name} ALIAS superz_${name})
+  target_include_directories(superz_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(superz_${name} PRIVATE superz_warnings)
+endfunction()
+
+# superz_add_optional_sources(TARGET SUFFIX ENABLED): FOLDER/*_SUFFIX.cpp when ENABLED, else the
+# stubs FOLDER/*_no_SUFFIX.cpp that throw NotCompiledError.
+function(superz_add_optional_sources target suffix enabled)
+  if(enabled)
+    file(GLOB chosen CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_${suffix}.cpp)
+    list(FILTER chosen EXCLUDE REGEX "_no_${suffix}\\.cpp$")
+  else()
+    file(GLOB chosen CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_no_${suffix}.cpp)
+  endif()
+  target_sources(${target} PRIVATE ${chosen})
+endfunction()
+
+# superz_add_tests(LIBS...): one GoogleTest executable per *_test.cpp in this folder.
+function(superz_add_tests)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  foreach(source ${tests})
+    get_filename_component(name ${source} NAME_WE)
+    get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+    set(target ${folder}_${name})
+    add_executable(${target} ${source})
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main superz_warnings)
+    target_compile_definitions(${target} PRIVATE
+      SUPERZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SUPERZ_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "SUPERZ_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endfunction()

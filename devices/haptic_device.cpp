@@ -1,0 +1,1 @@
+// Placeholder: the devices library is written under issue 5.

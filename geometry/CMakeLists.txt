@@ -1,0 +1,4 @@
+superz_add_library(geometry)
+target_link_libraries(superz_geometry
+  PUBLIC Eigen3::Eigen
+  PRIVATE OpenMeshCore OpenMeshTools superz_nifti superz_teem ZLIB::ZLIB)

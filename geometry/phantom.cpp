@@ -1,0 +1,1 @@
+// Placeholder: phantoms are written under issue 2.

@@ -1,0 +1,43 @@
+#pragma once
+// Procedural, anti-aliased phantoms with analytic occupancy (the paper's Fig. 15 solids, Fig. 28
+// concentric spheres, and a knee-like phantom for the haptic scenes).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "geometry/volume.h"
+
+namespace superz {
+
+enum class PhantomKind { kSphere, kCone, kBar, kSpheres, kSolids, kKnee };
+
+/** Parses "sphere" | "cone" | "bar" | "spheres" | "solids" | "knee"; throws InputError naming the
+ * value and the accepted names. */
+PhantomKind ParsePhantomKind(const std::string& name);
+std::string ToString(PhantomKind kind);
+
+struct PhantomSpec {
+  PhantomKind kind = PhantomKind::kSpheres;
+  Eigen::Vector3i size = Eigen::Vector3i::Constant(128);   // voxels
+  Eigen::Vector3d spacing = Eigen::Vector3d::Ones();       // mm
+};
+
+struct PhantomMaterial {
+  std::uint16_t label = 0;
+  std::string name;            // e.g. "femur", "skin", "sphere"
+  ScalarVolume occupancy;      // anti-aliased fraction of each voxel inside, cropped to its box
+  double analytic_volume = 0;  // mm^3, exact volume of the solid inside the grid
+};
+
+/** Labels (each voxel takes the label of its largest occupancy, 0 when all are below 1/2) and the
+ * per-material anti-aliased occupancy. Solids may not overlap: the occupancies of a voxel sum to at
+ * most 1. */
+struct Phantom {
+  LabelVolume labels;
+  std::vector<PhantomMaterial> materials;
+};
+
+Phantom MakePhantom(const PhantomSpec& spec);
+
+}  // namespace superz

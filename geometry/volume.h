@@ -1,0 +1,93 @@
+#pragma once
+// Voxel grids: labelled volumes (segmentations) and scalar volumes (intensities, occupancies).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+namespace superz {
+
+/** Where a grid's voxels lie in the world W. Voxel (i, j, k) has its centre at
+ * origin + spacing ⊙ (i, j, k); x varies fastest in memory. */
+struct GridGeometry {
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();     // voxels along x, y, z
+  Eigen::Vector3d spacing = Eigen::Vector3d::Ones();  // mm
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();   // mm, centre of voxel (0, 0, 0)
+
+  std::size_t num_voxels() const {
+    return std::size_t(dims.x()) * std::size_t(dims.y()) * std::size_t(dims.z());
+  }
+  std::size_t Index(int i, int j, int k) const {
+    return (std::size_t(k) * std::size_t(dims.y()) + std::size_t(j)) * std::size_t(dims.x()) +
+           std::size_t(i);
+  }
+  Eigen::Vector3d VoxelCentre(int i, int j, int k) const {
+    return origin + spacing.cwiseProduct(Eigen::Vector3d(i, j, k));
+  }
+  /** Continuous index coordinates of a world point (voxel centres at integers). */
+  Eigen::Vector3d ToIndex(const Eigen::Vector3d& p_W) const {
+    return (p_W - origin).cwiseQuotient(spacing);
+  }
+  /** World box covered by the voxels (centres ± half a voxel), mm. */
+  Eigen::AlignedBox3d Bounds() const {
+    const Eigen::Vector3d half = 0.5 * spacing;
+    return {origin - half, origin + spacing.cwiseProduct(dims.cast<double>()) - half};
+  }
+};
+
+/** Integer labels (8 or 16 bit in the source; held as 16 bit). 0 is background. */
+class LabelVolume {
+ public:
+  LabelVolume() = default;
+  LabelVolume(GridGeometry geometry, std::vector<std::uint16_t> labels, int bits_per_label);
+
+  const GridGeometry& geometry() const { return geometry_; }
+  const std::vector<std::uint16_t>& labels() const { return labels_; }  // (num_voxels)
+  std::vector<std::uint16_t>& mutable_labels() { return labels_; }
+  int bits_per_label() const { return bits_per_label_; }
+  std::uint16_t at(int i, int j, int k) const { return labels_[geometry_.Index(i, j, k)]; }
+
+  /** Voxel count of every label present, background included. */
+  std::map<std::uint16_t, std::size_t> LabelCounts() const;
+
+ private:
+  GridGeometry geometry_;
+  std::vector<std::uint16_t> labels_;
+  int bits_per_label_ = 8;
+};
+
+/** Float values on a grid: intensities, or a material's occupancy in [0, 1]. Outside the grid the
+ * value is `outside` (0 by default), so a cropped occupancy grid reads 0 beyond its box. */
+class ScalarVolume {
+ public:
+  ScalarVolume() = default;
+  ScalarVolume(GridGeometry geometry, std::vector<float> values, float outside = 0.0f);
+
+  const GridGeometry& geometry() const { return geometry_; }
+  const std::vector<float>& values() const { return values_; }  // (num_voxels)
+  std::vector<float>& mutable_values() { return values_; }
+  float outside() const { return outside_; }
+  float at(int i, int j, int k) const { return values_[geometry_.Index(i, j, k)]; }
+
+  /** Trilinear interpolation at a world point, mm. */
+  float Sample(const Eigen::Vector3d& p_W) const;
+  /** Gradient of the trilinear field by central differences, per mm. */
+  Eigen::Vector3d Gradient(const Eigen::Vector3d& p_W) const;
+  /** Smallest and largest value held. */
+  std::pair<float, float> Range() const;
+
+ private:
+  GridGeometry geometry_;
+  std::vector<float> values_;
+  float outside_ = 0.0f;
+};
+
+/** The indicator of one label as an occupancy grid cropped to the label's bounding box plus one
+ * voxel of margin (trilinear sampling of it is the partial-volume occupancy). An absent label
+ * gives an empty grid. */
+ScalarVolume LabelIndicator(const LabelVolume& volume, std::uint16_t label);
+
+}  // namespace superz

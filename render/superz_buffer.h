@@ -1,0 +1,37 @@
+#pragma once
+// Per-pixel super-z lists (DESIGN.md §4): for each pixel, the segments of every material along its
+// ray, sorted by z_front, in CSR structure of arrays. 24 bytes a segment.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "render/pixel_rect.h"
+
+namespace superz {
+
+struct SuperZBuffer {
+  int width = 0;
+  int height = 0;
+  double step = 0.5;  // mm between samples along a ray when built
+
+  // CSR: pixel p = y·width + x holds segments [offset[p], offset[p + 1]).
+  std::vector<std::uint32_t> offset;  // (width·height + 1)
+  // One entry per segment (num_segments):
+  std::vector<float> z_front;         // depth of the first sample, mm
+  std::vector<float> z_back;          // depth of the last sample + one step, mm
+  std::vector<float> tau;             // optical depth −log(1 − A), additive, may be +inf
+  std::vector<float> shade_diffuse;   // Σ w_i (ambient + diffuse·max(0, n·l)), w_i = (1 − A_i)α_i
+  std::vector<float> shade_specular;  // Σ w_i specular·max(0, n·h)^shininess
+  std::vector<std::uint16_t> material;  // index into the scene's materials
+  std::vector<std::uint16_t> count;     // samples in the segment
+
+  // Per material: the screen rectangle its segments cover (empty when it has none).
+  std::vector<PixelRect> material_rects;  // (num_materials)
+
+  std::size_t num_pixels() const { return std::size_t(width) * std::size_t(height); }
+  std::size_t num_segments() const { return z_front.size(); }
+  std::size_t bytes() const;
+};
+
+}  // namespace superz

@@ -1,0 +1,5 @@
+include(GoogleTest)
+add_subdirectory(geometry)
+add_subdirectory(render)
+add_subdirectory(devices)
+add_subdirectory(sim)
