@@ -31,8 +31,9 @@ struct PhantomMaterial {
 };
 
 /** Labels (each voxel takes the label of its largest occupancy, 0 when all are below 1/2) and the
- * per-material anti-aliased occupancy. Solids may not overlap: the occupancies of a voxel sum to at
- * most 1. */
+ * per-material anti-aliased occupancy. Each material's occupancy is its own, so solids may
+ * interpenetrate (the Fig. 15 solids do); nested solids (concentric spheres, the knee's shells) are
+ * disjoint shells. */
 struct Phantom {
   LabelVolume labels;
   std::vector<PhantomMaterial> materials;
