@@ -1,1 +1,67 @@
-// Placeholder: the devices library is written under issue 5.
+#include "devices/haptic_device.h"
+
+#include <cmath>
+
+namespace superz {
+
+HapticDevice::HapticDevice(const DeviceSpec& spec, const SafetyLimits& limits)
+    : spec_(spec), safety_(limits) {}
+
+void HapticDevice::Open() {
+  if (open_) return;
+  safety_.Reset();
+  velocity_.Reset();
+  command_force_.setZero();
+  command_torque_.setZero();
+  output_force_.setZero();
+  DoOpen(&state_);
+  velocity_.Push(state_.time, state_.p_WD, state_.R_WD);
+  open_ = true;
+}
+
+void HapticDevice::Close() {
+  if (!open_) return;
+  DoClose();
+  output_force_.setZero();
+  open_ = false;
+}
+
+void HapticDevice::CommandForce(const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W) {
+  command_force_ = f_W;
+  command_torque_ = tau_W;
+}
+
+void HapticDevice::ResetVelocityWindow() {
+  velocity_.Reset();
+  velocity_.Push(state_.time, state_.p_WD, state_.R_WD);
+}
+
+void HapticDevice::Step(double T) {
+  if (!open_ || !(T > 0) || !std::isfinite(T)) return;
+  ++counters_.steps;
+  Eigen::Vector3d tau = command_torque_;
+  output_force_ = safety_.Filter(command_force_, &tau, state_.v_WD, T, &counters_);
+  if (!(spec_.max_force > 0)) {
+    output_force_.setZero();  // a device without force output (the null device)
+    tau.setZero();
+  }
+  const bool has_velocity = DoStep(T, output_force_, tau, &state_, &counters_);
+  state_.time += T;
+  if (!has_velocity) {
+    velocity_.Push(state_.time, state_.p_WD, state_.R_WD);
+    state_.v_WD = velocity_.linear();
+    state_.w_WD = velocity_.angular();
+  }
+}
+
+NullDevice::NullDevice()
+    : HapticDevice(NullPreset().spec, SafetyLimits::FromPreset(NullPreset())) {}
+
+bool NullDevice::DoStep(double, const Eigen::Vector3d&, const Eigen::Vector3d&, DeviceState* state,
+                        DeviceCounters*) {
+  state->v_WD.setZero();
+  state->w_WD.setZero();
+  return true;
+}
+
+}  // namespace superz
