@@ -45,7 +45,7 @@ function(superz_add_tests)
     get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
     set(target ${folder}_${name})
     add_executable(${target} ${source})
-    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main superz_warnings)
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main superz_warnings)
     target_compile_definitions(${target} PRIVATE
       SUPERZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SUPERZ_BINARY_DIR="${PROJECT_BINARY_DIR}")
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60

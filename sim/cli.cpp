@@ -1,11 +1,73 @@
 #include "sim/cli.h"
 
 #include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "geometry/check.h"
+#include "sim/commands.h"
 
 namespace superz {
+namespace {
+
+constexpr const char* kUsage = R"(superz — haptic probe simulation on super-z depth buffers
+
+usage: superz COMMAND [ARGS]   (superz COMMAND --help for each)
+
+  info FILE                 a volume or mesh: dimensions, spacing, type, labels / faces, bounds
+  render SCENE --out IMAGE  one frame (.png, .pfm, .exr); --deep, --stats, --reference, --set
+  run SCENE --out DIR       replay the scene's trajectory: frames, frame times, summary
+  record SCENE --out CSV    record a trajectory from the virtual device
+  report SCENE --out DIR    error against run time sweeps
+  bench SCENE               frame-time regression check against a baseline
+  view SCENE                interactive window (--frames N --screenshot FILE for headless use)
+)";
+
+struct Command {
+  const char* name;
+  int (*run)(const Args&);
+};
+constexpr Command kCommands[] = {
+    {"info", InfoCommand},     {"render", RenderCommand}, {"run", RunCommand},
+    {"record", RecordCommand}, {"report", ReportCommand}, {"bench", BenchCommand},
+    {"view", ViewCommand},
+};
+
+}  // namespace
+
+bool WantsHelp(const Args& args, const char* usage) {
+  for (const std::string& a : args)
+    if (a == "--help" || a == "-h") {
+      std::fputs(usage, stdout);
+      return true;
+    }
+  return false;
+}
 
 int RunCli(int argc, char** argv) {
-  std::fprintf(stderr, "superz: no command yet\n");
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string name = argv[1];
+  const Args args(argv + 2, argv + argc);
+  for (const Command& c : kCommands) {
+    if (name != c.name) continue;
+    try {
+      return c.run(args);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "superz %s: %s\n", c.name, e.what());
+      return 1;
+    } catch (const NotCompiledError& e) {
+      std::fprintf(stderr, "superz %s: %s\n", c.name, e.what());
+      return 3;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "superz %s: error: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "superz: unknown command '%s'\n%s", name.c_str(), kUsage);
   return 2;
 }
 

@@ -1,0 +1,178 @@
+#include "sim/scene.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "geometry/check.h"
+
+namespace superz {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kScene = R"(# a test scene
+[volume]
+phantom = "knee"
+size = [32, 32, 32]
+
+[[material]]
+name = "bone"
+label = 1
+color = [0.9, 0.9, 0.8]
+opacity = 0.8
+haptics = { stiffness = 0.5 }
+
+[render]
+width = 64
+height = 48
+delta = 0.5
+)";
+
+std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    ParseSceneText(text, "scene.toml", std::filesystem::temp_directory_path(), overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(SceneParser, ReadsEveryGivenKey) {
+  const SceneDescription s = ParseSceneText(kScene, "scene.toml", ".");
+  ASSERT_TRUE(s.volume.phantom.has_value());
+  EXPECT_EQ(s.volume.phantom->kind, PhantomKind::kKnee);
+  EXPECT_EQ(s.volume.phantom->size, Eigen::Vector3i(32, 32, 32));
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].look.name, "bone");
+  EXPECT_EQ(s.materials[0].label, 1);
+  EXPECT_FLOAT_EQ(s.materials[0].look.color.x(), 0.9f);
+  EXPECT_DOUBLE_EQ(s.materials[0].haptics.stiffness, 0.5);
+  EXPECT_EQ(s.camera.width, 64);
+  EXPECT_EQ(s.camera.height, 48);
+  EXPECT_DOUBLE_EQ(s.render.delta, 0.5);
+  EXPECT_FALSE(s.probe.has_value()) << "no [probe]: no geometry";
+  EXPECT_FALSE(s.device.has_value()) << "no [device]: no haptic loop";
+}
+
+TEST(SceneParser, UnknownKeyNamesFileLineAndKey) {
+  const std::string text = std::string(kScene) + "colour = 3\n";
+  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:18:1: unknown key 'render.colour'"));
+}
+
+TEST(SceneParser, UnknownKeyInsideAnInlineTable) {
+  std::string text = kScene;
+  text.replace(text.find("stiffness"), 9, "stifness");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("unknown key 'material[0].haptics.stifness'"));
+  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:11:"));
+}
+
+TEST(SceneParser, WrongTypeNamesLineAndExpectedType) {
+  std::string text = kScene;
+  text.replace(text.find("delta = 0.5"), 11, "delta = \"big\"");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:16:9: render.delta: expected a number, got a "
+                                       "string \"big\""));
+}
+
+TEST(SceneParser, OutOfRangeValueNamesTheRange) {
+  std::string text = kScene;
+  text.replace(text.find("delta = 0.5"), 11, "delta = 1.5");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("render.delta: expected a number in [0, 1], got 1.5"));
+}
+
+TEST(SceneParser, NanIsRejected) {
+  std::string text = kScene;
+  text.replace(text.find("delta = 0.5"), 11, "delta = nan");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("render.delta: expected a finite number, got nan"));
+}
+
+TEST(SceneParser, ZeroImageSizeIsRejected) {
+  std::string text = kScene;
+  text.replace(text.find("width = 64"), 10, "width = 0");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("render.width: expected an integer in [1, 8192], got 0"));
+}
+
+TEST(SceneParser, MissingFileNamesKeyAndPath) {
+  const std::string text =
+      "[volume]\nfile = \"no/such/volume.nii.gz\"\n[[material]]\nname = \"a\"\nlabel = 1\n";
+  const std::string e = ErrorOf(text);
+  EXPECT_THAT(e, HasSubstr("scene.toml:2:8: volume.file: volume file 'no/such/volume.nii.gz' not "
+                           "found"));
+}
+
+TEST(SceneParser, SyntaxErrorNamesLine) {
+  const std::string text = "[volume]\nphantom = \"knee\"\n[render\nwidth = 3\n";
+  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:3:"));
+}
+
+TEST(SceneParser, NeedsExactlyOneVolumeSource) {
+  EXPECT_THAT(ErrorOf("[render]\nwidth = 3\n"), HasSubstr("volume: missing"));
+  EXPECT_THAT(ErrorOf("[volume]\nphantom = \"knee\"\nfile = \"x.nii\"\n"),
+              HasSubstr("expected exactly one of 'phantom' and 'file'"));
+}
+
+TEST(SceneParser, UnknownPhantomNamesTheChoices) {
+  EXPECT_THAT(ErrorOf("[volume]\nphantom = \"teapot\"\n"), HasSubstr("volume.phantom"));
+  EXPECT_THAT(ErrorOf("[volume]\nphantom = \"teapot\"\n"), HasSubstr("teapot"));
+}
+
+TEST(SceneParser, DuplicateMaterialIsRejected) {
+  const std::string text = std::string(kScene) + "[[material]]\nname = \"bone\"\nlabel = 2\n";
+  EXPECT_THAT(ErrorOf(text), HasSubstr("duplicate material name 'bone'"));
+}
+
+TEST(SceneParser, SetOverridesAKey) {
+  const SceneDescription s =
+      ParseSceneText(kScene, "scene.toml", ".", {"render.delta=0.3", "render.mode=paper"});
+  EXPECT_DOUBLE_EQ(s.render.delta, 0.3);
+  EXPECT_EQ(s.render.mode, CompositeMode::kPaper);
+}
+
+TEST(SceneParser, SetAddressesAMaterialByName) {
+  const SceneDescription s =
+      ParseSceneText(kScene, "scene.toml", ".", {"material.bone.transparency=0.25"});
+  EXPECT_DOUBLE_EQ(s.materials[0].look.transparency, 0.25);
+}
+
+TEST(SceneParser, SetOfAnUnknownMaterialOrKeyFails) {
+  EXPECT_THAT(ErrorOf(kScene, {"material.skin.transparency=0.5"}),
+              HasSubstr("no material named 'skin'"));
+  EXPECT_THAT(ErrorOf(kScene, {"render.dleta=0.5"}), HasSubstr("unknown key 'render.dleta'"));
+  EXPECT_THAT(ErrorOf(kScene, {"render.delta"}), HasSubstr("expected KEY=VALUE"));
+}
+
+TEST(SceneParser, TransferMaterialNeedsItsScalarVolume) {
+  const std::string text =
+      "[volume]\nphantom = \"knee\"\n[[material]]\nname = \"t1\"\nscalar = \"t1\"\n"
+      "transfer = [[0, 0], [100, 0.5]]\n";
+  EXPECT_THAT(ErrorOf(text), HasSubstr("no scalar volume named 't1'"));
+}
+
+TEST(SceneParser, TransferIntensitiesMustIncrease) {
+  const auto dir = std::filesystem::temp_directory_path() / "superz_scene_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "t1.nii") << "x";
+  const std::string text =
+      "[volume]\nphantom = \"knee\"\nscalar = { t1 = \"t1.nii\" }\n[[material]]\nname = "
+      "\"t1\"\nscalar = \"t1\"\ntransfer = [[100, 0], [50, 0.5]]\n";
+  try {
+    ParseSceneText(text, "scene.toml", dir);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("material[0].transfer: intensities must increase"));
+  }
+}
+
+TEST(SceneParser, DefaultSceneParses) {
+  const std::filesystem::path file =
+      std::filesystem::path(SUPERZ_SOURCE_DIR) / "scenes" / "default.toml";
+  const SceneDescription s = ParseSceneFile(file);
+  EXPECT_TRUE(s.probe.has_value());
+  EXPECT_TRUE(s.device.has_value());
+  EXPECT_FALSE(s.materials.empty());
+}
+
+}  // namespace
+}  // namespace superz
