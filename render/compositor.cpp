@@ -1,0 +1,348 @@
+#include "render/compositor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "geometry/check.h"
+
+namespace superz {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Opacity of optical depth τ, stable for small τ and exact (1) for τ = +inf.
+inline double AlphaOf(double tau) { return -std::expm1(-tau); }
+
+inline void Over(PixelRgba& acc, double a, double r, double g, double b) {
+  const double w = 1.0 - acc.a;
+  acc.r += w * r;
+  acc.g += w * g;
+  acc.b += w * b;
+  acc.a += w * a;
+}
+
+template <typename T>
+void Grow(std::vector<T>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+
+}  // namespace
+
+MaterialLook LookOf(const RenderMaterial& material) {
+  MaterialLook look;
+  look.color = material.color;
+  look.transparency = material.transparency;
+  return look;
+}
+
+std::vector<MaterialLook> LooksOf(const std::vector<RenderMaterial>& materials) {
+  std::vector<MaterialLook> looks;
+  looks.reserve(materials.size());
+  for (const RenderMaterial& m : materials) looks.push_back(LookOf(m));
+  return looks;
+}
+
+void ValidateLooks(std::span<const MaterialLook> looks) {
+  for (std::size_t i = 0; i < looks.size(); ++i) {
+    const double t = looks[i].transparency;
+    if (!(t >= 0.0 && t <= 1.0)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "material %zu: transparency got %g, expected a value in [0, 1]", i, t);
+      throw InputError(buf);
+    }
+  }
+}
+
+void PixelScratch::Reserve(std::size_t n_segments, std::size_t n_fragments) {
+  Grow(fragments, n_fragments);
+  Grow(bounds, 2 * n_segments + n_fragments);
+  Grow(active, n_segments);
+  Grow(order, n_segments);
+}
+
+PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<const Fragment> frags,
+                              double early_termination, PixelScratch& sc) {
+  PixelRgba acc;
+  const int ns = int(segs.size()), nf = int(frags.size());
+  sc.Reserve(segs.size(), frags.size());
+  // Segments by z_front and fragments by depth, both stable (insertion sorts: lists are short).
+  for (int i = 0; i < ns; ++i) {
+    int j = i;
+    while (j > 0 && segs[sc.order[j - 1]].z_front > segs[i].z_front) {
+      sc.order[j] = sc.order[j - 1];
+      --j;
+    }
+    sc.order[j] = i;
+  }
+  for (int i = 0; i < nf; ++i) {
+    int j = i;
+    while (j > 0 && sc.fragments[j - 1].depth > frags[i].depth) {
+      sc.fragments[j] = sc.fragments[j - 1];
+      --j;
+    }
+    sc.fragments[j] = frags[i];
+  }
+  // Every segment end and fragment depth is a boundary of the tidied list.
+  int nb = 0;
+  for (const LookedSegment& s : segs) {
+    sc.bounds[nb++] = s.z_front;
+    sc.bounds[nb++] = s.z_back;
+  }
+  for (int i = 0; i < nf; ++i) sc.bounds[nb++] = sc.fragments[i].depth;
+  std::sort(sc.bounds.begin(), sc.bounds.begin() + nb);
+  nb = int(std::unique(sc.bounds.begin(), sc.bounds.begin() + nb) - sc.bounds.begin());
+
+  int fi = 0, si = 0, na = 0;
+  for (int bi = 0; bi < nb; ++bi) {
+    const float lo = sc.bounds[bi];
+    for (; fi < nf && sc.fragments[fi].depth <= lo; ++fi) {
+      const Fragment& f = sc.fragments[fi];
+      Over(acc, f.a, f.r, f.g, f.b);
+      if (acc.a >= early_termination) return acc;
+    }
+    for (; si < ns && segs[sc.order[si]].z_front <= lo; ++si) {
+      const int s = sc.order[si];
+      if (segs[s].z_back > segs[s].z_front) {
+        sc.active[na++] = s;
+      } else if (segs[s].tau > 0) {  // zero length: a point sample
+        const double a = AlphaOf(segs[s].tau);
+        Over(acc, a, a * segs[s].r, a * segs[s].g, a * segs[s].b);
+      }
+    }
+    int keep = 0;
+    for (int i = 0; i < na; ++i)
+      if (segs[sc.active[i]].z_back > lo) sc.active[keep++] = sc.active[i];
+    na = keep;
+    if (bi + 1 == nb || na == 0) continue;
+    const double span = double(sc.bounds[bi + 1]) - double(lo);
+    // Merge the coincident pieces: τ adds, colour is the τ-weighted mean of the k's.
+    double sum_tau = 0, r = 0, g = 0, b = 0, inf_w = 0, ir = 0, ig = 0, ib = 0;
+    for (int i = 0; i < na; ++i) {
+      const LookedSegment& s = segs[sc.active[i]];
+      const double x = span / (double(s.z_back) - double(s.z_front));
+      if (std::isinf(s.tau)) {
+        inf_w += x;
+        ir += x * s.r;
+        ig += x * s.g;
+        ib += x * s.b;
+      } else {
+        const double tp = x * s.tau;
+        sum_tau += tp;
+        r += tp * s.r;
+        g += tp * s.g;
+        b += tp * s.b;
+      }
+    }
+    if (inf_w > 0) {
+      Over(acc, 1.0, ir / inf_w, ig / inf_w, ib / inf_w);
+    } else if (sum_tau > 0) {
+      const double a = AlphaOf(sum_tau), f = a / sum_tau;
+      Over(acc, a, r * f, g * f, b * f);
+    }
+    if (acc.a >= early_termination) return acc;
+  }
+  for (; fi < nf; ++fi) {
+    const Fragment& f = sc.fragments[fi];
+    Over(acc, f.a, f.r, f.g, f.b);
+    if (acc.a >= early_termination) break;
+  }
+  return acc;
+}
+
+std::string CompositeStats::ToString() const {
+  return superz::ToString(mode) + " composite of " + rect.ToString() + ": " +
+         std::to_string(segments) + " segments, " + std::to_string(tidied_pixels) +
+         " pixels tidied";
+}
+
+void Compositor::Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks) {
+  ValidateLooks(looks);
+  if (looks.size() < buffer.material_rects.size())
+    throw InputError("compositor: got " + std::to_string(looks.size()) +
+                     " material looks, the buffer has " +
+                     std::to_string(buffer.material_rects.size()) + " materials");
+  if (pre_.size() < looks.size()) pre_.resize(looks.size());
+  for (std::size_t i = 0; i < looks.size(); ++i) {
+    const MaterialLook& l = looks[i];
+    pre_[i] = {l.transparency,       l.color.x(),          l.color.y(),         l.color.z(),
+               l.specular_color.x(), l.specular_color.y(), l.specular_color.z()};
+  }
+}
+
+void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                              int x, int y, std::vector<LookedSegment>& out) {
+  out.clear();
+  const std::size_t p = std::size_t(y) * buffer.width + x;
+  for (std::uint32_t i = buffer.offset[p]; i < buffer.offset[p + 1]; ++i) {
+    const std::uint16_t m = buffer.material[i];
+    if (m >= looks.size())
+      throw InputError("compositor: segment of material " + std::to_string(m) + " but only " +
+                       std::to_string(looks.size()) + " looks");
+    const MaterialLook& l = looks[m];
+    if (!(l.transparency > 0.0)) continue;
+    const double tau = buffer.tau[i], a0 = AlphaOf(tau);
+    if (!(a0 > 0)) continue;
+    const double sd = buffer.shade_diffuse[i], ss = buffer.shade_specular[i];
+    LookedSegment s;
+    s.z_front = buffer.z_front[i];
+    s.z_back = buffer.z_back[i];
+    s.tau = l.transparency * tau;
+    s.r = float((l.color.x() * sd + l.specular_color.x() * ss) / a0);
+    s.g = float((l.color.y() * sd + l.specular_color.y() * ss) / a0);
+    s.b = float((l.color.z() * sd + l.specular_color.z() * ss) / a0);
+    out.push_back(s);
+  }
+}
+
+void Compositor::Reserve(const SuperZBuffer& buffer, std::size_t max_fragments) {
+  std::size_t longest = 0;
+  for (std::size_t p = 0; p + 1 < buffer.offset.size(); ++p)
+    longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
+  if (looked_.capacity() < longest) looked_.reserve(longest);
+  scratch_.Reserve(longest, max_fragments);
+  if (pre_.size() < buffer.material_rects.size()) pre_.resize(buffer.material_rects.size());
+}
+
+PixelRgba Compositor::ExactPixel(const SuperZBuffer& buf, std::size_t p, double et,
+                                 CompositeStats& stats) {
+  PixelRgba acc;
+  const std::uint32_t b0 = buf.offset[p], b1 = buf.offset[p + 1];
+  float prev_back = -std::numeric_limits<float>::infinity();
+  for (std::uint32_t i = b0; i < b1; ++i) {
+    const LookPre& L = pre_[buf.material[i]];
+    if (!(L.t > 0.0)) continue;
+    if (buf.z_front[i] < prev_back) {
+      // Overlap of two shown segments: tidy the whole pixel.
+      ++stats.tidied_pixels;
+      looked_.clear();
+      LookedSegment s;
+      for (std::uint32_t j = b0; j < b1; ++j) {
+        const LookPre& M = pre_[buf.material[j]];
+        if (!(M.t > 0.0)) continue;
+        const double tau = buf.tau[j], a0 = AlphaOf(tau);
+        if (!(a0 > 0)) continue;
+        const double sd = buf.shade_diffuse[j], ss = buf.shade_specular[j];
+        s.z_front = buf.z_front[j];
+        s.z_back = buf.z_back[j];
+        s.tau = M.t * tau;
+        s.r = float((M.r * sd + M.sr * ss) / a0);
+        s.g = float((M.g * sd + M.sg * ss) / a0);
+        s.b = float((M.b * sd + M.sb * ss) / a0);
+        looked_.push_back(s);
+      }
+      stats.segments += b1 - b0;
+      return CompositeExactPixel(looked_, {}, et, scratch_);
+    }
+    prev_back = buf.z_back[i];
+    ++stats.segments;
+    const double tau = buf.tau[i], sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
+    double r = L.r * sd + L.sr * ss, g = L.g * sd + L.sg * ss, b = L.b * sd + L.sb * ss, a;
+    if (L.t == 1.0) {
+      a = AlphaOf(tau);
+    } else {
+      const double a0 = AlphaOf(tau);
+      if (!(a0 > 0)) continue;
+      a = AlphaOf(L.t * tau);
+      const double f = a / a0;  // c' = c·a'/a
+      r *= f;
+      g *= f;
+      b *= f;
+    }
+    Over(acc, a, r, g, b);
+    if (acc.a >= et) break;
+  }
+  return acc;
+}
+
+PixelRgba Compositor::PaperPixel(const SuperZBuffer& buf, std::size_t p, double et,
+                                 CompositeStats& stats) const {
+  PixelRgba acc;
+  for (std::uint32_t i = buf.offset[p]; i < buf.offset[p + 1]; ++i) {
+    const LookPre& L = pre_[buf.material[i]];
+    if (!(L.t > 0.0)) continue;
+    ++stats.segments;
+    const double tau = buf.tau[i], sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
+    const double t = L.t;
+    Over(acc, t * AlphaOf(tau), t * (L.r * sd + L.sr * ss), t * (L.g * sd + L.sg * ss),
+         t * (L.b * sd + L.sb * ss));
+    if (acc.a >= et) break;
+  }
+  return acc;
+}
+
+CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
+                                     std::span<const MaterialLook> looks,
+                                     const RenderSettings& settings, PixelRect rect, Image& image) {
+  if (image.width == 0 && image.height == 0 && image.rgba.empty())
+    image = Image(buffer.width, buffer.height);
+  if (image.width != buffer.width || image.height != buffer.height ||
+      image.rgba.size() != buffer.num_pixels() * 4)
+    throw InputError("compositor: image is " + std::to_string(image.width) + "x" +
+                     std::to_string(image.height) + ", the buffer " + std::to_string(buffer.width) +
+                     "x" + std::to_string(buffer.height));
+  if (buffer.offset.size() != buffer.num_pixels() + 1)
+    throw InputError("compositor: buffer offsets hold " + std::to_string(buffer.offset.size()) +
+                     " entries, expected " + std::to_string(buffer.num_pixels() + 1));
+  const double et = settings.early_termination;
+  if (!(et >= 0.0 && et <= 1.0))
+    throw InputError("render.early_termination: expected a value in [0, 1]");
+  Prepare(buffer, looks);
+
+  CompositeStats stats;
+  stats.mode = settings.mode;
+  stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
+  const double bg_r = settings.background.x(), bg_g = settings.background.y(),
+               bg_b = settings.background.z();
+  const bool exact = settings.mode == CompositeMode::kExact;
+  for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
+    for (int x = stats.rect.x0; x < stats.rect.x1; ++x) {
+      const std::size_t p = std::size_t(y) * buffer.width + x;
+      const PixelRgba c =
+          exact ? ExactPixel(buffer, p, et, stats) : PaperPixel(buffer, p, et, stats);
+      float* out = image.pixel(x, y);
+      const double w = 1.0 - c.a;
+      out[0] = float(c.r + w * bg_r);
+      out[1] = float(c.g + w * bg_g);
+      out[2] = float(c.b + w * bg_b);
+      out[3] = float(c.a);
+    }
+  }
+  return stats;
+}
+
+CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
+                                     std::span<const MaterialLook> looks,
+                                     const RenderSettings& settings, Image& image) {
+  return Composite(buffer, looks, settings, PixelRect::Full(buffer.width, buffer.height), image);
+}
+
+PixelRgba Compositor::CompositePixelWithFragments(const SuperZBuffer& buffer,
+                                                  std::span<const MaterialLook> looks,
+                                                  const RenderSettings& settings, int x, int y,
+                                                  std::span<const Fragment> fragments) {
+  if (x < 0 || y < 0 || x >= buffer.width || y >= buffer.height)
+    throw InputError("compositor: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                     ") is outside the " + std::to_string(buffer.width) + "x" +
+                     std::to_string(buffer.height) + " buffer");
+  ValidateLooks(looks);
+  LookSegments(buffer, looks, x, y, looked_);
+  return CompositeExactPixel(looked_, fragments, settings.early_termination, scratch_);
+}
+
+PixelRect ChangedRect(const SuperZBuffer& buffer, std::span<const MaterialLook> before,
+                      std::span<const MaterialLook> after) {
+  PixelRect r;
+  const std::size_t n = std::max(before.size(), after.size());
+  for (std::size_t m = 0; m < n && m < buffer.material_rects.size(); ++m) {
+    const bool same = m < before.size() && m < after.size() && before[m].color == after[m].color &&
+                      before[m].specular_color == after[m].specular_color &&
+                      before[m].transparency == after[m].transparency;
+    if (!same) r = r.Union(buffer.material_rects[m]);
+  }
+  return r;
+}
+
+}  // namespace superz

@@ -1,0 +1,141 @@
+#pragma once
+// Re-compositing of super-z lists (DESIGN.md §5) with the materials' current colours and
+// transparencies, given at call time: a colour or transparency change re-composites without
+// re-casting. Two modes (RenderSettings::mode), and every result says which one produced it:
+//  - kPaper (Eqs. 9-11): segments in z_front order, a → t·a, c → t·c; overlaps ignored.
+//  - kExact: optical density scaled, τ → t·τ, a' = 1 − e^(−tτ), c' = c·a'/a; overlapping segments
+//    of different materials tidied as OpenEXR deep images (split at every other segment's ends,
+//    α_part = 1 − (1 − α)^x, colour ∝ α_part/α; coincident pieces merged by optical depth).
+// Front to back: A ← A + (1 − A)·a_k, C ← C + (1 − A)·c_k, stopping at A >= early_termination.
+// Arithmetic is in double; a segment with τ = +inf (fully opaque) is handled exactly.
+//
+// The output Image holds, per pixel, rgb = C + (1 − A)·background and alpha = A (linear; with the
+// default black background rgb is premultiplied by alpha).
+//
+// Allocation: a Compositor keeps its scratch buffers; after the first call with a given buffer
+// (or after Reserve) compositing a rectangle allocates nothing.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "render/material.h"
+#include "render/pixel_rect.h"
+#include "render/render_settings.h"
+#include "render/superz_buffer.h"
+
+namespace superz {
+
+/** How a material looks at composite time (index = SuperZBuffer::material). Segment colour
+ * (premultiplied, before transparency) = color·shade_diffuse + specular_color·shade_specular. */
+struct MaterialLook {
+  Eigen::Vector3f color{0.8f, 0.8f, 0.8f};           // linear RGB
+  Eigen::Vector3f specular_color{1.0f, 1.0f, 1.0f};  // linear RGB of highlights
+  double transparency = 1.0;                         // t in [0, 1]: 0 hides, 1 as classified
+};
+
+MaterialLook LookOf(const RenderMaterial& material);
+std::vector<MaterialLook> LooksOf(const std::vector<RenderMaterial>& materials);
+
+/** A volume segment ready for exact compositing: depth interval (mm), optical depth after the
+ * transparency (τ' = t·τ, may be +inf) and its unpremultiplied colour k = c'/a' (which t does not
+ * change). Its premultiplied colour is (1 − e^(−τ'))·k. */
+struct LookedSegment {
+  float z_front = 0, z_back = 0;
+  double tau = 0;
+  float r = 0, g = 0, b = 0;
+};
+
+/** A point sample (a rasterized fragment): depth (mm) and premultiplied RGBA. */
+struct Fragment {
+  float depth = 0;
+  float r = 0, g = 0, b = 0, a = 0;
+};
+
+/** Scratch space of the per-pixel primitive; grows on demand, never shrinks. */
+struct PixelScratch {
+  std::vector<Fragment> fragments;
+  std::vector<float> bounds;
+  std::vector<int> active;
+  std::vector<int> order;
+  void Reserve(std::size_t segments, std::size_t fragments);
+};
+
+/** Result of one exact pixel composite: premultiplied colour and opacity. */
+struct PixelRgba {
+  double r = 0, g = 0, b = 0, a = 0;
+};
+
+/** The per-pixel primitive of exact mode (also for the volume-geometry merge, DESIGN.md §6):
+ * composites one pixel's segments (any order, overlapping or not) and point-sample fragments
+ * (any order) front to back. Overlaps are tidied; a segment that contains a fragment's depth is
+ * split there by the §5 rule; a fragment at exactly a segment's z_front goes in front of it, at
+ * its z_back behind it; fragments at one depth keep their given order. Stops at
+ * A >= early_termination. Allocates only when `scratch` must grow. */
+PixelRgba CompositeExactPixel(std::span<const LookedSegment> segments,
+                              std::span<const Fragment> fragments, double early_termination,
+                              PixelScratch& scratch);
+
+struct CompositeStats {
+  CompositeMode mode = CompositeMode::kExact;  // which mode produced the pixels
+  PixelRect rect;                              // pixels written
+  std::size_t segments = 0;                    // segments read
+  std::size_t tidied_pixels = 0;               // pixels whose lists overlapped (exact mode)
+  std::string ToString() const;
+};
+
+class Compositor {
+ public:
+  /** Composites `rect` (clipped to the image) of `buffer` into `image` with the given looks
+   * (one per material index of the buffer) in settings.mode, with settings.background and
+   * settings.early_termination. Pixels outside `rect` are left untouched. `image` must be
+   * buffer-sized or empty (then it is allocated). Throws InputError for a look whose transparency
+   * is outside [0, 1] or NaN, too few looks, or an image of another size. */
+  CompositeStats Composite(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                           const RenderSettings& settings, PixelRect rect, Image& image);
+  /** The whole image. */
+  CompositeStats Composite(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                           const RenderSettings& settings, Image& image);
+
+  /** One pixel in exact mode with extra fragments (see CompositeExactPixel); no background. */
+  PixelRgba CompositePixelWithFragments(const SuperZBuffer& buffer,
+                                        std::span<const MaterialLook> looks,
+                                        const RenderSettings& settings, int x, int y,
+                                        std::span<const Fragment> fragments);
+
+  /** The segments of pixel (x, y) with the looks applied (t = 0 segments dropped), into `out`
+   * (cleared first). Throws InputError as Composite. */
+  static void LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks, int x,
+                           int y, std::vector<LookedSegment>& out);
+
+  /** Grows the scratch space so that no later call allocates for this buffer. */
+  void Reserve(const SuperZBuffer& buffer, std::size_t max_fragments = 0);
+
+ private:
+  struct LookPre {  // a look prepared for the inner loop
+    double t, r, g, b, sr, sg, sb;
+  };
+  void Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks);
+  PixelRgba ExactPixel(const SuperZBuffer& buffer, std::size_t p, double early_termination,
+                       CompositeStats& stats);
+  PixelRgba PaperPixel(const SuperZBuffer& buffer, std::size_t p, double early_termination,
+                       CompositeStats& stats) const;
+
+  PixelScratch scratch_;
+  std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
+  std::vector<LookPre> pre_;           // (num materials)
+};
+
+/** The rectangle to re-composite after the looks change from `before` to `after`: the union of
+ * the screen rectangles of the materials whose look differs. */
+PixelRect ChangedRect(const SuperZBuffer& buffer, std::span<const MaterialLook> before,
+                      std::span<const MaterialLook> after);
+
+/** Throws InputError naming material i when a transparency is outside [0, 1] or NaN. */
+void ValidateLooks(std::span<const MaterialLook> looks);
+
+}  // namespace superz

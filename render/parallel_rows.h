@@ -1,0 +1,41 @@
+#pragma once
+// Splits image rows over threads (the builder and the reference renderer use both cores).
+
+#include <algorithm>
+#include <atomic>
+#include <functional>
+#include <thread>
+#include <vector>
+
+namespace superz {
+
+/** Runs fn(y) for every y in [y0, y1) on `threads` threads (the caller is one of them), rows
+ * handed out one at a time. `progress(done, total)` (may be empty) runs on the calling thread. */
+inline void ParallelRows(int y0, int y1, int threads, const std::function<void(int)>& fn,
+                         const std::function<void(int, int)>& progress = {}) {
+  const int rows = y1 - y0;
+  if (rows <= 0) return;
+  std::atomic<int> next{y0}, done{0};
+  auto work = [&](bool report) {
+    for (int y; (y = next.fetch_add(1)) < y1;) {
+      fn(y);
+      const int d = done.fetch_add(1) + 1;
+      if (report && progress) progress(d, rows);
+    }
+  };
+  const int extra = std::max(0, std::min(threads, rows) - 1);
+  std::vector<std::thread> pool;
+  pool.reserve(extra);
+  for (int i = 0; i < extra; ++i) pool.emplace_back(work, false);
+  work(true);
+  for (auto& t : pool) t.join();
+  if (progress) progress(rows, rows);
+}
+
+/** threads > 0 as given, else the hardware's count (at least 1). */
+inline int ResolveThreads(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+}  // namespace superz
