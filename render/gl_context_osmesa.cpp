@@ -1,0 +1,66 @@
+#include <GL/osmesa.h>
+
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "render/gl_context.h"
+
+namespace superz {
+namespace gl_context_internal {
+extern std::atomic<int> created;
+extern std::atomic<int> alive;
+}  // namespace gl_context_internal
+
+struct GlContext::Impl {
+  OSMesaContext context = nullptr;
+  std::vector<std::uint8_t> buffer;  // the default framebuffer, unused but required by OSMesa
+  int width = 0, height = 0;
+};
+
+GlContext::GlContext(int width, int height) : impl_(std::make_unique<Impl>()) {
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
+  impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!impl_->context)
+    throw std::runtime_error("OSMesa: could not create a core-profile 3.3 GL context");
+  impl_->width = width;
+  impl_->height = height;
+  impl_->buffer.assign(std::size_t(width) * std::size_t(height) * 4, 0);
+  ++gl_context_internal::created;
+  ++gl_context_internal::alive;
+  MakeCurrent();
+}
+
+GlContext::~GlContext() {
+  if (impl_ && impl_->context) {
+    OSMesaDestroyContext(impl_->context);
+    --gl_context_internal::alive;
+  }
+}
+
+void GlContext::MakeCurrent() {
+  if (OSMesaGetCurrentContext() == impl_->context) return;
+  if (!OSMesaMakeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width,
+                         impl_->height))
+    throw std::runtime_error("OSMesa: could not make the context current (" +
+                             std::to_string(impl_->width) + "x" + std::to_string(impl_->height) +
+                             ")");
+}
+
+}  // namespace superz
