@@ -47,6 +47,10 @@ void HapticDevice::Step(double T) {
   }
   const bool has_velocity = DoStep(T, output_force_, tau, &state_, &counters_);
   state_.time += T;
+  if (velocity_restart_pending_) {
+    velocity_.Reset();
+    velocity_restart_pending_ = false;
+  }
   if (!has_velocity) {
     velocity_.Push(state_.time, state_.p_WD, state_.R_WD);
     state_.v_WD = velocity_.linear();

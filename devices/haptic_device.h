@@ -69,8 +69,10 @@ class HapticDevice {
    * velocities; false lets the finite difference provide them. Must not throw or allocate. */
   virtual bool DoStep(double T, const Eigen::Vector3d& f_W, const Eigen::Vector3d& tau_W,
                       DeviceState* state, DeviceCounters* counters) = 0;
-  /** For devices whose pose jumps (seek): restart the velocity window. */
+  /** For devices whose pose jumps (seek): restart the velocity window now. */
   void ResetVelocityWindow();
+  /** From DoStep, when the pose it writes jumps (a loop wrapping): the window restarts there. */
+  void RestartVelocityWindowAfterStep() { velocity_restart_pending_ = true; }
   DeviceState& mutable_state() { return state_; }
 
  private:
@@ -83,6 +85,7 @@ class HapticDevice {
   Eigen::Vector3d command_torque_ = Eigen::Vector3d::Zero();  // N·mm
   Eigen::Vector3d output_force_ = Eigen::Vector3d::Zero();    // N
   bool open_ = false;
+  bool velocity_restart_pending_ = false;
 };
 
 /** A device that is always at the origin with identity rotation, never moves, has no buttons and
