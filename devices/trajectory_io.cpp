@@ -228,7 +228,8 @@ Layout ParseDeviceLogHeader(const Line& line, const std::string& name) {
     for (int k = 0; k < e->width; ++k) {
       Column c;
       c.role = used ? Role(e->first + k) : kIgnore;
-      c.name = std::string(e->name) + (e->width > 1 ? "[" + std::to_string(k) + "]" : "");
+      c.name = e->name;
+      if (e->width > 1) c.name.append("[").append(std::to_string(k)).append("]");
       c.scale = e->scale;
       layout.columns.push_back(c);
     }

@@ -1,0 +1,161 @@
+#include "devices/trajectory_recorder.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "devices/trajectory_io.h"
+#include "geometry/check.h"
+
+namespace superz {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+class TrajectoryRecorderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("superz_recorder_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+// Row i of a deterministic recording.
+TrajectorySample Row(std::uint64_t i) {
+  TrajectorySample s;
+  s.t = 0.001 * double(i);
+  s.p_WD = Vector3d(std::sin(0.01 * double(i)) * 30, 0.5 * double(i % 1000), -2.25);
+  s.R_WD = Eigen::Quaterniond(Eigen::AngleAxisd(1e-3 * double(i % 3000), Vector3d::UnitX()));
+  s.buttons = std::uint32_t(i % 2);
+  s.f_W = Vector3d(0.25, -0.125, 1e-3 * double(i % 100));
+  return s;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST_F(TrajectoryRecorderTest, RoundTrip) {
+  RecorderOptions options;
+  options.block_rows = 16;
+  options.with_buttons = true;
+  options.with_force = true;
+  {
+    TrajectoryRecorder recorder(Path("r.csv"), options);
+    for (int i = 0; i < 100; ++i) recorder.Append(Row(i));
+    EXPECT_EQ(recorder.rows_written(), 96u);  // six full blocks so far
+  }
+  const Trajectory back = ReadTrajectory(Path("r.csv"));
+  ASSERT_EQ(back.size(), 100u);
+  ASSERT_TRUE(back.has_buttons());
+  ASSERT_TRUE(back.has_force());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    const TrajectorySample expected = Row(i);
+    EXPECT_NEAR(back.t[i], expected.t, 1e-12);
+    EXPECT_NEAR((back.p_WD[i] - expected.p_WD).norm(), 0, 1e-6);
+    EXPECT_NEAR(back.R_WD[i].angularDistance(expected.R_WD), 0, 1e-8);
+    EXPECT_EQ(back.buttons[i], expected.buttons);
+    EXPECT_NEAR((back.f_W[i] - expected.f_W).norm(), 0, 1e-9);
+  }
+}
+
+TEST_F(TrajectoryRecorderTest, DropsRowsThatWouldNotReadBack) {
+  TrajectoryRecorder recorder(Path("d.csv"));
+  recorder.Append(Row(1));
+  recorder.Append(Row(1));  // same time
+  recorder.Append(Row(0));  // earlier
+  TrajectorySample bad = Row(2);
+  bad.p_WD.y() = std::nan("");
+  recorder.Append(bad);
+  recorder.Append(Row(3));
+  recorder.Close();
+  recorder.Append(Row(4));  // after close
+  EXPECT_EQ(recorder.dropped(), 4u);
+  EXPECT_EQ(ReadTrajectory(Path("d.csv")).size(), 2u);
+}
+
+TEST_F(TrajectoryRecorderTest, HeaderAloneAfterOpen) {
+  TrajectoryRecorder recorder(Path("h.csv"));
+  EXPECT_EQ(ReadText(Path("h.csv")), "t,x,y,z,qw,qx,qy,qz\n");
+}
+
+TEST_F(TrajectoryRecorderTest, UnwritablePathIsNamed) {
+  try {
+    TrajectoryRecorder recorder(Path("no/such/dir/x.csv"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("no/such/dir/x.csv: cannot create trajectory file"));
+  }
+}
+
+TEST_F(TrajectoryRecorderTest, SigkillLosesAtMostTheLastBlock) {
+  constexpr std::size_t kBlock = 64;
+  // The child publishes how many rows it has appended, in memory shared with the parent.
+  void* shared = ::mmap(nullptr, sizeof(std::atomic<std::uint64_t>), PROT_READ | PROT_WRITE,
+                        MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(shared, MAP_FAILED);
+  auto* appended = new (shared) std::atomic<std::uint64_t>(0);
+  const std::string path = Path("killed.csv");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    RecorderOptions options;
+    options.block_rows = kBlock;
+    options.with_buttons = true;
+    TrajectoryRecorder recorder(path, options);
+    for (std::uint64_t i = 0;; ++i) {
+      recorder.Append(Row(i));
+      appended->store(i + 1, std::memory_order_release);
+      if (i % 8 == 0) ::usleep(50);  // record at a steady pace, like a servo loop
+    }
+  }
+  // Kill it mid-recording, at a moment unrelated to its block boundaries.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (appended->load() < 10 * kBlock + 17 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  ASSERT_EQ(::kill(child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGKILL);
+  const std::uint64_t rows_appended = appended->load();
+  ::munmap(shared, sizeof(std::atomic<std::uint64_t>));
+  ASSERT_GE(rows_appended, 10 * kBlock);
+
+  // The file reads back with no error, holds whole blocks, and misses at most one block.
+  const Trajectory back = ReadTrajectory(path);
+  EXPECT_EQ(back.size() % kBlock, 0u);
+  EXPECT_LE(back.size(), rows_appended + 1);  // +1: killed between Append and the publication
+  EXPECT_GE(back.size() + kBlock, rows_appended);
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    ASSERT_NEAR((back.p_WD[i] - Row(i).p_WD).norm(), 0, 1e-6) << i;
+    ASSERT_EQ(back.buttons[i], Row(i).buttons) << i;
+  }
+  const std::string text = ReadText(path);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+}
+
+}  // namespace
+}  // namespace superz
