@@ -46,7 +46,8 @@ void ValidateMaterial(const RenderMaterial& m, int index) {
   if (!InUnit(m.transparency))
     throw InputError(who + ": transparency got " + Num(m.transparency) +
                      ", expected a value in [0, 1]");
-  if (!m.field) throw InputError(who + ": has no field (occupancy or intensity volume)");
+  if (m.shown() && !m.field)
+    throw InputError(who + ": has no field (occupancy or intensity volume)");
 }
 
 MaterialClassifier::MaterialClassifier(const RenderMaterial& material,
@@ -54,12 +55,35 @@ MaterialClassifier::MaterialClassifier(const RenderMaterial& material,
     : material_(&material), field_(material.field.get()) {
   if (!field_) throw InputError("material \"" + material.name + "\": has no field");
   const GridGeometry& g = field_->geometry();
-  if (g.num_voxels() == 0) {
+  // Support of the field: voxels that can give a non-zero opacity. A label material's occupancy
+  // is zero elsewhere; a transfer function may map any value (and the outside value) to
+  // non-zero opacity, so its support is the whole grid.
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = g.dims - Eigen::Vector3i::Ones();
+  if (!material.is_transfer() && g.num_voxels() > 0) {
+    lo = g.dims;
+    hi = Eigen::Vector3i::Constant(-1);
+    const std::vector<float>& v = field_->values();
+    for (int k = 0; k < g.dims.z(); ++k)
+      for (int j = 0; j < g.dims.y(); ++j) {
+        const float* row = &v[g.Index(0, j, k)];
+        int i0 = -1, i1 = -1;
+        for (int i = 0; i < g.dims.x(); ++i)
+          if (row[i] > 0.0f) {
+            if (i0 < 0) i0 = i;
+            i1 = i;
+          }
+        if (i0 < 0) continue;
+        lo = lo.cwiseMin(Eigen::Vector3i(i0, j, k));
+        hi = hi.cwiseMax(Eigen::Vector3i(i1, j, k));
+      }
+  }
+  if (g.num_voxels() == 0 || (hi.array() < lo.array()).any()) {
     bounds_.setEmpty();
   } else {
-    // Trilinear sampling is non-zero up to one voxel beyond the outer voxel centres.
-    bounds_ = Eigen::AlignedBox3d(g.origin - g.spacing,
-                                  g.origin + g.spacing.cwiseProduct(g.dims.cast<double>()));
+    // Trilinear sampling is non-zero up to one voxel beyond the outer non-zero voxel centres.
+    bounds_ = Eigen::AlignedBox3d(
+        g.origin + g.spacing.cwiseProduct((lo.array() - 1).matrix().cast<double>()),
+        g.origin + g.spacing.cwiseProduct((hi.array() + 1).matrix().cast<double>()));
   }
   to_light_ = -settings.light_direction.normalized();
   step_exponent_ = settings.step / 1.0;

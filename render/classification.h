@@ -37,8 +37,9 @@ class MaterialClassifier {
   /** Alpha and shade together. */
   SampleClass Classify(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction) const;
 
-  /** World box outside which the material is empty (the field's support: voxel centres ± one
-   * voxel, where trilinear sampling falls to the outside value), mm. Empty for an empty field. */
+  /** World box outside which the material is empty, mm: the non-zero voxels' centres ± one voxel
+   * (trilinear sampling reaches that far) for a label material, the whole grid ± one voxel for a
+   * transfer-function material (outside it no sample is taken). Empty for an empty field. */
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
   const RenderMaterial& material() const { return *material_; }
 

@@ -42,8 +42,8 @@ Image ReferenceRenderer::Render(const std::vector<RenderMaterial>& materials,
   };
   std::vector<Active> act;
   for (std::size_t m = 0; m < materials.size(); ++m) {
-    if (!materials[m].shown() || !(looks[m].transparency > 0)) continue;
     ValidateMaterial(materials[m], int(m));
+    if (!materials[m].shown() || !(looks[m].transparency > 0)) continue;
     act.push_back({std::make_unique<MaterialClassifier>(materials[m], settings_), looks[m]});
   }
   const int W = camera_.width(), H = camera_.height();

@@ -89,8 +89,7 @@ void CheckMaterials(const std::vector<RenderMaterial>& materials) {
   if (materials.size() > 65535)
     throw InputError("materials: got " + std::to_string(materials.size()) +
                      ", at most 65535 are supported");
-  for (std::size_t i = 0; i < materials.size(); ++i)
-    if (materials[i].shown()) ValidateMaterial(materials[i], int(i));
+  for (std::size_t i = 0; i < materials.size(); ++i) ValidateMaterial(materials[i], int(i));
 }
 
 // Per-row cast output: segments of the row's pixels, pixel by pixel, and each pixel's count.
