@@ -1,0 +1,282 @@
+#include "render/merge.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "geometry/check.h"
+#include "geometry/mesh.h"
+#include "render/compositor.h"
+#include "render/mesh_reference.h"
+#include "render/superz_builder.h"
+#include "tests/render/test_volumes.h"
+
+namespace superz {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Seg {
+  float z_front, z_back;
+  double alpha;
+  float red;  // premultiplied red before the look (shade_diffuse with a red look)
+  std::uint16_t material = 0;
+};
+
+// A buffer of pixels in a row, each with its own segments; materials: 0 red, 1 blue.
+SuperZBuffer MakeBuffer(const std::vector<std::vector<Seg>>& pixels) {
+  SuperZBuffer b;
+  b.width = int(pixels.size());
+  b.height = 1;
+  b.offset.push_back(0);
+  for (const auto& list : pixels) {
+    for (const Seg& s : list) {
+      b.z_front.push_back(s.z_front);
+      b.z_back.push_back(s.z_back);
+      b.tau.push_back(float(-std::log1p(-s.alpha)));
+      b.shade_diffuse.push_back(s.red);
+      b.shade_specular.push_back(0);
+      b.material.push_back(s.material);
+      b.count.push_back(1);
+    }
+    b.offset.push_back(std::uint32_t(b.z_front.size()));
+  }
+  b.material_rects = {PixelRect::Full(b.width, 1), PixelRect::Full(b.width, 1)};
+  return b;
+}
+
+std::vector<MaterialLook> RedBlue() {
+  MaterialLook red, blue;
+  red.color = {1, 0, 0};
+  blue.color = {0, 0, 1};
+  return {red, blue};
+}
+
+// One green fragment per listed depth at pixel x (others none).
+FragmentLayers Fragments(int width, int x, const std::vector<float>& depths, float alpha) {
+  FragmentLayers f;
+  f.rect = PixelRect::Full(width, 1);
+  f.layers = int(depths.size());
+  f.depth.assign(std::size_t(width) * depths.size(), FragmentLayers::kNone);
+  f.rgba.assign(f.depth.size() * 4, 0.0f);
+  for (std::size_t l = 0; l < depths.size(); ++l) {
+    const std::size_t q = f.Index(int(l), x, 0);
+    f.depth[q] = depths[l];
+    f.rgba[4 * q + 1] = alpha;
+    f.rgba[4 * q + 3] = alpha;
+  }
+  return f;
+}
+
+struct Acc {
+  double r = 0, g = 0, b = 0, a = 0;
+  void Over(double ar, double ag, double ab, double aa) {
+    r += (1 - a) * ar;
+    g += (1 - a) * ag;
+    b += (1 - a) * ab;
+    a += (1 - a) * aa;
+  }
+};
+
+void ExpectPixel(const Image& image, int x, const Acc& e, const char* what) {
+  const float* p = image.pixel(x, 0);
+  EXPECT_NEAR(p[0], e.r, 1e-6) << what;
+  EXPECT_NEAR(p[1], e.g, 1e-6) << what;
+  EXPECT_NEAR(p[2], e.b, 1e-6) << what;
+  EXPECT_NEAR(p[3], e.a, 1e-6) << what;
+}
+
+TEST(Merge, ExactSplitsASegmentAtAFragmentPaperPutsItBehind) {
+  const SuperZBuffer buffer = MakeBuffer({{{20, 21, 0.5, 0.5f}}});
+  const FragmentLayers f = Fragments(1, 0, {20.5f}, 0.5f);
+  Merger merger(buffer);
+  RenderSettings settings;
+  Image image(1, 1);
+  settings.merge = CompositeMode::kExact;
+  const MergeStats stats = merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
+  EXPECT_EQ(stats.fragments, 1u);
+  EXPECT_EQ(stats.segments, 1u);
+  const double half = 1 - std::sqrt(0.5);  // each half of α 0.5 (DESIGN §5)
+  Acc exact;
+  exact.Over(half, 0, 0, half);
+  exact.Over(0, 0.5, 0, 0.5);
+  exact.Over(half, 0, 0, half);
+  ExpectPixel(image, 0, exact, "exact");
+  settings.merge = CompositeMode::kPaper;
+  merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
+  Acc paper;
+  paper.Over(0.5, 0, 0, 0.5);
+  paper.Over(0, 0.5, 0, 0.5);
+  ExpectPixel(image, 0, paper, "paper: the segment is a surface at its z_front");
+}
+
+TEST(Merge, PaperPlanesAndTheOverlappingHull) {
+  // Pixel 0's two segments share one slab of the planes {0, 2, 5, 30, 40, inf}: the paper
+  // composites both before a fragment that lies between them (Fig. 26b); exact does not.
+  const SuperZBuffer buffer = MakeBuffer({{{10, 10.5f, 0.5, 0.5f}, {12, 13, 0.4, 0.4f, 1}},
+                                          {{2, 3, 0.2, 0.2f}, {5, 6, 0.2, 0.2f}},
+                                          {{30, 31, 0.2, 0.2f}, {40, 41, 0.2, 0.2f}}});
+  Merger merger(buffer);
+  EXPECT_THAT(merger.planes(),
+              ::testing::ElementsAre(0.0f, 2.0f, 5.0f, 30.0f, 40.0f, FragmentLayers::kNone));
+  const FragmentLayers f = Fragments(3, 0, {11.0f}, 0.5f);
+  RenderSettings settings;
+  Image image(3, 1);
+  settings.merge = CompositeMode::kPaper;
+  merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
+  Acc paper;
+  paper.Over(0.5, 0, 0, 0.5);
+  paper.Over(0, 0, 0.4, 0.4);
+  paper.Over(0, 0.5, 0, 0.5);
+  ExpectPixel(image, 0, paper, "paper");
+  settings.merge = CompositeMode::kExact;
+  merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
+  Acc exact;
+  exact.Over(0.5, 0, 0, 0.5);
+  exact.Over(0, 0.5, 0, 0.5);
+  exact.Over(0, 0, 0.4, 0.4);
+  ExpectPixel(image, 0, exact, "exact");
+  // A fragment in front of the hull of its slab goes first in both.
+  const FragmentLayers front = Fragments(3, 0, {7.0f}, 0.5f);
+  settings.merge = CompositeMode::kPaper;
+  merger.Merge(buffer, RedBlue(), settings, front, {0, 0, 1, 1}, image);
+  Acc first;
+  first.Over(0, 0.5, 0, 0.5);
+  first.Over(0.5, 0, 0, 0.5);
+  first.Over(0, 0, 0.4, 0.4);
+  ExpectPixel(image, 0, first, "paper, fragment in front");
+}
+
+TEST(Merge, TransparencyFollowsTheCompositeMode) {
+  const SuperZBuffer buffer = MakeBuffer({{{20, 21, 0.5, 0.5f}}});
+  const FragmentLayers none = Fragments(1, 0, {}, 0.5f);
+  std::vector<MaterialLook> looks = RedBlue();
+  looks[0].transparency = 0.5;
+  Merger merger(buffer);
+  Compositor compositor;
+  for (CompositeMode mode : {CompositeMode::kPaper, CompositeMode::kExact})
+    for (CompositeMode merge : {CompositeMode::kPaper, CompositeMode::kExact}) {
+      RenderSettings settings;
+      settings.mode = mode;
+      settings.merge = merge;
+      Image merged(1, 1), composited(1, 1);
+      merger.Merge(buffer, looks, settings, none, {0, 0, 1, 1}, merged);
+      compositor.Composite(buffer, looks, settings, composited);
+      for (int c = 0; c < 4; ++c)
+        EXPECT_NEAR(merged.rgba[c], composited.rgba[c], 1e-6)
+            << ToString(mode) << " " << ToString(merge) << " " << c;
+    }
+}
+
+TEST(Merge, LeavesPixelsOutsideTheRectangleAndRejectsBadInput) {
+  const SuperZBuffer buffer = MakeBuffer({{{20, 21, 0.5, 0.5f}}, {{20, 21, 0.5, 0.5f}}, {}});
+  Merger merger(buffer);
+  Image image(3, 1);
+  std::fill(image.rgba.begin(), image.rgba.end(), 7.0f);
+  const MergeStats stats = merger.Merge(buffer, RedBlue(), RenderSettings{},
+                                        Fragments(3, 1, {1.0f}, 1.0f), {1, 0, 2, 1}, image);
+  EXPECT_EQ(stats.pixels, 1u);
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_EQ(image.pixel(0, 0)[c], 7.0f);
+    EXPECT_EQ(image.pixel(2, 0)[c], 7.0f);
+  }
+  EXPECT_FLOAT_EQ(image.pixel(1, 0)[1], 1.0f) << "an opaque fragment in front hides the volume";
+  Image wrong(2, 1);
+  EXPECT_THAT(
+      [&] {
+        merger.Merge(buffer, RedBlue(), {}, FragmentLayers{}, {0, 0, 1, 1}, wrong);
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("image is 2x1, the buffer 3x1")));
+  EXPECT_THAT(
+      [&] {
+        merger.Merge(buffer, {RedBlue().data(), 1}, {}, FragmentLayers{}, {0, 0, 1, 1}, image);
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("1 material looks for a buffer of 2")));
+}
+
+#ifdef SUPERZ_HAS_OSMESA
+// A sphere interpenetrating a translucent bone: the merge against the per-sample reference with
+// exact ray-mesh hits.
+struct SphereInBone {
+  Camera camera{[] {
+    CameraSpec s;
+    s.from = {0, -100, 0};
+    s.at = {0, 0, 0};
+    s.up = {0, 0, 1};
+    s.view_width = 36;
+    s.width = 64;
+    s.height = 64;
+    return s;
+  }()};
+  RenderSettings settings;
+  std::vector<RenderMaterial> materials;
+  std::vector<GeometryObject> objects;
+  Eigen::Isometry3d X_WB{Eigen::Translation3d(2, -4, 3)};
+
+  SphereInBone(double bone_opacity, double sphere_opacity, double delta) {
+    settings.delta = delta;
+    materials = {testing::BoneMaterial(testing::BoneField({0, 0, 0}, 6, 11, 40, {-20, -20, -20}),
+                                       bone_opacity)};
+    GeometryObject sphere;
+    sphere.name = "sphere";
+    sphere.mesh = std::make_shared<Mesh>(MakeSphereMesh(6, 1200));
+    sphere.material.opacity = sphere_opacity;
+    objects = {sphere};
+  }
+
+  // Mean absolute error (all channels) and mean opacity error of the merge against the reference.
+  std::pair<double, double> Error(CompositeMode merge) {
+    settings.merge = merge;
+    SuperZBuilder builder(camera, settings, {.threads = 2});
+    const SuperZBuffer buffer = builder.Build(materials);
+    const std::vector<MaterialLook> looks = LooksOf(materials);
+    Rasterizer raster(camera, settings.light_direction, objects);
+    FragmentLayers f;
+    raster.Rasterize(std::span(&X_WB, 1), PixelRect::Full(64, 64), &f);
+    Merger merger(buffer);
+    Image merged(64, 64);
+    merger.Merge(buffer, looks, settings, f, PixelRect::Full(64, 64), merged);
+    MeshReference meshes(camera, settings.light_direction, objects);
+    const Image reference = RenderReferenceWithGeometry(
+        camera, settings, materials, looks, settings.mode, meshes, std::span(&X_WB, 1),
+        {.apply_alpha_min = true, .threads = 2}, PixelRect::Full(64, 64));
+    double sum = 0, sum_alpha = 0;
+    for (std::size_t i = 0; i < merged.rgba.size(); ++i) {
+      const double e = std::abs(double(merged.rgba[i]) - reference.rgba[i]);
+      sum += e;
+      if (i % 4 == 3) sum_alpha += e;
+    }
+    return {sum / double(merged.rgba.size()), sum_alpha / (64.0 * 64.0)};
+  }
+};
+
+TEST(Merge, ExactSphereInBoneMatchesTheReference) {
+  SphereInBone scene(0.3, 1.0, 1.0);
+  const auto [mae, alpha_error] = scene.Error(CompositeMode::kExact);
+  EXPECT_LE(mae, 1e-3);
+  EXPECT_LE(alpha_error, 1e-3);
+  std::cout << "exact MAE " << mae << "\n";
+  // δ = 0 keeps every sample: the merge is the reference up to float rounding.
+  SphereInBone fine(0.3, 1.0, 0.0);
+  EXPECT_LE(fine.Error(CompositeMode::kExact).first, 1e-5);
+}
+
+TEST(Merge, TranslucentSphereWithLayersMatchesTheReference) {
+  SphereInBone scene(0.3, 0.5, 1.0);
+  const auto [mae, alpha_error] = scene.Error(CompositeMode::kExact);
+  EXPECT_LE(mae, 1e-3);
+  // The paper's merge puts fragments inside a segment behind it: its colours err, much more
+  // (opacity alone does not depend on the order).
+  const auto [paper_mae, paper_alpha] = scene.Error(CompositeMode::kPaper);
+  EXPECT_GT(paper_mae, 1.5 * mae);
+  EXPECT_LE(paper_alpha, 1e-3);
+  std::cout << "exact MAE " << mae << ", paper MAE " << paper_mae << "\n";
+  RecordProperty("exact_mae", std::to_string(mae));
+  RecordProperty("paper_mae", std::to_string(paper_mae));
+}
+#endif
+
+}  // namespace
+}  // namespace superz
