@@ -30,6 +30,7 @@ fi
 
 mkdir -p "${brain}"
 work="$(mktemp -d "${cache}/fetch.XXXXXX")"
+chmod 0755 "${work}"  # apt-get download hands the file to the _apt user
 trap 'rm -rf "${work}"' EXIT
 # apt-get download writes into the current directory and needs no root.
 (cd "${work}" && apt-get download -qq "${package}")

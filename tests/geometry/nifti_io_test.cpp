@@ -1,0 +1,295 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nifti2_io.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "geometry/check.h"
+#include "geometry/volume_io.h"
+#include "tests/geometry/temp_dir.h"
+
+namespace superz {
+namespace {
+
+using superz::testing::TempDir;
+using ::testing::HasSubstr;
+
+GridGeometry SmallGrid() {
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(5, 4, 3);
+  g.spacing = Eigen::Vector3d(0.5, 1.25, 2.0);
+  g.origin = Eigen::Vector3d(-10.0, 3.5, 7.25);
+  return g;
+}
+
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void ExpectSameGeometry(const GridGeometry& a, const GridGeometry& b) {
+  EXPECT_EQ(a.dims, b.dims);
+  EXPECT_TRUE(a.spacing.isApprox(b.spacing, 1e-6)) << a.spacing.transpose();
+  EXPECT_TRUE(a.origin.isApprox(b.origin, 1e-6)) << a.origin.transpose();
+}
+
+/** A single-file NIfTI whose header niftilib makes (NIfTI-1 or -2); niftilib 3.0.1 cannot write
+ * a single-file NIfTI-2 itself, so the header it converts is written here. */
+void WriteWithNiftilib(const std::filesystem::path& path, int version, int datatype,
+                       const std::int64_t dims[3], const void* data, std::size_t bytes,
+                       double slope = 0.0, double inter = 0.0) {
+  const std::int64_t all[8] = {3, dims[0], dims[1], dims[2], 1, 1, 1, 1};
+  nifti_image* image = nifti_make_new_nim(all, datatype, 0);
+  ASSERT_NE(image, nullptr);
+  ASSERT_EQ(std::size_t(image->nvox) * std::size_t(image->nbyper), bytes);
+  image->scl_slope = slope;
+  image->scl_inter = inter;
+  std::string file;
+  if (version == 2) {
+    nifti_2_header header;
+    image->nifti_type = NIFTI_FTYPE_NIFTI2_1;
+    ASSERT_EQ(nifti_convert_nim2n2hdr(image, &header), 0);
+    header.vox_offset = 544;
+    file.assign(reinterpret_cast<const char*>(&header), sizeof(header));
+  } else {
+    nifti_1_header header;
+    image->nifti_type = NIFTI_FTYPE_NIFTI1_1;
+    ASSERT_EQ(nifti_convert_nim2n1hdr(image, &header), 0);
+    header.vox_offset = 352;
+    file.assign(reinterpret_cast<const char*>(&header), sizeof(header));
+  }
+  nifti_image_free(image);
+  file.append(4, '\0');  // no extensions
+  file.append(static_cast<const char*>(data), bytes);
+  superz::testing::WriteBytes(path, file);
+}
+
+LabelVolume TestLabels(int bits) {
+  const GridGeometry g = SmallGrid();
+  std::vector<std::uint16_t> labels(g.num_voxels());
+  for (std::size_t n = 0; n < labels.size(); ++n)
+    labels[n] = std::uint16_t(bits == 8 ? (n * 37) % 256 : (n * 2377) % 65536);
+  return LabelVolume(g, labels, bits);
+}
+
+TEST(NiftiIo, RoundTripsEightBitLabels) {
+  TempDir dir;
+  for (const char* name : {"l8.nii", "l8.nii.gz"}) {
+    const LabelVolume original = TestLabels(8);
+    SaveNifti(dir / name, original);
+    const VolumeFileInfo info = ReadVolumeInfo(dir / name);
+    EXPECT_EQ(info.format, "nifti1");
+    EXPECT_EQ(info.data_type, "uint8");
+    const LabelVolume loaded = LoadLabelVolume(dir / name);
+    ExpectSameGeometry(loaded.geometry(), original.geometry());
+    EXPECT_EQ(loaded.bits_per_label(), 8);
+    EXPECT_EQ(loaded.labels(), original.labels()) << name;
+  }
+}
+
+TEST(NiftiIo, RoundTripsSixteenBitLabels) {
+  TempDir dir;
+  for (const char* name : {"l16.nii", "l16.nii.gz"}) {
+    const LabelVolume original = TestLabels(16);
+    SaveNifti(dir / name, original);
+    EXPECT_EQ(ReadVolumeInfo(dir / name).data_type, "uint16");
+    const LabelVolume loaded = LoadLabelVolume(dir / name);
+    ExpectSameGeometry(loaded.geometry(), original.geometry());
+    EXPECT_EQ(loaded.bits_per_label(), 16);
+    EXPECT_EQ(loaded.labels(), original.labels()) << name;
+  }
+}
+
+TEST(NiftiIo, RoundTripsFloats) {
+  TempDir dir;
+  const GridGeometry g = SmallGrid();
+  std::vector<float> values(g.num_voxels());
+  for (std::size_t n = 0; n < values.size(); ++n) values[n] = std::sin(float(n)) * 1e3f - 0.125f;
+  const ScalarVolume original(g, values);
+  for (const char* name : {"f.nii", "f.nii.gz"}) {
+    SaveNifti(dir / name, original);
+    EXPECT_EQ(ReadVolumeInfo(dir / name).data_type, "float32");
+    const ScalarVolume loaded = LoadScalarVolume(dir / name);
+    ExpectSameGeometry(loaded.geometry(), g);
+    EXPECT_EQ(loaded.values(), values) << name;
+  }
+}
+
+TEST(NiftiIo, ReadsNifti2AndAppliesScaling) {
+  TempDir dir;
+  const std::int64_t dims[3] = {3, 2, 2};
+  std::vector<std::int16_t> stored = {0, 1, 2, 3, 4, 5, -6, 7, 8, 9, 10, 11};
+  WriteWithNiftilib(dir / "two.nii", 2, DT_INT16, dims, stored.data(), stored.size() * 2, 2.0,
+                    -5.0);
+  const VolumeFileInfo info = ReadVolumeInfo(dir / "two.nii");
+  EXPECT_EQ(info.format, "nifti2");
+  EXPECT_EQ(info.data_type, "int16");
+  EXPECT_EQ(info.geometry.dims, Eigen::Vector3i(3, 2, 2));
+  const ScalarVolume scalars = LoadScalarVolume(dir / "two.nii");
+  ASSERT_EQ(scalars.values().size(), stored.size());
+  for (std::size_t n = 0; n < stored.size(); ++n)
+    EXPECT_FLOAT_EQ(scalars.values()[n], 2.0f * stored[n] - 5.0f);
+  EXPECT_FLOAT_EQ(scalars.at(1, 0, 0), -3.0f);
+}
+
+TEST(NiftiIo, WarnsAboutAndIgnoresRotation) {
+  TempDir dir;
+  const std::int64_t all[8] = {3, 2, 2, 2, 1, 1, 1, 1};
+  nifti_image* image = nifti_make_new_nim(all, DT_UINT8, 1);
+  image->sform_code = NIFTI_XFORM_SCANNER_ANAT;
+  // Flip x (as ITK's LPS -> RAS does) and translate.
+  image->sto_xyz = nifti_make_orthog_dmat44(-1, 0, 0, 0, 1, 0, 0, 0, 1);
+  image->sto_xyz.m[0][3] = 12.0;
+  image->sto_xyz.m[1][3] = -4.0;
+  image->sto_xyz.m[2][3] = 2.5;
+  ASSERT_EQ(nifti_set_filenames(image, (dir / "rot.nii").c_str(), 0, 1), 0);
+  nifti_image_write(image);
+  nifti_image_free(image);
+  ::testing::internal::CaptureStderr();
+  const LabelVolume labels = LoadLabelVolume(dir / "rot.nii");
+  const std::string warnings = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(warnings, HasSubstr("sform rotates or flips"));
+  EXPECT_TRUE(labels.geometry().origin.isApprox(Eigen::Vector3d(12.0, -4.0, 2.5)));
+  EXPECT_TRUE(labels.geometry().spacing.isApprox(Eigen::Vector3d::Ones()));
+}
+
+TEST(NiftiIo, RejectsMissingFile) {
+  TempDir dir;
+  try {
+    LoadLabelVolume(dir / "absent.nii.gz");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("absent.nii.gz"));
+    EXPECT_THAT(e.what(), HasSubstr("no such file"));
+  }
+}
+
+TEST(NiftiIo, RejectsWrongMagic) {
+  TempDir dir;
+  SaveNifti(dir / "m.nii", TestLabels(8));
+  std::string bytes = ReadAll(dir / "m.nii");
+  std::memcpy(&bytes[344], "xy1\0", 4);
+  superz::testing::WriteBytes(dir / "m.nii", bytes);
+  try {
+    ReadVolumeInfo(dir / "m.nii");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("m.nii: magic: found 'xy1', expected 'n+1'"));
+  }
+  superz::testing::WriteBytes(dir / "s.nii", std::string(400, 'A'));
+  EXPECT_THAT([&] { ReadVolumeInfo(dir / "s.nii"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("sizeof_hdr: found 1094795585")));
+}
+
+TEST(NiftiIo, RejectsTruncatedData) {
+  TempDir dir;
+  SaveNifti(dir / "t.nii", TestLabels(16));
+  std::string bytes = ReadAll(dir / "t.nii");
+  bytes.resize(bytes.size() - 10);
+  superz::testing::WriteBytes(dir / "t.nii", bytes);
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "t.nii"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("t.nii: data: found 462 bytes in the file, expected 472 bytes")));
+  // Compressed: a gzip stream cut short.
+  SaveNifti(dir / "t.nii.gz", TestLabels(16));
+  std::string packed = ReadAll(dir / "t.nii.gz");
+  packed.resize(packed.size() / 2 + 200);
+  superz::testing::WriteBytes(dir / "t.nii.gz", packed);
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "t.nii.gz"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("t.nii.gz: data: found truncated")));
+  // Cut inside the header.
+  superz::testing::WriteBytes(dir / "h.nii", bytes.substr(0, 100));
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "h.nii"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("h.nii: header: found 100 bytes")));
+}
+
+TEST(NiftiIo, RejectsUnsupportedVoxelType) {
+  TempDir dir;
+  const std::int64_t dims[3] = {2, 2, 1};
+  std::vector<float> complex(8, 1.0f);
+  WriteWithNiftilib(dir / "c.nii", 1, DT_COMPLEX64, dims, complex.data(), complex.size() * 4);
+  EXPECT_THAT([&] { LoadScalarVolume(dir / "c.nii"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("c.nii: datatype: found 32 (COMPLEX64), expected a supported")));
+  // Floats are no labels.
+  SaveNifti(dir / "f.nii", ScalarVolume(SmallGrid(), std::vector<float>(60, 1.0f)));
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "f.nii"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("f.nii: type: found float32, expected an integer voxel type")));
+}
+
+TEST(NiftiIo, RejectsBadSpacing) {
+  TempDir dir;
+  SaveNifti(dir / "p.nii", TestLabels(8));
+  const std::string good = ReadAll(dir / "p.nii");
+  // pixdim[] is a float[8] at byte 76 of the NIfTI-1 header.
+  std::string bytes = good;
+  const float zero = 0.0f, nan = std::nanf("");
+  std::memcpy(&bytes[76 + 2 * 4], &zero, 4);
+  superz::testing::WriteBytes(dir / "p.nii", bytes);
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "p.nii"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("p.nii: pixdim[1..3]: found 0.5 0 2, expected three finite")));
+  bytes = good;
+  std::memcpy(&bytes[76 + 3 * 4], &nan, 4);
+  superz::testing::WriteBytes(dir / "p.nii", bytes);
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "p.nii"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("pixdim[1..3]: found 0.5 1.25 nan")));
+}
+
+TEST(NiftiIo, RejectsNegativeLabels) {
+  TempDir dir;
+  const std::int64_t dims[3] = {2, 2, 2};
+  std::vector<std::int16_t> stored = {0, 1, 2, 3, 4, -7, 6, 7};
+  WriteWithNiftilib(dir / "n.nii", 1, DT_INT16, dims, stored.data(), stored.size() * 2);
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "n.nii"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr(
+                  "n.nii: value: found label -7 at voxel (1, 0, 1), expected labels between 0")));
+  // The same file as scalars is fine.
+  EXPECT_FLOAT_EQ(LoadScalarVolume(dir / "n.nii").at(1, 0, 1), -7.0f);
+}
+
+TEST(NiftiIo, RejectsPayloadAboveMaxBytes) {
+  TempDir dir;
+  SaveNifti(dir / "big.nii", TestLabels(16));
+  VolumeLoadOptions options;
+  options.max_bytes = 100;
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "big.nii", options); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr(
+                  "big.nii: dim[1..3]: found 5 x 4 x 3 voxels of 2 bytes = 120 bytes, expected a "
+                  "payload of at most max_bytes = 100 bytes")));
+}
+
+TEST(NiftiIo, SaveRejectsOtherExtensions) {
+  TempDir dir;
+  EXPECT_THAT([&] { SaveNifti(dir / "x.img", TestLabels(8)); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("x.img: extension: found 'x.img'")));
+}
+
+TEST(NiftiIo, LoadsTheDebianBrain) {
+  const std::filesystem::path brain =
+      std::filesystem::path(SUPERZ_SOURCE_DIR) / "scenes/data/cache/brain";
+  if (!std::filesystem::is_directory(brain))
+    GTEST_SKIP() << brain << " is missing: run scenes/data/fetch_brain.sh";
+  ::testing::internal::CaptureStderr();
+  const ScalarVolume t1 = LoadScalarVolume(brain / "KmeansTest_T1UCharRaw.nii.gz");
+  const LabelVolume seg = LoadLabelVolume(brain / "KmeansTest_T1KmeansPrelimSegmentation.nii.gz");
+  ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(t1.geometry().dims, Eigen::Vector3i(128, 128, 62));
+  EXPECT_EQ(seg.geometry().dims, Eigen::Vector3i(128, 128, 62));
+  EXPECT_TRUE((t1.geometry().spacing.array() > 0).all());
+  const auto [lo, hi] = t1.Range();
+  EXPECT_GE(lo, 0.0f);
+  EXPECT_LE(hi, 255.0f);
+  EXPECT_GT(hi, lo);
+  const auto counts = seg.LabelCounts();
+  EXPECT_GE(counts.size(), 3u);
+  EXPECT_LE(counts.size(), 7u);  // background + up to 6 classes
+  for (const auto& [label, count] : counts) EXPECT_LE(label, 6);
+}
+
+}  // namespace
+}  // namespace superz

@@ -1,0 +1,217 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <teem/nrrd.h>
+
+#include <cstdlib>
+
+#include "geometry/check.h"
+#include "geometry/volume_io.h"
+#include "tests/geometry/temp_dir.h"
+
+namespace superz {
+namespace {
+
+using superz::testing::TempDir;
+using superz::testing::WriteBytes;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+/** Saves `data` (x fastest) with teem's nrrdSave; spacings or (with `space`) space directions. */
+void SaveWithTeem(const std::filesystem::path& path, int type, void* data, std::size_t nx,
+                  std::size_t ny, std::size_t nz, const double spacing[3], bool space = false) {
+  Nrrd* nrrd = nrrdNew();
+  ASSERT_EQ(nrrdWrap_va(nrrd, data, type, 3, nx, ny, nz), 0);
+  if (space) {
+    ASSERT_EQ(nrrdSpaceSet(nrrd, nrrdSpaceRightAnteriorSuperior), 0);
+    for (int a = 0; a < 3; ++a) {
+      double dir[NRRD_SPACE_DIM_MAX] = {0, 0, 0};
+      dir[a] = spacing[a];
+      nrrdSpaceVecCopy(nrrd->axis[a].spaceDirection, dir);
+    }
+    nrrd->spaceOrigin[0] = -3.0;
+    nrrd->spaceOrigin[1] = 4.0;
+    nrrd->spaceOrigin[2] = 12.5;
+  } else {
+    nrrdAxisInfoSet_va(nrrd, nrrdAxisInfoSpacing, spacing[0], spacing[1], spacing[2]);
+  }
+  const int failed = nrrdSave(path.c_str(), nrrd, nullptr);
+  if (failed) {
+    char* why = biffGetDone(NRRD);
+    ADD_FAILURE() << why;
+    std::free(why);
+  }
+  nrrdNix(nrrd);  // the data stays the caller's
+}
+
+TEST(NrrdReader, ReadsTeemFilesWithSpacingsOrSpace) {
+  TempDir dir;
+  std::vector<std::uint8_t> labels(4 * 3 * 2);
+  for (std::size_t n = 0; n < labels.size(); ++n) labels[n] = std::uint8_t(n % 5);
+  const double spacing[3] = {0.5, 1.0, 2.5};
+  SaveWithTeem(dir / "l.nrrd", nrrdTypeUChar, labels.data(), 4, 3, 2, spacing);
+  const VolumeFileInfo info = ReadVolumeInfo(dir / "l.nrrd");
+  EXPECT_EQ(info.format, "nrrd");
+  EXPECT_EQ(info.data_type, "uint8");
+  const LabelVolume loaded = LoadLabelVolume(dir / "l.nrrd");
+  EXPECT_EQ(loaded.geometry().dims, Eigen::Vector3i(4, 3, 2));
+  EXPECT_TRUE(loaded.geometry().spacing.isApprox(Eigen::Vector3d(0.5, 1.0, 2.5)));
+  EXPECT_TRUE(loaded.geometry().origin.isZero());
+  EXPECT_EQ(std::vector<std::uint16_t>(labels.begin(), labels.end()), loaded.labels());
+
+  std::vector<float> values = {0.f, 1.f, 2.5f, -4.f, 8.f, 16.f};
+  SaveWithTeem(dir / "f.nrrd", nrrdTypeFloat, values.data(), 1, 2, 3, spacing, true);
+  const ScalarVolume scalars = LoadScalarVolume(dir / "f.nrrd");
+  EXPECT_TRUE(scalars.geometry().spacing.isApprox(Eigen::Vector3d(0.5, 1.0, 2.5)));
+  EXPECT_TRUE(scalars.geometry().origin.isApprox(Eigen::Vector3d(-3.0, 4.0, 12.5)));
+  EXPECT_EQ(scalars.values(), values);
+}
+
+TEST(NrrdReader, ReadsGzipEncoding) {
+  if (!nrrdEncodingGzip->available()) GTEST_SKIP() << "teem was built without zlib";
+  TempDir dir;
+  std::vector<std::int16_t> values(10 * 10 * 10);
+  for (std::size_t n = 0; n < values.size(); ++n) values[n] = std::int16_t(n);
+  Nrrd* nrrd = nrrdNew();
+  ASSERT_EQ(nrrdWrap_va(nrrd, values.data(), nrrdTypeShort, 3, 10, 10, 10), 0);
+  NrrdIoState* nio = nrrdIoStateNew();
+  nio->encoding = nrrdEncodingGzip;
+  ASSERT_EQ(nrrdSave((dir / "g.nrrd").c_str(), nrrd, nio), 0);
+  nrrdIoStateNix(nio);
+  nrrdNix(nrrd);
+  const LabelVolume loaded = LoadLabelVolume(dir / "g.nrrd");
+  EXPECT_EQ(loaded.bits_per_label(), 16);
+  EXPECT_EQ(loaded.at(9, 9, 9), 999);
+}
+
+TEST(NrrdReader, WarnsAboutRotatedSpaceDirections) {
+  TempDir dir;
+  WriteBytes(dir / "r.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 2\nspace: left-posterior-superior\n"
+             "space directions: (-2,0,0) (0,3,0) (0,0,1)\nspace origin: (1,2,3)\nencoding: raw\n\n"
+             "\x01\x02");
+  ::testing::internal::CaptureStderr();
+  const LabelVolume loaded = LoadLabelVolume(dir / "r.nrrd");
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("rotate or flip"));
+  EXPECT_TRUE(loaded.geometry().spacing.isApprox(Eigen::Vector3d(2, 3, 1)));
+  EXPECT_TRUE(loaded.geometry().origin.isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_EQ(loaded.at(0, 0, 1), 2);
+}
+
+TEST(NrrdReader, ReadsThreeDimensionalSegNrrdAsLabels) {
+  TempDir dir;
+  WriteBytes(dir / "s.seg.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 1\nkinds: domain domain domain\n"
+             "encoding: raw\nSegment0_LabelValue:=1\nSegment1_LabelValue:=4\n\n" +
+                 std::string("\x00\x01\x04\x01", 4));
+  const LabelVolume loaded = LoadLabelVolume(dir / "s.seg.nrrd");
+  EXPECT_EQ(loaded.labels(), (std::vector<std::uint16_t>{0, 1, 4, 1}));
+}
+
+TEST(NrrdReader, TurnsSegmentLayersIntoLabels) {
+  TempDir dir;
+  // Two layers of a 3 x 1 x 1 grid, layer axis first. Layer 0 holds segments 0 (value 1) and
+  // 1 (value 2); layer 1 holds segment 2 (value 1), overlapping segment 0 at voxel 2.
+  const std::string data =
+      std::string("\x01\x00", 2) + std::string("\x02\x00", 2) + std::string("\x01\x01", 2);
+  WriteBytes(dir / "layers.seg.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 2 3 1 1\n"
+             "kinds: list domain domain domain\nspace: right-anterior-superior\n"
+             "space directions: none (0.5,0,0) (0,0.5,0) (0,0,0.5)\nspace origin: (0,0,0)\n"
+             "encoding: raw\nSegment0_Layer:=0\nSegment0_LabelValue:=1\nSegment1_Layer:=0\n"
+             "Segment1_LabelValue:=2\nSegment2_Layer:=1\nSegment2_LabelValue:=1\n\n" +
+                 data);
+  const LabelVolume loaded = LoadLabelVolume(dir / "layers.seg.nrrd");
+  EXPECT_EQ(loaded.geometry().dims, Eigen::Vector3i(3, 1, 1));
+  EXPECT_TRUE(loaded.geometry().spacing.isApprox(Eigen::Vector3d::Constant(0.5)));
+  EXPECT_EQ(loaded.bits_per_label(), 8);
+  EXPECT_EQ(loaded.labels(), (std::vector<std::uint16_t>{1, 2, 3}));
+
+  // Without Segment keys each layer is one label.
+  WriteBytes(dir / "plain.seg.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 2 3 1 1\n"
+             "kinds: list domain domain domain\nencoding: raw\n\n" +
+                 std::string("\x00\x00", 2) + std::string("\x01\x00", 2) +
+                 std::string("\x00\x07", 2));
+  EXPECT_EQ(LoadLabelVolume(dir / "plain.seg.nrrd").labels(),
+            (std::vector<std::uint16_t>{0, 1, 2}));
+  // A 4-D file that is not a segmentation is rejected.
+  WriteBytes(dir / "four.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 2 3 1 1\n"
+             "kinds: list domain domain domain\nencoding: raw\n\n" +
+                 std::string(6, '\0'));
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "four.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr("four.nrrd: dimension: found 4, expected 3")));
+}
+
+TEST(NrrdReader, RejectsMissingFileWrongMagicAndTruncation) {
+  TempDir dir;
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "no.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr("no.nrrd: file: found no such file")));
+  WriteBytes(dir / "m.nrrd", "NRRX0004\ntype: uchar\n");
+  EXPECT_THAT(
+      [&] { LoadLabelVolume(dir / "m.nrrd"); },
+      ThrowsMessage<InputError>(HasSubstr("m.nrrd: magic: found 'NRRX0004', expected 'NRRD000X'")));
+  WriteBytes(dir / "t.nrrd",
+             "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 4 4 4\nencoding: raw\nendian: "
+             "little\n\n" +
+                 std::string(100, 'a'));
+  EXPECT_EQ(ReadVolumeInfo(dir / "t.nrrd").geometry.dims, Eigen::Vector3i(4, 4, 4));
+  try {
+    LoadScalarVolume(dir / "t.nrrd");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("t.nrrd: data: found voxel data teem cannot read"));
+    EXPECT_THAT(e.what(), HasSubstr("expected as many voxels as the header's sizes"));
+  }
+}
+
+TEST(NrrdReader, RejectsBadHeaders) {
+  TempDir dir;
+  WriteBytes(dir / "ll.nrrd",
+             "NRRD0004\ntype: long long\ndimension: 3\nsizes: 1 1 1\n"
+             "encoding: raw\nendian: little\n\n" +
+                 std::string(8, '\0'));
+  EXPECT_THAT([&] { LoadScalarVolume(dir / "ll.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "ll.nrrd: type: found 'long long int', expected a supported voxel type")));
+  WriteBytes(dir / "2d.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2\nencoding: raw\n\n"
+             "abcd");
+  EXPECT_THAT([&] { LoadScalarVolume(dir / "2d.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr("2d.nrrd: dimension: found 2, expected 3")));
+  WriteBytes(dir / "sp.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\n"
+             "spacings: 1 -2 1\nencoding: raw\n\nx");
+  EXPECT_THAT([&] { LoadScalarVolume(dir / "sp.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "sp.nrrd: spacings: found 1 -2 1, expected three finite spacings > 0")));
+  WriteBytes(dir / "sd.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\n"
+             "space: right-anterior-superior\n"
+             "space directions: (1,0,0) (0,0,0) (0,0,1)\nencoding: raw\n\nx");
+  EXPECT_THAT([&] { LoadScalarVolume(dir / "sd.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "sd.nrrd: space directions (lengths): found 1 0 1, expected three finite")));
+  WriteBytes(dir / "big.nrrd",
+             "NRRD0004\ntype: float\ndimension: 3\nsizes: 100 100 100\n"
+             "encoding: raw\nendian: little\n\n");
+  VolumeLoadOptions small;
+  small.max_bytes = 1000;
+  EXPECT_THAT([&] { LoadScalarVolume(dir / "big.nrrd", small); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "big.nrrd: sizes: found 100 x 100 x 100 voxels of 4 bytes = 4000000 bytes, "
+                  "expected a payload of at most max_bytes = 1000 bytes")));
+}
+
+TEST(NrrdReader, RejectsNegativeLabels) {
+  TempDir dir;
+  std::vector<std::int16_t> values = {0, 5, -2, 1};
+  const double spacing[3] = {1, 1, 1};
+  SaveWithTeem(dir / "n.nrrd", nrrdTypeShort, values.data(), 2, 1, 2, spacing);
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "n.nrrd"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("n.nrrd: value: found label -2 at voxel (0, 0, 1), expected labels")));
+}
+
+}  // namespace
+}  // namespace superz

@@ -1,0 +1,123 @@
+#include "geometry/volume.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace superz {
+namespace {
+
+/** f(i, j, k) = 1 + 2i - 3j + 0.5k on a 4 x 5 x 6 grid with spacing (0.5, 1, 2), origin (1, 2, 3).
+ */
+ScalarVolume LinearField() {
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(4, 5, 6);
+  g.spacing = Eigen::Vector3d(0.5, 1.0, 2.0);
+  g.origin = Eigen::Vector3d(1.0, 2.0, 3.0);
+  std::vector<float> values(g.num_voxels());
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 4; ++i) values[g.Index(i, j, k)] = float(1 + 2 * i - 3 * j + 0.5 * k);
+  return ScalarVolume(g, values);
+}
+
+TEST(GridGeometry, IndexAndWorldAgree) {
+  const ScalarVolume v = LinearField();
+  const GridGeometry& g = v.geometry();
+  EXPECT_EQ(g.Index(1, 2, 3), std::size_t((3 * 5 + 2) * 4 + 1));
+  const Eigen::Vector3d c = g.VoxelCentre(1, 2, 3);
+  EXPECT_TRUE(c.isApprox(Eigen::Vector3d(1.5, 4.0, 9.0)));
+  EXPECT_TRUE(g.ToIndex(c).isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_TRUE(g.Bounds().min().isApprox(Eigen::Vector3d(0.75, 1.5, 2.0)));
+  EXPECT_TRUE(g.Bounds().max().isApprox(Eigen::Vector3d(2.75, 6.5, 14.0)));
+}
+
+TEST(ScalarVolume, SampleIsTrilinearInside) {
+  const ScalarVolume v = LinearField();
+  const GridGeometry& g = v.geometry();
+  // A linear field is reproduced exactly by trilinear interpolation.
+  for (const Eigen::Vector3d& q :
+       {Eigen::Vector3d(0.3, 1.7, 2.2), Eigen::Vector3d(2.9, 3.1, 4.5), Eigen::Vector3d(1, 2, 3)}) {
+    const Eigen::Vector3d p = g.origin + g.spacing.cwiseProduct(q);
+    EXPECT_NEAR(v.Sample(p), 1 + 2 * q.x() - 3 * q.y() + 0.5 * q.z(), 1e-5) << q.transpose();
+  }
+  EXPECT_FLOAT_EQ(v.Sample(g.VoxelCentre(3, 4, 5)), v.at(3, 4, 5));
+}
+
+TEST(ScalarVolume, SampleBlendsToOutsideBeyondTheGrid) {
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(1, 1, 1);
+  const ScalarVolume one(g, {1.0f});
+  EXPECT_FLOAT_EQ(one.Sample(Eigen::Vector3d(0, 0, 0)), 1.0f);
+  EXPECT_FLOAT_EQ(one.Sample(Eigen::Vector3d(0.5, 0, 0)), 0.5f);
+  EXPECT_FLOAT_EQ(one.Sample(Eigen::Vector3d(-0.25, 0.5, 0)), 0.375f);
+  EXPECT_FLOAT_EQ(one.Sample(Eigen::Vector3d(1.0, 0, 0)), 0.0f);
+  EXPECT_FLOAT_EQ(one.Sample(Eigen::Vector3d(0, 0, -7)), 0.0f);
+  const ScalarVolume other(g, {1.0f}, 3.0f);
+  EXPECT_FLOAT_EQ(other.Sample(Eigen::Vector3d(0, 0, 7)), 3.0f);
+  EXPECT_FLOAT_EQ(other.Sample(Eigen::Vector3d(0, 0, 0.5)), 2.0f);
+}
+
+TEST(ScalarVolume, GradientOfLinearFieldPerMm) {
+  const ScalarVolume v = LinearField();
+  const GridGeometry& g = v.geometry();
+  const Eigen::Vector3d p = g.origin + g.spacing.cwiseProduct(Eigen::Vector3d(1.6, 2.3, 2.7));
+  const Eigen::Vector3d grad = v.Gradient(p);
+  // d/dx = 2 per voxel / 0.5 mm, d/dy = -3 / 1 mm, d/dz = 0.5 / 2 mm.
+  EXPECT_NEAR(grad.x(), 4.0, 1e-4);
+  EXPECT_NEAR(grad.y(), -3.0, 1e-4);
+  EXPECT_NEAR(grad.z(), 0.25, 1e-4);
+}
+
+TEST(ScalarVolume, RangeHoldsExtremes) {
+  const ScalarVolume v = LinearField();
+  const auto [lo, hi] = v.Range();
+  EXPECT_FLOAT_EQ(lo, 1 - 12);
+  EXPECT_FLOAT_EQ(hi, 1 + 6 + 2.5f);
+  EXPECT_EQ(ScalarVolume().Range(), std::make_pair(0.0f, 0.0f));
+}
+
+TEST(LabelVolume, CountsLabels) {
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(3, 2, 1);
+  const LabelVolume v(g, {0, 2, 2, 7, 0, 2}, 8);
+  const auto counts = v.LabelCounts();
+  ASSERT_EQ(counts.size(), 3u);
+  EXPECT_EQ(counts.at(0), 2u);
+  EXPECT_EQ(counts.at(2), 3u);
+  EXPECT_EQ(counts.at(7), 1u);
+}
+
+TEST(LabelIndicator, CropsToTheLabelWithOneVoxelMargin) {
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(8, 8, 8);
+  g.spacing = Eigen::Vector3d(1.0, 2.0, 0.5);
+  g.origin = Eigen::Vector3d(-1, 0, 1);
+  std::vector<std::uint16_t> labels(g.num_voxels(), 0);
+  for (int k = 3; k <= 4; ++k)
+    for (int j = 2; j <= 5; ++j)
+      for (int i = 0; i <= 1; ++i) labels[g.Index(i, j, k)] = 3;
+  labels[g.Index(6, 6, 6)] = 1;
+  const LabelVolume volume(g, labels, 8);
+  const ScalarVolume ind = LabelIndicator(volume, 3);
+  // x: voxels -1..2, y: 1..6, z: 2..5.
+  EXPECT_EQ(ind.geometry().dims, Eigen::Vector3i(4, 6, 4));
+  EXPECT_TRUE(ind.geometry().origin.isApprox(g.VoxelCentre(-1, 1, 2)));
+  double sum = 0;
+  for (float x : ind.values()) sum += x;
+  EXPECT_EQ(sum, 2 * 4 * 2);
+  EXPECT_FLOAT_EQ(ind.Sample(g.VoxelCentre(1, 3, 4)), 1.0f);
+  EXPECT_FLOAT_EQ(ind.Sample(g.VoxelCentre(2, 3, 4)), 0.0f);
+  // Half way between a labelled voxel and its neighbour outside: the partial-volume 1/2.
+  EXPECT_FLOAT_EQ(ind.Sample(0.5 * (g.VoxelCentre(1, 3, 4) + g.VoxelCentre(2, 3, 4))), 0.5f);
+  EXPECT_FLOAT_EQ(ind.Sample(g.VoxelCentre(6, 6, 6)), 0.0f);
+  // The gradient points into the label (-x) at its +x face.
+  const Eigen::Vector3d grad =
+      ind.Gradient(0.5 * (g.VoxelCentre(1, 3, 4) + g.VoxelCentre(2, 3, 4)));
+  EXPECT_NEAR(grad.x(), -1.0, 1e-6);
+  EXPECT_NEAR(grad.y(), 0.0, 1e-6);
+  EXPECT_TRUE(LabelIndicator(volume, 9).values().empty());
+}
+
+}  // namespace
+}  // namespace superz
