@@ -1,0 +1,91 @@
+#include "render/deep_exr.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "geometry/check.h"
+#include "render/compositor.h"
+#include "render/superz_builder.h"
+#include "render_test_scenes.h"
+
+namespace superz {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::filesystem::path TempDir() {
+  auto d = std::filesystem::temp_directory_path() / ("superz_deep_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+TEST(DeepExr, RoundTripIsExact) {
+  std::vector<RenderMaterial> mats = testing::TwoBalls();
+  const Camera camera = testing::CubeCamera(24.0, 20);
+  RenderSettings st;
+  st.delta = 0.1;
+  const SuperZBuffer a = SuperZBuilder(camera, st).Build(mats);
+  ASSERT_GT(a.num_segments(), 0u);
+  const auto path = TempDir() / "buffer.exr";
+  WriteDeepExr(path, a, LooksOf(mats));
+  const SuperZBuffer b = ReadDeepExr(path);
+  EXPECT_EQ(b.width, a.width);
+  EXPECT_EQ(b.height, a.height);
+  EXPECT_EQ(b.step, a.step);
+  EXPECT_EQ(b.offset, a.offset);
+  EXPECT_EQ(b.z_front, a.z_front);
+  EXPECT_EQ(b.z_back, a.z_back);
+  EXPECT_EQ(b.tau, a.tau);
+  EXPECT_EQ(b.shade_diffuse, a.shade_diffuse);
+  EXPECT_EQ(b.shade_specular, a.shade_specular);
+  EXPECT_EQ(b.material, a.material);
+  EXPECT_EQ(b.count, a.count);
+  EXPECT_EQ(b.material_rects, a.material_rects);
+}
+
+TEST(DeepExr, StandardChannelsOnlyImportAsGreyMaterial) {
+  // A deep file other tools would write: Z, ZBack, premultiplied RGBA only.
+  std::vector<RenderMaterial> mats = testing::TwoBalls();
+  mats[0].color = mats[1].color = {0.5f, 0.5f, 0.5f};
+  const Camera camera = testing::CubeCamera(24.0, 12);
+  RenderSettings st;
+  const SuperZBuffer a = SuperZBuilder(camera, st).Build(mats);
+  std::vector<MaterialLook> looks = LooksOf(mats);
+  for (MaterialLook& l : looks) l.specular_color = {0.5f, 0.5f, 0.5f};
+  const auto path = TempDir() / "standard.exr";
+  DeepExrOptions options;
+  options.superz_channels = false;
+  WriteDeepExr(path, a, looks, options);
+  const SuperZBuffer b = ReadDeepExr(path);
+  ASSERT_EQ(b.offset, a.offset);
+  EXPECT_EQ(b.z_front, a.z_front);
+  EXPECT_EQ(b.z_back, a.z_back);
+  ASSERT_EQ(b.material_rects.size(), 1u);
+  for (std::size_t i = 0; i < a.num_segments(); ++i) {
+    EXPECT_EQ(b.material[i], 0);
+    EXPECT_NEAR(b.tau[i], a.tau[i], 1e-4 * (1 + a.tau[i]));
+  }
+  // Grey material 0 with colour 1 composites like the original grey scene.
+  Compositor c;
+  Image ia, ib;
+  c.Composite(a, looks, st, ia);
+  std::vector<MaterialLook> grey(1);
+  grey[0].color = {1, 1, 1};
+  c.Composite(b, grey, st, ib);
+  for (std::size_t i = 0; i < ia.rgba.size(); ++i) EXPECT_NEAR(ia.rgba[i], ib.rgba[i], 1e-4);
+}
+
+TEST(DeepExr, MissingFileIsAnInputError) {
+  try {
+    ReadDeepExr(TempDir() / "none.exr");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("none.exr"));
+  }
+}
+
+}  // namespace
+}  // namespace superz
