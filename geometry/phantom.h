@@ -1,6 +1,9 @@
 #pragma once
 // Procedural, anti-aliased phantoms with analytic occupancy (the paper's Fig. 15 solids, Fig. 28
-// concentric spheres, and a knee-like phantom for the haptic scenes).
+// concentric spheres, and a knee-like phantom for the haptic scenes). The layouts (centres and
+// radii in mm, relative to the grid centre; the knee's femur, tibia, cartilage, patella and skin)
+// are written out at the top of geometry/phantom.cpp. The grid origin is 0: voxel (i, j, k) is at
+// spacing * (i, j, k) mm.
 
 #include <Eigen/Core>
 #include <string>
