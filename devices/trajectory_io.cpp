@@ -5,9 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <iterator>
-#include <sstream>
 
+#include "devices/text_fields.h"
 #include "geometry/check.h"
 
 namespace superz {
@@ -41,84 +40,6 @@ struct Column {
   double scale = 1;  // applied to the parsed value (DeviceLog metres to mm)
 };
 
-struct Field {
-  std::string_view text;
-  int column = 1;  // 1-based character column of its first character
-};
-
-struct Line {
-  std::string_view text;
-  int number = 0;  // 1-based
-};
-
-std::string Where(const std::string& name, int line, int column) {
-  return name + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
-}
-
-std::string FormatNumber(double v) {
-  std::array<char, 32> buffer;
-  const auto result =
-      std::to_chars(buffer.data(), buffer.data() + buffer.size(), v, std::chars_format::general, 9);
-  return std::string(buffer.data(), result.ptr);
-}
-
-std::vector<Line> SplitLines(std::string_view text) {
-  std::vector<Line> lines;
-  int number = 1;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back({line, number++});
-    if (end == text.size()) break;
-    start = end + 1;
-  }
-  return lines;
-}
-
-bool IsBlank(std::string_view s) { return s.find_first_not_of(" \t") == std::string_view::npos; }
-
-// Trims spaces and tabs, moving the column with the text.
-Field Trim(Field f) {
-  while (!f.text.empty() && (f.text.front() == ' ' || f.text.front() == '\t')) {
-    f.text.remove_prefix(1);
-    ++f.column;
-  }
-  while (!f.text.empty() && (f.text.back() == ' ' || f.text.back() == '\t'))
-    f.text.remove_suffix(1);
-  return f;
-}
-
-std::vector<Field> SplitCsv(std::string_view line) {
-  std::vector<Field> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
-    fields.push_back(Trim({line.substr(start, end - start), int(start) + 1}));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
-std::vector<Field> SplitWhitespace(std::string_view line) {
-  std::vector<Field> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    if (line[i] == ' ' || line[i] == '\t') {
-      ++i;
-      continue;
-    }
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    fields.push_back({line.substr(start, i - start), int(start) + 1});
-  }
-  return fields;
-}
-
 // The layout of a file: its columns and how rows are split.
 struct Layout {
   std::vector<Column> columns;
@@ -132,7 +53,7 @@ struct Layout {
 const char* kCsvRequired[] = {"t", "x", "y", "z", "qw", "qx", "qy", "qz"};
 const char* kCsvExpected = "t,x,y,z,qw,qx,qy,qz, optionally buttons and fx,fy,fz";
 
-Layout ParseCsvHeader(const Line& line, const std::string& name) {
+Layout ParseCsvHeader(const TextLine& line, const std::string& name) {
   static const std::pair<const char*, Role> kNames[] = {
       {"t", kTime},          {"x", kX},   {"y", kY},   {"z", kZ},
       {"qw", kQw},           {"qx", kQx}, {"qy", kQy}, {"qz", kQz},
@@ -140,17 +61,17 @@ Layout ParseCsvHeader(const Line& line, const std::string& name) {
   Layout layout;
   std::array<int, kNumRoles> seen;
   seen.fill(0);
-  for (const Field& field : SplitCsv(line.text)) {
+  for (const TextField& field : SplitCommaFields(line.text)) {
     Role role = kIgnore;
     for (const auto& [column_name, r] : kNames) {
       if (field.text == column_name) role = r;
     }
     if (role == kIgnore) {
-      throw InputError(Where(name, line.number, field.column) + "unknown column '" +
+      throw InputError(FileLocation(name, line.number, field.column) + "unknown column '" +
                        std::string(field.text) + "'; expected " + kCsvExpected);
     }
     if (seen[role]) {
-      throw InputError(Where(name, line.number, field.column) + "column '" +
+      throw InputError(FileLocation(name, line.number, field.column) + "column '" +
                        std::string(field.text) + "' appears twice (first at column " +
                        std::to_string(seen[role]) + ")");
     }
@@ -159,13 +80,13 @@ Layout ParseCsvHeader(const Line& line, const std::string& name) {
   }
   for (int r = kTime; r <= kQz; ++r) {
     if (!seen[r]) {
-      throw InputError(Where(name, line.number, 1) + "header lacks column '" + kCsvRequired[r] +
-                       "'; expected " + kCsvExpected);
+      throw InputError(FileLocation(name, line.number, 1) + "header lacks column '" +
+                       kCsvRequired[r] + "'; expected " + kCsvExpected);
     }
   }
   const int forces = (seen[kFx] > 0) + (seen[kFy] > 0) + (seen[kFz] > 0);
   if (forces != 0 && forces != 3) {
-    throw InputError(Where(name, line.number, 1) +
+    throw InputError(FileLocation(name, line.number, 1) +
                      "force columns must be all of fx,fy,fz or none; found " +
                      std::to_string(forces) + " of them");
   }
@@ -175,7 +96,7 @@ Layout ParseCsvHeader(const Line& line, const std::string& name) {
   return layout;
 }
 
-Layout ParseDeviceLogHeader(const Line& line, const std::string& name) {
+Layout ParseDeviceLogHeader(const TextLine& line, const std::string& name) {
   struct Entry {
     const char* name;
     int width;
@@ -203,20 +124,20 @@ Layout ParseDeviceLogHeader(const Line& line, const std::string& name) {
   std::vector<const Entry*> entries;
   std::array<int, kNumRoles> best;
   best.fill(0);
-  for (const Field& field : SplitWhitespace(line.text)) {
+  for (const TextField& field : SplitBlankFields(line.text)) {
     const Entry* found = nullptr;
     for (const Entry& e : kEntries) {
       if (field.text == e.name) found = &e;
     }
     if (!found) {
-      throw InputError(Where(name, line.number, field.column) + "unknown DeviceLog column '" +
-                       std::string(field.text) +
+      throw InputError(FileLocation(name, line.number, field.column) +
+                       "unknown DeviceLog column '" + std::string(field.text) +
                        "'; expected TIME, POSITION, ORIENTATION, BUTTONS, FORCE, VELOCITY, "
                        "TORQUE (or their RAW_ forms)");
     }
     for (const Entry* e : entries) {
       if (e == found) {
-        throw InputError(Where(name, line.number, field.column) + "column '" +
+        throw InputError(FileLocation(name, line.number, field.column) + "column '" +
                          std::string(field.text) + "' appears twice");
       }
     }
@@ -235,8 +156,8 @@ Layout ParseDeviceLogHeader(const Line& line, const std::string& name) {
     }
   }
   if (!best[kTime] || !best[kX]) {
-    throw InputError(Where(name, line.number, 1) + "DeviceLog header '" + std::string(line.text) +
-                     "' lacks " + (best[kTime] ? "POSITION" : "TIME") +
+    throw InputError(FileLocation(name, line.number, 1) + "DeviceLog header '" +
+                     std::string(line.text) + "' lacks " + (best[kTime] ? "POSITION" : "TIME") +
                      "; expected at least TIME and POSITION (or RAW_POSITION)");
   }
   layout.has_buttons = best[kButtons] > 0;
@@ -245,70 +166,49 @@ Layout ParseDeviceLogHeader(const Line& line, const std::string& name) {
   return layout;
 }
 
-double ParseNumber(const Field& f, const Column& c, const std::string& name, int line) {
-  double v = 0;
-  const char* first = f.text.data();
-  const char* last = first + f.text.size();
-  if (!f.text.empty() && *first == '+') ++first;  // from_chars refuses a leading '+'
-  const auto result = std::from_chars(first, last, v);
-  if (f.text.empty() || result.ec == std::errc::invalid_argument || result.ptr != last) {
-    throw InputError(Where(name, line, f.column) + "column '" + c.name +
-                     "': expected a number, found '" + std::string(f.text) + "'");
-  }
-  if (result.ec == std::errc::result_out_of_range || !std::isfinite(v)) {
-    throw InputError(Where(name, line, f.column) + "column '" + c.name + "': found '" +
-                     std::string(f.text) + "', expected a finite number");
-  }
-  return v * c.scale;
+double ParseNumber(const TextField& f, const Column& c, const std::string& name, int line) {
+  return ParseFiniteNumber(f, "column '" + c.name + "'", name, line) * c.scale;
 }
 
-std::uint32_t ParseButtons(const Field& f, const Column& c, const std::string& name, int line) {
+std::uint32_t ParseButtons(const TextField& f, const Column& c, const std::string& name, int line) {
   std::uint32_t v = 0;
   const char* last = f.text.data() + f.text.size();
   const auto result = std::from_chars(f.text.data(), last, v);
   if (f.text.empty() || result.ec != std::errc() || result.ptr != last) {
-    throw InputError(Where(name, line, f.column) + "column '" + c.name +
+    throw InputError(FileLocation(name, line, f.column) + "column '" + c.name +
                      "': expected an unsigned integer bit mask, found '" + std::string(f.text) +
                      "'");
   }
   return v;
 }
 
-// Checks a rotation's norm e = |n − 1|: silent, normalised with a warning, or rejected.
-bool CheckUnit(double norm, const char* what, const std::string& name, int line, int column,
+void CheckUnit(double norm, const char* what, const std::string& name, int line, int column,
                std::vector<std::string>* warnings) {
-  const double e = std::abs(norm - 1);
-  if (e <= kUnitSilentTolerance) return true;
-  if (e <= kUnitNormaliseTolerance) {
-    warnings->push_back(Where(name, line, column) + what + " has norm " + FormatNumber(norm) +
-                        ", not 1; normalised (|norm - 1| <= " +
-                        FormatNumber(kUnitNormaliseTolerance) + " is normalised)");
-    return true;
-  }
-  throw InputError(Where(name, line, column) + what + " has norm " + FormatNumber(norm) +
-                   ", expected 1 (|norm - 1| <= " + FormatNumber(kUnitNormaliseTolerance) +
-                   " is normalised with a warning, more is rejected)");
+  CheckUnitNorm(norm, what, name, line, column, kUnitSilentTolerance, kUnitNormaliseTolerance,
+                warnings);
 }
 
-Trajectory ParseRows(const std::vector<Line>& lines, std::size_t first_row, const Layout& layout,
-                     const std::string& name, std::vector<std::string>* warnings) {
+Trajectory ParseRows(const std::vector<TextLine>& lines, std::size_t first_row,
+                     const Layout& layout, const std::string& name,
+                     std::vector<std::string>* warnings) {
   Trajectory trajectory;
   int previous_line = 0;
   int rotation_column = 1;
   std::array<double, kNumRoles> values;
   for (std::size_t li = first_row; li < lines.size(); ++li) {
-    const Line& line = lines[li];
+    const TextLine& line = lines[li];
     if (IsBlank(line.text)) continue;
-    const std::vector<Field> fields = layout.csv ? SplitCsv(line.text) : SplitWhitespace(line.text);
+    const std::vector<TextField> fields =
+        layout.csv ? SplitCommaFields(line.text) : SplitBlankFields(line.text);
     const std::size_t expected = layout.columns.size();
     if (fields.size() < expected) {
-      throw InputError(Where(name, line.number, int(line.text.size()) + 1) + "row has " +
+      throw InputError(FileLocation(name, line.number, int(line.text.size()) + 1) + "row has " +
                        std::to_string(fields.size()) + " fields, the header has " +
                        std::to_string(expected) + " (missing '" +
                        layout.columns[fields.size()].name + "')");
     }
     if (fields.size() > expected) {
-      throw InputError(Where(name, line.number, fields[expected].column) + "row has " +
+      throw InputError(FileLocation(name, line.number, fields[expected].column) + "row has " +
                        std::to_string(fields.size()) + " fields, the header has " +
                        std::to_string(expected) + " (extra field '" +
                        std::string(fields[expected].text) + "')");
@@ -330,12 +230,12 @@ Trajectory ParseRows(const std::vector<Line>& lines, std::size_t first_row, cons
     if (!trajectory.empty() && !(s.t > trajectory.t.back())) {
       const int column = fields[0].column;
       if (s.t == trajectory.t.back()) {
-        throw InputError(Where(name, line.number, column) + "duplicate timestamp " +
-                         FormatNumber(s.t) + " (line " + std::to_string(previous_line) +
+        throw InputError(FileLocation(name, line.number, column) + "duplicate timestamp " +
+                         FormatNumber9(s.t) + " (line " + std::to_string(previous_line) +
                          " has the same); timestamps must increase strictly");
       }
-      throw InputError(Where(name, line.number, column) + "timestamp " + FormatNumber(s.t) +
-                       " is before the previous one, " + FormatNumber(trajectory.t.back()) +
+      throw InputError(FileLocation(name, line.number, column) + "timestamp " + FormatNumber9(s.t) +
+                       " is before the previous one, " + FormatNumber9(trajectory.t.back()) +
                        " (line " + std::to_string(previous_line) +
                        "); timestamps must increase strictly");
     }
@@ -364,7 +264,7 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
                            std::vector<std::string>* warnings) {
   std::vector<std::string> local_warnings;
   std::vector<std::string>* sink = warnings ? warnings : &local_warnings;
-  const std::vector<Line> lines = SplitLines(text);
+  const std::vector<TextLine> lines = SplitLines(text);
   std::size_t header = 0;
   while (header < lines.size() && IsBlank(lines[header].text)) ++header;
   if (header == lines.size()) {
@@ -373,8 +273,8 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
                      "'t,x,y,z,qw,qx,qy,qz' (CSV) or 'TIME POSITION ORIENTATION' "
                      "(DeviceLog)");
   }
-  const Line& head = lines[header];
-  const std::string_view first = Trim({head.text, 1}).text;
+  const TextLine& head = lines[header];
+  const std::string_view first = TrimField({head.text, 1}).text;
   Layout layout;
   if (head.text.find(',') != std::string_view::npos || first.substr(0, 1) == "t") {
     layout = ParseCsvHeader(head, name);
@@ -382,7 +282,7 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
              first.substr(0, 8) == "POSITION") {
     layout = ParseDeviceLogHeader(head, name);
   } else {
-    throw InputError(Where(name, head.number, 1) + "header '" + std::string(head.text) +
+    throw InputError(FileLocation(name, head.number, 1) + "header '" + std::string(head.text) +
                      "' is neither CSV ('t,x,y,z,qw,qx,qy,qz', ...) nor DeviceLog "
                      "('TIME POSITION ...')");
   }
@@ -398,10 +298,7 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
 }
 
 Trajectory ReadTrajectory(const std::string& path, std::vector<std::string>* warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open trajectory file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return ParseTrajectory(text, path, warnings);
+  return ParseTrajectory(ReadTextFile(path, "trajectory file"), path, warnings);
 }
 
 std::string TrajectoryCsvHeader(bool with_buttons, bool with_force) {

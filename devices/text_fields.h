@@ -1,0 +1,47 @@
+#pragma once
+// Line and field splitting for the devices' text formats (trajectory CSV, DeviceLog, waypoint
+// scripts), with the file:line:column locations their errors carry.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace superz {
+
+struct TextLine {
+  std::string_view text;  // without the newline (and a '\r' before it)
+  int number = 0;         // 1-based
+};
+
+struct TextField {
+  std::string_view text;
+  int column = 1;  // 1-based character column of its first character
+};
+
+/** "name:line:column: " */
+std::string FileLocation(const std::string& name, int line, int column);
+/** Reads a whole file; throws InputError "path: cannot open WHAT". */
+std::string ReadTextFile(const std::string& path, const std::string& what);
+
+std::vector<TextLine> SplitLines(std::string_view text);
+bool IsBlank(std::string_view text);
+/** Comma separated fields, each trimmed of spaces and tabs. */
+std::vector<TextField> SplitCommaFields(std::string_view line);
+/** Runs of non-blank characters. */
+std::vector<TextField> SplitBlankFields(std::string_view line);
+TextField TrimField(TextField field);
+
+/** The field as a finite double, locale-independent; otherwise InputError at its location
+ * naming what (e.g. "column 'x'"), the text found and what was expected. */
+double ParseFiniteNumber(const TextField& field, const std::string& what, const std::string& name,
+                         int line);
+
+/** %.9g, locale-independent. */
+std::string FormatNumber9(double value);
+
+/** Rotations read from text must be unit within a tolerance. With e = |norm − 1|: e <= silent is
+ * accepted, e <= normalise is accepted with a warning appended to *warnings, larger throws. */
+void CheckUnitNorm(double norm, const std::string& what, const std::string& name, int line,
+                   int column, double silent, double normalise, std::vector<std::string>* warnings);
+
+}  // namespace superz
