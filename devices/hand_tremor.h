@@ -21,8 +21,8 @@ class HandTremor {
  private:
   static constexpr int kComponents = 3;
   double amplitude_ = 0;                                    // mm per sinusoid
-  std::array<std::array<double, kComponents>, 3> omega_{};  // rad/s (axis x component)
-  std::array<std::array<double, kComponents>, 3> phase_{};  // rad
+  std::array<std::array<double, kComponents>, 3> omega_{};  // rad/s, [axis][component]
+  std::array<std::array<double, kComponents>, 3> phase_{};  // rad, [axis][component]
 };
 
 }  // namespace superz

@@ -7,13 +7,6 @@
 namespace superz {
 namespace {
 
-DynamicsParams MakeParams(const VirtualDeviceOptions& options) {
-  DynamicsParams params = DynamicsParams::FromPreset(options.preset, options.workspace_centre_W);
-  params.hand = options.hand;
-  params.substeps = options.substeps;
-  return params;
-}
-
 const Trajectory& NonEmpty(const Trajectory& trajectory) {
   if (trajectory.empty()) throw InputError("trajectory player: the trajectory has no samples");
   return trajectory;
@@ -39,7 +32,7 @@ TrajectoryPlayer::TrajectoryPlayer(Trajectory trajectory, const PlayerOptions& o
       loop_(options.loop),
       playhead_(NonEmpty(trajectory_).start_time()),
       target_(trajectory_.Evaluate(playhead_)),
-      dynamics_(MakeParams(options.device)) {
+      dynamics_(MakeDynamicsParams(options.device)) {
   dynamics_.Reset(target_.p_WD, target_.R_WD);
   Sense(&mutable_state());
 }

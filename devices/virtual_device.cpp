@@ -1,22 +1,18 @@
 #include "devices/virtual_device.h"
 
 namespace superz {
-namespace {
-
-DynamicsParams MakeParams(const VirtualDeviceOptions& options) {
+DynamicsParams MakeDynamicsParams(const VirtualDeviceOptions& options) {
   DynamicsParams params = DynamicsParams::FromPreset(options.preset, options.workspace_centre_W);
   params.hand = options.hand;
   params.substeps = options.substeps;
   return params;
 }
 
-}  // namespace
-
 VirtualDevice::VirtualDevice(const VirtualDeviceOptions& options)
     : VirtualDevice(options, SafetyLimits::FromPreset(options.preset)) {}
 
 VirtualDevice::VirtualDevice(const VirtualDeviceOptions& options, const SafetyLimits& limits)
-    : HapticDevice(options.preset.spec, limits), dynamics_(MakeParams(options)) {
+    : HapticDevice(options.preset.spec, limits), dynamics_(MakeDynamicsParams(options)) {
   Sense(&mutable_state());
 }
 

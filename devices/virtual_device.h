@@ -20,6 +20,9 @@ struct VirtualDeviceOptions {
   int substeps = 10;
 };
 
+/** The mechanism's parameters for these options (preset, centre, hand, substeps). */
+DynamicsParams MakeDynamicsParams(const VirtualDeviceOptions& options);
+
 /** HapticDevice whose mechanism is DeviceDynamics with the preset's mass, damping, saturation,
  * workspace and encoders. It senses quantised positions only; velocities come from the windowed
  * finite difference, as on hardware. Move it with SetHandTarget (mouse, script or trajectory). */
