@@ -30,7 +30,7 @@ Contact QuerySuperZ(const SuperZBuffer& buffer, const Camera& camera, const Eige
   for (std::uint32_t s = buffer.offset[p]; s < buffer.offset[p + 1]; ++s) {
     ++c.work;
     if (buffer.z_front[s] > depth) break;  // sorted by z_front: nothing further can hold it
-    if (depth <= buffer.z_back[s]) {  // the latest front holding it: the innermost surface
+    if (depth <= buffer.z_back[s]) {       // the latest front holding it: the innermost surface
       c.inside = true;
       c.material = buffer.material[s];
       c.penetration = depth - buffer.z_front[s];

@@ -13,10 +13,10 @@ namespace superz {
 
 struct Contact {
   bool inside = false;
-  int material = -1;            // index of the material the point is in
-  double penetration = 0;       // mm below the material's surface
+  int material = -1;                                   // index of the material the point is in
+  double penetration = 0;                              // mm below the material's surface
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  // unit, out of the material
-  long work = 0;                // segments (super-z) or samples (volume) looked at
+  long work = 0;  // segments (super-z) or samples (volume) looked at
 };
 
 /** The super-z query: the pixel under p_W, the segment whose [z_front, z_back] holds its depth

@@ -3,8 +3,6 @@
 #include "sim/commands.h"
 
 namespace superz {
-int RenderCommand(const Args&) { throw NotCompiledError("render: not yet available"); }
-int RunCommand(const Args&) { throw NotCompiledError("run: not yet available"); }
 int RecordCommand(const Args&) { throw NotCompiledError("record: not yet available"); }
 int ReportCommand(const Args&) { throw NotCompiledError("report: not yet available"); }
 int BenchCommand(const Args&) { throw NotCompiledError("bench: not yet available"); }

@@ -1,0 +1,54 @@
+#include <cstdio>
+
+#include "sim/command_line.h"
+#include "sim/commands.h"
+#include "sim/scene.h"
+#include "sim/simulation.h"
+
+namespace superz {
+namespace {
+
+constexpr const char* kUsage =
+    R"(usage: superz run SCENE --out DIR [--set KEY=VALUE]... [--duration S]
+                  [--no-frames]
+
+Replays the scene's device (its trajectory) through the loop on a simulated clock and writes
+under DIR: frames/frame_NNNNN.png (one per graphics frame), last_frame.png, frames.csv (per frame:
+dirty rectangle, pixels, segments, fragments, rasterize/merge/total ms), haptics.csv (per haptic
+step: tip, both contact queries, force) and summary.json (medians and p99s, list statistics,
+contact agreement, device counters).
+)";
+
+}  // namespace
+
+int RunCommand(const Args& args) {
+  if (WantsHelp(args, kUsage)) return 0;
+  const CommandLine cl(args, {"--out", "--set", "--duration"}, {"--no-frames"});
+  if (cl.positionals().size() != 1 || !cl.Value("--out")) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  Simulation simulation(scene);
+  RunOptions options;
+  options.out_dir = *cl.Value("--out");
+  options.write_frames = !cl.Switch("--no-frames");
+  options.duration = cl.Number("--duration", 0, 1e6);
+  const RunSummary s = simulation.Run(options);
+  std::printf("superz run: built the lists in %.2f s; %zu frames, %zu haptic steps\n",
+              s.build_seconds, s.frames, s.haptic_steps);
+  std::printf(
+      "superz run: frame total median %.3f ms, p99 %.3f ms (rasterize %.3f, merge %.3f); "
+      "%.0f px per frame\n",
+      s.frame_total_ms.median, s.frame_total_ms.p99, s.frame_rasterize_ms.median,
+      s.frame_merge_ms.median, s.frame_pixels.median);
+  std::printf(
+      "superz run: haptic query median %.2f us, p99 %.2f us; contact in %zu steps, "
+      "super-z and volume disagree in %zu, penetration error median %.3f mm\n",
+      s.haptic_step_us.median, s.haptic_step_us.p99, s.contact_steps, s.contact_disagreements,
+      s.penetration_error_mm.median);
+  std::printf("superz run: wrote %s\n", options.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace superz

@@ -1,0 +1,80 @@
+#pragma once
+// The loop (DESIGN.md §8): a haptic step at haptic_rate (device pose → probe pose → contact
+// queries on the super-z lists and on the volume → force → device) and a graphics frame at
+// frame_rate (rasterize the probe, re-composite its dirty rectangle), on a simulated clock so a
+// replay is bit-reproducible. Only what the scene has is built: no device, no haptic loop; no
+// probe, no GL context.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "devices/haptic_device.h"
+#include "render/camera.h"
+#include "render/frame_renderer.h"
+#include "render/superz_buffer.h"
+#include "sim/contact_query.h"
+#include "sim/percentiles.h"
+#include "sim/scene.h"
+
+namespace superz {
+
+struct RunOptions {
+  std::filesystem::path out_dir;   // frames/, frames.csv, haptics.csv, summary.json
+  bool write_frames = true;        // PNG per frame
+  std::optional<double> duration;  // s; overrides the scene's
+};
+
+/** One haptic step's record (haptics.csv). */
+struct HapticRecord {
+  double t = 0;                                       // s
+  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();     // probe tip, mm
+  Contact superz;                                     // the 2.5-D query
+  Contact volume;                                     // the 3-D ground truth
+  Eigen::Vector3d f_W = Eigen::Vector3d::Zero();      // force commanded, N
+  Eigen::Vector3d f_out_W = Eigen::Vector3d::Zero();  // force the device output, N
+  double query_seconds = 0;                           // both queries and the force
+};
+
+struct RunSummary {
+  double build_seconds = 0;
+  std::size_t frames = 0;
+  std::size_t haptic_steps = 0;
+  Percentiles frame_total_ms, frame_rasterize_ms, frame_merge_ms, frame_pixels;
+  Percentiles haptic_step_us;
+  Percentiles penetration_error_mm;       // |super-z − volume| where both report contact
+  std::size_t contact_steps = 0;          // steps where either query reports contact
+  std::size_t contact_disagreements = 0;  // one query in contact, the other not
+  DeviceCounters device_counters;
+};
+
+class Simulation {
+ public:
+  /** Builds the super-z buffer, and the frame renderer and device the scene asks for. */
+  explicit Simulation(const SceneModel& scene);
+  ~Simulation();
+
+  /** Runs to the end of the duration (the trajectory's length by default) and writes the outputs
+   * under options.out_dir. */
+  RunSummary Run(const RunOptions& options);
+
+  const SuperZBuffer& buffer() const { return buffer_; }
+  const FrameRenderer& frames() const { return *frames_; }
+  bool has_device() const { return device_ != nullptr; }
+
+ private:
+  HapticRecord HapticStep(double t, double T);
+  Eigen::Isometry3d ProbePose() const;
+
+  const SceneModel& scene_;
+  Camera camera_;
+  std::vector<RenderMaterial> materials_;
+  SuperZBuffer buffer_;
+  double build_seconds_ = 0;
+  std::unique_ptr<FrameRenderer> frames_;
+  std::unique_ptr<HapticDevice> device_;  // null: no haptic loop
+  double default_duration_ = 0;
+};
+
+}  // namespace superz
