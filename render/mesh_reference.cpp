@@ -3,7 +3,7 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +17,8 @@
 namespace superz {
 namespace {
 
-using K = CGAL::Simple_cartesian<double>;
+// Exact predicates: a ray through a shared edge finds both triangles, never neither.
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using TriangleIt = std::vector<K::Triangle_3>::const_iterator;
 using Primitive = CGAL::AABB_triangle_primitive<K, TriangleIt>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
