@@ -3,14 +3,29 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 
 #include "geometry/check.h"
 #include "geometry/mesh.h"
+#include "geometry/surface_extraction.h"
 #include "render/compositor.h"
 #include "render/gl_context.h"
+#include "render/mesh_reference.h"
 #include "render/superz_builder.h"
 #include "tests/render/test_volumes.h"
+
+// Counts heap allocations of this process, to check that frames allocate nothing.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace superz {
 namespace {
@@ -145,6 +160,66 @@ TEST(FrameRenderer, MovedProbeLeavesNoTrail) {
     EXPECT_NEAR(frames.image().pixel(40, 32)[c], volume.pixel(40, 32)[c], 1e-5) << c;
   EXPECT_GT((probe_colour - Eigen::Vector3f(volume.pixel(40, 32))).norm(), 0.05f)
       << "the probe was visible there";
+}
+
+TEST(FrameRenderer, FramesAfterTheFirstAllocateNothing) {
+  Scene scene(CompositeMode::kExact);
+  for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    scene.settings.merge = merge;
+    const long at_start = g_allocations.load();
+    FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
+                         {Probe(0.5)});
+    EXPECT_GT(g_allocations.load(), at_start) << "the counter counts";
+    frames.RenderFrame(ProbePose(-10, -5, -5));
+    frames.RenderFrame(ProbePose(-9, -5, -5));
+    const long before = g_allocations.load();
+    for (int f = 0; f < 20; ++f) frames.RenderFrame(ProbePose(-8 + f, -5, -5 + 0.5 * f));
+    EXPECT_EQ(g_allocations.load() - before, 0) << ToString(merge);
+  }
+}
+
+// The paper's Fig. 17e/f: a label replaced by its surface model, semi-transparent over a bone.
+TEST(FrameRenderer, LabelReplacedBySurfaceModelMatchesTheReference) {
+  Scene scene(CompositeMode::kExact);
+  GridGeometry g;
+  g.dims = Eigen::Vector3i::Constant(40);
+  g.origin = Eigen::Vector3d::Constant(-19.5);
+  std::vector<std::uint16_t> labels(g.num_voxels(), 0);
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i)
+        if (g.VoxelCentre(i, j, k).norm() <= 14.0) labels[g.Index(i, j, k)] = 6;
+  const LabelVolume skin(g, std::move(labels), 8);
+  SurfaceOptions options;
+  options.target_triangles = 3000;
+  GeometryObject surface;
+  surface.name = "skin";
+  surface.moving = false;
+  surface.mesh = std::make_shared<Mesh>(ExtractLabelSurface(skin, 6, options));
+  surface.material.color = {0.9f, 0.7f, 0.6f};
+  surface.material.opacity = 0.4;
+  EXPECT_LE(surface.mesh->num_triangles(), 3000u);
+  FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
+                       {surface});
+  EXPECT_EQ(frames.num_moving(), 0);
+  const FrameStats& s = frames.RenderFrame();
+  EXPECT_EQ(s.layers, 2) << "front and back of the closed skin";
+  const MeshReference meshes(scene.camera, scene.settings.light_direction, {surface});
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  const Image reference = RenderReferenceWithGeometry(
+      scene.camera, scene.settings, scene.materials, LooksOf(scene.materials), scene.settings.mode,
+      meshes, std::span(&identity, 1), {.apply_alpha_min = true, .threads = 2},
+      PixelRect::Full(80, 64));
+  double sum = 0;
+  for (std::size_t i = 0; i < reference.rgba.size(); ++i)
+    sum += std::abs(double(frames.image().rgba[i]) - reference.rgba[i]);
+  EXPECT_LE(sum / double(reference.rgba.size()), 1e-3);
+  // The skin shows in front of the bone: the centre is tinted by it.
+  Image volume;
+  Compositor().Composite(scene.buffer, LooksOf(scene.materials), scene.settings, volume);
+  EXPECT_GT(std::abs(frames.image().pixel(40, 32)[0] - volume.pixel(40, 32)[0]), 0.02);
+  // Nothing moves: later frames touch no pixel.
+  EXPECT_EQ(frames.RenderFrame().pixels, 0u);
 }
 
 TEST(FrameRenderer, RejectsBadPosesAndSizes) {

@@ -1,0 +1,260 @@
+// Frame-time benchmark of the volume-geometry merge (DESIGN.md §6, §10): a moving probe (about
+// 1160 triangles) over a two-material volume at 256^2 and 512^2. Prints, measured in one run:
+// rasterize, merge and total per frame (median, p99) of the dirty-rectangle path, against a
+// full-frame re-composite and a full re-cast, as ratios; then the error of both merge modes
+// against the per-sample reference with exact ray-mesh hits over volume opacity × geometry
+// opacity (the paper's Fig. 30). Then the Google Benchmark timings. --superz_smoke: tiny run.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "geometry/mesh.h"
+#include "render/compositor.h"
+#include "render/frame_renderer.h"
+#include "render/mesh_reference.h"
+#include "render/superz_builder.h"
+#include "tests/render/test_volumes.h"
+
+namespace superz {
+namespace {
+
+bool g_smoke = false;
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct BenchScene {
+  Camera camera;
+  RenderSettings settings;
+  std::vector<RenderMaterial> materials;
+  std::vector<GeometryObject> objects;
+
+  explicit BenchScene(int size, int voxels = 96)
+      : camera([&] {
+          CameraSpec s;
+          s.from = {0, -200, 0};
+          s.at = {0, 0, 0};
+          s.up = {0, 0, 1};
+          s.view_width = 100;
+          s.width = size;
+          s.height = size;
+          return s;
+        }()) {
+    const Eigen::Vector3d origin = Eigen::Vector3d::Constant(-voxels / 2.0);
+    RenderMaterial bone =
+        testing::BoneMaterial(testing::BoneField({0, 0, -10}, 12, 30, voxels, origin), 0.8);
+    RenderMaterial soft =
+        testing::BoneMaterial(testing::BoneField({0, 0, 8}, 20, 0, voxels, origin), 0.15);
+    soft.name = "soft";
+    soft.color = {0.9f, 0.6f, 0.5f};
+    materials = {bone, soft};
+    GeometryObject probe;
+    probe.name = "probe";
+    probe.mesh = std::make_shared<Mesh>(MakeProbeMesh());
+    objects = {probe};
+  }
+};
+
+// The probe circles through the volume, tip inside the soft tissue.
+Eigen::Isometry3d ProbePose(int frame) {
+  const double a = 0.05 * frame;
+  return Eigen::Translation3d(18 * std::cos(a), -10 + 5 * std::sin(2 * a), 8 + 12 * std::sin(a)) *
+         Eigen::AngleAxisd(-2.2 + 0.2 * std::sin(a), Eigen::Vector3d(1, 0.2, 0).normalized());
+}
+
+struct Percentiles {
+  double median = 0, p99 = 0;
+};
+Percentiles Of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return {};
+  return {v[v.size() / 2], v[std::min(v.size() - 1, std::size_t(0.99 * double(v.size())))]};
+}
+
+void FrameReport(int size) {
+  BenchScene scene(size);
+  SuperZBuilder builder(scene.camera, scene.settings, {.threads = 2});
+  const auto t_cast = std::chrono::steady_clock::now();
+  const SuperZBuffer buffer = builder.Build(scene.materials);
+  const double cast = Seconds(t_cast);
+  const std::vector<MaterialLook> looks = LooksOf(scene.materials);
+  Compositor compositor;
+  Image full;
+  compositor.Composite(buffer, looks, scene.settings, full);
+  std::vector<double> recomposite;
+  for (int i = 0; i < (g_smoke ? 2 : 20); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    compositor.Composite(buffer, looks, scene.settings, full);
+    recomposite.push_back(Seconds(t0));
+  }
+  for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    RenderSettings settings = scene.settings;
+    settings.merge = merge;
+    FrameRenderer frames(scene.camera, settings, buffer, looks, scene.objects);
+    const FrameStats first = frames.RenderFrame(ProbePose(0));
+    for (int f = 1; f <= 10; ++f) frames.RenderFrame(ProbePose(-f));  // warm up (JIT, caches)
+    std::vector<double> raster, merged, total, pixels, fragments;
+    const int n = g_smoke ? 5 : 400;
+    for (int f = 1; f <= n; ++f) {
+      const FrameStats& s = frames.RenderFrame(ProbePose(f));
+      raster.push_back(s.rasterize_seconds);
+      merged.push_back(s.merge_seconds);
+      total.push_back(s.total_seconds);
+      pixels.push_back(double(s.pixels));
+      fragments.push_back(double(s.fragments));
+    }
+    const Percentiles r = Of(raster), m = Of(merged), t = Of(total), px = Of(pixels),
+                      fr = Of(fragments);
+    const double recomp = Of(recomposite).median;
+    std::printf(
+        "%dx%d %s merge: %zu segments (%.2f/pixel); rect frame rasterize %.3f/%.3f ms, merge "
+        "%.3f/%.3f ms, total %.3f/%.3f ms (median/p99) = %.0f frames/s; median %.0f pixels, %.0f "
+        "fragments; first full frame %.2f ms; full re-composite %.2f ms (%.1fx the rect frame); "
+        "full re-cast %.1f ms (%.0fx)\n",
+        size, size, ToString(merge).c_str(), buffer.num_segments(),
+        double(buffer.num_segments()) / double(buffer.num_pixels()), r.median * 1e3, r.p99 * 1e3,
+        m.median * 1e3, m.p99 * 1e3, t.median * 1e3, t.p99 * 1e3, 1.0 / t.median, px.median,
+        fr.median, first.total_seconds * 1e3, recomp * 1e3, recomp / t.median, cast * 1e3,
+        cast / t.median);
+  }
+}
+
+// Fig. 30: mean colour error (|dRGB| averaged over the channels) of both merges against the
+// reference with exact ray-mesh hits, over volume transparency t x probe opacity, delta = 1, on
+// the pixels the probe covers (elsewhere both merges are the plain composite), and the error of
+// the volume alone there (no probe in either) to separate the super-z error from the merge's.
+void ErrorReport() {
+  const int size = g_smoke ? 24 : 128;
+  BenchScene scene(size, g_smoke ? 48 : 96);
+  scene.settings.delta = 1.0;
+  const SuperZBuffer buffer =
+      SuperZBuilder(scene.camera, scene.settings, {.threads = 2}).Build(scene.materials);
+  const Eigen::Isometry3d pose = ProbePose(3);
+  const std::vector<double> values =
+      g_smoke ? std::vector<double>{0.3, 1.0} : std::vector<double>{0.1, 0.3, 0.5, 0.7, 1.0};
+  const ReferenceOptions ref_options{.apply_alpha_min = true, .threads = 2};
+  const PixelRect all = PixelRect::Full(size, size);
+  // Which pixels the probe covers.
+  FragmentLayers cover;
+  Rasterizer(scene.camera, scene.settings.light_direction, scene.objects)
+      .Rasterize(std::span(&pose, 1), all, &cover);
+  auto probe_error = [&](const Image& a, const Image& b) {
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        if (!(cover.depth[cover.Index(0, x, y)] < FragmentLayers::kNone)) continue;
+        double e = 0;
+        for (int c = 0; c < 3; ++c) e += std::abs(double(a.pixel(x, y)[c]) - b.pixel(x, y)[c]);
+        sum += e / 3;
+        ++n;
+      }
+    return sum / std::max(1, n);
+  };
+  std::printf(
+      "error against the reference (exact hits), %dx%d, delta 1, mean |dRGB| over the %ld probe "
+      "pixels: rows volume t, columns probe opacity\n",
+      size, size, cover.fragments);
+  const MeshReference no_meshes(scene.camera, scene.settings.light_direction, {});
+  for (std::size_t ti = 0; ti < values.size(); ++ti) {
+    std::vector<MaterialLook> looks = LooksOf(scene.materials);
+    for (MaterialLook& l : looks) l.transparency = values[ti];
+    // Volume alone: composite vs reference without the probe.
+    Image volume(size, size);
+    Compositor().Composite(buffer, looks, scene.settings, volume);
+    const Image volume_ref =
+        RenderReferenceWithGeometry(scene.camera, scene.settings, scene.materials, looks,
+                                    scene.settings.mode, no_meshes, {}, ref_options, all);
+    std::printf("  t %.1f volume alone %.4f |", values[ti], probe_error(volume, volume_ref));
+    for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
+      std::printf(" %s:", ToString(merge).c_str());
+      for (double g : values) {
+        RenderSettings settings = scene.settings;
+        settings.merge = merge;
+        std::vector<GeometryObject> objects = scene.objects;
+        objects[0].material.opacity = g;
+        Rasterizer raster(scene.camera, settings.light_direction, objects);
+        FragmentLayers f;
+        raster.Rasterize(std::span(&pose, 1), all, &f);
+        Merger merger(buffer);
+        Image image(size, size);
+        merger.Merge(buffer, looks, settings, f, all, image);
+        const MeshReference meshes(scene.camera, settings.light_direction, objects);
+        const Image ref = RenderReferenceWithGeometry(scene.camera, settings, scene.materials,
+                                                      looks, settings.mode, meshes,
+                                                      std::span(&pose, 1), ref_options, all);
+        std::printf(" %.4f", probe_error(image, ref));
+      }
+      std::printf(" |");
+    }
+    std::printf("\n");
+  }
+}
+
+void BM_RectFrame(benchmark::State& state) {
+  const int size = int(state.range(0));
+  BenchScene scene(size);
+  const SuperZBuffer buffer =
+      SuperZBuilder(scene.camera, scene.settings, {.threads = 2}).Build(scene.materials);
+  FrameRenderer frames(scene.camera, scene.settings, buffer, LooksOf(scene.materials),
+                       scene.objects);
+  frames.RenderFrame(ProbePose(0));
+  int f = 1;
+  double pixels = 0;
+  for (auto _ : state) pixels += double(frames.RenderFrame(ProbePose(f++)).pixels);
+  state.counters["pixels/frame"] = pixels / double(state.iterations());
+  state.counters["frames/s"] =
+      benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RectFrame)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+
+void BM_FullRecomposite(benchmark::State& state) {
+  const int size = int(state.range(0));
+  BenchScene scene(size);
+  const SuperZBuffer buffer =
+      SuperZBuilder(scene.camera, scene.settings, {.threads = 2}).Build(scene.materials);
+  Compositor compositor;
+  Image image;
+  const std::vector<MaterialLook> looks = LooksOf(scene.materials);
+  for (auto _ : state) compositor.Composite(buffer, looks, scene.settings, image);
+}
+BENCHMARK(BM_FullRecomposite)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace superz
+
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--superz_smoke") == 0)
+      superz::g_smoke = true;
+    else
+      args.push_back(argv[i]);
+  }
+  int n = int(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+#ifndef SUPERZ_HAS_OSMESA
+  std::printf("frame_bench: skipped, superz was built without OSMesa\n");
+  return 0;
+#endif
+  if (superz::g_smoke) {
+    superz::FrameReport(64);
+    superz::ErrorReport();
+    return 0;
+  }
+  superz::FrameReport(256);
+  superz::FrameReport(512);
+  superz::ErrorReport();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
