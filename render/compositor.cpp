@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "geometry/check.h"
@@ -165,10 +166,12 @@ void Compositor::Prepare(const SuperZBuffer& buffer, std::span<const MaterialLoo
                      " material looks, the buffer has " +
                      std::to_string(buffer.material_rects.size()) + " materials");
   if (pre_.size() < looks.size()) pre_.resize(looks.size());
+  if (t_.size() < looks.size()) t_.resize(looks.size());
   for (std::size_t i = 0; i < looks.size(); ++i) {
     const MaterialLook& l = looks[i];
     pre_[i] = {l.transparency,       l.color.x(),          l.color.y(),         l.color.z(),
                l.specular_color.x(), l.specular_color.y(), l.specular_color.z()};
+    t_[i] = float(l.transparency);
   }
 }
 
@@ -198,79 +201,175 @@ void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const Materi
 }
 
 void Compositor::Reserve(const SuperZBuffer& buffer, std::size_t max_fragments) {
-  std::size_t longest = 0;
+  std::size_t longest = 0, row = 0;
   for (std::size_t p = 0; p + 1 < buffer.offset.size(); ++p)
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
+  for (int y = 0; y < buffer.height; ++y)
+    row = std::max<std::size_t>(row, buffer.offset[std::size_t(y + 1) * buffer.width] -
+                                         buffer.offset[std::size_t(y) * buffer.width]);
   if (looked_.capacity() < longest) looked_.reserve(longest);
   scratch_.Reserve(longest, max_fragments);
+  Grow(alpha_, row);
+  Grow(trans_, row);
+  Grow(factor_, row);
   if (pre_.size() < buffer.material_rects.size()) pre_.resize(buffer.material_rects.size());
+  if (t_.size() < buffer.material_rects.size()) t_.resize(buffer.material_rects.size());
 }
 
-PixelRgba Compositor::ExactPixel(const SuperZBuffer& buf, std::size_t p, double et,
-                                 CompositeStats& stats) {
-  PixelRgba acc;
+namespace {
+
+// 1 − e^(−x) and e^(−x) for x >= 0 in float, both to a few ulp relative (a series for small x,
+// 2^k·p(f) otherwise); x = +inf gives (1, 0). Branch-free so a loop of it vectorises.
+inline void OpacityTransmittance(float x, float& a, float& e) {
+  const float w = std::max(-x * 1.44269504089f, -126.0f);  // log2 of e^(−x)
+  const float n = (w + 12582912.0f) - 12582912.0f;         // round to nearest
+  const float f = (w - n) * 0.69314718056f;                // in [−0.35, 0.35]
+  float p = 1.0f / 5040;
+  p = p * f + 1.0f / 720;
+  p = p * f + 1.0f / 120;
+  p = p * f + 1.0f / 24;
+  p = p * f + 1.0f / 6;
+  p = p * f + 0.5f;
+  p = p * f + 1.0f;
+  p = p * f + 1.0f;
+  std::int32_t bits = (std::int32_t(n) + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  float big_e = p * scale;
+  big_e = x < 87.0f ? big_e : 0.0f;
+  // 1 − e^(−x) = x − x²/2 + ... (relative error < 5e-8 for x < 0.25).
+  const float q =
+      x * (1.0f - x * (1.0f / 2) *
+                      (1.0f - x * (1.0f / 3) *
+                                  (1.0f - x * (1.0f / 4) *
+                                              (1.0f - x * (1.0f / 5) * (1.0f - x * (1.0f / 6))))));
+  const bool small = x < 0.25f;
+  a = small ? q : 1.0f - big_e;
+  e = small ? 1.0f - q : big_e;
+}
+
+}  // namespace
+
+// Per segment of [s0, s1): opacity a' and transmittance 1 − a' after the look, and the factor
+// that scales the stored premultiplied colour (exact: a'/a; paper: t).
+void Compositor::PrepareSegments(const SuperZBuffer& buf, std::uint32_t s0, std::uint32_t s1,
+                                 bool exact) {
+  const std::size_t n = s1 - s0;
+  Grow(alpha_, n);
+  Grow(trans_, n);
+  Grow(factor_, n);
+  const float* tau = buf.tau.data() + s0;
+  const std::uint16_t* mat = buf.material.data() + s0;
+  const float* t = t_.data();
+  float* al = alpha_.data();
+  float* tr = trans_.data();
+  float* fa = factor_.data();
+  if (exact) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const float ti = t[mat[i]];
+      float a, e, a0, e0;
+      OpacityTransmittance(ti * tau[i], a, e);
+      OpacityTransmittance(tau[i], a0, e0);
+      al[i] = a;
+      tr[i] = e;
+      fa[i] = a0 > 0.0f ? a / a0 : 0.0f;  // c' = c·a'/a
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const float ti = t[mat[i]];
+      float a0, e0;
+      OpacityTransmittance(tau[i], a0, e0);
+      al[i] = ti * a0;
+      tr[i] = 1.0f - ti * a0;
+      fa[i] = ti;
+    }
+  }
+}
+
+// One pixel front to back in transmittance form (T ← T·(1 − a), C ← C + T·c): T in double keeps
+// the light left behind near-opaque segments. Exact mode composites runs of overlapping segments
+// ("clusters") through the tidy primitive; single segments directly.
+PixelRgba Compositor::ExactPixel(const SuperZBuffer& buf, std::size_t p, std::uint32_t s0,
+                                 double et, CompositeStats& stats) {
+  double T = 1.0, R = 0, G = 0, B = 0;
+  const double t_stop = 1.0 - et;
   const std::uint32_t b0 = buf.offset[p], b1 = buf.offset[p + 1];
-  float prev_back = -std::numeric_limits<float>::infinity();
-  for (std::uint32_t i = b0; i < b1; ++i) {
+  bool tidied = false;
+  for (std::uint32_t i = b0; i < b1;) {
     const LookPre& L = pre_[buf.material[i]];
-    if (!(L.t > 0.0)) continue;
-    if (buf.z_front[i] < prev_back) {
-      // Overlap of two shown segments: tidy the whole pixel.
-      ++stats.tidied_pixels;
+    if (!(L.t > 0.0)) {
+      ++i;
+      continue;
+    }
+    // Extend over the segments that overlap this one (directly or through each other).
+    float back = buf.z_back[i];
+    std::uint32_t j = i + 1;
+    int visible = 1;
+    for (; j < b1 && buf.z_front[j] < back; ++j)
+      if (pre_[buf.material[j]].t > 0.0) {
+        back = std::max(back, buf.z_back[j]);
+        ++visible;
+      }
+    if (visible == 1) {
+      const std::size_t k = i - s0;
+      const double sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
+      const double w = T * factor_[k];
+      R += w * (L.r * sd + L.sr * ss);
+      G += w * (L.g * sd + L.sg * ss);
+      B += w * (L.b * sd + L.sb * ss);
+      T *= trans_[k];
+      stats.segments += j - i;
+    } else {
+      tidied = true;
       looked_.clear();
-      LookedSegment s;
-      for (std::uint32_t j = b0; j < b1; ++j) {
-        const LookPre& M = pre_[buf.material[j]];
+      for (std::uint32_t k = i; k < j; ++k) {
+        const LookPre& M = pre_[buf.material[k]];
         if (!(M.t > 0.0)) continue;
-        const double tau = buf.tau[j], a0 = AlphaOf(tau);
+        const double tau = buf.tau[k], a0 = AlphaOf(tau);
         if (!(a0 > 0)) continue;
-        const double sd = buf.shade_diffuse[j], ss = buf.shade_specular[j];
-        s.z_front = buf.z_front[j];
-        s.z_back = buf.z_back[j];
+        const double sd = buf.shade_diffuse[k], ss = buf.shade_specular[k];
+        LookedSegment s;
+        s.z_front = buf.z_front[k];
+        s.z_back = buf.z_back[k];
         s.tau = M.t * tau;
         s.r = float((M.r * sd + M.sr * ss) / a0);
         s.g = float((M.g * sd + M.sg * ss) / a0);
         s.b = float((M.b * sd + M.sb * ss) / a0);
         looked_.push_back(s);
       }
-      stats.segments += b1 - b0;
-      return CompositeExactPixel(looked_, {}, et, scratch_);
+      const PixelRgba c = CompositeExactPixel(looked_, {}, 1.0, scratch_);
+      R += T * c.r;
+      G += T * c.g;
+      B += T * c.b;
+      T *= 1.0 - c.a;
+      stats.segments += j - i;
     }
-    prev_back = buf.z_back[i];
-    ++stats.segments;
-    const double tau = buf.tau[i], sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
-    double r = L.r * sd + L.sr * ss, g = L.g * sd + L.sg * ss, b = L.b * sd + L.sb * ss, a;
-    if (L.t == 1.0) {
-      a = AlphaOf(tau);
-    } else {
-      const double a0 = AlphaOf(tau);
-      if (!(a0 > 0)) continue;
-      a = AlphaOf(L.t * tau);
-      const double f = a / a0;  // c' = c·a'/a
-      r *= f;
-      g *= f;
-      b *= f;
-    }
-    Over(acc, a, r, g, b);
-    if (acc.a >= et) break;
+    i = j;
+    if (T <= t_stop) break;
   }
-  return acc;
+  stats.tidied_pixels += tidied;
+  return {R, G, B, 1.0 - T};
 }
 
-PixelRgba Compositor::PaperPixel(const SuperZBuffer& buf, std::size_t p, double et,
-                                 CompositeStats& stats) const {
-  PixelRgba acc;
-  for (std::uint32_t i = buf.offset[p]; i < buf.offset[p + 1]; ++i) {
+PixelRgba Compositor::PaperPixel(const SuperZBuffer& buf, std::size_t p, std::uint32_t s0,
+                                 double et, CompositeStats& stats) const {
+  double T = 1.0, R = 0, G = 0, B = 0;
+  const double t_stop = 1.0 - et;
+  const std::uint32_t b0 = buf.offset[p], b1 = buf.offset[p + 1];
+  for (std::uint32_t i = b0; i < b1; ++i) {
     const LookPre& L = pre_[buf.material[i]];
     if (!(L.t > 0.0)) continue;
     ++stats.segments;
-    const double tau = buf.tau[i], sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
-    const double t = L.t;
-    Over(acc, t * AlphaOf(tau), t * (L.r * sd + L.sr * ss), t * (L.g * sd + L.sg * ss),
-         t * (L.b * sd + L.sb * ss));
-    if (acc.a >= et) break;
+    const std::size_t k = i - s0;
+    const double sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
+    const double w = T * factor_[k];
+    R += w * (L.r * sd + L.sr * ss);
+    G += w * (L.g * sd + L.sg * ss);
+    B += w * (L.b * sd + L.sb * ss);
+    T *= trans_[k];
+    if (T <= t_stop) break;
   }
-  return acc;
+  return {R, G, B, 1.0 - T};
 }
 
 CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
@@ -294,15 +393,26 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   CompositeStats stats;
   stats.mode = settings.mode;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
-  const double bg_r = settings.background.x(), bg_g = settings.background.y(),
-               bg_b = settings.background.z();
+  const float bg_r = settings.background.x(), bg_g = settings.background.y(),
+              bg_b = settings.background.z();
   const bool exact = settings.mode == CompositeMode::kExact;
   for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
-    for (int x = stats.rect.x0; x < stats.rect.x1; ++x) {
-      const std::size_t p = std::size_t(y) * buffer.width + x;
+    const std::size_t row = std::size_t(y) * buffer.width;
+    const std::uint32_t s0 = buffer.offset[row + stats.rect.x0];
+    const std::uint32_t s1 = buffer.offset[row + stats.rect.x1];
+    PrepareSegments(buffer, s0, s1, exact);
+    float* out = image.pixel(stats.rect.x0, y);
+    for (int x = stats.rect.x0; x < stats.rect.x1; ++x, out += 4) {
+      const std::size_t p = row + x;
+      if (buffer.offset[p] == buffer.offset[p + 1]) {
+        out[0] = bg_r;
+        out[1] = bg_g;
+        out[2] = bg_b;
+        out[3] = 0.0f;
+        continue;
+      }
       const PixelRgba c =
-          exact ? ExactPixel(buffer, p, et, stats) : PaperPixel(buffer, p, et, stats);
-      float* out = image.pixel(x, y);
+          exact ? ExactPixel(buffer, p, s0, et, stats) : PaperPixel(buffer, p, s0, et, stats);
       const double w = 1.0 - c.a;
       out[0] = float(c.r + w * bg_r);
       out[1] = float(c.g + w * bg_g);

@@ -120,14 +120,19 @@ class Compositor {
     double t, r, g, b, sr, sg, sb;
   };
   void Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks);
-  PixelRgba ExactPixel(const SuperZBuffer& buffer, std::size_t p, double early_termination,
-                       CompositeStats& stats);
-  PixelRgba PaperPixel(const SuperZBuffer& buffer, std::size_t p, double early_termination,
-                       CompositeStats& stats) const;
+  void PrepareSegments(const SuperZBuffer& buffer, std::uint32_t s0, std::uint32_t s1, bool exact);
+  PixelRgba ExactPixel(const SuperZBuffer& buffer, std::size_t p, std::uint32_t s0,
+                       double early_termination, CompositeStats& stats);
+  PixelRgba PaperPixel(const SuperZBuffer& buffer, std::size_t p, std::uint32_t s0,
+                       double early_termination, CompositeStats& stats) const;
 
   PixelScratch scratch_;
   std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
   std::vector<LookPre> pre_;           // (num materials)
+  std::vector<float> t_;               // (num materials) transparency
+  // One row of the rectangle, per segment (row segments): opacity after the look, 1 − opacity,
+  // factor on the stored premultiplied colour.
+  std::vector<float> alpha_, trans_, factor_;
 };
 
 /** The rectangle to re-composite after the looks change from `before` to `after`: the union of

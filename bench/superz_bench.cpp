@@ -1,0 +1,301 @@
+// Super-z list benchmark (issue 3; the paper's Figs. 29, 31, 32): on the concentric-spheres 128^3
+// and solids 256^3 phantoms at 256^2 and 512^2 it prints, measured in one run,
+//  - segments per pixel (mean over all pixels, mean over covered pixels, max) and bytes per pixel
+//    against δ (0 to 1 by 0.1) for both criteria, with build time;
+//  - full re-composite time (exact and paper), its throughput against this machine's sequential
+//    read bandwidth (measured here, one thread, like the compositor), and the render/composite
+//    ratio (build time / exact re-composite time);
+//  - mean opacity error against the per-sample reference against δ and t, in both modes.
+// Then Google Benchmark timings. Flags: --superz_smoke (tiny sizes, one pass, for ctest),
+// --superz_quick (fewer δ and t values, 256^2 errors only).
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "geometry/phantom.h"
+#include "render/compositor.h"
+#include "render/reference_renderer.h"
+#include "render/superz_builder.h"
+
+namespace superz {
+namespace {
+
+bool g_smoke = false;
+bool g_quick = false;
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct Scene {
+  std::string name;
+  Camera camera;
+  std::vector<RenderMaterial> materials;
+};
+
+// A phantom's materials with distinct colours and opacities (per mm), seen orthographically
+// along +y, framed on the grid.
+Scene MakeScene(PhantomKind kind, int voxels, int pixels) {
+  PhantomSpec spec;
+  spec.kind = kind;
+  spec.size = Eigen::Vector3i::Constant(voxels);
+  const Phantom phantom = MakePhantom(spec);
+  const double L = voxels * spec.spacing.x();
+  const Eigen::Vector3d c = Eigen::Vector3d::Constant(0.5 * (L - spec.spacing.x()));
+  CameraSpec cs;
+  cs.from = c - Eigen::Vector3d(0, 2 * L, 0);
+  cs.at = c;
+  cs.up = {0, 0, 1};
+  cs.view_width = 1.05 * L;
+  cs.width = cs.height = pixels;
+  cs.near = L;
+  cs.far = 3 * L;
+  const Eigen::Vector3f colours[] = {
+      {0.95f, 0.3f, 0.2f}, {0.3f, 0.9f, 0.3f}, {0.3f, 0.4f, 0.95f}, {0.9f, 0.9f, 0.3f}};
+  const double opacities[] = {0.3, 0.1, 0.05, 0.2};
+  Scene s{ToString(kind) + " " + std::to_string(voxels) + "^3 at " + std::to_string(pixels) + "^2",
+          Camera(cs),
+          {}};
+  for (std::size_t m = 0; m < phantom.materials.size(); ++m) {
+    RenderMaterial r;
+    r.name = phantom.materials[m].name;
+    r.field = std::make_shared<ScalarVolume>(phantom.materials[m].occupancy);
+    r.color = colours[m % 4];
+    r.opacity = opacities[m % 4];
+    s.materials.push_back(std::move(r));
+  }
+  return s;
+}
+
+// Sequential read bandwidth of one thread, bytes/s (best of a few passes over 256 MiB).
+double ReadBandwidth() {
+  const std::size_t n = (g_smoke ? 8u : 64u) << 20;  // floats
+  std::vector<float> data(n, 1.0f);
+  double best = 0;
+  volatile float sink = 0;
+  for (int pass = 0; pass < (g_smoke ? 1 : 5); ++pass) {
+    const auto t0 = Clock::now();
+    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (std::size_t i = 0; i < n; i += 8)
+      for (int k = 0; k < 8; ++k) acc[k] += data[i + k];
+    const double s = Seconds(t0);
+    sink = sink + std::accumulate(acc, acc + 8, 0.0f);
+    best = std::max(best, double(n * sizeof(float)) / s);
+  }
+  return best;
+}
+
+struct ListStats {
+  double mean_all = 0, mean_covered = 0;
+  std::uint32_t max = 0;
+  double bytes_per_pixel = 0;
+};
+
+ListStats Lists(const SuperZBuffer& b) {
+  ListStats s;
+  std::size_t covered = 0;
+  for (std::size_t p = 0; p < b.num_pixels(); ++p) {
+    const std::uint32_t n = b.offset[p + 1] - b.offset[p];
+    covered += n > 0;
+    s.max = std::max(s.max, n);
+  }
+  s.mean_all = double(b.num_segments()) / double(b.num_pixels());
+  s.mean_covered = covered ? double(b.num_segments()) / double(covered) : 0.0;
+  s.bytes_per_pixel = double(b.bytes()) / double(b.num_pixels());
+  return s;
+}
+
+// Best-of-n wall time of a full re-composite, seconds.
+double CompositeTime(Compositor& c, const SuperZBuffer& b, std::span<const MaterialLook> looks,
+                     const RenderSettings& st, Image& im) {
+  c.Composite(b, looks, st, im);  // warm up (scratch, caches)
+  double best = 1e300;
+  for (int i = 0; i < (g_smoke ? 1 : 5); ++i) {
+    const auto t0 = Clock::now();
+    c.Composite(b, looks, st, im);
+    best = std::min(best, Seconds(t0));
+  }
+  return best;
+}
+
+double MeanOpacityError(const Image& a, const Image& ref) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 3; i < a.rgba.size(); i += 4) {
+    if (a.rgba[i] == 0 && ref.rgba[i] == 0) continue;  // pixels the volume covers
+    sum += std::abs(double(a.rgba[i]) - double(ref.rgba[i]));
+    ++n;
+  }
+  return n ? sum / double(n) : 0.0;
+}
+
+std::vector<double> Range(double lo, double hi, double step) {
+  std::vector<double> v;
+  for (int i = 0; lo + i * step <= hi + 1e-9; ++i) v.push_back(lo + i * step);
+  return v;
+}
+
+void ListReport(const Scene& scene, double bandwidth) {
+  std::printf("\n== %s: lists against delta (step 0.5 mm, alpha_min 0.005) ==\n",
+              scene.name.c_str());
+  std::printf("%-8s %5s %9s %9s %6s %8s %9s %10s %10s %9s %7s\n", "crit", "delta", "seg/px",
+              "seg/cov", "max", "B/px", "build_s", "exact_ms", "paper_ms", "GB/s", "ratio");
+  const std::vector<double> deltas =
+      g_smoke ? std::vector<double>{0.0, 1.0}
+              : (g_quick ? std::vector<double>{0.0, 0.5, 1.0} : Range(0.0, 1.0, 0.1));
+  const std::vector<MaterialLook> looks = LooksOf(scene.materials);
+  Compositor c;
+  Image im;
+  for (SegmentCriterion crit : {SegmentCriterion::kLinear, SegmentCriterion::kOptical}) {
+    for (double delta : deltas) {
+      RenderSettings st;
+      st.delta = delta;
+      st.criterion = crit;
+      BuildOptions opt;
+      opt.progress = StderrProgress(10.0);
+      SuperZBuilder builder(scene.camera, st, opt);
+      const SuperZBuffer b = builder.Build(scene.materials);
+      const double build = builder.last_stats().seconds;
+      const ListStats ls = Lists(b);
+      st.mode = CompositeMode::kExact;
+      const double te = CompositeTime(c, b, looks, st, im);
+      st.mode = CompositeMode::kPaper;
+      const double tp = CompositeTime(c, b, looks, st, im);
+      std::printf("%-8s %5.1f %9.2f %9.2f %6u %8.1f %9.3f %10.3f %10.3f %9.2f %7.1f\n",
+                  ToString(crit).c_str(), delta, ls.mean_all, ls.mean_covered, ls.max,
+                  ls.bytes_per_pixel, build, te * 1e3, tp * 1e3, double(b.bytes()) / te / 1e9,
+                  build / te);
+    }
+  }
+  std::printf(
+      "sequential read bandwidth (1 thread): %.2f GB/s; target: exact re-composite "
+      ">= %.2f GB/s\n",
+      bandwidth / 1e9, 0.5 * bandwidth / 1e9);
+}
+
+void ErrorReport(const Scene& scene) {
+  std::printf("\n== %s: mean opacity error against the per-sample reference ==\n",
+              scene.name.c_str());
+  const std::vector<double> deltas =
+      g_smoke ? std::vector<double>{0.0, 1.0}
+              : (g_quick ? std::vector<double>{0.0, 0.5, 1.0} : Range(0.0, 1.0, 0.2));
+  const std::vector<double> ts =
+      g_smoke ? std::vector<double>{0.5, 1.0}
+              : (g_quick ? std::vector<double>{0.1, 0.5, 1.0} : Range(0.1, 1.0, 0.1));
+  std::vector<SuperZBuffer> buffers;
+  RenderSettings st;
+  for (double delta : deltas) {
+    st.delta = delta;
+    buffers.push_back(SuperZBuilder(scene.camera, st).Build(scene.materials));
+  }
+  Compositor c;
+  Image im;
+  double worst_exact_delta1 = 0;
+  for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    std::printf("%s mode; rows delta, columns t\n%5s", ToString(mode).c_str(), "");
+    for (double t : ts) std::printf(" %8.1f", t);
+    std::printf("\n");
+    std::vector<std::vector<double>> err(deltas.size(), std::vector<double>(ts.size()));
+    for (std::size_t j = 0; j < ts.size(); ++j) {
+      std::vector<MaterialLook> looks = LooksOf(scene.materials);
+      for (MaterialLook& l : looks) l.transparency = ts[j];
+      RenderSettings rs;
+      rs.mode = mode;
+      const Image ref = ReferenceRenderer(scene.camera, rs).Render(scene.materials, looks, mode);
+      for (std::size_t i = 0; i < deltas.size(); ++i) {
+        c.Composite(buffers[i], looks, rs, im);
+        err[i][j] = MeanOpacityError(im, ref);
+        if (mode == CompositeMode::kExact && deltas[i] == 1.0)
+          worst_exact_delta1 = std::max(worst_exact_delta1, err[i][j]);
+      }
+    }
+    for (std::size_t i = 0; i < deltas.size(); ++i) {
+      std::printf("%5.1f", deltas[i]);
+      for (double e : err[i]) std::printf(" %8.5f", e);
+      std::printf("\n");
+    }
+  }
+  std::printf("exact mode, delta = 1: worst mean opacity error over t = %.6f (target <= 0.01)\n",
+              worst_exact_delta1);
+}
+
+struct Config {
+  PhantomKind kind;
+  int voxels;
+  int pixels;
+};
+
+std::vector<Config> Configs() {
+  if (g_smoke) return {{PhantomKind::kSpheres, 32, 32}};
+  return {{PhantomKind::kSpheres, 128, 256},
+          {PhantomKind::kSpheres, 128, 512},
+          {PhantomKind::kSolids, 256, 256},
+          {PhantomKind::kSolids, 256, 512}};
+}
+
+void BM_Build(benchmark::State& state) {
+  const Scene scene = MakeScene(PhantomKind::kSpheres, 128, int(state.range(0)));
+  RenderSettings st;
+  for (auto _ : state) {
+    SuperZBuilder builder(scene.camera, st);
+    benchmark::DoNotOptimize(builder.Build(scene.materials));
+  }
+}
+BENCHMARK(BM_Build)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void BM_Composite(benchmark::State& state) {
+  const Scene scene = MakeScene(PhantomKind::kSpheres, 128, int(state.range(0)));
+  RenderSettings st;
+  st.mode = state.range(1) ? CompositeMode::kExact : CompositeMode::kPaper;
+  const SuperZBuffer b = SuperZBuilder(scene.camera, st).Build(scene.materials);
+  const std::vector<MaterialLook> looks = LooksOf(scene.materials);
+  Compositor c;
+  Image im;
+  for (auto _ : state) c.Composite(b, looks, st, im);
+  state.counters["segments/px"] = double(b.num_segments()) / double(b.num_pixels());
+  state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(b.bytes()));
+}
+BENCHMARK(BM_Composite)
+    ->Args({256, 1})
+    ->Args({256, 0})
+    ->Args({512, 1})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace superz
+
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--superz_smoke") == 0)
+      superz::g_smoke = true;
+    else if (std::strcmp(argv[i], "--superz_quick") == 0)
+      superz::g_quick = true;
+    else
+      args.push_back(argv[i]);
+  }
+  int n = int(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  const double bandwidth = superz::ReadBandwidth();
+  for (const superz::Config& cfg : superz::Configs()) {
+    const superz::Scene scene = superz::MakeScene(cfg.kind, cfg.voxels, cfg.pixels);
+    superz::ListReport(scene, bandwidth);
+    if (superz::g_smoke || !superz::g_quick || cfg.pixels == 256) superz::ErrorReport(scene);
+    std::fflush(stdout);
+  }
+  if (superz::g_smoke) return 0;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
