@@ -46,6 +46,11 @@ void ForceSafety::Trip(Eigen::Vector3d* tau_W) {
 Eigen::Vector3d ForceSafety::Filter(const Eigen::Vector3d& f_W, Eigen::Vector3d* tau_W,
                                     const Eigen::Vector3d& v_W, double T,
                                     DeviceCounters* counters) {
+  return Thermal(Check(f_W, tau_W, v_W, T, counters), T, counters);
+}
+
+Eigen::Vector3d ForceSafety::Check(const Eigen::Vector3d& f_W, Eigen::Vector3d* tau_W,
+                                   const Eigen::Vector3d& v_W, double T, DeviceCounters* counters) {
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
   if (!f_W.allFinite() || !tau_W->allFinite()) {
     ++counters->nan_commands;
@@ -92,22 +97,23 @@ Eigen::Vector3d ForceSafety::Filter(const Eigen::Vector3d& f_W, Eigen::Vector3d*
   }
   last_command_ = f;
 
-  Eigen::Vector3d out = ramp_gain() * f;
+  const Eigen::Vector3d out = ramp_gain() * f;
   ramp_elapsed_ += T;
-  if (limits_.max_continuous_force > 0 && limits_.thermal_time_constant > 0) {
-    const double limit_sq = limits_.max_continuous_force * limits_.max_continuous_force;
-    const double predicted = mean_square_force_ + (T / limits_.thermal_time_constant) *
-                                                      (out.squaredNorm() - mean_square_force_);
-    if (predicted > limit_sq) {
-      ++counters->thermal_limited;
-      // Scale so that the running mean square stays at the limit.
-      const double a = T / limits_.thermal_time_constant;
-      const double allowed_sq = std::max(0.0, (limit_sq - (1 - a) * mean_square_force_) / a);
-      out *= std::sqrt(allowed_sq / out.squaredNorm());
-    }
-    mean_square_force_ +=
-        (T / limits_.thermal_time_constant) * (out.squaredNorm() - mean_square_force_);
+  return out;
+}
+
+Eigen::Vector3d ForceSafety::Thermal(Eigen::Vector3d out, double T, DeviceCounters* counters) {
+  if (!(limits_.max_continuous_force > 0) || !(limits_.thermal_time_constant > 0)) return out;
+  // Running mean square with weight a per tick; zero outputs (refusals too) let it cool.
+  const double a = std::min(1.0, T / limits_.thermal_time_constant);
+  const double limit_sq = limits_.max_continuous_force * limits_.max_continuous_force;
+  if (mean_square_force_ + a * (out.squaredNorm() - mean_square_force_) > limit_sq) {
+    ++counters->thermal_limited;
+    // Scale so that the running mean square stays at the limit.
+    const double allowed_sq = std::max(0.0, (limit_sq - (1 - a) * mean_square_force_) / a);
+    out *= std::sqrt(allowed_sq / out.squaredNorm());
   }
+  mean_square_force_ += a * (out.squaredNorm() - mean_square_force_);
   return out;
 }
 

@@ -66,6 +66,10 @@ class ForceSafety {
   const SafetyLimits& limits() const { return limits_; }
 
  private:
+  // The checks and the ramp; then the thermal limit on what they let through.
+  Eigen::Vector3d Check(const Eigen::Vector3d& f_W, Eigen::Vector3d* tau_W,
+                        const Eigen::Vector3d& v_W, double T, DeviceCounters* counters);
+  Eigen::Vector3d Thermal(Eigen::Vector3d out, double T, DeviceCounters* counters);
   void Trip(Eigen::Vector3d* tau_W);
 
   SafetyLimits limits_;

@@ -233,7 +233,7 @@ Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direct
   glUniform1f(m.u_near, float(camera.spec().near));
   glUniform1i(m.u_perspective, camera.spec().projection == Projection::kPerspective ? 1 : 0);
   glUniform3fv(m.u_to_light, 1, to_light.data());
-  glUniform1f(m.u_peel_epsilon, float(options.max_layers > 0 ? options.peel_epsilon : 0));
+  glUniform1f(m.u_peel_epsilon, float(options.peel_epsilon));
   glUniform1i(m.u_previous, 0);
 
   // Storage for the largest rectangle, so that no frame allocates.

@@ -154,6 +154,14 @@ TEST(ForceSafety, ContinuousForceHeldByThermalLimit) {
   EXPECT_NEAR(out.x(), 1.0, 1e-6);
   EXPECT_GT(counters.thermal_limited, 0u);
   EXPECT_EQ(counters.errors(), 0u);
+  // Resting at zero force (here: refused, then disengaged) cools it: full force is back.
+  safety.Filter(Vector3d(5, 0, 0), &tau, Vector3d::Zero(), kT, &counters);
+  for (int i = 0; i < 5000; ++i)
+    safety.Filter(Vector3d::Zero(), &tau, Vector3d::Zero(), kT, &counters);
+  for (int i = 0; i <= 25; ++i) {
+    out = safety.Filter(Vector3d(0.1 * i, 0, 0), &tau, Vector3d::Zero(), kT, &counters);
+  }
+  EXPECT_NEAR(out.x(), 2.5, 1e-12);
 }
 
 }  // namespace
