@@ -1,0 +1,253 @@
+#include "geometry/mesh.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "geometry/check.h"
+#include "tests/geometry/temp_dir.h"
+
+namespace superz {
+namespace {
+
+using superz::testing::TempDir;
+using superz::testing::WriteBytes;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+/** Volume enclosed, by the divergence theorem: positive when triangles face outward. */
+double SignedVolume(const Mesh& mesh) {
+  double v = 0.0;
+  for (const Eigen::Vector3i& t : mesh.triangles()) {
+    const Eigen::Vector3d a = mesh.positions()[t[0]].cast<double>();
+    const Eigen::Vector3d b = mesh.positions()[t[1]].cast<double>();
+    const Eigen::Vector3d c = mesh.positions()[t[2]].cast<double>();
+    v += a.dot(b.cross(c)) / 6.0;
+  }
+  return v;
+}
+
+Mesh Tetrahedron() {
+  return Mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+              {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
+}
+
+TEST(Mesh, ComputesUnitNormalsAndBounds) {
+  const Mesh tet = Tetrahedron();
+  ASSERT_EQ(tet.normals().size(), 4u);
+  for (const Eigen::Vector3f& n : tet.normals()) EXPECT_NEAR(n.norm(), 1.0f, 1e-6f);
+  // The corner at the origin sees three faces with normals -x, -y, -z.
+  EXPECT_TRUE(tet.normals()[0].isApprox(-Eigen::Vector3f::Ones().normalized(), 1e-5f));
+  EXPECT_TRUE(tet.Bounds().min().isApprox(Eigen::Vector3f::Zero()));
+  EXPECT_TRUE(tet.Bounds().max().isApprox(Eigen::Vector3f::Ones()));
+  EXPECT_NEAR(SignedVolume(tet), 1.0 / 6.0, 1e-9);
+}
+
+TEST(AnalyseTopology, ClosedOpenAndNonManifold) {
+  const MeshTopology tet = AnalyseTopology(Tetrahedron());
+  EXPECT_TRUE(tet.closed);
+  EXPECT_TRUE(tet.manifold);
+  EXPECT_EQ(tet.boundary_edges, 0);
+
+  const MeshTopology one = AnalyseTopology(Mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}));
+  EXPECT_FALSE(one.closed);
+  EXPECT_TRUE(one.manifold);
+  EXPECT_EQ(one.boundary_edges, 3);
+
+  // Three triangles on one edge.
+  const MeshTopology fin = AnalyseTopology(Mesh(
+      {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}));
+  EXPECT_FALSE(fin.manifold);
+  EXPECT_EQ(fin.non_manifold_edges, 1);
+
+  // Two triangles touching at one vertex (a bow tie).
+  const MeshTopology bowtie = AnalyseTopology(
+      Mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}}, {{0, 1, 2}, {0, 3, 4}}));
+  EXPECT_FALSE(bowtie.manifold);
+  EXPECT_EQ(bowtie.non_manifold_vertices, 1);
+  EXPECT_EQ(bowtie.non_manifold_edges, 0);
+
+  // One face of the tetrahedron flipped: its three edges disagree in orientation.
+  const MeshTopology flipped = AnalyseTopology(Mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+                                                    {{0, 1, 2}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}));
+  EXPECT_FALSE(flipped.manifold);
+  EXPECT_EQ(flipped.non_manifold_edges, 3);
+}
+
+TEST(MakeProbeMesh, PaperTriangleCountClosedAndOutward) {
+  const ProbeShape shape;
+  const Mesh probe = MakeProbeMesh(shape);
+  EXPECT_NEAR(double(probe.num_triangles()), 1160.0, 20.0);
+  const MeshTopology topology = AnalyseTopology(probe);
+  EXPECT_TRUE(topology.closed);
+  EXPECT_TRUE(topology.manifold);
+  // Tip centre at the origin, pole at -r, shaft along +z.
+  const Eigen::AlignedBox3f box = probe.Bounds();
+  EXPECT_NEAR(box.min().z(), -shape.radius, 1e-5);
+  EXPECT_NEAR(box.max().z(), shape.length, 1e-5);
+  EXPECT_NEAR(box.max().x(), shape.radius, 1e-5);
+  // Enclosed volume close to the smooth shape's (the polygon loses about 1 % at 24 segments).
+  const double r = shape.radius, exact = M_PI * r * r * shape.length + 2.0 / 3.0 * M_PI * r * r * r;
+  EXPECT_NEAR(SignedVolume(probe) / exact, 1.0, 0.03);
+  EXPECT_LT(SignedVolume(probe), exact);
+  // Normals point away from the axis on the shaft and away from the tip centre on the tip.
+  for (std::size_t v = 0; v < probe.num_vertices(); ++v) {
+    const Eigen::Vector3f& p = probe.positions()[v];
+    const Eigen::Vector3f out = p.z() < 0.0f ? p : Eigen::Vector3f(p.x(), p.y(), 0.0f);
+    if (out.norm() < 1e-3f) continue;  // the pole and the cap centre
+    EXPECT_GT(probe.normals()[v].dot(out.normalized()), 0.5f) << v;
+  }
+  // The count follows the shape: 2 * segments * (tip_rings + shaft_rings).
+  ProbeShape coarse;
+  coarse.segments = 8;
+  coarse.tip_rings = 2;
+  coarse.shaft_rings = 3;
+  EXPECT_EQ(MakeProbeMesh(coarse).num_triangles(), 2u * 8 * 5);
+  coarse.segments = 2;
+  EXPECT_THAT([&] { MakeProbeMesh(coarse); },
+              ThrowsMessage<InputError>(HasSubstr("probe shape: found radius 1.5 mm")));
+}
+
+TEST(MakeSphereMesh, AboutTheTargetClosedWithRadialNormals) {
+  const Mesh sphere = MakeSphereMesh(10.0);
+  EXPECT_NEAR(double(sphere.num_triangles()), 1200.0, 24.0);
+  const MeshTopology topology = AnalyseTopology(sphere);
+  EXPECT_TRUE(topology.closed);
+  EXPECT_TRUE(topology.manifold);
+  for (std::size_t v = 0; v < sphere.num_vertices(); ++v) {
+    EXPECT_NEAR(sphere.positions()[v].norm(), 10.0f, 1e-4f);
+    EXPECT_GT(sphere.normals()[v].dot(sphere.positions()[v].normalized()), 0.99f);
+  }
+  EXPECT_NEAR(SignedVolume(sphere) / (4.0 / 3.0 * M_PI * 1000.0), 1.0, 0.02);
+  for (int target : {80, 500, 5000}) {
+    const Mesh other = MakeSphereMesh(1.0, target);
+    EXPECT_NEAR(double(other.num_triangles()), target, 0.1 * target) << target;
+    EXPECT_TRUE(AnalyseTopology(other).closed);
+  }
+  EXPECT_THAT([] { MakeSphereMesh(-1.0); },
+              ThrowsMessage<InputError>(HasSubstr("sphere mesh: found radius -1 mm")));
+}
+
+const char* kTetraObj =
+    "# tetrahedron\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+void ExpectTetrahedron(const Mesh& mesh, const std::string& what) {
+  EXPECT_EQ(mesh.num_triangles(), 4u) << what;
+  EXPECT_EQ(mesh.num_vertices(), 4u) << what;
+  EXPECT_TRUE(AnalyseTopology(mesh).closed) << what;
+  EXPECT_NEAR(SignedVolume(mesh), 1.0 / 6.0, 1e-6) << what;
+  EXPECT_TRUE(mesh.Bounds().max().isApprox(Eigen::Vector3f::Ones())) << what;
+}
+
+std::string BinaryStl(const Mesh& mesh) {
+  std::string out(80, ' ');
+  const std::uint32_t n = std::uint32_t(mesh.num_triangles());
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  for (const Eigen::Vector3i& t : mesh.triangles()) {
+    float values[12] = {0, 0, 0};
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a) values[3 + 3 * c + a] = mesh.positions()[t[c]][a];
+    out.append(reinterpret_cast<const char*>(values), sizeof(values));
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+TEST(LoadMesh, ReadsEachFormat) {
+  TempDir dir;
+  WriteBytes(dir / "t.obj", kTetraObj);
+  ExpectTetrahedron(LoadMesh(dir / "t.obj"), "obj");
+  WriteBytes(dir / "t.off",
+             "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"
+             "3 1 2 3\n");
+  ExpectTetrahedron(LoadMesh(dir / "t.off"), "off");
+  WriteBytes(dir / "t.ply",
+             "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+             "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+             "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  ExpectTetrahedron(LoadMesh(dir / "t.ply"), "ply");
+  std::string stl = "solid t\n";
+  const Mesh tet = Tetrahedron();
+  for (const Eigen::Vector3i& t : tet.triangles()) {
+    stl += "facet normal 0 0 0\nouter loop\n";
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3f& p = tet.positions()[t[c]];
+      stl += "vertex " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " " +
+             std::to_string(p.z()) + "\n";
+    }
+    stl += "endloop\nendfacet\n";
+  }
+  stl += "endsolid t\n";
+  WriteBytes(dir / "t.stl", stl);
+  ExpectTetrahedron(LoadMesh(dir / "t.stl"), "ascii stl");
+  WriteBytes(dir / "b.stl", BinaryStl(tet));
+  ExpectTetrahedron(LoadMesh(dir / "b.stl"), "binary stl");
+  // Polygons are triangulated: a cube of quads has 12 triangles.
+  WriteBytes(dir / "cube.off",
+             "OFF\n8 6 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+             "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n");
+  const Mesh cube = LoadMesh(dir / "cube.off");
+  EXPECT_EQ(cube.num_triangles(), 12u);
+  EXPECT_TRUE(AnalyseTopology(cube).closed);
+  EXPECT_NEAR(SignedVolume(cube), 1.0, 1e-6);
+}
+
+TEST(LoadMesh, RejectsBadFiles) {
+  TempDir dir;
+  EXPECT_THAT([&] { LoadMesh(dir / "none.obj"); },
+              ThrowsMessage<InputError>(HasSubstr("none.obj: file: found no such file")));
+  WriteBytes(dir / "t.xyz", kTetraObj);
+  EXPECT_THAT([&] { LoadMesh(dir / "t.xyz"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("t.xyz: extension: found '.xyz', expected .obj, .off, .stl or .ply")));
+  WriteBytes(dir / "empty.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "empty.obj"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("empty.obj: faces: found 0, expected at least one triangle")));
+  WriteBytes(dir / "bad.off", "OFF\nthis is not a mesh\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "bad.off"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("bad.off: vertex count: found 'this', expected a count")));
+  // Broken headers: OpenMesh would trust their counts and reserve gigabytes.
+  WriteBytes(dir / "bad.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "bad.ply"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("bad.ply: header: found no end_header line, expected a PLY header")));
+  WriteBytes(dir / "huge.ply",
+             "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nend_header\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "huge.ply"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("huge.ply: element vertex: found 4000000000, expected at most 75")));
+  WriteBytes(dir / "huge.off", "OFF\n900000000 900000000 0\n0 0 0\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "huge.off"); },
+              ThrowsMessage<InputError>(HasSubstr("huge.off: vertex count: found 900000000")));
+  std::string stl = BinaryStl(Tetrahedron());
+  stl.resize(stl.size() - 20);
+  WriteBytes(dir / "cut.stl", stl);
+  EXPECT_THAT(
+      [&] { LoadMesh(dir / "cut.stl"); },
+      ThrowsMessage<InputError>(HasSubstr(
+          "cut.stl: triangle count: found 4, expected a binary STL of 84 + 50 * count bytes")));
+  // Three faces on one edge: OpenMesh would split the third off silently.
+  WriteBytes(dir / "fin.obj",
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "fin.obj"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "fin.obj: faces: found 1 complex face(s) (an edge with more than two faces")));
+  WriteBytes(dir / "index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "index.obj"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("index.obj: faces: found 1 face(s) with vertex indices out of range")));
+  // Two triangles sharing only a vertex.
+  WriteBytes(dir / "bowtie.obj",
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "bowtie.obj"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("bowtie.obj: topology: found 0 non-manifold edge(s) and 1 non-manifold "
+                            "vertex(es), expected a manifold mesh")));
+}
+
+}  // namespace
+}  // namespace superz
