@@ -268,10 +268,9 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
   std::size_t header = 0;
   while (header < lines.size() && IsBlank(lines[header].text)) ++header;
   if (header == lines.size()) {
-    throw InputError(name +
-                     ": empty file; expected a header line such as "
-                     "'t,x,y,z,qw,qx,qy,qz' (CSV) or 'TIME POSITION ORIENTATION' "
-                     "(DeviceLog)");
+    throw InputError(FileLocation(name, 1, 1) +
+                     "empty file; expected a header line such as 't,x,y,z,qw,qx,qy,qz' (CSV) or "
+                     "'TIME POSITION ORIENTATION' (DeviceLog)");
   }
   const TextLine& head = lines[header];
   const std::string_view first = TrimField({head.text, 1}).text;
@@ -288,8 +287,8 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
   }
   Trajectory trajectory = ParseRows(lines, header + 1, layout, name, sink);
   if (trajectory.empty()) {
-    throw InputError(name + ":" + std::to_string(head.number) +
-                     ": no samples after the header; expected at least one row");
+    throw InputError(FileLocation(name, head.number + 1, 1) +
+                     "no samples after the header; expected at least one row");
   }
   if (!warnings) {
     for (const std::string& w : local_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

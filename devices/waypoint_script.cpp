@@ -152,7 +152,8 @@ WaypointScript ParseWaypointScript(std::string_view text, const std::string& nam
     }
   }
   if (script.waypoints.empty()) {
-    throw InputError(name + ": no waypoints; expected lines 'T X Y Z [QW QX QY QZ]'");
+    throw InputError(FileLocation(name, 1, 1) +
+                     "no waypoints; expected lines 'T X Y Z [QW QX QY QZ]'");
   }
   if (!warnings) {
     for (const std::string& w : local_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

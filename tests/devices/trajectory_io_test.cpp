@@ -113,9 +113,9 @@ TEST_F(TrajectoryIo, DeviceLogPrefersNonRawColumns) {
 }
 
 TEST_F(TrajectoryIo, EmptyFile) {
-  EXPECT_THAT(ErrorOf("empty.csv", ""), HasSubstr("empty.csv: empty file"));
-  EXPECT_THAT(ErrorOf("blank.csv", "\n  \n"), HasSubstr("blank.csv: empty file"));
-  EXPECT_THAT(ErrorOf("header_only.csv", kHeader), HasSubstr("header_only.csv:1: no samples"));
+  EXPECT_THAT(ErrorOf("empty.csv", ""), HasSubstr("empty.csv:1:1: empty file"));
+  EXPECT_THAT(ErrorOf("blank.csv", "\n  \n"), HasSubstr("blank.csv:1:1: empty file"));
+  EXPECT_THAT(ErrorOf("header_only.csv", kHeader), HasSubstr("header_only.csv:2:1: no samples"));
 }
 
 TEST_F(TrajectoryIo, MissingOrExtraColumns) {

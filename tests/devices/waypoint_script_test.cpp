@@ -91,7 +91,7 @@ TEST(WaypointScript, BadInputNamesLineAndColumn) {
               HasSubstr("s.waypoints:2:1: waypoint time 0.5 is not after the previous one, 1"));
   EXPECT_THAT(ErrorOf("0 0 0 0 2 0 0 0\n"),
               HasSubstr("s.waypoints:1:9: waypoint quaternion has norm 2, expected 1"));
-  EXPECT_THAT(ErrorOf("# nothing\n\n"), HasSubstr("s.waypoints: no waypoints"));
+  EXPECT_THAT(ErrorOf("# nothing\n\n"), HasSubstr("s.waypoints:1:1: no waypoints"));
   EXPECT_THAT(ErrorOf("rate 0\n0 0 0 0\n"), HasSubstr("s.waypoints:1:6: rate 0 must be positive"));
   EXPECT_THAT(ErrorOf("rate\n"), HasSubstr("s.waypoints:1:5: 'rate' takes 1 value(s), found 0"));
   EXPECT_THAT(ErrorOf("seed -3\n"),
