@@ -92,8 +92,18 @@ TEST(FrameRenderer, NoGeometryMakesNoGlContext) {
   EXPECT_EQ(frames.RenderFrame().rect, scene.buffer.material_rects[0]);
 }
 
-#ifdef SUPERZ_HAS_OSMESA
-class FrameRendererMoving : public ::testing::TestWithParam<std::tuple<CompositeMode, double>> {};
+#ifndef SUPERZ_HAS_OSMESA
+TEST(FrameRenderer, GeometryWithoutOsmesaFailsClearly) {
+  Scene scene(CompositeMode::kExact);
+  EXPECT_THAT(
+      [&] {
+        FrameRenderer f(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
+                        {Probe(1.0)});
+      },
+      ::testing::ThrowsMessage<NotCompiledError>(HasSubstr("without OSMesa")));
+}
+#else
+class FrameRendererMoving : public ::testing::TestWithParam<std::tuple<CompositeMode, double> > {};
 
 TEST_P(FrameRendererMoving, DirtyRectangleFrameEqualsAFullFrame) {
   const auto [merge, opacity] = GetParam();
