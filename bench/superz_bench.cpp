@@ -7,7 +7,7 @@
 //    ratio (build time / exact re-composite time);
 //  - mean opacity error against the per-sample reference against δ and t, in both modes.
 // Then Google Benchmark timings. Flags: --superz_smoke (tiny sizes, one pass, for ctest),
-// --superz_quick (fewer δ and t values, 256^2 errors only).
+// --superz_quick (fewer δ and t values, 256^2 errors only), --superz_no_report (timings only).
 
 #include <benchmark/benchmark.h>
 
@@ -19,6 +19,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "geometry/phantom.h"
@@ -31,6 +32,7 @@ namespace {
 
 bool g_smoke = false;
 bool g_quick = false;
+bool g_no_report = false;
 
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point t0) {
@@ -77,19 +79,27 @@ Scene MakeScene(PhantomKind kind, int voxels, int pixels) {
   return s;
 }
 
-// Sequential read bandwidth of one thread, bytes/s (best of a few passes over 256 MiB).
-double ReadBandwidth() {
+// Sequential read bandwidth with `threads` threads, bytes/s (best of a few passes over 256 MiB).
+double ReadBandwidth(int threads) {
   const std::size_t n = (g_smoke ? 8u : 64u) << 20;  // floats
   std::vector<float> data(n, 1.0f);
   double best = 0;
-  volatile float sink = 0;
+  std::vector<float> sums(threads);
   for (int pass = 0; pass < (g_smoke ? 1 : 5); ++pass) {
     const auto t0 = Clock::now();
-    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    for (std::size_t i = 0; i < n; i += 8)
-      for (int k = 0; k < 8; ++k) acc[k] += data[i + k];
+    auto part = [&](int t) {
+      float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      const std::size_t lo = n / threads * t / 8 * 8, hi = n / threads * (t + 1) / 8 * 8;
+      for (std::size_t i = lo; i < hi; i += 8)
+        for (int k = 0; k < 8; ++k) acc[k] += data[i + k];
+      sums[t] = std::accumulate(acc, acc + 8, 0.0f);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(part, t);
+    part(0);
+    for (auto& t : pool) t.join();
     const double s = Seconds(t0);
-    sink = sink + std::accumulate(acc, acc + 8, 0.0f);
+    benchmark::DoNotOptimize(sums.data());
     best = std::max(best, double(n * sizeof(float)) / s);
   }
   return best;
@@ -128,6 +138,20 @@ double CompositeTime(Compositor& c, const SuperZBuffer& b, std::span<const Mater
   return best;
 }
 
+// Best-of-n wall time of a full re-composite on two threads, seconds.
+double CompositeTime2(const SuperZBuffer& b, std::span<const MaterialLook> looks,
+                      const RenderSettings& st, Image& im) {
+  std::vector<Compositor> lanes(2);
+  CompositeParallel(b, looks, st, PixelRect::Full(b.width, b.height), im, lanes);
+  double best = 1e300;
+  for (int i = 0; i < (g_smoke ? 1 : 5); ++i) {
+    const auto t0 = Clock::now();
+    CompositeParallel(b, looks, st, PixelRect::Full(b.width, b.height), im, lanes);
+    best = std::min(best, Seconds(t0));
+  }
+  return best;
+}
+
 double MeanOpacityError(const Image& a, const Image& ref) {
   double sum = 0;
   std::size_t n = 0;
@@ -145,11 +169,12 @@ std::vector<double> Range(double lo, double hi, double step) {
   return v;
 }
 
-void ListReport(const Scene& scene, double bandwidth) {
+void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   std::printf("\n== %s: lists against delta (step 0.5 mm, alpha_min 0.005) ==\n",
               scene.name.c_str());
-  std::printf("%-8s %5s %9s %9s %6s %8s %9s %10s %10s %9s %7s\n", "crit", "delta", "seg/px",
-              "seg/cov", "max", "B/px", "build_s", "exact_ms", "paper_ms", "GB/s", "ratio");
+  std::printf("%-8s %5s %8s %8s %5s %8s %8s %9s %9s %9s %7s %7s %7s %8s\n", "crit", "delta",
+              "seg/px", "seg/cov", "max", "B/px", "build_s", "exact_ms", "paper_ms", "exact2_ms",
+              "GB/s", "GB/s_p", "GB/s_2", "ratio");
   const std::vector<double> deltas =
       g_smoke ? std::vector<double>{0.0, 1.0}
               : (g_quick ? std::vector<double>{0.0, 0.5, 1.0} : Range(0.0, 1.0, 0.1));
@@ -169,18 +194,21 @@ void ListReport(const Scene& scene, double bandwidth) {
       const ListStats ls = Lists(b);
       st.mode = CompositeMode::kExact;
       const double te = CompositeTime(c, b, looks, st, im);
+      const double te2 = CompositeTime2(b, looks, st, im);
       st.mode = CompositeMode::kPaper;
       const double tp = CompositeTime(c, b, looks, st, im);
-      std::printf("%-8s %5.1f %9.2f %9.2f %6u %8.1f %9.3f %10.3f %10.3f %9.2f %7.1f\n",
-                  ToString(crit).c_str(), delta, ls.mean_all, ls.mean_covered, ls.max,
-                  ls.bytes_per_pixel, build, te * 1e3, tp * 1e3, double(b.bytes()) / te / 1e9,
-                  build / te);
+      const double gb = double(b.bytes()) / 1e9;
+      std::printf(
+          "%-8s %5.1f %8.2f %8.2f %5u %8.1f %8.3f %9.3f %9.3f %9.3f %7.2f %7.2f %7.2f %8.1f\n",
+          ToString(crit).c_str(), delta, ls.mean_all, ls.mean_covered, ls.max, ls.bytes_per_pixel,
+          build, te * 1e3, tp * 1e3, te2 * 1e3, gb / te, gb / tp, gb / te2, build / te);
     }
   }
   std::printf(
-      "sequential read bandwidth (1 thread): %.2f GB/s; target: exact re-composite "
-      ">= %.2f GB/s\n",
-      bandwidth / 1e9, 0.5 * bandwidth / 1e9);
+      "sequential read bandwidth: %.2f GB/s (1 thread), %.2f GB/s (2 threads); target: "
+      "re-composite >= half of it. GB/s = buffer bytes / exact (paper: _p; exact on 2 "
+      "threads: _2) re-composite time; ratio = build / exact re-composite\n",
+      bandwidth / 1e9, bandwidth2 / 1e9);
 }
 
 void ErrorReport(const Scene& scene) {
@@ -281,16 +309,19 @@ int main(int argc, char** argv) {
       superz::g_smoke = true;
     else if (std::strcmp(argv[i], "--superz_quick") == 0)
       superz::g_quick = true;
+    else if (std::strcmp(argv[i], "--superz_no_report") == 0)
+      superz::g_no_report = true;
     else
       args.push_back(argv[i]);
   }
   int n = int(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  const double bandwidth = superz::ReadBandwidth();
+  const double bandwidth = superz::ReadBandwidth(1), bandwidth2 = superz::ReadBandwidth(2);
   for (const superz::Config& cfg : superz::Configs()) {
+    if (superz::g_no_report) break;
     const superz::Scene scene = superz::MakeScene(cfg.kind, cfg.voxels, cfg.pixels);
-    superz::ListReport(scene, bandwidth);
+    superz::ListReport(scene, bandwidth, bandwidth2);
     if (superz::g_smoke || !superz::g_quick || cfg.pixels == 256) superz::ErrorReport(scene);
     std::fflush(stdout);
   }

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <thread>
 
 #include "geometry/check.h"
 
@@ -16,13 +18,52 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Opacity of optical depth τ, stable for small τ and exact (1) for τ = +inf.
 inline double AlphaOf(double tau) { return -std::expm1(-tau); }
 
-inline void Over(PixelRgba& acc, double a, double r, double g, double b) {
-  const double w = 1.0 - acc.a;
-  acc.r += w * r;
-  acc.g += w * g;
-  acc.b += w * b;
-  acc.a += w * a;
+// 1 − e^(−x) and e^(−x) for x >= 0 in float, both to a few ulp relative (a series for small x,
+// 2^k·p(f) otherwise); x = +inf gives (1, 0). Branch-free so a loop of it vectorises.
+inline void OpacityTransmittance(float x, float& a, float& e) {
+  const float w = std::max(-x * 1.44269504089f, -126.0f);  // log2 of e^(−x)
+  const float n = (w + 12582912.0f) - 12582912.0f;         // round to nearest
+  const float f = (w - n) * 0.69314718056f;                // in [−0.35, 0.35]
+  float p = 1.0f / 5040;
+  p = p * f + 1.0f / 720;
+  p = p * f + 1.0f / 120;
+  p = p * f + 1.0f / 24;
+  p = p * f + 1.0f / 6;
+  p = p * f + 0.5f;
+  p = p * f + 1.0f;
+  p = p * f + 1.0f;
+  std::int32_t bits = (std::int32_t(n) + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  float big_e = p * scale;
+  big_e = x < 87.0f ? big_e : 0.0f;
+  // 1 − e^(−x) = x − x²/2 + ... (relative error < 5e-8 for x < 0.25).
+  const float q =
+      x * (1.0f - x * (1.0f / 2) *
+                      (1.0f - x * (1.0f / 3) *
+                                  (1.0f - x * (1.0f / 4) *
+                                              (1.0f - x * (1.0f / 5) * (1.0f - x * (1.0f / 6))))));
+  const bool small = x < 0.25f;
+  a = small ? q : 1.0f - big_e;
+  e = small ? 1.0f - q : big_e;
 }
+
+// 1 − e^(−x) and e^(−x) in double, each accurate relative to itself (the tidy path).
+inline void OpacityTransmittanceD(double x, double& a, double& e) {
+  a = -std::expm1(-x);
+  e = a < 0.5 ? 1.0 - a : std::exp(-x);
+}
+
+// Front-to-back state in transmittance form: C ← C + T·c, T ← T·(1 − a).
+struct Accum {
+  double T = 1, r = 0, g = 0, b = 0;
+  void Add(double e, double cr, double cg, double cb) {
+    r += T * cr;
+    g += T * cg;
+    b += T * cb;
+    T *= e;
+  }
+};
 
 template <typename T>
 void Grow(std::vector<T>& v, std::size_t n) {
@@ -64,9 +105,11 @@ void PixelScratch::Reserve(std::size_t n_segments, std::size_t n_fragments) {
   Grow(order, n_segments);
 }
 
-PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<const Fragment> frags,
-                              double early_termination, PixelScratch& sc) {
-  PixelRgba acc;
+namespace {
+
+// The tidy sweep of CompositeExactPixel, continuing from `acc`; stops once acc.T <= t_stop.
+void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> frags, double t_stop,
+               PixelScratch& sc, Accum& acc) {
   const int ns = int(segs.size()), nf = int(frags.size());
   sc.Reserve(segs.size(), frags.size());
   // Segments by z_front and fragments by depth, both stable (insertion sorts: lists are short).
@@ -96,21 +139,22 @@ PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<con
   std::sort(sc.bounds.begin(), sc.bounds.begin() + nb);
   nb = int(std::unique(sc.bounds.begin(), sc.bounds.begin() + nb) - sc.bounds.begin());
 
+  auto fragment = [&](const Fragment& f) { acc.Add(1.0 - double(f.a), f.r, f.g, f.b); };
   int fi = 0, si = 0, na = 0;
   for (int bi = 0; bi < nb; ++bi) {
     const float lo = sc.bounds[bi];
     for (; fi < nf && sc.fragments[fi].depth <= lo; ++fi) {
-      const Fragment& f = sc.fragments[fi];
-      Over(acc, f.a, f.r, f.g, f.b);
-      if (acc.a >= early_termination) return acc;
+      fragment(sc.fragments[fi]);
+      if (acc.T <= t_stop) return;
     }
     for (; si < ns && segs[sc.order[si]].z_front <= lo; ++si) {
       const int s = sc.order[si];
       if (segs[s].z_back > segs[s].z_front) {
         sc.active[na++] = s;
       } else if (segs[s].tau > 0) {  // zero length: a point sample
-        const double a = AlphaOf(segs[s].tau);
-        Over(acc, a, a * segs[s].r, a * segs[s].g, a * segs[s].b);
+        double a, e;
+        OpacityTransmittanceD(segs[s].tau, a, e);
+        acc.Add(e, a * segs[s].r, a * segs[s].g, a * segs[s].b);
       }
     }
     int keep = 0;
@@ -138,19 +182,28 @@ PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<con
       }
     }
     if (inf_w > 0) {
-      Over(acc, 1.0, ir / inf_w, ig / inf_w, ib / inf_w);
+      acc.Add(0.0, ir / inf_w, ig / inf_w, ib / inf_w);
     } else if (sum_tau > 0) {
-      const double a = AlphaOf(sum_tau), f = a / sum_tau;
-      Over(acc, a, r * f, g * f, b * f);
+      double a, e;
+      OpacityTransmittanceD(sum_tau, a, e);
+      const double f = a / sum_tau;
+      acc.Add(e, r * f, g * f, b * f);
     }
-    if (acc.a >= early_termination) return acc;
+    if (acc.T <= t_stop) return;
   }
   for (; fi < nf; ++fi) {
-    const Fragment& f = sc.fragments[fi];
-    Over(acc, f.a, f.r, f.g, f.b);
-    if (acc.a >= early_termination) break;
+    fragment(sc.fragments[fi]);
+    if (acc.T <= t_stop) return;
   }
-  return acc;
+}
+
+}  // namespace
+
+PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<const Fragment> frags,
+                              double early_termination, PixelScratch& sc) {
+  Accum acc;
+  ExactCore(segs, frags, 1.0 - early_termination, sc, acc);
+  return {acc.r, acc.g, acc.b, 1.0 - acc.T};
 }
 
 std::string CompositeStats::ToString() const {
@@ -215,40 +268,6 @@ void Compositor::Reserve(const SuperZBuffer& buffer, std::size_t max_fragments) 
   if (pre_.size() < buffer.material_rects.size()) pre_.resize(buffer.material_rects.size());
   if (t_.size() < buffer.material_rects.size()) t_.resize(buffer.material_rects.size());
 }
-
-namespace {
-
-// 1 − e^(−x) and e^(−x) for x >= 0 in float, both to a few ulp relative (a series for small x,
-// 2^k·p(f) otherwise); x = +inf gives (1, 0). Branch-free so a loop of it vectorises.
-inline void OpacityTransmittance(float x, float& a, float& e) {
-  const float w = std::max(-x * 1.44269504089f, -126.0f);  // log2 of e^(−x)
-  const float n = (w + 12582912.0f) - 12582912.0f;         // round to nearest
-  const float f = (w - n) * 0.69314718056f;                // in [−0.35, 0.35]
-  float p = 1.0f / 5040;
-  p = p * f + 1.0f / 720;
-  p = p * f + 1.0f / 120;
-  p = p * f + 1.0f / 24;
-  p = p * f + 1.0f / 6;
-  p = p * f + 0.5f;
-  p = p * f + 1.0f;
-  p = p * f + 1.0f;
-  std::int32_t bits = (std::int32_t(n) + 127) << 23;
-  float scale;
-  std::memcpy(&scale, &bits, sizeof scale);
-  float big_e = p * scale;
-  big_e = x < 87.0f ? big_e : 0.0f;
-  // 1 − e^(−x) = x − x²/2 + ... (relative error < 5e-8 for x < 0.25).
-  const float q =
-      x * (1.0f - x * (1.0f / 2) *
-                      (1.0f - x * (1.0f / 3) *
-                                  (1.0f - x * (1.0f / 4) *
-                                              (1.0f - x * (1.0f / 5) * (1.0f - x * (1.0f / 6))))));
-  const bool small = x < 0.25f;
-  a = small ? q : 1.0f - big_e;
-  e = small ? 1.0f - q : big_e;
-}
-
-}  // namespace
 
 // Per segment of [s0, s1): opacity a' and transmittance 1 − a' after the look, and the factor
 // that scales the stored premultiplied colour (exact: a'/a; paper: t).
@@ -324,24 +343,26 @@ PixelRgba Compositor::ExactPixel(const SuperZBuffer& buf, std::size_t p, std::ui
       looked_.clear();
       for (std::uint32_t k = i; k < j; ++k) {
         const LookPre& M = pre_[buf.material[k]];
-        if (!(M.t > 0.0)) continue;
-        const double tau = buf.tau[k], a0 = AlphaOf(tau);
-        if (!(a0 > 0)) continue;
+        const std::size_t q = k - s0;
+        if (!(M.t > 0.0) || !(alpha_[q] > 0.0f)) continue;
+        // k = c'/a' = c·(a'/a)/a'.
         const double sd = buf.shade_diffuse[k], ss = buf.shade_specular[k];
-        LookedSegment s;
-        s.z_front = buf.z_front[k];
-        s.z_back = buf.z_back[k];
-        s.tau = M.t * tau;
-        s.r = float((M.r * sd + M.sr * ss) / a0);
-        s.g = float((M.g * sd + M.sg * ss) / a0);
-        s.b = float((M.b * sd + M.sb * ss) / a0);
-        looked_.push_back(s);
+        const double inv = double(factor_[q]) / double(alpha_[q]);
+        LookedSegment sg;
+        sg.z_front = buf.z_front[k];
+        sg.z_back = buf.z_back[k];
+        sg.tau = M.t * double(buf.tau[k]);
+        sg.r = float((M.r * sd + M.sr * ss) * inv);
+        sg.g = float((M.g * sd + M.sg * ss) * inv);
+        sg.b = float((M.b * sd + M.sb * ss) * inv);
+        looked_.push_back(sg);
       }
-      const PixelRgba c = CompositeExactPixel(looked_, {}, 1.0, scratch_);
-      R += T * c.r;
-      G += T * c.g;
-      B += T * c.b;
-      T *= 1.0 - c.a;
+      Accum acc{T, R, G, B};
+      ExactCore(looked_, {}, t_stop, scratch_, acc);
+      T = acc.T;
+      R = acc.r;
+      G = acc.g;
+      B = acc.b;
       stats.segments += j - i;
     }
     i = j;
@@ -440,6 +461,42 @@ PixelRgba Compositor::CompositePixelWithFragments(const SuperZBuffer& buffer,
   ValidateLooks(looks);
   LookSegments(buffer, looks, x, y, looked_);
   return CompositeExactPixel(looked_, fragments, settings.early_termination, scratch_);
+}
+
+CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                                 const RenderSettings& settings, PixelRect rect, Image& image,
+                                 std::span<Compositor> lanes) {
+  if (lanes.empty()) throw InputError("compositor: CompositeParallel needs at least one lane");
+  if (image.width == 0 && image.height == 0 && image.rgba.empty())
+    image = Image(buffer.width, buffer.height);
+  rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
+  const int n = std::max(1, std::min(int(lanes.size()), rect.height()));
+  std::vector<CompositeStats> stats(n);
+  std::vector<std::exception_ptr> errors(n);
+  auto band = [&](int i) {
+    try {
+      PixelRect r = rect;
+      r.y0 = rect.y0 + int(long(rect.height()) * i / n);
+      r.y1 = rect.y0 + int(long(rect.height()) * (i + 1) / n);
+      stats[i] = lanes[i].Composite(buffer, looks, settings, r, image);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int i = 1; i < n; ++i) threads.emplace_back(band, i);
+  band(0);
+  for (auto& t : threads) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  CompositeStats total;
+  total.mode = settings.mode;
+  total.rect = rect;
+  for (const CompositeStats& s : stats) {
+    total.segments += s.segments;
+    total.tidied_pixels += s.tidied_pixels;
+  }
+  return total;
 }
 
 PixelRect ChangedRect(const SuperZBuffer& buffer, std::span<const MaterialLook> before,

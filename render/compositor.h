@@ -135,6 +135,13 @@ class Compositor {
   std::vector<float> alpha_, trans_, factor_;
 };
 
+/** Composites `rect` with one thread per Compositor in `lanes` (rows split into bands; lanes[0]
+ * runs on the calling thread). For whole-image re-composites; starting the threads allocates, so
+ * the per-frame path uses Compositor::Composite. Returns the summed statistics. */
+CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                                 const RenderSettings& settings, PixelRect rect, Image& image,
+                                 std::span<Compositor> lanes);
+
 /** The rectangle to re-composite after the looks change from `before` to `after`: the union of
  * the screen rectangles of the materials whose look differs. */
 PixelRect ChangedRect(const SuperZBuffer& buffer, std::span<const MaterialLook> before,

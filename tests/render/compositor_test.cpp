@@ -245,6 +245,25 @@ TEST(Compositor, RectangleEqualsFullInsideAndLeavesOutside) {
       }
 }
 
+TEST(Compositor, ParallelEqualsSerial) {
+  Scene s;
+  s.settings.delta = 0.0;
+  const SuperZBuffer buffer = SuperZBuilder(s.camera, s.settings).Build(s.materials);
+  const std::vector<MaterialLook> looks = LooksOf(s.materials);
+  Compositor c;
+  std::vector<Compositor> lanes(3);
+  for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    s.settings.mode = mode;
+    Image a, b;
+    const CompositeStats sa = c.Composite(buffer, looks, s.settings, a);
+    const CompositeStats sb =
+        CompositeParallel(buffer, looks, s.settings, PixelRect::Full(24, 24), b, lanes);
+    EXPECT_EQ(a.rgba, b.rgba);
+    EXPECT_EQ(sa.segments, sb.segments);
+    EXPECT_EQ(sa.tidied_pixels, sb.tidied_pixels);
+  }
+}
+
 TEST(Compositor, ZeroTransparencyEqualsCastWithoutMaterial) {
   Scene s;
   SuperZBuilder builder(s.camera, s.settings);
