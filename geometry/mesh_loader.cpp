@@ -1,7 +1,8 @@
 // LoadMesh through OpenMesh's readers (OBJ, OFF, STL, PLY; polygons are triangulated). OpenMesh
 // keeps going on faces it cannot insert (an edge with more than two faces, or two faces of
-// opposite orientation): it says "complex edge/vertex" on its error stream and re-adds the face
-// with copied vertices, silently changing the surface. We listen to that stream and reject.
+// opposite orientation): it says "complex edge/vertex" on its error stream (stderr) and re-adds
+// the face with copied vertices, silently changing the surface. We listen to that stream and
+// reject; likewise for faces naming vertices that do not exist, which it drops.
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
@@ -112,6 +113,40 @@ void CheckHeaderCounts(const std::filesystem::path& path, const std::string& ext
   }
 }
 
+/** A second target of OpenMesh's error stream (which also goes on to stderr): records into
+ * `capture` while a mesh is read. Connected once and never disconnected, because OpenMesh's
+ * stream leaks its target wrapper on every disconnect. */
+class ErrorSink : public std::streambuf {
+ public:
+  static ErrorSink& Get() {
+    static ErrorSink* sink = [] {
+      auto* s = new ErrorSink;  // lives as long as OpenMesh's stream
+      static std::ostream stream(s);
+      omerr().connect(stream);
+      return s;
+    }();
+    return *sink;
+  }
+  std::ostringstream* capture = nullptr;
+
+ protected:
+  int overflow(int c) override {
+    if (c == traits_type::eof()) return traits_type::not_eof(c);
+    const char ch = char(c);
+    return xsputn(&ch, 1) == 1 ? c : traits_type::eof();
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    if (capture) capture->write(s, n);
+    return n;
+  }
+};
+
+/** OpenMesh's streams are process-wide: one reader at a time. */
+std::mutex& ErrorSinkMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 int CountOccurrences(const std::string& text, const std::string& word) {
   int n = 0;
   for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) ++n;
@@ -137,22 +172,10 @@ Mesh LoadMesh(const std::filesystem::path& path) {
   bool read = false;
   std::string failure;
   {
-    // OpenMesh's streams are process-wide: one reader at a time, its chatter captured, not shown.
-    static std::mutex mutex;
-    std::lock_guard<std::mutex> lock(mutex);
-    struct Capture {
-      explicit Capture(std::ostringstream& to) : to_(to) {
-        omerr().disconnect(std::cerr);
-        omerr().connect(to_);
-        omlog().disable();
-      }
-      ~Capture() {
-        omerr().disconnect(to_);
-        omerr().connect(std::cerr);
-        omlog().enable();
-      }
-      std::ostringstream& to_;
-    } capture(messages);
+    std::lock_guard<std::mutex> lock(ErrorSinkMutex());
+    ErrorSink& sink = ErrorSink::Get();
+    sink.capture = &messages;
+    omlog().disable();
     try {
       OpenMesh::IO::Options options;
       read = OpenMesh::IO::read_mesh(om, path.string(), options);
@@ -160,6 +183,8 @@ Mesh LoadMesh(const std::filesystem::path& path) {
       // Its PLY reader throws (even std::bad_alloc) on some broken headers.
       failure.append(" (").append(e.what()).append(")");
     }
+    omlog().enable();
+    sink.capture = nullptr;
   }
   if (!read)
     Fail(path, "file", "content OpenMesh cannot read" + failure,

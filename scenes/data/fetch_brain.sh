@@ -32,8 +32,13 @@ mkdir -p "${brain}"
 work="$(mktemp -d "${cache}/fetch.XXXXXX")"
 chmod 0755 "${work}"  # apt-get download hands the file to the _apt user
 trap 'rm -rf "${work}"' EXIT
-# apt-get download writes into the current directory and needs no root.
-(cd "${work}" && apt-get download -qq "${package}")
+# apt-get download writes into the current directory and needs no root. Stale lists can name a
+# version the mirror no longer has: refresh them once and retry.
+if ! (cd "${work}" && apt-get download -qq "${package}" 2>/dev/null); then
+  echo "fetch_brain.sh: apt-get download failed; running apt-get update and retrying" >&2
+  "${sudo_cmd[@]}" apt-get update -qq
+  (cd "${work}" && apt-get download -qq "${package}")
+fi
 deb="$(ls "${work}"/${package}_*.deb | head -n 1)"
 dpkg -x "${deb}" "${work}/root"
 

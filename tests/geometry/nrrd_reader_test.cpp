@@ -203,6 +203,23 @@ TEST(NrrdReader, RejectsBadHeaders) {
                   "expected a payload of at most max_bytes = 1000 bytes")));
 }
 
+TEST(NrrdReader, AcceptsThirtyTwoBitLabelsThatFitSixteenBits) {
+  TempDir dir;
+  std::vector<std::int32_t> values = {0, 65535, 7, 1};
+  const double spacing[3] = {1, 1, 1};
+  SaveWithTeem(dir / "i.nrrd", nrrdTypeInt, values.data(), 4, 1, 1, spacing);
+  const LabelVolume labels = LoadLabelVolume(dir / "i.nrrd");
+  EXPECT_EQ(labels.bits_per_label(), 16);
+  EXPECT_EQ(labels.labels(), (std::vector<std::uint16_t>{0, 65535, 7, 1}));
+  std::vector<std::uint32_t> big = {0, 70000};
+  SaveWithTeem(dir / "u.nrrd", nrrdTypeUInt, big.data(), 1, 2, 1, spacing);
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "u.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "u.nrrd: value: found label 70000 at voxel (0, 1, 0), expected labels between 0 "
+                  "and 65535")));
+  EXPECT_FLOAT_EQ(LoadScalarVolume(dir / "u.nrrd").at(0, 1, 0), 70000.0f);
+}
+
 TEST(NrrdReader, RejectsNegativeLabels) {
   TempDir dir;
   std::vector<std::int16_t> values = {0, 5, -2, 1};
