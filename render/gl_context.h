@@ -10,8 +10,8 @@ namespace superz {
 
 class GlContext {
  public:
-  /** A core-profile 3.3 context rendering offscreen; width × height is the default framebuffer
-   * (the rasterizer draws into its own framebuffer objects). Throws NotCompiledError when superz
+  /** A core-profile 3.3 context rendering offscreen into framebuffer objects of up to
+   * width × height (the default framebuffer is 1×1, unused). Throws NotCompiledError when superz
    * was built without OSMesa, std::runtime_error when OSMesa fails. */
   GlContext(int width, int height);
   ~GlContext();

@@ -1,5 +1,6 @@
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <stdexcept>
@@ -39,9 +40,11 @@ GlContext::GlContext(int width, int height) : impl_(std::make_unique<Impl>()) {
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!impl_->context)
     throw std::runtime_error("OSMesa: could not create a core-profile 3.3 GL context");
-  impl_->width = width;
-  impl_->height = height;
-  impl_->buffer.assign(std::size_t(width) * std::size_t(height) * 4, 0);
+  // Drawing goes to framebuffer objects; a 1x1 default framebuffer keeps switching between
+  // contexts cheap (OSMesa re-binds the whole default buffer on every switch).
+  impl_->width = std::min(width, 1);
+  impl_->height = std::min(height, 1);
+  impl_->buffer.assign(4, 0);
   ++gl_context_internal::created;
   ++gl_context_internal::alive;
   MakeCurrent();

@@ -299,6 +299,7 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
   m.context->MakeCurrent();
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   glUseProgram(m.program);
+  glViewport(0, 0, W, H);  // the camera's projection spans the whole image
   // Window rows count from the bottom: image row y is window row H - 1 - y.
   const GLint wx = rect.x0, wy = H - rect.y1;
   const GLsizei ww = rect.width(), wh = rect.height();
