@@ -6,15 +6,19 @@
 namespace superz {
 namespace {
 
-// z_front of the first segment of `material` at pixel (x, y), if any.
-std::optional<double> FrontOf(const SuperZBuffer& b, int x, int y, int material, long& work) {
+// z_front of the segment of `material` at pixel (x, y) whose front is nearest `near_depth`.
+std::optional<double> FrontOf(const SuperZBuffer& b, int x, int y, int material, double near_depth,
+                              long& work) {
   if (x < 0 || y < 0 || x >= b.width || y >= b.height) return std::nullopt;
   const std::size_t p = std::size_t(y) * b.width + x;
+  std::optional<double> best;
   for (std::uint32_t s = b.offset[p]; s < b.offset[p + 1]; ++s) {
     ++work;
-    if (b.material[s] == material) return b.z_front[s];
+    if (b.material[s] != material) continue;
+    if (!best || std::abs(b.z_front[s] - near_depth) < std::abs(*best - near_depth))
+      best = b.z_front[s];
   }
-  return std::nullopt;
+  return best;
 }
 
 }  // namespace
@@ -37,30 +41,38 @@ Contact QuerySuperZ(const SuperZBuffer& buffer, const Camera& camera, const Eige
     }
   }
   if (!c.inside) return c;
-  // Normal from the surface the neighbouring fronts span: central differences where both
-  // neighbours have the material, one-sided otherwise.
-  auto surface = [&](int i, int j) -> std::optional<Eigen::Vector3d> {
-    const auto z = FrontOf(buffer, i, j, c.material, c.work);
-    if (!z) return std::nullopt;
-    return camera.Unproject(i + 0.5, j + 0.5, *z);
-  };
-  const auto centre = surface(x, y);
-  auto tangent = [&](int dx, int dy) -> Eigen::Vector3d {
-    const auto a = surface(x + dx, y + dy), b = surface(x - dx, y - dy);
-    if (a && b) return *a - *b;
-    if (a && centre) return *a - *centre;
-    if (b && centre) return *centre - *b;
-    return Eigen::Vector3d::Zero();
-  };
-  Eigen::Vector3d n = tangent(1, 0).cross(tangent(0, 1));
-  if (n.norm() < 1e-12) n = -camera.forward();
+  // Normal of the surface the fronts span: a least-squares plane z = z0 + a·dx + b·dy through
+  // the fronts of this material over a (2r + 1)² neighbourhood. Fronts are quantised to the ray
+  // step and stair-step with the voxels, so one-pixel differences alone are too noisy.
+  constexpr int kRadius = 2;
+  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (int dy = -kRadius; dy <= kRadius; ++dy)
+    for (int dx = -kRadius; dx <= kRadius; ++dx) {
+      const auto z = FrontOf(buffer, x + dx, y + dy, c.material, depth - c.penetration, c.work);
+      if (!z) continue;
+      const Eigen::Vector3d row(1.0, dx, dy);
+      normal_matrix += row * row.transpose();
+      rhs += row * *z;
+    }
+  const Eigen::Vector3d fit = normal_matrix.ldlt().solve(rhs);  // (z0, a, b)
+  const bool fitted = fit.allFinite() && normal_matrix(1, 1) > 0 && normal_matrix(2, 2) > 0;
+  const double z0 = fitted ? fit[0] : depth - c.penetration;
+  const double a = fitted ? fit[1] : 0.0, b = fitted ? fit[2] : 0.0;
+  const Eigen::Vector3d tx =
+      camera.Unproject(x + 1.5, y + 0.5, z0 + a) - camera.Unproject(x - 0.5, y + 0.5, z0 - a);
+  const Eigen::Vector3d ty =
+      camera.Unproject(x + 0.5, y + 1.5, z0 + b) - camera.Unproject(x + 0.5, y - 0.5, z0 - b);
+  Eigen::Vector3d n = tx.cross(ty);
+  if (!n.allFinite() || n.norm() < 1e-12) n = -camera.forward();
   n.normalize();
   if (n.dot(camera.forward()) > 0) n = -n;  // out of the material, towards the viewer
   c.normal_W = n;
   return c;
 }
 
-Contact QueryVolume(const std::vector<RenderMaterial>& materials, const Eigen::Vector3d& p_W) {
+Contact QueryVolume(const std::vector<RenderMaterial>& materials, const Camera& camera,
+                    const Eigen::Vector3d& p_W, double resolution) {
   Contact c;
   double best = 0.5;
   for (std::size_t m = 0; m < materials.size(); ++m) {
@@ -68,15 +80,35 @@ Contact QueryVolume(const std::vector<RenderMaterial>& materials, const Eigen::V
     if (!mat.shown() || !mat.field || mat.is_transfer()) continue;
     ++c.work;
     const double occupancy = mat.field->Sample(p_W);
-    if (occupancy < best) continue;
-    best = occupancy;
-    const Eigen::Vector3d g = mat.field->Gradient(p_W);
-    c.inside = true;
-    c.material = int(m);
-    const double gn = g.norm();
-    c.normal_W = gn > 1e-9 ? Eigen::Vector3d(-g / gn) : Eigen::Vector3d::Zero();
-    c.penetration = gn > 1e-9 ? (occupancy - 0.5) / gn : 0.0;
+    if (occupancy >= best) best = occupancy, c.inside = true, c.material = int(m);
   }
+  if (!c.inside) return c;
+  // March back towards the eye until the occupancy falls below 1/2, then bisect the crossing.
+  const ScalarVolume& field = *materials[std::size_t(c.material)].field;
+  const Eigen::Vector3d q = camera.Project(p_W);
+  const Ray ray = camera.PixelRay(q.x(), q.y());
+  const double s_p = q.z() / ray.depth_per_unit_length;  // p's distance along the ray
+  const Eigen::AlignedBox3d box = field.geometry().Bounds();
+  const double max_back = std::min(s_p, box.diagonal().norm());
+  double inside = 0, outside = -1;  // distances back from p, mm
+  for (double back = resolution; back <= max_back + resolution; back += resolution) {
+    ++c.work;
+    if (field.Sample(p_W - std::min(back, max_back) * ray.direction) < 0.5) {
+      outside = std::min(back, max_back);
+      break;
+    }
+    inside = back;
+  }
+  if (outside < 0) outside = max_back;  // inside up to the near plane
+  for (int i = 0; i < 20; ++i) {
+    const double mid = 0.5 * (inside + outside);
+    ++c.work;
+    (field.Sample(p_W - mid * ray.direction) >= 0.5 ? inside : outside) = mid;
+  }
+  const double back = 0.5 * (inside + outside);
+  c.penetration = back * ray.depth_per_unit_length;
+  const Eigen::Vector3d g = field.Gradient(p_W - back * ray.direction);
+  c.normal_W = g.norm() > 1e-9 ? Eigen::Vector3d(-g.normalized()) : -camera.forward();
   return c;
 }
 

@@ -24,9 +24,11 @@ struct Contact {
  * from z_front of that material at the neighbouring pixels. O(list length). */
 Contact QuerySuperZ(const SuperZBuffer& buffer, const Camera& camera, const Eigen::Vector3d& p_W);
 
-/** The volume query: each shown material's occupancy at p_W; the point is inside the material of
- * largest occupancy when it is at least 1/2; penetration (occupancy − 1/2)/|∇occupancy| and normal
- * −∇occupancy/|∇occupancy| (first order distance to the iso-surface). */
-Contact QueryVolume(const std::vector<RenderMaterial>& materials, const Eigen::Vector3d& p_W);
+/** The volume query (ground truth at `resolution`): the point is inside the shown label material
+ * of largest occupancy when that is at least 1/2; the penetration is measured as the super-z
+ * query's, along the view ray back to the iso-surface occupancy = 1/2 (marched at `resolution`
+ * mm, then bisected), and the normal is −∇occupancy there. */
+Contact QueryVolume(const std::vector<RenderMaterial>& materials, const Camera& camera,
+                    const Eigen::Vector3d& p_W, double resolution = 0.1);
 
 }  // namespace superz

@@ -215,6 +215,7 @@ std::optional<SceneDevice> ParseDevice(TomlReader& root, const std::filesystem::
     if (!t->Has("trajectory")) t->Fail("trajectory", "a trajectory device needs a trajectory file");
     d.trajectory = ResolveExisting(*t, "trajectory", base, "trajectory file");
   }
+  if (t->Has("script")) d.script = ResolveExisting(*t, "script", base, "waypoint script");
   const std::string replay = t->String("replay", "kinematic");
   if (replay != "kinematic" && replay != "dynamic")
     t->Fail("replay", "got \"" + replay + "\", expected \"kinematic\" or \"dynamic\"");

@@ -54,6 +54,7 @@ enum class DeviceKind { kVirtual, kTrajectory, kNull };
 struct SceneDevice {
   DeviceKind kind = DeviceKind::kTrajectory;
   std::filesystem::path trajectory;  // absolute
+  std::filesystem::path script;      // absolute; waypoints `superz record` drives the hand with
   bool dynamic_replay = false;       // false: kinematic (pose imposed)
   std::string preset = "touch";      // a name ParseDevicePreset accepts
 };

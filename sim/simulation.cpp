@@ -109,7 +109,7 @@ HapticRecord Simulation::HapticStep(double t, double T) {
   const auto start = Clock::now();
   r.p_WT = device_->position();  // the probe frame's origin is its tip
   r.superz = QuerySuperZ(buffer_, camera_, r.p_WT);
-  r.volume = QueryVolume(materials_, r.p_WT);
+  r.volume = QueryVolume(materials_, camera_, r.p_WT);
   r.f_W = ContactForce(r.superz, scene_.materials, device_->spec().max_force);
   r.query_seconds = Since(start);
   device_->CommandForce(r.f_W);

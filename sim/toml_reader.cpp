@@ -209,7 +209,8 @@ void TomlReader::RejectUnknownKeys() const {
   for (const auto& [key, node] : *table_) {
     const std::string k(key.str());
     if (!used_.count(k)) {
-      const toml::source_region& src = node.source();
+      // The key's own position, where a person would look for the typo.
+      const toml::source_region& src = key.source().begin.line > 0 ? key.source() : node.source();
       std::ostringstream s;
       s << file_;
       if (src.begin.line > 0) s << ":" << src.begin.line << ":" << src.begin.column;

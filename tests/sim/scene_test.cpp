@@ -59,7 +59,7 @@ TEST(SceneParser, ReadsEveryGivenKey) {
 
 TEST(SceneParser, UnknownKeyNamesFileLineAndKey) {
   const std::string text = std::string(kScene) + "colour = 3\n";
-  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:18:1: unknown key 'render.colour'"));
+  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:17:1: unknown key 'render.colour'"));
 }
 
 TEST(SceneParser, UnknownKeyInsideAnInlineTable) {
@@ -73,7 +73,7 @@ TEST(SceneParser, WrongTypeNamesLineAndExpectedType) {
   std::string text = kScene;
   text.replace(text.find("delta = 0.5"), 11, "delta = \"big\"");
   EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:16:9: render.delta: expected a number, got a "
-                                       "string \"big\""));
+                                       "string 'big'"));
 }
 
 TEST(SceneParser, OutOfRangeValueNamesTheRange) {

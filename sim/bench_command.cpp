@@ -1,0 +1,75 @@
+#include <cstdio>
+
+#include "geometry/check.h"
+#include "sim/command_line.h"
+#include "sim/commands.h"
+#include "sim/frame_benchmark.h"
+#include "sim/scene.h"
+
+namespace superz {
+namespace {
+
+constexpr const char* kUsage =
+    R"(usage: superz bench SCENE [--baseline FILE.json] [--update-baseline] [--frames N]
+                    [--set KEY=VALUE]... [--counter-tolerance X] [--ratio-tolerance X]
+                    [--machine TEXT]
+
+Frame-time regression check (DESIGN.md §10). Replays the scene's probe through the frame
+renderer for N frames (default 120; the scene's trajectory spread over its whole length, the
+fixed probe without a device, or the built-in probe swept across the volume when the scene has
+none) and measures in one run: per-frame rasterize, merge and total time (median, p99), a
+full-frame re-composite and a full re-cast (one thread), their ratios to the per-frame total,
+and deterministic work counters (pixels, segments, fragments, layers summed over the frames;
+list statistics). Against a baseline: counters must match within --counter-tolerance (default
+0.02, relative) and ratios must not fall below baseline x (1 - --ratio-tolerance) (default 0.5);
+absolute times are never compared. Exits 1 on a regression, naming the metric, the value and
+the baseline.
+  --baseline FILE.json  compare with this baseline (bench/baselines/default.json)
+  --update-baseline     write the run's counters and ratios to --baseline instead
+  --machine TEXT        where the baseline was made, stored in it
+)";
+
+}  // namespace
+
+int BenchCommand(const Args& args) {
+  if (WantsHelp(args, kUsage)) return 0;
+  const CommandLine cl(
+      args,
+      {"--baseline", "--frames", "--set", "--counter-tolerance", "--ratio-tolerance", "--machine"},
+      {"--update-baseline"});
+  if (cl.positionals().size() != 1) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const auto baseline_file = cl.Value("--baseline");
+  if (cl.Switch("--update-baseline") && !baseline_file)
+    throw InputError("bench: --update-baseline needs --baseline FILE.json to write");
+  BenchTolerances tolerances;
+  tolerances.counters = cl.Number("--counter-tolerance", 0, 1).value_or(tolerances.counters);
+  tolerances.ratios = cl.Number("--ratio-tolerance", 0, 1).value_or(tolerances.ratios);
+  // Read the baseline first: a bad file fails before minutes of work.
+  BenchBaseline baseline;
+  const bool compare = baseline_file && !cl.Switch("--update-baseline");
+  if (compare) baseline = ReadBaseline(*baseline_file);
+
+  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  BenchOptions options;
+  options.frames = int(cl.Integer("--frames", 2, 1000000).value_or(options.frames));
+  const FrameBenchmark result = RunFrameBenchmark(scene, options);
+  std::fputs(FormatBenchTable(result, compare ? &baseline : nullptr, tolerances).c_str(), stdout);
+
+  if (cl.Switch("--update-baseline")) {
+    WriteBaseline(*baseline_file, BaselineOf(result, cl.Value("--machine").value_or("")));
+    std::printf("superz bench: wrote the baseline %s\n", baseline_file->c_str());
+    return 0;
+  }
+  if (!compare) return 0;
+  const std::vector<BenchRegression> regressions = CompareToBaseline(result, baseline, tolerances);
+  for (const BenchRegression& r : regressions)
+    std::fprintf(stderr, "superz bench: %s\n", r.ToString().c_str());
+  std::printf("superz bench: %s against %s\n", regressions.empty() ? "no regression" : "REGRESSION",
+              baseline_file->c_str());
+  return regressions.empty() ? 0 : 1;
+}
+
+}  // namespace superz

@@ -1,0 +1,328 @@
+#include "sim/frame_benchmark.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "devices/trajectory_io.h"
+#include "geometry/check.h"
+#include "geometry/mesh.h"
+#include "render/camera.h"
+#include "render/compositor.h"
+#include "render/frame_renderer.h"
+#include "render/superz_builder.h"
+
+namespace superz {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Probe poses, one a frame, on the path the scene allows.
+std::vector<Eigen::Isometry3d> ProbePoses(const SceneModel& scene, int frames,
+                                          BenchProbePath* path) {
+  std::vector<Eigen::Isometry3d> poses;
+  const auto& device = scene.description.device;
+  if (scene.description.probe && device && device->kind == DeviceKind::kTrajectory) {
+    *path = BenchProbePath::kTrajectory;
+    const Trajectory trajectory = ReadTrajectory(device->trajectory.string());
+    for (int k = 0; k < frames; ++k) {
+      const double t = trajectory.start_time() + trajectory.duration() * k / (frames - 1);
+      const TrajectorySample s = trajectory.Evaluate(t);
+      Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+      X_WP.linear() = s.R_WD.normalized().toRotationMatrix();
+      X_WP.translation() = s.p_WD;
+      poses.push_back(X_WP);
+    }
+  } else if (scene.description.probe) {
+    *path = BenchProbePath::kFixed;
+    poses.assign(std::size_t(frames), scene.description.probe->X_WP);
+  } else {
+    *path = BenchProbePath::kSweep;
+    const Eigen::Vector3d lo = scene.bounds.min(), hi = scene.bounds.max();
+    const Eigen::Vector3d size = hi - lo, centre = scene.bounds.center();
+    for (int k = 0; k < frames; ++k) {
+      Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+      const double u = double(k) / (frames - 1);
+      X_WP.translation() =
+          Eigen::Vector3d(lo.x() + size.x() * (0.15 + 0.7 * u), centre.y(), centre.z());
+      poses.push_back(X_WP);
+    }
+  }
+  return poses;
+}
+
+std::string Percent(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g%%", x * 100);
+  return text;
+}
+
+}  // namespace
+
+std::string ToString(BenchProbePath path) {
+  switch (path) {
+    case BenchProbePath::kTrajectory:
+      return "trajectory";
+    case BenchProbePath::kFixed:
+      return "fixed";
+    case BenchProbePath::kSweep:
+      return "sweep";
+  }
+  return "?";
+}
+
+FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& options) {
+  if (options.frames < 2)
+    throw InputError("bench: --frames " + std::to_string(options.frames) +
+                     ", expected at least 2 (the first frame is the full one)");
+  FrameBenchmark r;
+  r.scene = scene.description.file.filename().string();
+  const Camera camera(scene.description.camera);
+  const RenderSettings& settings = scene.description.render;
+  const std::vector<RenderMaterial> materials = RenderMaterials(scene);
+  r.width = camera.width();
+  r.height = camera.height();
+  r.frames = options.frames;
+
+  // The full re-cast is the build of the buffer the frames use.
+  SuperZBuilder builder(camera, settings, {.threads = options.build_threads, .progress = {}});
+  const SuperZBuffer buffer = builder.Build(materials);
+  r.full_recast_ms = builder.last_stats().seconds * 1e3;
+  r.lists = MeasureLists(buffer);
+
+  const std::vector<MaterialLook> looks = LooksOf(materials);
+  {
+    Compositor compositor;
+    compositor.Reserve(buffer);
+    Image image;
+    compositor.Composite(buffer, looks, settings, image);  // warm-up
+    std::vector<double> ms;
+    for (int i = 0; i < std::max(1, options.composite_repeats); ++i) {
+      const auto start = Clock::now();
+      compositor.Composite(buffer, looks, settings, image);
+      ms.push_back(MillisecondsSince(start));
+    }
+    r.full_composite_ms = Summarize(ms).median;
+  }
+
+  GeometryObject probe;
+  probe.name = "probe";
+  if (scene.probe_mesh) {
+    probe.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
+    probe.material.color = scene.description.probe->color;
+    probe.material.opacity = scene.description.probe->opacity;
+  } else {
+    probe.mesh = std::make_shared<const Mesh>(MakeProbeMesh());
+  }
+  probe.moving = true;
+  const std::vector<Eigen::Isometry3d> poses = ProbePoses(scene, options.frames, &r.probe_path);
+  probe.X_WB = poses.front();
+  FrameRenderer frames(camera, settings, buffer, looks, {probe});
+
+  std::vector<double> rasterize, merge, total;
+  double pixels = 0, segments = 0, fragments = 0, layers = 0;
+  for (int k = 0; k < options.frames; ++k) {
+    const FrameStats& s = frames.RenderFrame(poses[std::size_t(k)]);
+    pixels += double(s.pixels);
+    segments += double(s.segments);
+    fragments += double(s.fragments);
+    layers += s.layers;
+    if (k == 0) continue;  // the full first frame is not the per-frame path
+    rasterize.push_back(s.rasterize_seconds * 1e3);
+    merge.push_back(s.merge_seconds * 1e3);
+    total.push_back(s.total_seconds * 1e3);
+  }
+  r.rasterize_ms = Summarize(rasterize);
+  r.merge_ms = Summarize(merge);
+  r.total_ms = Summarize(total);
+
+  r.counters = {{"frames", r.frames},
+                {"width", r.width},
+                {"height", r.height},
+                {"pixels", pixels},
+                {"segments", segments},
+                {"fragments", fragments},
+                {"layers", layers},
+                {"list_segments", double(r.lists.segments)},
+                {"list_covered_pixels", double(r.lists.covered_pixels)},
+                {"list_max_segments", double(r.lists.max_segments)},
+                {"list_bytes", double(r.lists.bytes)}};
+  const double frame_ms = std::max(r.total_ms.median, 1e-6);
+  r.ratios = {{"full_recast_over_frame", r.full_recast_ms / frame_ms},
+              {"full_composite_over_frame", r.full_composite_ms / frame_ms}};
+  return r;
+}
+
+BenchBaseline BaselineOf(const FrameBenchmark& r, const std::string& machine) {
+  BenchBaseline b;
+  b.scene = r.scene;
+  b.machine = machine;
+  b.counters = r.counters;
+  b.ratios = r.ratios;
+  b.times_ms = {
+      {"frame_total_median", r.total_ms.median},         {"frame_total_p99", r.total_ms.p99},
+      {"frame_rasterize_median", r.rasterize_ms.median}, {"frame_merge_median", r.merge_ms.median},
+      {"full_composite", r.full_composite_ms},           {"full_recast", r.full_recast_ms}};
+  return b;
+}
+
+void WriteBaseline(const std::filesystem::path& file, const BenchBaseline& b) {
+  nlohmann::json j;
+  j["comment"] =
+      "superz bench baseline: counters must match within a relative tolerance, ratios must not "
+      "fall below baseline x (1 - tolerance); times_ms are for information only";
+  j["scene"] = b.scene;
+  j["machine"] = b.machine;
+  j["counters"] = b.counters;
+  j["ratios"] = b.ratios;
+  j["times_ms"] = b.times_ms;
+  if (file.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(file.parent_path(), ec);
+  }
+  std::ofstream out(file);
+  if (!out) throw InputError(file.string() + ": cannot write the baseline");
+  out << j.dump(2) << "\n";
+}
+
+BenchBaseline ReadBaseline(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in)
+    throw InputError(file.string() +
+                     ": cannot read the baseline (make one with --update-baseline)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file.string() + ": not valid JSON: " + e.what());
+  }
+  BenchBaseline b;
+  auto numbers = [&](const char* field, bool required) {
+    std::map<std::string, double> values;
+    if (!j.is_object() || !j.contains(field)) {
+      if (required)
+        throw InputError(file.string() + ": field '" + field + "' missing, expected an object");
+      return values;
+    }
+    const nlohmann::json& o = j[field];
+    if (!o.is_object())
+      throw InputError(file.string() + ": field '" + field + "' is " + o.type_name() +
+                       ", expected an object");
+    for (const auto& [key, value] : o.items()) {
+      if (!value.is_number())
+        throw InputError(file.string() + ": field '" + field + "." + key + "' is " + value.dump() +
+                         ", expected a number");
+      values[key] = value.get<double>();
+    }
+    return values;
+  };
+  b.counters = numbers("counters", true);
+  b.ratios = numbers("ratios", true);
+  b.times_ms = numbers("times_ms", false);
+  if (j.contains("scene") && j["scene"].is_string()) b.scene = j["scene"].get<std::string>();
+  if (j.contains("machine") && j["machine"].is_string())
+    b.machine = j["machine"].get<std::string>();
+  return b;
+}
+
+std::string BenchRegression::ToString() const {
+  char text[256];
+  std::snprintf(text, sizeof text, "regression: %s = %.6g, baseline %.6g (expected %s)",
+                metric.c_str(), value, baseline, rule.c_str());
+  return text;
+}
+
+std::vector<BenchRegression> CompareToBaseline(const FrameBenchmark& result,
+                                               const BenchBaseline& baseline,
+                                               const BenchTolerances& tolerances) {
+  std::vector<BenchRegression> out;
+  for (const auto& [name, b] : baseline.counters) {
+    const auto it = result.counters.find(name);
+    const bool exact = name == "frames" || name == "width" || name == "height";
+    const std::string rule = exact ? "equal to the baseline"
+                                   : "within " + Percent(tolerances.counters) + " of the baseline";
+    if (it == result.counters.end()) {
+      out.push_back({"counters." + name, NAN, b, rule + "; the run has no such counter"});
+      continue;
+    }
+    const double v = it->second;
+    const bool ok = exact ? v == b : std::abs(v - b) <= tolerances.counters * std::abs(b);
+    if (!ok) out.push_back({"counters." + name, v, b, rule});
+  }
+  for (const auto& [name, b] : baseline.ratios) {
+    const auto it = result.ratios.find(name);
+    const std::string rule = "at least baseline x (1 - " + Percent(tolerances.ratios) + ")";
+    if (it == result.ratios.end()) {
+      out.push_back({"ratios." + name, NAN, b, rule + "; the run has no such ratio"});
+      continue;
+    }
+    if (!(it->second >= b * (1 - tolerances.ratios)))
+      out.push_back({"ratios." + name, it->second, b, rule});
+  }
+  return out;
+}
+
+std::string FormatBenchTable(const FrameBenchmark& r, const BenchBaseline* baseline,
+                             const BenchTolerances& tolerances) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "superz bench: %s, %dx%d, %d frames, probe path %s\n",
+                r.scene.c_str(), r.width, r.height, r.frames, ToString(r.probe_path).c_str());
+  out << line;
+  std::snprintf(line, sizeof line, "%-28s %12s %12s\n", "time (ms, this machine)", "median", "p99");
+  out << line;
+  const std::pair<const char*, const Percentiles*> times[] = {{"frame rasterize", &r.rasterize_ms},
+                                                              {"frame merge", &r.merge_ms},
+                                                              {"frame total", &r.total_ms}};
+  for (const auto& [name, p] : times) {
+    std::snprintf(line, sizeof line, "%-28s %12.3f %12.3f\n", name, p->median, p->p99);
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "%-28s %12.3f\n%-28s %12.3f\n", "full re-composite",
+                r.full_composite_ms, "full re-cast", r.full_recast_ms);
+  out << line;
+
+  const std::vector<BenchRegression> regressions =
+      baseline ? CompareToBaseline(r, *baseline, tolerances) : std::vector<BenchRegression>{};
+  auto status = [&](const std::string& metric) {
+    if (!baseline) return "";
+    for (const BenchRegression& g : regressions)
+      if (g.metric == metric) return "REGRESSION";
+    return "ok";
+  };
+  auto section = [&](const char* title, const std::map<std::string, double>& values,
+                     const std::map<std::string, double>* base, const char* prefix) {
+    std::snprintf(line, sizeof line, "%-28s %16s %16s  %s\n", title, "value",
+                  baseline ? "baseline" : "", "");
+    out << line;
+    for (const auto& [name, v] : values) {
+      char b[32] = "";
+      if (base) {
+        const auto it = base->find(name);
+        if (it != base->end())
+          std::snprintf(b, sizeof b, "%.6g", it->second);
+        else
+          std::snprintf(b, sizeof b, "(none)");
+      }
+      std::snprintf(line, sizeof line, "%-28s %16.6g %16s  %s\n", name.c_str(), v, b,
+                    status(std::string(prefix) + name));
+      out << line;
+    }
+  };
+  section("ratio (same run)", r.ratios, baseline ? &baseline->ratios : nullptr, "ratios.");
+  section("counter (deterministic)", r.counters, baseline ? &baseline->counters : nullptr,
+          "counters.");
+  for (const BenchRegression& g : regressions) out << g.ToString() << "\n";
+  return out.str();
+}
+
+}  // namespace superz

@@ -1,0 +1,72 @@
+#pragma once
+// `superz report` (DESIGN.md §10, the paper's Figs. 29-32): error against run time over δ, the
+// segmentation criterion, the transparency mode and a global transparency t applied to every
+// material. Lists depend on (criterion, δ) only and references on (mode, t) only, so each is made
+// once; every (criterion, δ, mode, t) is then a composite compared with the reference of its mode.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "render/render_settings.h"
+#include "sim/list_statistics.h"
+#include "sim/scene.h"
+
+namespace superz {
+
+struct ReportOptions {
+  std::vector<double> deltas;          // empty: 0, 0.1, ..., 1 ({0, 0.5, 1} when quick)
+  std::vector<double> transparencies;  // empty: 0.1, 0.2, ..., 1 ({0.5, 1} when quick)
+  bool quick = false;
+  int composite_repeats = 3;  // composite time = median of this many runs
+  int threads = 0;            // build and reference threads; 0: all hardware threads
+  /** Called after each composite with (done, total); may be empty. */
+  std::function<void(int, int)> progress;
+};
+
+/** Errors of an image against its reference, over all pixels. */
+struct ImageErrors {
+  double mean_opacity = 0;  // mean |A − A_ref|
+  double max_opacity = 0;   // max |A − A_ref|
+  double mean_color = 0;    // mean over pixels and RGB channels of |c − c_ref|
+  double psnr_db = 0;       // of RGB with peak 1; +inf for identical images
+};
+
+/** Throws InputError when the sizes differ. */
+ImageErrors CompareImages(const Image& image, const Image& reference);
+
+/** One combination of the sweep (a row of report.csv). */
+struct ReportRow {
+  SegmentCriterion criterion = SegmentCriterion::kLinear;
+  double delta = 0;
+  CompositeMode mode = CompositeMode::kExact;  // of the composite and of its reference
+  double transparency = 1;                     // t given to every material
+  double build_seconds = 0;                    // lists for (criterion, δ)
+  double composite_seconds = 0;                // median of composite_repeats, one thread
+  double reference_seconds = 0;                // reference for (mode, t)
+  ImageErrors errors;
+  ListStatistics lists;
+  double render_composite_ratio = 0;  // reference_seconds / composite_seconds
+};
+
+/** Runs the sweep on the scene's camera and render settings (δ and criterion replaced). */
+std::vector<ReportRow> RunReport(const SceneModel& scene, const ReportOptions& options);
+
+/** The δ and t lists the options stand for. */
+std::vector<double> ReportDeltas(const ReportOptions& options);
+std::vector<double> ReportTransparencies(const ReportOptions& options);
+
+/** Target of DESIGN.md: exact-mode mean opacity error at δ = 1 at most this, for every t. */
+inline constexpr double kExactDeltaOneTarget = 0.01;
+
+/** Writes dir/report.csv, the PNG plots and dir/summary.md (dir is created). `machine` describes
+ * where the times were measured. Throws InputError when dir cannot be written. */
+void WriteReport(const std::filesystem::path& dir, const SceneModel& scene,
+                 const std::vector<ReportRow>& rows, const std::string& machine);
+
+/** The header line of report.csv (column names, comma separated). */
+std::string ReportCsvHeader();
+
+}  // namespace superz

@@ -1,0 +1,71 @@
+#include <cstdio>
+#include <thread>
+
+#include "sim/command_line.h"
+#include "sim/commands.h"
+#include "sim/report.h"
+#include "sim/scene.h"
+
+namespace superz {
+namespace {
+
+constexpr const char* kUsage =
+    R"(usage: superz report SCENE --out DIR [--set KEY=VALUE]... [--quick] [--repeats N]
+                     [--machine TEXT]
+
+Error against run time (DESIGN.md §10, the paper's Figs. 29-32). For delta in 0, 0.1, ..., 1,
+both criteria (linear, optical), both modes (paper, exact) and a global transparency t in
+0.1, ..., 1 given to every material: builds the lists, composites (median of N runs, one thread)
+and compares with the per-sample reference of the same mode. Writes under DIR: report.csv (one
+row per combination, columns documented in summary.md), opacity_error_MODE_CRITERION.png,
+segments_per_pixel.png, build_time.png, composite_time.png, error_vs_time.png, and summary.md
+with the target (exact mode, delta = 1: mean opacity error <= 0.01 for every t) marked PASS/FAIL.
+  --set KEY=VALUE   override a scene key (render.width=128, render.step=1)
+  --quick           a small sweep for tests: delta in {0, 0.5, 1}, t in {0.5, 1}
+  --repeats N       composites timed per combination (default 3)
+  --machine TEXT    where it ran, for the summary (default: "N hardware threads")
+)";
+
+}  // namespace
+
+int ReportCommand(const Args& args) {
+  if (WantsHelp(args, kUsage)) return 0;
+  const CommandLine cl(args, {"--out", "--set", "--repeats", "--machine"}, {"--quick"});
+  if (cl.positionals().size() != 1 || !cl.Value("--out")) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  ReportOptions options;
+  options.quick = cl.Switch("--quick");
+  options.composite_repeats = int(cl.Integer("--repeats", 1, 1000).value_or(3));
+  int last_percent = -1;
+  options.progress = [&](int done, int total) {
+    const int percent = done * 100 / total;
+    if (percent / 10 != last_percent / 10) std::fprintf(stderr, "superz report: %d%%\n", percent);
+    last_percent = percent;
+  };
+  const std::string machine =
+      cl.Value("--machine")
+          .value_or(std::to_string(std::thread::hardware_concurrency()) + " hardware threads");
+  const std::vector<ReportRow> rows = RunReport(scene, options);
+  WriteReport(*cl.Value("--out"), scene, rows, machine);
+
+  std::printf(
+      "superz report: %zu combinations; exact mode at delta = %g (target mean opacity "
+      "error <= %g):\n",
+      rows.size(), ReportDeltas(options).back(), kExactDeltaOneTarget);
+  bool pass = true;
+  for (const ReportRow& r : rows) {
+    if (r.mode != CompositeMode::kExact || r.delta != ReportDeltas(options).back()) continue;
+    const bool ok = r.errors.mean_opacity <= kExactDeltaOneTarget;
+    pass = pass && ok;
+    std::printf("  %-7s t=%-4g mean %.5f max %.4f  %s\n", ToString(r.criterion).c_str(),
+                r.transparency, r.errors.mean_opacity, r.errors.max_opacity, ok ? "PASS" : "FAIL");
+  }
+  std::printf("superz report: target %s; wrote %s\n", pass ? "PASS" : "FAIL",
+              cl.Value("--out")->c_str());
+  return 0;
+}
+
+}  // namespace superz

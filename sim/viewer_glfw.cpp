@@ -1,0 +1,528 @@
+// Implements sim/viewer.h with GLFW. The window's GL goes only through pointers from
+// glfwGetProcAddress (GLFW_INCLUDE_NONE: no gl* declaration is even visible here), because
+// libOSMesa, which the FrameRenderer rasterizes with, exports the gl* symbols itself
+// (DESIGN.md §6). Both contexts live on this thread: the window's is made current again after
+// every RenderFrame, through a release first, since a driver may skip re-binding a context it
+// believes is still current while OSMesa's was bound in between.
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+#include "devices/trajectory_io.h"
+#include "devices/trajectory_player.h"
+#include "devices/virtual_device.h"
+#include "geometry/check.h"
+#include "render/superz_builder.h"
+#include "sim/output_image.h"
+#include "sim/viewer.h"
+
+namespace superz {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The few GL 1.x names the window needs (values from the GL specification).
+using GLenum = unsigned int;
+using GLuint = unsigned int;
+using GLint = int;
+using GLsizei = int;
+using GLbitfield = unsigned int;
+using GLfloat = float;
+constexpr GLenum kGlTexture2D = 0x0DE1;
+constexpr GLenum kGlRgba = 0x1908;
+constexpr GLenum kGlRgba8 = 0x8058;
+constexpr GLenum kGlUnsignedByte = 0x1401;
+constexpr GLbitfield kGlColorBufferBit = 0x4000;
+constexpr GLenum kGlQuads = 0x0007;
+constexpr GLenum kGlTextureMinFilter = 0x2801;
+constexpr GLenum kGlTextureMagFilter = 0x2800;
+constexpr GLenum kGlTextureWrapS = 0x2802;
+constexpr GLenum kGlTextureWrapT = 0x2803;
+constexpr GLenum kGlClampToEdge = 0x812F;
+constexpr GLenum kGlNearest = 0x2600;
+constexpr GLenum kGlUnpackAlignment = 0x0CF5;
+constexpr GLenum kGlPackAlignment = 0x0D05;
+constexpr GLenum kGlBack = 0x0405;
+constexpr GLenum kGlTextureEnv = 0x2300;
+constexpr GLenum kGlTextureEnvMode = 0x2200;
+constexpr GLenum kGlReplace = 0x1E01;
+constexpr GLenum kGlNoError = 0;
+
+// The window context's functions, loaded once it is current.
+struct WindowGl {
+  void (*Viewport)(GLint, GLint, GLsizei, GLsizei) = nullptr;
+  void (*ClearColor)(GLfloat, GLfloat, GLfloat, GLfloat) = nullptr;
+  void (*Clear)(GLbitfield) = nullptr;
+  void (*GenTextures)(GLsizei, GLuint*) = nullptr;
+  void (*DeleteTextures)(GLsizei, const GLuint*) = nullptr;
+  void (*BindTexture)(GLenum, GLuint) = nullptr;
+  void (*TexImage2D)(GLenum, GLint, GLint, GLsizei, GLsizei, GLint, GLenum, GLenum,
+                     const void*) = nullptr;
+  void (*TexSubImage2D)(GLenum, GLint, GLint, GLint, GLsizei, GLsizei, GLenum, GLenum,
+                        const void*) = nullptr;
+  void (*TexParameteri)(GLenum, GLenum, GLint) = nullptr;
+  void (*TexEnvi)(GLenum, GLenum, GLint) = nullptr;
+  void (*Enable)(GLenum) = nullptr;
+  void (*Begin)(GLenum) = nullptr;
+  void (*End)() = nullptr;
+  void (*TexCoord2f)(GLfloat, GLfloat) = nullptr;
+  void (*Vertex2f)(GLfloat, GLfloat) = nullptr;
+  void (*ReadBuffer)(GLenum) = nullptr;
+  void (*ReadPixels)(GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void*) = nullptr;
+  void (*PixelStorei)(GLenum, GLint) = nullptr;
+  void (*Finish)() = nullptr;
+  GLenum (*GetError)() = nullptr;
+
+  template <typename F>
+  static void Load(F* f, const char* name) {
+    *f = reinterpret_cast<F>(glfwGetProcAddress(name));
+    if (!*f) throw std::runtime_error(std::string("viewer: the window's GL has no ") + name);
+  }
+  void LoadAll() {
+    Load(&Viewport, "glViewport");
+    Load(&ClearColor, "glClearColor");
+    Load(&Clear, "glClear");
+    Load(&GenTextures, "glGenTextures");
+    Load(&DeleteTextures, "glDeleteTextures");
+    Load(&BindTexture, "glBindTexture");
+    Load(&TexImage2D, "glTexImage2D");
+    Load(&TexSubImage2D, "glTexSubImage2D");
+    Load(&TexParameteri, "glTexParameteri");
+    Load(&TexEnvi, "glTexEnvi");
+    Load(&Enable, "glEnable");
+    Load(&Begin, "glBegin");
+    Load(&End, "glEnd");
+    Load(&TexCoord2f, "glTexCoord2f");
+    Load(&Vertex2f, "glVertex2f");
+    Load(&ReadBuffer, "glReadBuffer");
+    Load(&ReadPixels, "glReadPixels");
+    Load(&PixelStorei, "glPixelStorei");
+    Load(&Finish, "glFinish");
+    Load(&GetError, "glGetError");
+  }
+};
+
+std::string& LastGlfwError() {
+  static std::string error;
+  return error;
+}
+
+void OnGlfwError(int code, const char* description) {
+  LastGlfwError() = std::to_string(code) + ": " + (description ? description : "");
+}
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+struct Viewer::Impl {
+  Impl(const SceneModel& s, const ViewerOptions& o)
+      : scene(s), options(o), camera(s.description.camera), materials(RenderMaterials(s)) {}
+  // Here rather than in ~Viewer, so that a constructor that throws closes the window too.
+  ~Impl() {
+    frames.reset();  // the OSMesa context goes before the window's
+    if (window) {
+      glfwMakeContextCurrent(window);
+      if (texture) gl.DeleteTextures(1, &texture);
+      glfwMakeContextCurrent(nullptr);
+      glfwDestroyWindow(window);
+    }
+    if (glfw_initialised) glfwTerminate();
+  }
+
+  void OpenWindow();
+  void MakeDevice();
+  void MakeWindowCurrent();
+  void AdvanceClock(double dt);
+  Eigen::Isometry3d ProbePose() const;
+  void Upload(const Image& image);
+  void Draw();
+  void CheckGl(const char* what);
+
+  const SceneModel& scene;
+  ViewerOptions options;
+  Camera camera;
+  std::vector<RenderMaterial> materials;
+  std::vector<MaterialLook> looks;
+  SuperZBuffer buffer;
+  std::unique_ptr<FrameRenderer> frames;
+
+  std::unique_ptr<HapticDevice> device;  // null: the probe stays at its scene pose
+  VirtualDevice* virtual_device = nullptr;
+  Eigen::Vector3d hand_W = Eigen::Vector3d::Zero();  // virtual device's hand target, mm
+  double haptic_period = 1e-3;                       // s
+  long haptic_steps = 0;
+
+  bool glfw_initialised = false;
+  GLFWwindow* window = nullptr;
+  WindowGl gl;
+  GLuint texture = 0;
+  std::vector<std::uint8_t> texels;  // the image as shown: 8-bit sRGB RGBA
+  std::vector<float> shown;          // the linear image those texels came from
+  bool dragging = false;
+  bool quit = false;
+  Clock::time_point last_step;
+  Clock::time_point last_title;
+  ViewerStatus status;
+};
+
+void Viewer::Impl::OpenWindow() {
+  glfwSetErrorCallback(OnGlfwError);
+  if (!glfwInit())
+    throw std::runtime_error("viewer: GLFW could not start (is DISPLAY set? " + LastGlfwError() +
+                             ")");
+  glfw_initialised = true;
+  const int w = camera.width(), h = camera.height();
+  int scale = options.scale;
+  if (scale <= 0) scale = options.frames > 0 ? 1 : std::max(1, 512 / std::max(w, h));
+  glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+  glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_TRUE);
+  // The default (any profile, version 1.0) gets a compatibility context: glBegin/glEnd suffice.
+  window = glfwCreateWindow(w * scale, h * scale, "superz view", nullptr, nullptr);
+  if (!window)
+    throw std::runtime_error("viewer: GLFW could not open a " + std::to_string(w * scale) + "x" +
+                             std::to_string(h * scale) + " window (" + LastGlfwError() + ")");
+  glfwMakeContextCurrent(window);
+  gl.LoadAll();
+  glfwSwapInterval(options.frames > 0 ? 0 : 1);
+
+  gl.GenTextures(1, &texture);
+  gl.BindTexture(kGlTexture2D, texture);
+  gl.TexParameteri(kGlTexture2D, kGlTextureMinFilter, GLint(kGlNearest));
+  gl.TexParameteri(kGlTexture2D, kGlTextureMagFilter, GLint(kGlNearest));
+  gl.TexParameteri(kGlTexture2D, kGlTextureWrapS, GLint(kGlClampToEdge));
+  gl.TexParameteri(kGlTexture2D, kGlTextureWrapT, GLint(kGlClampToEdge));
+  gl.TexEnvi(kGlTextureEnv, kGlTextureEnvMode, GLint(kGlReplace));
+  gl.PixelStorei(kGlUnpackAlignment, 1);
+  gl.PixelStorei(kGlPackAlignment, 1);
+  texels.assign(std::size_t(w) * std::size_t(h) * 4, 0);
+  for (std::size_t i = 3; i < texels.size(); i += 4) texels[i] = 255;
+  gl.TexImage2D(kGlTexture2D, 0, GLint(kGlRgba8), w, h, 0, kGlRgba, kGlUnsignedByte, texels.data());
+  CheckGl("creating the texture");
+}
+
+void Viewer::Impl::MakeDevice() {
+  device.reset();
+  virtual_device = nullptr;
+  haptic_steps = 0;
+  status.time = 0;
+  const auto& d = scene.description.device;
+  if (!d) return;
+  VirtualDeviceOptions options;
+  options.preset = ParseDevicePreset(d->preset);
+  options.workspace_centre_W = scene.bounds.center();
+  switch (d->kind) {
+    case DeviceKind::kTrajectory: {
+      PlayerOptions player;
+      player.mode = d->dynamic_replay ? ReplayMode::kDynamic : ReplayMode::kKinematic;
+      player.device = options;
+      device = std::make_unique<TrajectoryPlayer>(ReadTrajectory(d->trajectory.string()), player);
+      break;
+    }
+    case DeviceKind::kVirtual: {
+      auto v = std::make_unique<VirtualDevice>(options);
+      virtual_device = v.get();
+      device = std::move(v);
+      break;
+    }
+    case DeviceKind::kNull:
+      device = std::make_unique<NullDevice>();
+      break;
+  }
+  device->Open();
+  hand_W = device->position();
+  if (virtual_device) virtual_device->SetHandTarget(hand_W, device->rotation());
+}
+
+void Viewer::Impl::MakeWindowCurrent() {
+  // Release first: OSMesa's context was bound since, behind GLFW's (and GLX's) back.
+  if (!std::getenv("NO_RELEASE")) glfwMakeContextCurrent(nullptr);
+  glfwMakeContextCurrent(window);
+}
+
+void Viewer::Impl::AdvanceClock(double dt) {
+  if (!status.paused) status.time += dt;
+  if (!device) return;
+  // The haptic steps up to the clock, as the run loop does (its frame 0 also takes one step).
+  while (double(haptic_steps) * haptic_period < status.time + 1e-12) {
+    device->CommandForce(Eigen::Vector3d::Zero());
+    device->Step(haptic_period);
+    ++haptic_steps;
+  }
+}
+
+Eigen::Isometry3d Viewer::Impl::ProbePose() const {
+  if (!device)
+    return scene.description.probe ? scene.description.probe->X_WP : Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.linear() = device->rotation().normalized().toRotationMatrix();
+  X_WP.translation() = device->position();
+  return X_WP;
+}
+
+void Viewer::Impl::Upload(const Image& image) {
+  // Only pixels that changed are converted (the frame renderer touches its dirty rectangles).
+  bool changed = shown.size() != image.rgba.size();
+  if (changed) shown.assign(image.rgba.size(), -1.0f);
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    if (std::memcmp(&shown[i], &image.rgba[i], 3 * sizeof(float)) == 0) continue;
+    for (int c = 0; c < 3; ++c) texels[i + c] = LinearToSrgb8(image.rgba[i + c]);
+    std::memcpy(&shown[i], &image.rgba[i], 3 * sizeof(float));
+    changed = true;
+  }
+  if (!changed) return;
+  gl.BindTexture(kGlTexture2D, texture);
+  gl.TexSubImage2D(kGlTexture2D, 0, 0, 0, image.width, image.height, kGlRgba, kGlUnsignedByte,
+                   texels.data());
+}
+
+void Viewer::Impl::Draw() {
+  int fw = 0, fh = 0;
+  glfwGetFramebufferSize(window, &fw, &fh);
+  gl.Viewport(0, 0, fw, fh);
+  gl.ClearColor(0, 0, 0, 1);
+  gl.Clear(kGlColorBufferBit);
+  gl.Enable(kGlTexture2D);
+  gl.BindTexture(kGlTexture2D, texture);
+  // Texel row 0 is the image's top row: it goes to the window's top (NDC y = +1).
+  gl.Begin(kGlQuads);
+  gl.TexCoord2f(0, 1);
+  gl.Vertex2f(-1, -1);
+  gl.TexCoord2f(1, 1);
+  gl.Vertex2f(1, -1);
+  gl.TexCoord2f(1, 0);
+  gl.Vertex2f(1, 1);
+  gl.TexCoord2f(0, 0);
+  gl.Vertex2f(-1, 1);
+  gl.End();
+  CheckGl("drawing the frame");
+}
+
+void Viewer::Impl::CheckGl(const char* what) {
+  const GLenum e = gl.GetError();
+  if (e != kGlNoError)
+    throw std::runtime_error(std::string("viewer: GL error 0x") + [e] {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "%04x", e);
+      return std::string(hex);
+    }() + " while " + what);
+}
+
+void Viewer::RequireCompiled() {}
+
+Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
+    : impl_(std::make_unique<Impl>(scene, options)) {
+  Impl& m = *impl_;
+  m.OpenWindow();  // first: a missing display fails before the (long) cast
+
+  BuildOptions build;
+  build.progress = StderrProgress();
+  SuperZBuilder builder(m.camera, scene.description.render, build);
+  m.buffer = builder.Build(m.materials);
+  m.looks = LooksOf(m.materials);
+  std::vector<GeometryObject> objects;
+  if (const auto& probe = scene.description.probe) {
+    GeometryObject o;
+    o.name = "probe";
+    o.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
+    o.material.color = probe->color;
+    o.material.opacity = probe->opacity;
+    o.moving = true;
+    o.X_WB = probe->X_WP;
+    objects.push_back(std::move(o));
+  }
+  m.frames = std::make_unique<FrameRenderer>(m.camera, scene.description.render, m.buffer, m.looks,
+                                             std::move(objects));
+  m.haptic_period = 1.0 / scene.description.sim.haptic_rate;
+  m.MakeDevice();
+  if (m.virtual_device)
+    m.status.mode = "virtual (drag: move, scroll: depth)";
+  else if (m.device)
+    m.status.mode = scene.description.device->kind == DeviceKind::kTrajectory
+                        ? "trajectory"
+                        : ToString(scene.description.device->kind);
+  else
+    m.status.mode = scene.description.probe ? "fixed probe" : "no probe";
+
+  // Callbacks reach the viewer through the window's user pointer (lambdas here may use Impl).
+  glfwSetWindowUserPointer(m.window, this);
+  glfwSetKeyCallback(m.window, [](GLFWwindow* w, int key, int, int action, int) {
+    if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
+    Viewer* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    const bool press = action == GLFW_PRESS;
+    if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) v->impl_->quit = true;
+    if (key == GLFW_KEY_SPACE && press) v->TogglePause();
+    if (key == GLFW_KEY_R && press) v->Restart();
+    if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) v->ChangeTransparency(0.1);
+    if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) v->ChangeTransparency(-0.1);
+    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 && press) v->SelectMaterial(key - GLFW_KEY_1);
+  });
+  glfwSetMouseButtonCallback(m.window, [](GLFWwindow* w, int button, int action, int) {
+    Viewer* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+    v->impl_->dragging = action == GLFW_PRESS;
+    double x = 0, y = 0;
+    glfwGetCursorPos(w, &x, &y);
+    if (v->impl_->dragging) v->DragHandTo(x, y);
+  });
+  glfwSetCursorPosCallback(m.window, [](GLFWwindow* w, double x, double y) {
+    Viewer* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    if (v->impl_->dragging) v->DragHandTo(x, y);
+  });
+  glfwSetScrollCallback(m.window, [](GLFWwindow* w, double, double dy) {
+    static_cast<Viewer*>(glfwGetWindowUserPointer(w))->MoveHandInDepth(2.0 * dy);  // mm a notch
+  });
+  m.MakeWindowCurrent();
+  m.last_step = m.last_title = Clock::now();
+}
+
+Viewer::~Viewer() = default;
+
+bool Viewer::Step() {
+  Impl& m = *impl_;
+  if (m.quit || glfwWindowShouldClose(m.window)) return false;
+  if (m.options.frames > 0 && m.status.frame >= m.options.frames) return false;
+  const auto start = Clock::now();
+  // Headless: the simulated clock (frame i at i / frame_rate, as `superz run`); else the wall's.
+  double dt = m.options.frames > 0
+                  ? (m.status.frame == 0 ? 0.0 : 1.0 / m.scene.description.sim.frame_rate)
+                  : std::min(0.1, Since(m.last_step));
+  m.last_step = start;
+  m.AdvanceClock(dt);
+
+  const FrameStats& s =
+      m.scene.description.probe ? m.frames->RenderFrame(m.ProbePose()) : m.frames->RenderFrame();
+  m.status.frame_ms = s.total_seconds * 1e3;
+  m.MakeWindowCurrent();
+  m.Upload(m.frames->image());
+  m.Draw();
+  glfwSwapBuffers(m.window);
+  ++m.status.frame;
+  m.status.loop_ms = Since(start) * 1e3;
+  if (Since(m.last_title) > 0.25 || m.status.frame == 1) {
+    glfwSetWindowTitle(m.window, StatusLine().c_str());
+    m.last_title = Clock::now();
+  }
+  glfwPollEvents();
+  return !m.quit && !glfwWindowShouldClose(m.window) &&
+         (m.options.frames <= 0 || m.status.frame < m.options.frames);
+}
+
+int Viewer::Run() {
+  while (Step()) {
+  }
+  if (!impl_->options.screenshot.empty()) WriteScreenshot(impl_->options.screenshot);
+  return 0;
+}
+
+void Viewer::SelectMaterial(int index) {
+  if (index >= 0 && index < int(impl_->looks.size())) impl_->status.material = index;
+}
+
+void Viewer::ChangeTransparency(double delta) {
+  Impl& m = *impl_;
+  if (m.looks.empty()) return;
+  MaterialLook& look = m.looks[std::size_t(m.status.material)];
+  look.transparency = std::clamp(look.transparency + delta, 0.0, 1.0);
+  m.frames->SetLooks(m.looks);  // re-composite only: the lists stay
+}
+
+void Viewer::TogglePause() { impl_->status.paused = !impl_->status.paused; }
+
+void Viewer::Restart() { impl_->MakeDevice(); }
+
+void Viewer::DragHandTo(double x, double y) {
+  Impl& m = *impl_;
+  if (!m.virtual_device) return;
+  int ww = 1, wh = 1;
+  glfwGetWindowSize(m.window, &ww, &wh);
+  m.hand_W = m.camera.Unproject(x * m.camera.width() / std::max(ww, 1),
+                                y * m.camera.height() / std::max(wh, 1), m.camera.Depth(m.hand_W));
+  m.virtual_device->SetHandTarget(m.hand_W, m.device->rotation());
+}
+
+void Viewer::MoveHandInDepth(double depth_mm) {
+  Impl& m = *impl_;
+  if (!m.virtual_device) return;
+  m.hand_W += depth_mm * m.camera.forward();
+  m.virtual_device->SetHandTarget(m.hand_W, m.device->rotation());
+}
+
+std::vector<std::uint8_t> Viewer::ReadFramebuffer(int* width, int* height) {
+  Impl& m = *impl_;
+  m.MakeWindowCurrent();
+  m.Draw();  // the back buffer again, as the last swap showed it
+  m.gl.Finish();
+  int w = 0, h = 0;
+  glfwGetFramebufferSize(m.window, &w, &h);
+  std::vector<std::uint8_t> bottom_up(std::size_t(w) * std::size_t(h) * 4);
+  m.gl.ReadBuffer(kGlBack);
+  m.gl.PixelStorei(kGlPackAlignment, 1);
+  m.gl.ReadPixels(0, 0, w, h, kGlRgba, kGlUnsignedByte, bottom_up.data());
+  m.CheckGl("reading the framebuffer");
+  std::vector<std::uint8_t> rows(bottom_up.size());
+  const std::size_t row = std::size_t(w) * 4;
+  for (int y = 0; y < h; ++y)
+    std::memcpy(&rows[std::size_t(y) * row], &bottom_up[std::size_t(h - 1 - y) * row], row);
+  *width = w;
+  *height = h;
+  return rows;
+}
+
+void Viewer::WriteScreenshot(const std::filesystem::path& path) {
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> rgba = ReadFramebuffer(&w, &h);
+  // Back to linear so that the image writer's sRGB encoding gives these bytes again.
+  float linear[256];
+  for (int i = 0; i < 256; ++i) {
+    const double v = i / 255.0;
+    linear[i] = float(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+  }
+  Image image(w, h);
+  for (std::size_t i = 0; i < rgba.size(); i += 4) {
+    for (int c = 0; c < 3; ++c) image.rgba[i + c] = linear[rgba[i + c]];
+    image.rgba[i + 3] = 1.0f;
+  }
+  WriteOutputImage(path, image);
+}
+
+const FrameRenderer& Viewer::frames() const { return *impl_->frames; }
+const ViewerStatus& Viewer::status() const { return impl_->status; }
+Eigen::Isometry3d Viewer::probe_pose() const { return impl_->ProbePose(); }
+
+double Viewer::transparency(int material) const {
+  return impl_->looks.at(std::size_t(material)).transparency;
+}
+
+std::string Viewer::StatusLine() const {
+  const Impl& m = *impl_;
+  const ViewerStatus& s = m.status;
+  char line[512];
+  std::string material = "none";
+  if (!m.looks.empty()) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%d %s t=%.1f", s.material + 1,
+                  m.materials[std::size_t(s.material)].name.c_str(),
+                  m.looks[std::size_t(s.material)].transparency);
+    material = buf;
+  }
+  std::snprintf(line, sizeof line,
+                "superz view | %s%s | t %.2f s | frame %ld: %.2f ms render, %.2f ms total | "
+                "material %s",
+                s.mode.c_str(), s.paused ? " (paused)" : "", s.time, s.frame, s.frame_ms, s.loop_ms,
+                material.c_str());
+  return line;
+}
+
+}  // namespace superz

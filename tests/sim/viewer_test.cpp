@@ -1,0 +1,305 @@
+#include "sim/viewer.h"
+
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "geometry/check.h"
+#include "render/camera.h"
+#include "render/gl_context.h"
+#include "sim/commands.h"
+#include "sim/scene.h"
+
+extern char** environ;
+
+namespace superz {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+#ifdef SUPERZ_HAS_VIEWER
+
+// A display for the window: $DISPLAY when set, else an Xvfb this process starts (it picks a free
+// display number itself with -displayfd) and stops at the end.
+class XvfbDisplay : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    const char* display = std::getenv("DISPLAY");
+    if (display && *display) return;
+    std::string xvfb;
+    for (const char* dir : {"/usr/bin", "/usr/local/bin", "/bin"})
+      if (access((std::string(dir) + "/Xvfb").c_str(), X_OK) == 0)
+        xvfb = std::string(dir) + "/Xvfb";
+    if (xvfb.empty()) {
+      skip_reason_ = "no DISPLAY and no Xvfb installed (apt-get install xvfb) to open a window on";
+      return;
+    }
+    int fds[2];
+    if (pipe(fds) != 0) {
+      skip_reason_ = "pipe() failed";
+      return;
+    }
+    const std::string fd = std::to_string(fds[1]);
+    const char* argv[] = {xvfb.c_str(), "-displayfd", fd.c_str(), "-screen", "0",
+                          "320x240x24", "-nolisten",  "tcp",      nullptr};
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addclose(&actions, fds[0]);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    const int rc = posix_spawn(&pid_, xvfb.c_str(), &actions, nullptr,
+                               const_cast<char* const*>(argv), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    close(fds[1]);
+    if (rc != 0) {
+      pid_ = 0;
+      close(fds[0]);
+      skip_reason_ = "could not start " + xvfb;
+      return;
+    }
+    // Xvfb writes its display number once it accepts connections.
+    std::string number;
+    pollfd p{fds[0], POLLIN, 0};
+    char c;
+    while (poll(&p, 1, 10000) > 0 && read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+    close(fds[0]);
+    if (number.empty()) {
+      skip_reason_ = "Xvfb did not report a display within 10 s";
+      return;
+    }
+    setenv("DISPLAY", (":" + number).c_str(), 1);
+  }
+  void TearDown() override {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    waitpid(pid_, nullptr, 0);
+    unsetenv("DISPLAY");
+  }
+  static const std::string& skip_reason() { return skip_reason_; }
+
+ private:
+  pid_t pid_ = 0;
+  static inline std::string skip_reason_;
+};
+
+const auto* const kDisplay = ::testing::AddGlobalTestEnvironment(new XvfbDisplay);
+
+// The knee at 48^3 seen from the front at 64 × 64, a blue probe in front of it descending.
+constexpr const char* kScene = R"(
+[volume]
+phantom = "knee"
+size = [48, 48, 48]
+
+[[material]]
+name = "femur"
+label = 1
+color = [0.95, 0.92, 0.84]
+opacity = 0.8
+
+[[material]]
+name = "tibia"
+label = 2
+color = [0.93, 0.90, 0.80]
+opacity = 0.8
+
+[[material]]
+name = "skin"
+label = 6
+color = [0.90, 0.65, 0.55]
+opacity = 0.04
+
+[camera]
+from = [23.5, -100.0, 23.5]
+at = [23.5, 23.5, 23.5]
+view_width = 60.0
+
+[render]
+width = 64
+height = 64
+step = 1.0
+
+[probe]
+mesh = "probe"
+color = [0.1, 0.1, 0.9]
+
+[device]
+kind = "trajectory"
+trajectory = "probe.csv"
+
+[sim]
+haptic_rate = 200
+frame_rate = 20
+)";
+
+constexpr const char* kTrajectory =
+    "t,x,y,z,qw,qx,qy,qz\n"
+    "0,23.5,-5,30,1,0,0,0\n"
+    "0.5,23.5,-5,20,1,0,0,0\n";
+
+class ViewerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!XvfbDisplay::skip_reason().empty()) GTEST_SKIP() << XvfbDisplay::skip_reason();
+    dir_ = fs::temp_directory_path() /
+           ("superz_viewer_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "probe.csv") << kTrajectory;
+    std::ofstream(dir_ / "scene.toml") << kScene;
+    scene_ = std::make_unique<SceneModel>(LoadScene(ParseSceneFile(dir_ / "scene.toml")));
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+
+  // The largest difference, in 8-bit sRGB steps, between the window's pixels and the frame
+  // renderer's image encoded as the PNG writer does.
+  static int MaxDifference(const std::vector<std::uint8_t>& window, const Image& image) {
+    int worst = 0;
+    for (std::size_t i = 0; i < image.rgba.size(); i += 4)
+      for (int c = 0; c < 3; ++c)
+        worst =
+            std::max(worst, std::abs(int(window[i + c]) - int(LinearToSrgb8(image.rgba[i + c]))));
+    return worst;
+  }
+
+  fs::path dir_;
+  std::unique_ptr<SceneModel> scene_;
+};
+
+TEST_F(ViewerTest, ScreenshotIsTheFrameRenderersImageWithTheProbe) {
+  ViewerOptions options;
+  options.frames = 3;
+  options.screenshot = dir_ / "v.png";
+  Viewer viewer(*scene_, options);
+  ASSERT_TRUE(viewer.frames().has_geometry());  // the OSMesa rasterizer lives in this process
+  EXPECT_EQ(viewer.Run(), 0);
+  EXPECT_EQ(viewer.status().frame, 3);
+  EXPECT_NEAR(viewer.status().time, 2.0 / 20.0, 1e-12);  // frame i at i / frame_rate
+
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> window = viewer.ReadFramebuffer(&w, &h);
+  ASSERT_EQ(w, 64);
+  ASSERT_EQ(h, 64);
+  const Image& image = viewer.frames().image();
+  EXPECT_LE(MaxDifference(window, image), 1);
+
+  // The PNG holds the same pixels.
+  ASSERT_TRUE(fs::exists(options.screenshot));
+  const Image png = ReadImage(options.screenshot);
+  ASSERT_EQ(png.width, 64);
+  ASSERT_EQ(png.height, 64);
+  int worst = 0;
+  for (std::size_t i = 0; i < png.rgba.size(); i += 4)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(int(LinearToSrgb8(png.rgba[i + c])) - int(window[i + c])));
+  EXPECT_EQ(worst, 0);
+
+  // 3 mm up the shaft from the tip: a probe pixel, blue as the probe, in front of the knee.
+  const Camera camera(scene_->description.camera);
+  const Eigen::Vector3d p = camera.Project(viewer.probe_pose() * Eigen::Vector3d(0, 0, 3));
+  const int x = int(p.x()), y = int(p.y());
+  ASSERT_TRUE(x >= 0 && x < 64 && y >= 0 && y < 64) << p.transpose();
+  // In linear light (the probe's colour is linear) the blue dominates as in [0.1, 0.1, 0.9],
+  // whatever the shading; highlights add some white.
+  auto linear = [&](int px, int py, int c) {
+    const double v = window[(std::size_t(py) * 64 + px) * 4 + c] / 255.0;
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
+  EXPECT_GT(linear(x, y, 2), 3 * linear(x, y, 0)) << "probe pixel " << x << "," << y;
+  EXPECT_GT(linear(x, y, 2), 3 * linear(x, y, 1)) << "probe pixel " << x << "," << y;
+  // Far from the probe (a corner) it is not.
+  EXPECT_LT(linear(0, 63, 2), 3 * std::max(linear(0, 63, 0), linear(0, 63, 1)) + 1e-3);
+}
+
+TEST_F(ViewerTest, TransparencyReCompositesAndTheWindowFollows) {
+  ViewerOptions options;
+  options.frames = 100;
+  Viewer viewer(*scene_, options);
+  ASSERT_TRUE(viewer.Step());
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> before = viewer.ReadFramebuffer(&w, &h);
+
+  viewer.SelectMaterial(0);  // femur
+  viewer.ChangeTransparency(-2.0);
+  EXPECT_EQ(viewer.transparency(0), 0.0);
+  EXPECT_EQ(viewer.transparency(1), 1.0);
+  viewer.SelectMaterial(7);  // no such material: ignored
+  EXPECT_EQ(viewer.status().material, 0);
+  ASSERT_TRUE(viewer.Step());
+  const std::vector<std::uint8_t> after = viewer.ReadFramebuffer(&w, &h);
+  EXPECT_LE(MaxDifference(after, viewer.frames().image()), 1);
+  EXPECT_NE(before, after);  // the femur is gone
+  EXPECT_THAT(viewer.StatusLine(), HasSubstr("femur t=0.0"));
+  EXPECT_THAT(viewer.StatusLine(), HasSubstr("trajectory"));
+}
+
+TEST_F(ViewerTest, PauseHoldsTheClockAndRestartRewinds) {
+  ViewerOptions options;
+  options.frames = 100;
+  Viewer viewer(*scene_, options);
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(viewer.Step());
+  EXPECT_NEAR(viewer.status().time, 3.0 / 20.0, 1e-12);
+  const Eigen::Vector3d moving = viewer.probe_pose().translation();
+  viewer.TogglePause();
+  ASSERT_TRUE(viewer.Step());
+  EXPECT_NEAR(viewer.status().time, 3.0 / 20.0, 1e-12);
+  EXPECT_TRUE(viewer.probe_pose().translation().isApprox(moving));
+  EXPECT_THAT(viewer.StatusLine(), HasSubstr("paused"));
+  viewer.TogglePause();
+  viewer.Restart();
+  EXPECT_EQ(viewer.status().time, 0.0);
+  ASSERT_TRUE(viewer.Step());
+  // Back near the trajectory's start: z = 30 at t = 0, descending 20 mm/s (within a haptic step).
+  EXPECT_NEAR(viewer.probe_pose().translation().z(), 30.0 - 20.0 * viewer.status().time, 0.15);
+  EXPECT_GT(viewer.probe_pose().translation().z(), moving.z() + 1.5);
+}
+
+TEST_F(ViewerTest, ViewCommandWritesTheScreenshot) {
+  const fs::path png = dir_ / "cmd.png";
+  EXPECT_EQ(
+      ViewCommand({(dir_ / "scene.toml").string(), "--frames", "2", "--screenshot", png.string()}),
+      0);
+  ASSERT_TRUE(fs::exists(png));
+  const Image image = ReadImage(png);
+  EXPECT_EQ(image.width, 64);
+  EXPECT_EQ(image.height, 64);
+  EXPECT_EQ(GlContext::contexts_alive(), 0);  // the rasterizer's context went with the viewer
+
+  try {
+    ViewCommand({(dir_ / "scene.toml").string(), "--screenshot", png.string()});
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--screenshot"));
+    EXPECT_THAT(e.what(), HasSubstr("--frames"));
+  }
+}
+
+#else  // SUPERZ_HAS_VIEWER
+
+TEST(ViewerTest, ViewCommandSaysNotCompiled) {
+  try {
+    ViewCommand({"any.toml"});
+    ADD_FAILURE() << "no NotCompiledError";
+  } catch (const NotCompiledError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("SUPERZ_WITH_VIEWER=OFF"));
+  }
+}
+
+#endif  // SUPERZ_HAS_VIEWER
+
+}  // namespace
+}  // namespace superz
