@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <nifti2_io.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -40,30 +41,43 @@ void ExpectSameGeometry(const GridGeometry& a, const GridGeometry& b) {
  * a single-file NIfTI-2 itself, so the header it converts is written here. */
 void WriteWithNiftilib(const std::filesystem::path& path, int version, int datatype,
                        const std::int64_t dims[3], const void* data, std::size_t bytes,
-                       double slope = 0.0, double inter = 0.0) {
+                       double slope = 0.0, double inter = 0.0, bool swap = false,
+                       const double* pixdim = nullptr) {
   const std::int64_t all[8] = {3, dims[0], dims[1], dims[2], 1, 1, 1, 1};
   nifti_image* image = nifti_make_new_nim(all, datatype, 0);
   ASSERT_NE(image, nullptr);
   ASSERT_EQ(std::size_t(image->nvox) * std::size_t(image->nbyper), bytes);
+  const int image_bytes = image->nbyper;
   image->scl_slope = slope;
   image->scl_inter = inter;
+  if (pixdim) {  // niftilib writes dx, dy, dz into pixdim[1..3]
+    image->dx = image->pixdim[1] = pixdim[0];
+    image->dy = image->pixdim[2] = pixdim[1];
+    image->dz = image->pixdim[3] = pixdim[2];
+  }
   std::string file;
   if (version == 2) {
     nifti_2_header header;
     image->nifti_type = NIFTI_FTYPE_NIFTI2_1;
     ASSERT_EQ(nifti_convert_nim2n2hdr(image, &header), 0);
     header.vox_offset = 544;
+    if (swap) swap_nifti_header(&header, 2);
     file.assign(reinterpret_cast<const char*>(&header), sizeof(header));
   } else {
     nifti_1_header header;
     image->nifti_type = NIFTI_FTYPE_NIFTI1_1;
     ASSERT_EQ(nifti_convert_nim2n1hdr(image, &header), 0);
     header.vox_offset = 352;
+    if (swap) swap_nifti_header(&header, 1);
     file.assign(reinterpret_cast<const char*>(&header), sizeof(header));
   }
   nifti_image_free(image);
   file.append(4, '\0');  // no extensions
-  file.append(static_cast<const char*>(data), bytes);
+  std::string voxels(static_cast<const char*>(data), bytes);
+  if (swap)
+    for (std::size_t i = 0; i + std::size_t(image_bytes) <= voxels.size(); i += image_bytes)
+      std::reverse(voxels.begin() + i, voxels.begin() + i + image_bytes);
+  file += voxels;
   superz::testing::WriteBytes(path, file);
 }
 
@@ -133,6 +147,22 @@ TEST(NiftiIo, ReadsNifti2AndAppliesScaling) {
   for (std::size_t n = 0; n < stored.size(); ++n)
     EXPECT_FLOAT_EQ(scalars.values()[n], 2.0f * stored[n] - 5.0f);
   EXPECT_FLOAT_EQ(scalars.at(1, 0, 0), -3.0f);
+}
+
+TEST(NiftiIo, ReadsByteSwappedFiles) {
+  TempDir dir;
+  const std::int64_t dims[3] = {2, 2, 1};
+  std::vector<std::int16_t> stored = {1, -2, 300, 4000};
+  const double pixdim[3] = {0.5, 1.5, 2.0};
+  for (int version : {1, 2}) {
+    const auto path = dir / ("swapped" + std::to_string(version) + ".nii");
+    WriteWithNiftilib(path, version, DT_INT16, dims, stored.data(), stored.size() * 2, 0.0, 0.0,
+                      /*swap=*/true, pixdim);
+    const ScalarVolume v = LoadScalarVolume(path);
+    EXPECT_EQ(v.values(), (std::vector<float>{1, -2, 300, 4000})) << version;
+    EXPECT_TRUE(v.geometry().spacing.isApprox(Eigen::Vector3d(0.5, 1.5, 2.0)))
+        << v.geometry().spacing.transpose();
+  }
 }
 
 TEST(NiftiIo, WarnsAboutAndIgnoresRotation) {
