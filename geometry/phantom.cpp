@@ -28,10 +28,10 @@
 //            skin              closed cylindrical shell around all: outer r 44, z -58..+58,
 //                              inner r 40, z -54..+54 (4 k thick).
 //            Labels: femur 1, tibia 2, femoral_cartilage 3, tibial_cartilage 4, patella 5, skin 6.
-//            World coordinates at the default 128^3, 1 mm (add 63.5 to the offsets above): bone axes
-//            at x = y = 63.5; femur z 69.5 (lowest) .. 113.5, tibia z 13.5 .. 59.5 (front surface
-//            y = 47.5), tibial cartilage top z 62.5, femoral cartilage lowest z 66.5, patella
-//            centre (63.5, 36.5, 81.5), skin outer surface y = 19.5 in front (inner 23.5).
+//            World coordinates at the default 128^3, 1 mm (add 63.5 to the offsets above): bone
+//            axes at x = y = 63.5; femur z 69.5 (lowest) .. 113.5, tibia z 13.5 .. 59.5 (front
+//            surface y = 47.5), tibial cartilage top z 62.5, femoral cartilage lowest z 66.5,
+//            patella centre (63.5, 36.5, 81.5), skin outer surface y = 19.5 in front (inner 23.5).
 
 #include "geometry/phantom.h"
 
