@@ -1,0 +1,117 @@
+#include "sim/cli.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "geometry/volume_io.h"
+
+namespace superz {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const fs::path kSource = SUPERZ_SOURCE_DIR;
+
+int Superz(std::vector<std::string> args) {
+  args.insert(args.begin(), "superz");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  return RunCli(int(argv.size()), argv.data());
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("superz_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Cli, UnknownCommandAndOptionFail) {
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Superz({"frobnicate"}), 2);
+  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("unknown command 'frobnicate'"));
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Superz({"render", "x.toml", "--out", "x.png", "--colour", "red"}), 1);
+  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("unknown option '--colour'"));
+}
+
+TEST(Cli, EveryCommandHasHelp) {
+  for (const char* command : {"info", "render", "run", "record", "report", "bench", "view"}) {
+    testing::internal::CaptureStdout();
+    EXPECT_EQ(Superz({command, "--help"}), 0) << command;
+    EXPECT_THAT(testing::internal::GetCapturedStdout(), HasSubstr("usage: superz")) << command;
+  }
+}
+
+TEST(Cli, InfoListsLabelsOfAVolume) {
+  const fs::path dir = TempDir("info");
+  GridGeometry g;
+  g.dims = {4, 3, 2};
+  g.spacing = {0.5, 0.5, 2.0};
+  std::vector<std::uint16_t> labels(24, 0);
+  for (int i = 0; i < 5; ++i) labels[i] = 7;
+  SaveNifti(dir / "labels.nii.gz", LabelVolume(g, labels, 8));
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"info", (dir / "labels.nii.gz").string()}), 0);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_THAT(out, HasSubstr("dimensions: 4 x 3 x 2"));
+  EXPECT_THAT(out, HasSubstr("spacing: 0.5 0.5 2 mm"));
+  EXPECT_THAT(out, HasSubstr("7: 5 voxels"));
+  EXPECT_THAT(out, HasSubstr("0: 19 voxels"));
+}
+
+TEST(Cli, InfoOfAMissingFileFailsWithItsName) {
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Superz({"info", "/no/such/file.nii"}), 1);
+  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("/no/such/file.nii"));
+}
+
+TEST(Cli, RenderWritesTheImageAndStats) {
+  const fs::path dir = TempDir("render");
+  std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
+                                   "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n";
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"render", (dir / "s.toml").string(), "--out", (dir / "a.png").string(),
+                    "--stats", (dir / "a.json").string(), "--set", "render.delta=0.5"}),
+            0);
+  testing::internal::GetCapturedStdout();
+  EXPECT_GT(fs::file_size(dir / "a.png"), 100u);
+  EXPECT_THAT(Read(dir / "a.json"), HasSubstr("\"delta\": 0.5"));
+}
+
+TEST(Cli, RecordRegeneratesACommittedTrajectoryBitForBit) {
+  const fs::path dir = TempDir("record");
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"record", (kSource / "scenes/default.toml").string(), "--script",
+                    (kSource / "scenes/trajectories/approach.waypoints").string(), "--out",
+                    (dir / "approach.csv").string()}),
+            0);
+  testing::internal::GetCapturedStdout();
+  const std::string committed = Read(kSource / "scenes/trajectories/approach.csv");
+  ASSERT_FALSE(committed.empty());
+  EXPECT_EQ(Read(dir / "approach.csv"), committed);
+}
+
+TEST(Cli, RecordNeedsAScript) {
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Superz({"record", (kSource / "scenes/default.toml").string(), "--out", "/tmp/x.csv"}),
+            1);
+  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("no waypoint script"));
+}
+
+}  // namespace
+}  // namespace superz
