@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -247,7 +246,7 @@ void Viewer::Impl::MakeDevice() {
 
 void Viewer::Impl::MakeWindowCurrent() {
   // Release first: OSMesa's context was bound since, behind GLFW's (and GLX's) back.
-  if (!std::getenv("NO_RELEASE")) glfwMakeContextCurrent(nullptr);
+  glfwMakeContextCurrent(nullptr);
   glfwMakeContextCurrent(window);
 }
 
