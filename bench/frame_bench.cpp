@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "geometry/mesh.h"
+#include "geometry/phantom.h"
 #include "render/compositor.h"
 #include "render/frame_renderer.h"
 #include "render/mesh_reference.h"
 #include "render/superz_builder.h"
-#include "tests/render/test_volumes.h"
 
 namespace superz {
 namespace {
@@ -31,42 +31,63 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The default scene (scenes/default.toml): the knee phantom, 1 mm voxels over 128 mm (or 2 mm
+// for the error sweep), its six materials, the front orthographic camera and the built-in probe.
 struct BenchScene {
   Camera camera;
   RenderSettings settings;
+  Phantom phantom;
   std::vector<RenderMaterial> materials;
   std::vector<GeometryObject> objects;
 
-  explicit BenchScene(int size, int voxels = 96)
+  explicit BenchScene(int size, int voxels = 128)
       : camera([&] {
           CameraSpec s;
-          s.from = {0, -200, 0};
-          s.at = {0, 0, 0};
+          s.from = {63.5, -200, 63.5};
+          s.at = {63.5, 63.5, 63.5};
           s.up = {0, 0, 1};
-          s.view_width = 100;
+          s.view_width = 140;
           s.width = size;
           s.height = size;
           return s;
-        }()) {
-    const Eigen::Vector3d origin = Eigen::Vector3d::Constant(-voxels / 2.0);
-    RenderMaterial bone =
-        testing::BoneMaterial(testing::BoneField({0, 0, -10}, 12, 30, voxels, origin), 0.8);
-    RenderMaterial soft =
-        testing::BoneMaterial(testing::BoneField({0, 0, 8}, 20, 0, voxels, origin), 0.15);
-    soft.name = "soft";
-    soft.color = {0.9f, 0.6f, 0.5f};
-    materials = {bone, soft};
+        }()),
+        phantom(MakePhantom({PhantomKind::kKnee, Eigen::Vector3i::Constant(voxels),
+                             Eigen::Vector3d::Constant(128.0 / voxels)})) {
+    struct Look {
+      const char* name;
+      Eigen::Vector3f color;
+      double opacity;
+    };
+    const Look looks[] = {{"femur", {0.95f, 0.92f, 0.84f}, 0.8},
+                          {"tibia", {0.93f, 0.90f, 0.80f}, 0.8},
+                          {"femoral_cartilage", {0.55f, 0.75f, 0.95f}, 0.3},
+                          {"tibial_cartilage", {0.55f, 0.85f, 0.80f}, 0.3},
+                          {"patella", {0.90f, 0.85f, 0.70f}, 0.8},
+                          {"skin", {0.90f, 0.65f, 0.55f}, 0.04}};
+    for (const PhantomMaterial& pm : phantom.materials) {
+      RenderMaterial m;
+      m.name = pm.name;
+      m.field = std::make_shared<ScalarVolume>(pm.occupancy);
+      for (const Look& l : looks)
+        if (pm.name == l.name) {
+          m.color = l.color;
+          m.opacity = l.opacity;
+        }
+      materials.push_back(m);
+    }
     GeometryObject probe;
     probe.name = "probe";
     probe.mesh = std::make_shared<Mesh>(MakeProbeMesh());
+    probe.material.color = {0.2f, 0.4f, 0.9f};
     objects = {probe};
   }
 };
 
-// The probe circles through the volume, tip inside the soft tissue.
+// The probe circles in front of the bones, inside the skin, its shaft out towards the viewer.
 Eigen::Isometry3d ProbePose(int frame) {
   const double a = 0.05 * frame;
-  return Eigen::Translation3d(18 * std::cos(a), -10 + 5 * std::sin(2 * a), 8 + 12 * std::sin(a)) *
+  return Eigen::Translation3d(63.5 + 18 * std::cos(a), 33.5 + 5 * std::sin(2 * a),
+                              63.5 + 20 * std::sin(a)) *
          Eigen::AngleAxisd(-2.2 + 0.2 * std::sin(a), Eigen::Vector3d(1, 0.2, 0).normalized());
 }
 
@@ -79,6 +100,8 @@ Percentiles Of(std::vector<double> v) {
   return {v[v.size() / 2], v[std::min(v.size() - 1, std::size_t(0.99 * double(v.size())))]};
 }
 
+// Both merges and the full re-composite are measured interleaved, frame by frame, so that load
+// from other processes falls on all of them alike and the ratios hold.
 void FrameReport(int size) {
   BenchScene scene(size);
   SuperZBuilder builder(scene.camera, scene.settings, {.threads = 2});
@@ -89,41 +112,53 @@ void FrameReport(int size) {
   Compositor compositor;
   Image full;
   compositor.Composite(buffer, looks, scene.settings, full);
-  std::vector<double> recomposite;
-  for (int i = 0; i < (g_smoke ? 2 : 20); ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    compositor.Composite(buffer, looks, scene.settings, full);
-    recomposite.push_back(Seconds(t0));
-  }
-  for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
+  const CompositeMode merges[2] = {CompositeMode::kExact, CompositeMode::kPaper};
+  std::unique_ptr<FrameRenderer> frames[2];
+  FrameStats first[2];
+  for (int m = 0; m < 2; ++m) {
     RenderSettings settings = scene.settings;
-    settings.merge = merge;
-    FrameRenderer frames(scene.camera, settings, buffer, looks, scene.objects);
-    const FrameStats first = frames.RenderFrame(ProbePose(0));
-    for (int f = 1; f <= 10; ++f) frames.RenderFrame(ProbePose(-f));  // warm up (JIT, caches)
-    std::vector<double> raster, merged, total, pixels, fragments;
-    const int n = g_smoke ? 5 : 400;
-    for (int f = 1; f <= n; ++f) {
-      const FrameStats& s = frames.RenderFrame(ProbePose(f));
-      raster.push_back(s.rasterize_seconds);
-      merged.push_back(s.merge_seconds);
-      total.push_back(s.total_seconds);
-      pixels.push_back(double(s.pixels));
-      fragments.push_back(double(s.fragments));
+    settings.merge = merges[m];
+    frames[m] =
+        std::make_unique<FrameRenderer>(scene.camera, settings, buffer, looks, scene.objects);
+    first[m] = frames[m]->RenderFrame(ProbePose(0));
+    for (int f = 1; f <= 10; ++f) frames[m]->RenderFrame(ProbePose(-f));  // warm up (JIT, caches)
+  }
+  std::vector<double> raster[2], merged[2], total[2], pixels, fragments, recomposite;
+  const int n = g_smoke ? 5 : 400;
+  for (int f = 1; f <= n; ++f) {
+    for (int m = 0; m < 2; ++m) {
+      const FrameStats& s = frames[m]->RenderFrame(ProbePose(f));
+      raster[m].push_back(s.rasterize_seconds);
+      merged[m].push_back(s.merge_seconds);
+      total[m].push_back(s.total_seconds);
+      if (m == 0) {
+        pixels.push_back(double(s.pixels));
+        fragments.push_back(double(s.fragments));
+      }
     }
-    const Percentiles r = Of(raster), m = Of(merged), t = Of(total), px = Of(pixels),
-                      fr = Of(fragments);
-    const double recomp = Of(recomposite).median;
+    if (f % 10 == 0) {
+      const auto t0 = std::chrono::steady_clock::now();
+      compositor.Composite(buffer, looks, scene.settings, full);
+      recomposite.push_back(Seconds(t0));
+    }
+  }
+  if (recomposite.empty()) recomposite.push_back(0);
+  const double recomp = Of(recomposite).median;
+  std::printf(
+      "%dx%d: %zu segments (%.2f/pixel); median %.0f pixels and %.0f fragments a frame; "
+      "full re-composite %.2f ms, full re-cast %.1f ms\n",
+      size, size, buffer.num_segments(),
+      double(buffer.num_segments()) / double(buffer.num_pixels()), Of(pixels).median,
+      Of(fragments).median, recomp * 1e3, cast * 1e3);
+  for (int m = 0; m < 2; ++m) {
+    const Percentiles r = Of(raster[m]), g = Of(merged[m]), t = Of(total[m]);
     std::printf(
-        "%dx%d %s merge: %zu segments (%.2f/pixel); rect frame rasterize %.3f/%.3f ms, merge "
-        "%.3f/%.3f ms, total %.3f/%.3f ms (median/p99) = %.0f frames/s; median %.0f pixels, %.0f "
-        "fragments; first full frame %.2f ms; full re-composite %.2f ms (%.1fx the rect frame); "
-        "full re-cast %.1f ms (%.0fx)\n",
-        size, size, ToString(merge).c_str(), buffer.num_segments(),
-        double(buffer.num_segments()) / double(buffer.num_pixels()), r.median * 1e3, r.p99 * 1e3,
-        m.median * 1e3, m.p99 * 1e3, t.median * 1e3, t.p99 * 1e3, 1.0 / t.median, px.median,
-        fr.median, first.total_seconds * 1e3, recomp * 1e3, recomp / t.median, cast * 1e3,
-        cast / t.median);
+        "  %s merge: rect frame rasterize %.3f/%.3f ms, merge %.3f/%.3f ms, total %.3f/%.3f ms "
+        "(median/p99) = %.0f frames/s; first full frame %.2f ms; full re-composite / rect frame "
+        "%.1f, full re-cast / rect frame %.0f\n",
+        ToString(merges[m]).c_str(), r.median * 1e3, r.p99 * 1e3, g.median * 1e3, g.p99 * 1e3,
+        t.median * 1e3, t.p99 * 1e3, 1.0 / t.median, first[m].total_seconds * 1e3,
+        recomp / t.median, cast / t.median);
   }
 }
 
@@ -133,7 +168,7 @@ void FrameReport(int size) {
 // the volume alone there (no probe in either) to separate the super-z error from the merge's.
 void ErrorReport() {
   const int size = g_smoke ? 24 : 128;
-  BenchScene scene(size, g_smoke ? 48 : 96);
+  BenchScene scene(size, g_smoke ? 32 : 64);
   scene.settings.delta = 1.0;
   const SuperZBuffer buffer =
       SuperZBuilder(scene.camera, scene.settings, {.threads = 2}).Build(scene.materials);
@@ -142,6 +177,8 @@ void ErrorReport() {
       g_smoke ? std::vector<double>{0.3, 1.0} : std::vector<double>{0.1, 0.3, 0.5, 0.7, 1.0};
   const ReferenceOptions ref_options{.apply_alpha_min = true, .threads = 2};
   const PixelRect all = PixelRect::Full(size, size);
+  // The reference is cast only where the probe can be: errors are taken there.
+  const PixelRect probe_rect = ScreenRect(scene.camera, *scene.objects[0].mesh, pose);
   // Which pixels the probe covers.
   FragmentLayers cover;
   Rasterizer(scene.camera, scene.settings.light_direction, scene.objects)
@@ -172,7 +209,7 @@ void ErrorReport() {
     Compositor().Composite(buffer, looks, scene.settings, volume);
     const Image volume_ref =
         RenderReferenceWithGeometry(scene.camera, scene.settings, scene.materials, looks,
-                                    scene.settings.mode, no_meshes, {}, ref_options, all);
+                                    scene.settings.mode, no_meshes, {}, ref_options, probe_rect);
     std::printf("  t %.1f volume alone %.4f |", values[ti], probe_error(volume, volume_ref));
     for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
       std::printf(" %s:", ToString(merge).c_str());
@@ -190,7 +227,7 @@ void ErrorReport() {
         const MeshReference meshes(scene.camera, settings.light_direction, objects);
         const Image ref = RenderReferenceWithGeometry(scene.camera, settings, scene.materials,
                                                       looks, settings.mode, meshes,
-                                                      std::span(&pose, 1), ref_options, all);
+                                                      std::span(&pose, 1), ref_options, probe_rect);
         std::printf(" %.4f", probe_error(image, ref));
       }
       std::printf(" |");
