@@ -268,6 +268,48 @@ TEST_F(ViewerTest, PauseHoldsTheClockAndRestartRewinds) {
   EXPECT_GT(viewer.probe_pose().translation().z(), moving.z() + 1.5);
 }
 
+TEST_F(ViewerTest, VirtualDeviceFollowsTheDragAndTheScroll) {
+  std::string text = kScene;
+  const std::string device = "kind = \"trajectory\"\ntrajectory = \"probe.csv\"";
+  text.replace(text.find(device), device.size(), "kind = \"virtual\"");
+  std::ofstream(dir_ / "virtual.toml") << text;
+  const SceneModel scene = LoadScene(ParseSceneFile(dir_ / "virtual.toml"));
+  ViewerOptions options;
+  options.frames = 1000;
+  options.scale = 2;  // window pixels are half image pixels
+  Viewer viewer(scene, options);
+  EXPECT_THAT(viewer.status().mode, HasSubstr("virtual"));
+  const Camera camera(scene.description.camera);
+  ASSERT_TRUE(viewer.Step());
+  const Eigen::Vector3d start = camera.Project(viewer.probe_pose().translation());
+
+  // Drag to window point (40, 80) = image point (20, 40), at the probe's depth.
+  viewer.DragHandTo(40, 80);
+  for (int i = 0; i < 40; ++i) ASSERT_TRUE(viewer.Step());  // 2 s on the simulated clock
+  const Eigen::Vector3d dragged = camera.Project(viewer.probe_pose().translation());
+  EXPECT_NEAR(dragged.x(), 20.0, 1.0) << "from " << start.transpose();
+  EXPECT_NEAR(dragged.y(), 40.0, 1.0) << "from " << start.transpose();
+  EXPECT_NEAR(dragged.z(), start.z(), 0.5);
+
+  viewer.MoveHandInDepth(-10.0);  // towards the eye
+  for (int i = 0; i < 40; ++i) ASSERT_TRUE(viewer.Step());
+  const Eigen::Vector3d nearer = camera.Project(viewer.probe_pose().translation());
+  EXPECT_NEAR(nearer.z(), start.z() - 10.0, 0.5);
+  EXPECT_NEAR(nearer.x(), 20.0, 1.0);
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> window = viewer.ReadFramebuffer(&w, &h);
+  ASSERT_EQ(w, 128);
+  // Each image pixel is 2 × 2 window pixels.
+  const Image& image = viewer.frames().image();
+  int worst = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(int(window[(std::size_t(y) * w + x) * 4 + c]) -
+                                         int(LinearToSrgb8(image.pixel(x / 2, y / 2)[c]))));
+  EXPECT_LE(worst, 1);
+}
+
 TEST_F(ViewerTest, ViewCommandWritesTheScreenshot) {
   const fs::path png = dir_ / "cmd.png";
   EXPECT_EQ(
