@@ -163,9 +163,10 @@ std::vector<double> NiceTicks(double lo, double hi, int count) {
       break;
     }
   const double first = std::floor(lo / step + 1e-9) * step;
-  for (double v = first; v <= hi + step * 0.5 + 1e-12; v += step) {
+  for (int i = 0; i < 1000; ++i) {  // until a tick reaches hi
+    const double v = first + step * i;
     ticks.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
-    if (ticks.back() >= hi - step * 1e-9) break;
+    if (v >= hi - step * 1e-9) break;
   }
   return ticks;
 }

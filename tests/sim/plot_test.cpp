@@ -1,0 +1,135 @@
+#include "sim/plot.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "geometry/check.h"
+
+namespace superz {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Pixels whose RGB is within tolerance of the sRGB colour as RenderPlot stores it (linear).
+int CountColor(const Image& image, const Eigen::Vector3f& srgb, int x0 = 0, int y0 = 0, int x1 = -1,
+               int y1 = -1) {
+  if (x1 < 0) x1 = image.width;
+  if (y1 < 0) y1 = image.height;
+  auto lin = [](float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+  };
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const float* p = image.pixel(x, y);
+      n += std::abs(p[0] - lin(srgb.x())) < 1e-4f && std::abs(p[1] - lin(srgb.y())) < 1e-4f &&
+           std::abs(p[2] - lin(srgb.z())) < 1e-4f;
+    }
+  return n;
+}
+
+TEST(NiceTicks, RoundStepsCoverTheRange) {
+  const std::vector<double> t = NiceTicks(0.0, 1.0, 5);
+  ASSERT_EQ(t.size(), 6u);
+  for (std::size_t i = 0; i < t.size(); ++i) EXPECT_NEAR(t[i], 0.2 * double(i), 1e-12);
+  const std::vector<double> u = NiceTicks(0.013, 0.087, 6);
+  EXPECT_LE(u.front(), 0.013);
+  EXPECT_GE(u.back(), 0.087 - 1e-12);
+  EXPECT_NEAR(u[1] - u[0], 0.02, 1e-12);  // 0.074 / 6 rounded up to 2 x 10^k
+}
+
+TEST(TickLabel, DecimalsFollowTheStep) {
+  EXPECT_EQ(TickLabel(0.25, 0.05), "0.25");
+  EXPECT_EQ(TickLabel(120, 20), "120");
+  EXPECT_EQ(TickLabel(0, 0.1), "0");
+  EXPECT_EQ(TickLabel(2e-5, 1e-5), "2e-05");
+}
+
+TEST(DrawText, GlyphsDifferAndLowerCaseMatchesUpper) {
+  Image a(40, 10), b(40, 10), c(40, 10);
+  const Eigen::Vector3f white(1, 1, 1);
+  EXPECT_EQ(DrawText(a, 0, 0, "10", white), TextWidth("10"));
+  DrawText(b, 0, 0, "01", white);
+  DrawText(c, 0, 0, "ab", white);
+  EXPECT_NE(a.rgba, b.rgba);
+  Image d(40, 10);
+  DrawText(d, 0, 0, "AB", white);
+  EXPECT_EQ(c.rgba, d.rgba);
+  EXPECT_GT(CountColor(a, white), 10);
+  EXPECT_EQ(TextWidth("10"), 11);
+  EXPECT_EQ(TextWidth("10", 2), 22);
+}
+
+TEST(DrawText, ClipsAtTheImageEdge) {
+  Image a(8, 8);
+  DrawText(a, 6, 6, "8888", Eigen::Vector3f(1, 1, 1));  // runs far outside
+  EXPECT_GT(CountColor(a, Eigen::Vector3f(1, 1, 1)), 0);
+}
+
+TEST(RenderPlot, SeriesAppearWhereTheirValuesAre) {
+  PlotSpec spec;
+  spec.title = "test";
+  // A low flat red series and a high flat blue one: red pixels must lie below blue ones.
+  const Eigen::Vector3f red(0.9f, 0.1f, 0.1f), blue(0.1f, 0.1f, 0.9f);
+  spec.series.push_back({"low", {0, 1, 2}, {0, 0, 0}, red});
+  spec.series.push_back({"high", {0, 1, 2}, {10, 10, 10}, blue});
+  const Image image = RenderPlot(spec);
+  ASSERT_EQ(image.width, 640);
+  ASSERT_EQ(image.height, 440);
+  int red_row = -1, blue_row = -1;
+  for (int y = 0; y < image.height; ++y) {
+    if (red_row < 0 && CountColor(image, red, 0, y, 500, y + 1) > 100) red_row = y;
+    if (blue_row < 0 && CountColor(image, blue, 0, y, 500, y + 1) > 100) blue_row = y;
+  }
+  ASSERT_GE(red_row, 0) << "the red series' line is drawn";
+  ASSERT_GE(blue_row, 0) << "the blue series' line is drawn";
+  EXPECT_GT(red_row, blue_row + 200) << "higher values are drawn higher up";
+  // Legends: a colour swatch of each series right of the plot area.
+  EXPECT_GT(CountColor(image, red, 540, 0, 640, 100), 10);
+  EXPECT_GT(CountColor(image, blue, 540, 0, 640, 100), 10);
+  EXPECT_EQ(image.pixel(0, image.height - 1)[3], 1.0f) << "opaque background";
+}
+
+TEST(RenderPlot, SkipsNonFinitePointsAndEmptySeries) {
+  PlotSpec spec;
+  spec.series.push_back({"nan", {0, 1, 2}, {1, NAN, INFINITY}, {1, 0, 0}});
+  spec.series.push_back({"empty", {}, {}, {0, 1, 0}});
+  const Image image = RenderPlot(spec);
+  EXPECT_EQ(image.width, 640);
+}
+
+TEST(RenderPlot, RejectsMismatchedSeriesAndTinySizes) {
+  PlotSpec spec;
+  spec.title = "t";
+  spec.series.push_back({"bad", {0, 1}, {0}, {1, 0, 0}});
+  EXPECT_THAT([&] { RenderPlot(spec); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("series 'bad' has 2 x values and 1")));
+  PlotSpec tiny;
+  tiny.width = 50;
+  EXPECT_THAT([&] { RenderPlot(tiny); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("size 50x440")));
+}
+
+TEST(WritePlot, WritesAReadablePng) {
+  const auto file = std::filesystem::temp_directory_path() / "superz_plot_test.png";
+  PlotSpec spec;
+  spec.width = 300;
+  spec.height = 200;
+  spec.series.push_back({"s", {0, 1}, {0, 1}, PlotColor(0)});
+  WritePlot(file, spec);
+  const Image back = ReadImage(file);
+  EXPECT_EQ(back.width, 300);
+  EXPECT_EQ(back.height, 200);
+  std::filesystem::remove(file);
+}
+
+TEST(PlotColor, NeighboursDiffer) {
+  for (int i = 0; i < 11; ++i) EXPECT_NE(PlotColor(i), PlotColor(i + 1));
+  EXPECT_EQ(PlotColor(0), PlotColor(12));
+}
+
+}  // namespace
+}  // namespace superz
