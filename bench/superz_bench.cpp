@@ -169,6 +169,14 @@ std::vector<double> Range(double lo, double hi, double step) {
   return v;
 }
 
+// 0 to 1 by 0.1, plus 0.01, 0.02 and 0.05: on phantoms of homogeneous solids the partial-volume
+// ramps are the only opacity changes, so list length changes mostly below 0.1.
+std::vector<double> ListDeltas() {
+  std::vector<double> d = Range(0.0, 1.0, 0.1);
+  d.insert(d.begin() + 1, {0.01, 0.02, 0.05});
+  return d;
+}
+
 void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   std::printf("\n== %s: lists against delta (step 0.5 mm, alpha_min 0.005) ==\n",
               scene.name.c_str());
@@ -177,7 +185,7 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
               "GB/s", "GB/s_p", "GB/s_2", "ratio");
   const std::vector<double> deltas =
       g_smoke ? std::vector<double>{0.0, 1.0}
-              : (g_quick ? std::vector<double>{0.0, 0.5, 1.0} : Range(0.0, 1.0, 0.1));
+              : (g_quick ? std::vector<double>{0.0, 0.02, 0.5, 1.0} : ListDeltas());
   const std::vector<MaterialLook> looks = LooksOf(scene.materials);
   Compositor c;
   Image im;

@@ -1,6 +1,7 @@
 #include "render/compositor.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -18,12 +19,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Opacity of optical depth τ, stable for small τ and exact (1) for τ = +inf.
 inline double AlphaOf(double tau) { return -std::expm1(-tau); }
 
-// 1 − e^(−x) and e^(−x) for x >= 0 in float, both to a few ulp relative (a series for small x,
-// 2^k·p(f) otherwise); x = +inf gives (1, 0). Branch-free so a loop of it vectorises.
+// 1 − e^(−x) and e^(−x) for x >= 0 in float, each to ~1.2e-7 relative (e^(−x) = 2^n·e^f with
+// a Cody-Waite reduction; 1 − e^(−x) from e^f − 1 without cancellation). Branch-free (the clamp
+// is an integer min on the bits of a non-negative float) so a loop of it vectorises. x >= 87,
+// +inf included, gives a = 1, e = e^-87 ≈ 1.6e-38.
 inline void OpacityTransmittance(float x, float& a, float& e) {
-  const float w = std::max(-x * 1.44269504089f, -126.0f);  // log2 of e^(−x)
-  const float n = (w + 12582912.0f) - 12582912.0f;         // round to nearest
-  const float f = (w - n) * 0.69314718056f;                // in [−0.35, 0.35]
+  std::int32_t xi = std::bit_cast<std::int32_t>(x);
+  constexpr std::int32_t kCap = std::bit_cast<std::int32_t>(87.0f);
+  xi = xi < kCap ? xi : kCap;
+  const float xc = std::bit_cast<float>(xi);
+  const float n = (-xc * 1.44269504089f + 12582912.0f) - 12582912.0f;  // round(−x / ln 2)
+  const float f = (-xc - n * 0.693359375f) - n * -2.12194440e-4f;      // in [−0.35, 0.35]
   float p = 1.0f / 5040;
   p = p * f + 1.0f / 720;
   p = p * f + 1.0f / 120;
@@ -31,27 +37,30 @@ inline void OpacityTransmittance(float x, float& a, float& e) {
   p = p * f + 1.0f / 6;
   p = p * f + 0.5f;
   p = p * f + 1.0f;
-  p = p * f + 1.0f;
-  std::int32_t bits = (std::int32_t(n) + 127) << 23;
-  float scale;
-  std::memcpy(&scale, &bits, sizeof scale);
-  float big_e = p * scale;
-  big_e = x < 87.0f ? big_e : 0.0f;
-  // 1 − e^(−x) = x − x²/2 + ... (relative error < 5e-8 for x < 0.25).
-  const float q =
-      x * (1.0f - x * (1.0f / 2) *
-                      (1.0f - x * (1.0f / 3) *
-                                  (1.0f - x * (1.0f / 4) *
-                                              (1.0f - x * (1.0f / 5) * (1.0f - x * (1.0f / 6))))));
-  const bool small = x < 0.25f;
-  a = small ? q : 1.0f - big_e;
-  e = small ? 1.0f - q : big_e;
+  const float em1 = p * f;  // e^f − 1
+  const float scale = std::bit_cast<float>((std::int32_t(n) + 127) << 23);
+  e = scale + scale * em1;
+  a = -(scale * em1 + (scale - 1.0f));
 }
 
 // 1 − e^(−x) and e^(−x) in double, each accurate relative to itself (the tidy path).
 inline void OpacityTransmittanceD(double x, double& a, double& e) {
   a = -std::expm1(-x);
   e = a < 0.5 ? 1.0 - a : std::exp(-x);
+}
+
+// kFast: the float evaluation (each of a and e to ~1e-7 relative: the image is float anyway);
+// else libm in double (the public per-pixel primitive).
+template <bool kFast>
+inline void Exp(double x, double& a, double& e) {
+  if constexpr (kFast) {
+    float af, ef;
+    OpacityTransmittance(float(x), af, ef);
+    e = ef;
+    a = x < 0.25 ? double(af) : 1.0 - double(ef);
+  } else {
+    OpacityTransmittanceD(x, a, e);
+  }
 }
 
 // Front-to-back state in transmittance form: C ← C + T·c, T ← T·(1 − a).
@@ -108,6 +117,7 @@ void PixelScratch::Reserve(std::size_t n_segments, std::size_t n_fragments) {
 namespace {
 
 // The tidy sweep of CompositeExactPixel, continuing from `acc`; stops once acc.T <= t_stop.
+template <bool kFast>
 void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> frags, double t_stop,
                PixelScratch& sc, Accum& acc) {
   const int ns = int(segs.size()), nf = int(frags.size());
@@ -136,7 +146,16 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
     sc.bounds[nb++] = s.z_back;
   }
   for (int i = 0; i < nf; ++i) sc.bounds[nb++] = sc.fragments[i].depth;
-  std::sort(sc.bounds.begin(), sc.bounds.begin() + nb);
+  if (nb <= 24) {  // typical clusters: a few segments
+    for (int i = 1; i < nb; ++i) {
+      const float v = sc.bounds[i];
+      int j = i;
+      for (; j > 0 && sc.bounds[j - 1] > v; --j) sc.bounds[j] = sc.bounds[j - 1];
+      sc.bounds[j] = v;
+    }
+  } else {
+    std::sort(sc.bounds.begin(), sc.bounds.begin() + nb);
+  }
   nb = int(std::unique(sc.bounds.begin(), sc.bounds.begin() + nb) - sc.bounds.begin());
 
   auto fragment = [&](const Fragment& f) { acc.Add(1.0 - double(f.a), f.r, f.g, f.b); };
@@ -153,7 +172,7 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
         sc.active[na++] = s;
       } else if (segs[s].tau > 0) {  // zero length: a point sample
         double a, e;
-        OpacityTransmittanceD(segs[s].tau, a, e);
+        Exp<kFast>(segs[s].tau, a, e);
         acc.Add(e, a * segs[s].r, a * segs[s].g, a * segs[s].b);
       }
     }
@@ -185,7 +204,7 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
       acc.Add(0.0, ir / inf_w, ig / inf_w, ib / inf_w);
     } else if (sum_tau > 0) {
       double a, e;
-      OpacityTransmittanceD(sum_tau, a, e);
+      Exp<kFast>(sum_tau, a, e);
       const double f = a / sum_tau;
       acc.Add(e, r * f, g * f, b * f);
     }
@@ -202,7 +221,7 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
 PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<const Fragment> frags,
                               double early_termination, PixelScratch& sc) {
   Accum acc;
-  ExactCore(segs, frags, 1.0 - early_termination, sc, acc);
+  ExactCore<false>(segs, frags, 1.0 - early_termination, sc, acc);
   return {acc.r, acc.g, acc.b, 1.0 - acc.T};
 }
 
@@ -283,24 +302,23 @@ void Compositor::PrepareSegments(const SuperZBuffer& buf, std::uint32_t s0, std:
   float* al = alpha_.data();
   float* tr = trans_.data();
   float* fa = factor_.data();
+  // The look's transparency per segment first (a gather), then branch-free math that vectorises.
+  for (std::size_t i = 0; i < n; ++i) fa[i] = t[mat[i]];
   if (exact) {
     for (std::size_t i = 0; i < n; ++i) {
-      const float ti = t[mat[i]];
       float a, e, a0, e0;
-      OpacityTransmittance(ti * tau[i], a, e);
+      OpacityTransmittance(fa[i] * tau[i], a, e);
       OpacityTransmittance(tau[i], a0, e0);
       al[i] = a;
       tr[i] = e;
-      fa[i] = a0 > 0.0f ? a / a0 : 0.0f;  // c' = c·a'/a
+      fa[i] = a / (a0 + 1e-30f);  // c' = c·a'/a (a0 > 0 for every stored segment)
     }
   } else {
     for (std::size_t i = 0; i < n; ++i) {
-      const float ti = t[mat[i]];
       float a0, e0;
       OpacityTransmittance(tau[i], a0, e0);
-      al[i] = ti * a0;
-      tr[i] = 1.0f - ti * a0;
-      fa[i] = ti;
+      al[i] = fa[i] * a0;
+      tr[i] = 1.0f - fa[i] * a0;
     }
   }
 }
@@ -358,7 +376,7 @@ PixelRgba Compositor::ExactPixel(const SuperZBuffer& buf, std::size_t p, std::ui
         looked_.push_back(sg);
       }
       Accum acc{T, R, G, B};
-      ExactCore(looked_, {}, t_stop, scratch_, acc);
+      ExactCore<true>(looked_, {}, t_stop, scratch_, acc);
       T = acc.T;
       R = acc.r;
       G = acc.g;
