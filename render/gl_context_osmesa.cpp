@@ -58,7 +58,8 @@ GlContext::~GlContext() {
 }
 
 void GlContext::MakeCurrent() {
-  if (OSMesaGetCurrentContext() == impl_->context) return;
+  // Always re-bind: a window's GL (GLFW/GLX) may have been made current on this thread since,
+  // and OSMesa would still report its own context as current.
   if (!OSMesaMakeCurrent(impl_->context, impl_->buffer.data(), GL_UNSIGNED_BYTE, impl_->width,
                          impl_->height))
     throw std::runtime_error("OSMesa: could not make the context current (" +
