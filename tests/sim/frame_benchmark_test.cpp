@@ -1,0 +1,208 @@
+#include "sim/frame_benchmark.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "geometry/check.h"
+#include "sim/commands.h"
+
+namespace superz {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr const char* kVolume = R"(
+[volume]
+phantom = "knee"
+size = [48, 48, 48]
+
+[camera]
+from = [23.5, -100.0, 23.5]
+at = [23.5, 23.5, 23.5]
+view_width = 60.0
+
+[render]
+width = 64
+height = 64
+step = 1.0
+)";
+
+constexpr const char* kProbeAndDevice = R"(
+[probe]
+mesh = "probe"
+[device]
+kind = "trajectory"
+trajectory = "probe.csv"
+)";
+
+// The probe descends in front of the phantom, then into it.
+constexpr const char* kTrajectory =
+    "t,x,y,z,qw,qx,qy,qz\n"
+    "0,23.5,-5,40,1,0,0,0\n"
+    "0.25,18,10,30,1,0,0,0\n"
+    "0.5,28,18,20,1,0,0,0\n";
+
+#ifdef SUPERZ_HAS_OSMESA
+constexpr bool kHasOsMesa = true;
+#else
+constexpr bool kHasOsMesa = false;
+#endif
+
+class FrameBenchmarkTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!kHasOsMesa) return;
+    dir_ = new fs::path(fs::temp_directory_path() / "superz_frame_benchmark_test");
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_);
+    std::ofstream(*dir_ / "probe.csv") << kTrajectory;
+    std::ofstream(*dir_ / "scene.toml") << kVolume << kProbeAndDevice;
+    std::ofstream(*dir_ / "bare.toml") << kVolume;
+    scene_ = new SceneModel(LoadScene(ParseSceneFile(*dir_ / "scene.toml")));
+    first_ = new FrameBenchmark(RunFrameBenchmark(*scene_, Options()));
+    second_ = new FrameBenchmark(RunFrameBenchmark(*scene_, Options()));
+  }
+  static void TearDownTestSuite() {
+    if (!kHasOsMesa) return;
+    delete first_;
+    delete second_;
+    delete scene_;
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  void SetUp() override {
+    if (!kHasOsMesa) GTEST_SKIP() << "built without OSMesa: the benchmark rasterizes the probe";
+  }
+  static BenchOptions Options() {
+    BenchOptions o;
+    o.frames = 24;
+    o.composite_repeats = 3;
+    return o;
+  }
+  static fs::path* dir_;
+  static SceneModel* scene_;
+  static FrameBenchmark* first_;
+  static FrameBenchmark* second_;
+};
+fs::path* FrameBenchmarkTest::dir_ = nullptr;
+SceneModel* FrameBenchmarkTest::scene_ = nullptr;
+FrameBenchmark* FrameBenchmarkTest::first_ = nullptr;
+FrameBenchmark* FrameBenchmarkTest::second_ = nullptr;
+
+TEST_F(FrameBenchmarkTest, CountersAreIdenticalAcrossRuns) {
+  EXPECT_EQ(first_->counters, second_->counters);
+  EXPECT_EQ(first_->probe_path, BenchProbePath::kTrajectory);
+  EXPECT_EQ(first_->counters.at("frames"), 24);
+  // The first frame is the whole image; the probe then touches pixels and segments each frame.
+  EXPECT_GT(first_->counters.at("pixels"), 64 * 64);
+  EXPECT_GT(first_->counters.at("fragments"), 0);
+  EXPECT_GT(first_->counters.at("segments"), first_->counters.at("list_segments"));
+  EXPECT_EQ(first_->counters.at("list_segments"), double(first_->lists.segments));
+  EXPECT_EQ(first_->total_ms.count, 23u) << "frames 1..N-1 are the per-frame path";
+  for (const auto& [name, ratio] : first_->ratios) EXPECT_GT(ratio, 0) << name;
+}
+
+TEST_F(FrameBenchmarkTest, BaselineRoundTripPasses) {
+  const fs::path file = *dir_ / "baselines" / "round_trip.json";
+  WriteBaseline(file, BaselineOf(*first_, "test box"));
+  const BenchBaseline back = ReadBaseline(file);
+  EXPECT_EQ(back.machine, "test box");
+  EXPECT_EQ(back.scene, "scene.toml");
+  EXPECT_EQ(back.counters, first_->counters);
+  EXPECT_EQ(back.ratios.size(), 2u);
+  EXPECT_EQ(back.times_ms.count("full_recast"), 1u);
+  // The second run against the first's baseline: counters equal, ratios within the (noisy)
+  // default tolerance.
+  const std::vector<BenchRegression> regressions = CompareToBaseline(*second_, back);
+  for (const BenchRegression& r : regressions) ADD_FAILURE() << r.ToString();
+}
+
+TEST_F(FrameBenchmarkTest, CountersTenPercentOffAreRegressions) {
+  BenchBaseline doctored = BaselineOf(*first_, "");
+  for (auto& [name, value] : doctored.counters)
+    if (name == "pixels" || name == "fragments") value *= 1.1;
+  const fs::path file = *dir_ / "doctored.json";
+  WriteBaseline(file, doctored);
+  const std::vector<BenchRegression> regressions = CompareToBaseline(*second_, ReadBaseline(file));
+  ASSERT_EQ(regressions.size(), 2u);
+  EXPECT_EQ(regressions[0].metric, "counters.fragments");
+  EXPECT_EQ(regressions[1].metric, "counters.pixels");
+  EXPECT_DOUBLE_EQ(regressions[1].value, first_->counters.at("pixels"));
+  EXPECT_DOUBLE_EQ(regressions[1].baseline, 1.1 * first_->counters.at("pixels"));
+  EXPECT_THAT(regressions[1].ToString(), HasSubstr("counters.pixels"));
+  EXPECT_THAT(regressions[1].ToString(), HasSubstr("within 2% of the baseline"));
+  // One percent off is within the tolerance.
+  BenchBaseline close = BaselineOf(*first_, "");
+  close.counters["pixels"] *= 1.01;
+  EXPECT_TRUE(CompareToBaseline(*second_, close).empty());
+}
+
+TEST_F(FrameBenchmarkTest, RatiosMayRiseButNotFallFar) {
+  BenchBaseline b = BaselineOf(*first_, "");
+  for (auto& [name, value] : b.ratios) value *= 0.2;  // the run is much faster: fine
+  EXPECT_TRUE(CompareToBaseline(*second_, b).empty());
+  b = BaselineOf(*first_, "");
+  b.ratios["full_recast_over_frame"] *= 100;  // the run is 100x slower than the baseline
+  const std::vector<BenchRegression> r = CompareToBaseline(*second_, b);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].metric, "ratios.full_recast_over_frame");
+  b = BaselineOf(*first_, "");
+  b.counters["frames"] = 25;  // frames must match exactly
+  b.counters["no_such_counter"] = 1;
+  const std::vector<BenchRegression> f = CompareToBaseline(*second_, b);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0].metric, "counters.frames");
+  EXPECT_THAT(f[1].rule, HasSubstr("no such counter"));
+  EXPECT_TRUE(std::isnan(f[1].value));
+}
+
+TEST_F(FrameBenchmarkTest, SceneWithoutProbeSweepsTheBuiltInOne) {
+  const SceneModel bare = LoadScene(ParseSceneFile(*dir_ / "bare.toml"));
+  BenchOptions o = Options();
+  o.frames = 6;
+  const FrameBenchmark r = RunFrameBenchmark(bare, o);
+  EXPECT_EQ(r.probe_path, BenchProbePath::kSweep);
+  EXPECT_GT(r.counters.at("fragments"), 0);
+  o.frames = 1;
+  EXPECT_THAT([&] { RunFrameBenchmark(bare, o); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("--frames 1, expected at least 2")));
+}
+
+TEST_F(FrameBenchmarkTest, ReadBaselineNamesTheFileAndField) {
+  const fs::path missing = *dir_ / "missing.json";
+  EXPECT_THAT([&] { ReadBaseline(missing); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("missing.json: cannot read")));
+  std::ofstream(*dir_ / "bad.json") << "{ \"counters\": ";
+  EXPECT_THAT([&] { ReadBaseline(*dir_ / "bad.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("bad.json: not valid JSON")));
+  std::ofstream(*dir_ / "no_ratios.json") << R"({"counters": {"pixels": 1}})";
+  EXPECT_THAT([&] { ReadBaseline(*dir_ / "no_ratios.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("field 'ratios' missing")));
+  std::ofstream(*dir_ / "text.json") << R"({"counters": {"pixels": "many"}, "ratios": {}})";
+  EXPECT_THAT([&] { ReadBaseline(*dir_ / "text.json"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("field 'counters.pixels' is \"many\", expected a number")));
+}
+
+TEST_F(FrameBenchmarkTest, CommandUpdatesThenChecksTheBaseline) {
+  const std::string scene = (*dir_ / "scene.toml").string();
+  const std::string file = (*dir_ / "command.json").string();
+  EXPECT_EQ(BenchCommand({"--help"}), 0);
+  EXPECT_THAT(
+      [&] {
+        BenchCommand({scene, "--update-baseline"});
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("needs --baseline")));
+  ASSERT_EQ(BenchCommand({scene, "--frames", "12", "--baseline", file, "--update-baseline"}), 0);
+  EXPECT_EQ(BenchCommand({scene, "--frames", "12", "--baseline", file}), 0);
+  // Another frame count changes every per-frame counter: a regression, exit status 1.
+  EXPECT_EQ(BenchCommand({scene, "--frames", "10", "--baseline", file}), 1);
+}
+
+}  // namespace
+}  // namespace superz
