@@ -100,8 +100,10 @@ PixelRgba Merger::PaperPixel(const SuperZBuffer& buf, std::span<const MaterialLo
     // Slab [z_p, z_p+1) holding `next`.
     const auto upper = std::upper_bound(planes_.begin(), planes_.end(), next);
     const float back = upper == planes_.end() ? std::numeric_limits<float>::infinity() : *upper;
-    const bool has_segment = si < s_end && buf.z_front[si] < back;
-    const float hull = has_segment ? buf.z_front[si] : back;
+    // The hull: the slab's first shown segment (hidden materials are not sent).
+    std::uint32_t h = si;
+    while (h < s_end && buf.z_front[h] < back && !(looks[buf.material[h]].transparency > 0)) ++h;
+    const float hull = h < s_end && buf.z_front[h] < back ? buf.z_front[h] : back;
     // (b) geometry in front of the depth hull.
     while (fi < nf && fragments_[std::size_t(fi)].depth < hull) over_fragment();
     // (c) the slab's segment-pixels, each whole.

@@ -148,6 +148,15 @@ TEST(Merge, PaperPlanesAndTheOverlappingHull) {
   first.Over(0.5, 0, 0, 0.5);
   first.Over(0, 0, 0.4, 0.4);
   ExpectPixel(image, 0, first, "paper, fragment in front");
+  // A hidden material sends no hull: with the red segment hidden, the fragment at 11 lies in
+  // front of the blue one.
+  std::vector<MaterialLook> looks = RedBlue();
+  looks[0].transparency = 0;
+  merger.Merge(buffer, looks, settings, f, {0, 0, 1, 1}, image);
+  Acc hidden;
+  hidden.Over(0, 0.5, 0, 0.5);
+  hidden.Over(0, 0, 0.4, 0.4);
+  ExpectPixel(image, 0, hidden, "paper, hidden material");
 }
 
 TEST(Merge, TransparencyFollowsTheCompositeMode) {
