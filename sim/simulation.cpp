@@ -6,14 +6,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "devices/trajectory_io.h"
-#include "devices/trajectory_player.h"
-#include "devices/virtual_device.h"
 #include "geometry/check.h"
 #include "render/image.h"
 #include "render/superz_builder.h"
 #include "sim/list_statistics.h"
 #include "sim/output_image.h"
+#include "sim/scene_objects.h"
 
 namespace superz {
 namespace {
@@ -22,28 +20,6 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::unique_ptr<HapticDevice> MakeDevice(const SceneDevice& d, const Eigen::Vector3d& centre,
-                                         double* duration) {
-  VirtualDeviceOptions device;
-  device.preset = ParseDevicePreset(d.preset);
-  device.workspace_centre_W = centre;
-  switch (d.kind) {
-    case DeviceKind::kTrajectory: {
-      Trajectory trajectory = ReadTrajectory(d.trajectory.string());
-      *duration = trajectory.duration();
-      PlayerOptions options;
-      options.mode = d.dynamic_replay ? ReplayMode::kDynamic : ReplayMode::kKinematic;
-      options.device = device;
-      return std::make_unique<TrajectoryPlayer>(std::move(trajectory), options);
-    }
-    case DeviceKind::kVirtual:
-      return std::make_unique<VirtualDevice>(device);
-    case DeviceKind::kNull:
-      return std::make_unique<NullDevice>();
-  }
-  return nullptr;
 }
 
 // A penalty force out of the material the super-z query found, clamped to the device's limit.
@@ -74,21 +50,9 @@ Simulation::Simulation(const SceneModel& scene)
   buffer_ = builder.Build(materials_);
   build_seconds_ = builder.last_stats().seconds;
 
-  std::vector<GeometryObject> objects;
-  if (const auto& probe = scene.description.probe) {
-    GeometryObject o;
-    o.name = "probe";
-    o.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
-    o.material.color = probe->color;
-    o.material.opacity = probe->opacity;
-    o.moving = true;
-    o.X_WB = probe->X_WP;
-    objects.push_back(std::move(o));
-  }
   frames_ = std::make_unique<FrameRenderer>(camera_, scene.description.render, buffer_,
-                                            LooksOf(materials_), std::move(objects));
-  if (const auto& d = scene.description.device)
-    device_ = MakeDevice(*d, scene.bounds.center(), &default_duration_);
+                                            LooksOf(materials_), SceneGeometry(scene));
+  device_ = MakeSceneDevice(scene, &default_duration_);
 }
 
 Simulation::~Simulation() = default;

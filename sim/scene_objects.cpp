@@ -1,0 +1,48 @@
+#include "sim/scene_objects.h"
+
+#include "devices/trajectory_io.h"
+#include "devices/trajectory_player.h"
+#include "devices/virtual_device.h"
+
+namespace superz {
+
+std::vector<GeometryObject> SceneGeometry(const SceneModel& scene) {
+  std::vector<GeometryObject> objects;
+  if (const auto& probe = scene.description.probe) {
+    GeometryObject o;
+    o.name = "probe";
+    o.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
+    o.material.color = probe->color;
+    o.material.opacity = probe->opacity;
+    o.moving = true;
+    o.X_WB = probe->X_WP;
+    objects.push_back(std::move(o));
+  }
+  return objects;
+}
+
+std::unique_ptr<HapticDevice> MakeSceneDevice(const SceneModel& scene, double* duration) {
+  if (duration) *duration = 0;
+  const auto& d = scene.description.device;
+  if (!d) return nullptr;
+  VirtualDeviceOptions device;
+  device.preset = ParseDevicePreset(d->preset);
+  device.workspace_centre_W = scene.bounds.center();
+  switch (d->kind) {
+    case DeviceKind::kTrajectory: {
+      Trajectory trajectory = ReadTrajectory(d->trajectory.string());
+      if (duration) *duration = trajectory.duration();
+      PlayerOptions options;
+      options.mode = d->dynamic_replay ? ReplayMode::kDynamic : ReplayMode::kKinematic;
+      options.device = device;
+      return std::make_unique<TrajectoryPlayer>(std::move(trajectory), options);
+    }
+    case DeviceKind::kVirtual:
+      return std::make_unique<VirtualDevice>(device);
+    case DeviceKind::kNull:
+      return std::make_unique<NullDevice>();
+  }
+  return nullptr;
+}
+
+}  // namespace superz

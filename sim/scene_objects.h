@@ -1,0 +1,22 @@
+#pragma once
+// What a loaded scene turns into at run time, shared by the loop, the viewer and the benchmark.
+
+#include <memory>
+#include <vector>
+
+#include "devices/haptic_device.h"
+#include "render/volume_geometry.h"
+#include "sim/scene.h"
+
+namespace superz {
+
+/** The scene's polygonal objects: the probe (moving, at its scene pose until a device moves it)
+ * when the scene has one; none otherwise (then no GL context is made). */
+std::vector<GeometryObject> SceneGeometry(const SceneModel& scene);
+
+/** The scene's device, or null when it has none (no haptic loop). A trajectory device replays its
+ * file (kinematic or dynamic); `duration` (s), when given, receives the trajectory's length (0 for
+ * other devices). The virtual device's workspace is centred on the volume. */
+std::unique_ptr<HapticDevice> MakeSceneDevice(const SceneModel& scene, double* duration = nullptr);
+
+}  // namespace superz
