@@ -35,6 +35,8 @@ struct FragmentLayers {
   }
 };
 
+/** Depth peeling keeps each pixel's max_layers nearest surfaces; surfaces behind those are
+ * dropped (a closed convex object has two). Peeling stops at the first empty layer. */
 struct RasterizerOptions {
   int max_layers = 4;          // depth-peeling layers when some object is translucent
   double peel_epsilon = 1e-3;  // mm: a peeled surface lies at least this far behind the last
