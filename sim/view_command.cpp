@@ -47,6 +47,8 @@ int ViewCommand(const Args& args) {
   Viewer viewer(scene, options);
   const int status = viewer.Run();
   std::printf("superz view: %s\n", viewer.StatusLine().c_str());
+  std::printf("superz view: %ld frames, mean after the first: %.3f ms render, %.3f ms total\n",
+              viewer.status().frame, viewer.status().mean_frame_ms, viewer.status().mean_loop_ms);
   if (!options.screenshot.empty())
     std::printf("superz view: wrote %s\n", options.screenshot.c_str());
   return status;

@@ -36,10 +36,12 @@ struct ViewerStatus {
   long frame = 0;   // frames rendered
   double time = 0;  // s on the viewer's clock (the replay's time)
   bool paused = false;
-  int material = 0;     // selected material (index into the scene's materials)
-  double frame_ms = 0;  // the last frame: FrameRenderer time
-  double loop_ms = 0;   // the last frame: everything (haptic steps, render, upload, swap)
-  std::string mode;     // "trajectory", "virtual (mouse)", "null", "fixed probe", "no probe"
+  int material = 0;          // selected material (index into the scene's materials)
+  double frame_ms = 0;       // the last frame: FrameRenderer time
+  double loop_ms = 0;        // the last frame: everything (haptic steps, render, upload, swap)
+  double mean_frame_ms = 0;  // means over the frames after the first (full) one
+  double mean_loop_ms = 0;
+  std::string mode;  // "trajectory", "virtual (mouse)", "null", "fixed probe", "no probe"
 };
 
 class Viewer {

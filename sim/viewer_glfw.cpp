@@ -178,8 +178,8 @@ struct Viewer::Impl {
 void Viewer::Impl::OpenWindow() {
   glfwSetErrorCallback(OnGlfwError);
   if (!glfwInit())
-    throw std::runtime_error("viewer: GLFW could not start (is DISPLAY set? " + LastGlfwError() +
-                             ")");
+    throw std::runtime_error("viewer: GLFW could not start (" + LastGlfwError() +
+                             "); headless: xvfb-run -a superz view ...");
   glfw_initialised = true;
   const int w = camera.width(), h = camera.height();
   int scale = options.scale;
@@ -409,6 +409,11 @@ bool Viewer::Step() {
   glfwSwapBuffers(m.window);
   ++m.status.frame;
   m.status.loop_ms = Since(start) * 1e3;
+  if (m.status.frame > 1) {
+    const double n = double(m.status.frame - 1);
+    m.status.mean_frame_ms += (m.status.frame_ms - m.status.mean_frame_ms) / n;
+    m.status.mean_loop_ms += (m.status.loop_ms - m.status.mean_loop_ms) / n;
+  }
   if (Since(m.last_title) > 0.25 || m.status.frame == 1) {
     glfwSetWindowTitle(m.window, StatusLine().c_str());
     m.last_title = Clock::now();
