@@ -121,13 +121,18 @@ struct Range {
   double lo = 0, hi = 1;
 };
 
-// Range of the finite values, widened when empty or flat so that ticks exist.
-Range RangeOf(const std::vector<PlotSeries>& series, bool x_axis) {
+bool Drawable(double x, double y, bool log_y) {
+  return std::isfinite(x) && std::isfinite(y) && (!log_y || y > 0);
+}
+
+// Range of the drawable values (log10 of y on a log axis), widened when empty or flat so that
+// ticks exist.
+Range RangeOf(const std::vector<PlotSeries>& series, bool x_axis, bool log_y) {
   Range r{INFINITY, -INFINITY};
   for (const PlotSeries& s : series)
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      const double v = x_axis ? s.x[i] : s.y[i];
+      if (!Drawable(s.x[i], s.y[i], log_y)) continue;
+      const double v = x_axis ? s.x[i] : (log_y ? std::log10(s.y[i]) : s.y[i]);
       r.lo = std::min(r.lo, v);
       r.hi = std::max(r.hi, v);
     }
@@ -175,7 +180,7 @@ std::string TickLabel(double value, double step) {
   char text[32];
   if (value == 0) return "0";
   const double a = std::abs(value);
-  if (a < 1e-3 || a >= 1e6) {
+  if (std::abs(step) < 1e-3 || a >= 1e6) {  // exponent form for every tick of the axis
     std::snprintf(text, sizeof text, "%.3g", value);
     return text;
   }
@@ -217,13 +222,27 @@ Image RenderPlot(const PlotSpec& spec) {
   FillRect(image, 0, 0, spec.width, spec.height, white);
 
   // Ticks first: the y labels' width sets the left margin.
-  Range rx = RangeOf(spec.series, true), ry = RangeOf(spec.series, false);
-  const std::vector<double> xt = NiceTicks(rx.lo, rx.hi, 6), yt = NiceTicks(ry.lo, ry.hi, 6);
+  Range rx = RangeOf(spec.series, true, spec.log_y), ry = RangeOf(spec.series, false, spec.log_y);
+  const std::vector<double> xt = NiceTicks(rx.lo, rx.hi, 6);
+  std::vector<double> yt;  // on a log axis: exponents of whole decades
+  if (spec.log_y) {
+    const double lo = std::floor(ry.lo + 1e-9), hi = std::max(lo + 1, std::ceil(ry.hi - 1e-9));
+    const double every = std::ceil((hi - lo) / 8);
+    for (double e = lo; e <= hi + 1e-9; e += every) yt.push_back(e);
+  } else {
+    yt = NiceTicks(ry.lo, ry.hi, 6);
+  }
   rx = {std::min(rx.lo, xt.front()), std::max(rx.hi, xt.back())};
   ry = {std::min(ry.lo, yt.front()), std::max(ry.hi, yt.back())};
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  auto ylabel = [&](double v) {
+    if (!spec.log_y) return TickLabel(v, ystep);
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", std::pow(10.0, v));
+    return std::string(text);
+  };
   int label_width = 0;
-  for (double v : yt) label_width = std::max(label_width, TextWidth(TickLabel(v, ystep)));
+  for (double v : yt) label_width = std::max(label_width, TextWidth(ylabel(v)));
   int legend_width = 0;
   for (const PlotSeries& s : spec.series) legend_width = std::max(legend_width, TextWidth(s.label));
 
@@ -251,7 +270,7 @@ Image RenderPlot(const PlotSpec& spec) {
     const int y = py(v);
     FillRect(image, left, y, right, y + 1, grid);
     FillRect(image, left - 5, y, left, y + 1, black);
-    const std::string label = TickLabel(v, ystep);
+    const std::string label = ylabel(v);
     DrawText(image, left - 8 - TextWidth(label), y - 3, label, black);
   }
   FillRect(image, left, top, left + 1, bottom + 1, black);
@@ -262,13 +281,20 @@ Image RenderPlot(const PlotSpec& spec) {
     bool have_last = false;
     int lx = 0, ly = 0;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+      if (!Drawable(s.x[i], s.y[i], spec.log_y)) {
         have_last = false;
         continue;
       }
-      const int x = px(s.x[i]), y = py(s.y[i]);
+      const int x = px(s.x[i]), y = py(spec.log_y ? std::log10(s.y[i]) : s.y[i]);
       if (have_last) DrawLine(image, lx, ly, x, y, s.color);
-      FillRect(image, x - 2, y - 2, x + 3, y + 3, s.color);  // marker
+      if (k % 2 == 0) {
+        FillRect(image, x - 2, y - 2, x + 3, y + 3, s.color);  // filled marker
+      } else {  // hollow and larger, so that a series drawn over another still shows
+        FillRect(image, x - 4, y - 4, x + 5, y - 2, s.color);
+        FillRect(image, x - 4, y + 3, x + 5, y + 5, s.color);
+        FillRect(image, x - 4, y - 4, x - 2, y + 5, s.color);
+        FillRect(image, x + 3, y - 4, x + 5, y + 5, s.color);
+      }
       lx = x, ly = y, have_last = true;
     }
     // Legend to the right of the plot area.

@@ -21,6 +21,7 @@ struct PlotSeries {
 struct PlotSpec {
   std::string title, x_label, y_label;
   int width = 640, height = 440;  // pixels
+  bool log_y = false;             // logarithmic y axis (decade ticks); points with y <= 0 skipped
   std::vector<PlotSeries> series;
 };
 

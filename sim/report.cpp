@@ -87,8 +87,9 @@ void WritePlots(const std::filesystem::path& dir, const std::vector<ReportRow>& 
     }
 
   // Per (criterion, δ): list statistics and build time (the same for every mode and t).
-  PlotSpec segments{"Segments per covered pixel", "delta", "mean segments", 640, 440, {}};
-  PlotSpec build{"Build (ray cast) time", "delta", "seconds", 640, 440, {}};
+  PlotSpec segments{
+      "Segments per covered pixel", "delta", "mean segments (log)", 640, 440, true, {}};
+  PlotSpec build{"Build (ray cast) time", "delta", "seconds", 640, 440, false, {}};
   int k = 0;
   for (SegmentCriterion c : kCriteria) {
     PlotSeries s{Name(c), {}, {}, PlotColor(k)}, b{Name(c), {}, {}, PlotColor(k)};
@@ -109,12 +110,14 @@ void WritePlots(const std::filesystem::path& dir, const std::vector<ReportRow>& 
 
   // Composite time against δ and error against composite time, per mode and criterion, both
   // averaged over t.
-  PlotSpec composite{"Composite time (mean over t)", "delta", "ms, one thread", 640, 440, {}};
+  PlotSpec composite{
+      "Composite time (mean over t)", "delta", "ms, one thread (log)", 640, 440, true, {}};
   PlotSpec tradeoff{"Error against composite time (mean over t)",
                     "composite ms, one thread",
                     "mean |A - A_ref|",
                     640,
                     440,
+                    false,
                     {}};
   k = 0;
   for (CompositeMode mode : kModes)

@@ -113,6 +113,44 @@ TEST(RenderPlot, RejectsMismatchedSeriesAndTinySizes) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("size 50x440")));
 }
 
+TEST(RenderPlot, LogAxisSpacesDecadesEquallyAndSkipsNonPositive) {
+  const Eigen::Vector3f red(0.9f, 0.1f, 0.1f);
+  PlotSpec spec;
+  spec.log_y = true;
+  // y = 1, 10, 100 at x = 0, 1, 2: on a log axis a straight line, so the middle point's marker
+  // lies halfway between the others' rows; y = 0 is skipped.
+  spec.series.push_back({"log", {0, 1, 2, 3}, {1, 10, 100, 0}, red});
+  // Mean row of the red pixels in each column left of the legend.
+  auto mean_rows = [&](const Image& image) {
+    std::vector<double> mean(std::size_t(image.width), -1);
+    for (int x = 0; x < 580; ++x) {
+      int sum = 0, n = 0;
+      for (int y = 0; y < image.height; ++y)
+        if (CountColor(image, red, x, y, x + 1, y + 1)) sum += y, ++n;
+      if (n) mean[std::size_t(x)] = double(sum) / n;
+    }
+    return mean;
+  };
+  // True when the red curve is straight: its mean row halfway across is the mean of the rows
+  // near its ends.
+  auto straight = [&](const Image& image) {
+    const std::vector<double> m = mean_rows(image);
+    int lo = 0, hi = int(m.size()) - 1;
+    while (lo < hi && m[std::size_t(lo)] < 0) ++lo;
+    while (hi > lo && m[std::size_t(hi)] < 0) --hi;
+    EXPECT_GT(hi - lo, 400);
+    const double a = m[std::size_t(lo + 10)], b = m[std::size_t(hi - 10)];
+    const double c = m[std::size_t((lo + hi) / 2)];
+    EXPECT_GT(std::abs(a - b), 200);
+    return std::abs(c - (a + b) / 2) < 4;
+  };
+  EXPECT_TRUE(straight(RenderPlot(spec))) << "log10 of 1, 10, 100 is linear in x";
+  spec.log_y = false;
+  spec.series[0].x.resize(3);  // y = 0 would be drawn on a linear axis
+  spec.series[0].y.resize(3);
+  EXPECT_FALSE(straight(RenderPlot(spec))) << "on a linear axis the curve bends";
+}
+
 TEST(WritePlot, WritesAReadablePng) {
   const auto file = std::filesystem::temp_directory_path() / "superz_plot_test.png";
   PlotSpec spec;
