@@ -118,6 +118,21 @@ void OnGlfwError(int code, const char* description) {
   LastGlfwError() = std::to_string(code) + ": " + (description ? description : "");
 }
 
+// Where the image lies in a width × height window: the largest rectangle of the image's aspect,
+// centred (x0, y0 from the top left), so a resized window letterboxes instead of stretching.
+struct ImageArea {
+  int x0 = 0, y0 = 0, width = 1, height = 1;
+};
+ImageArea FitImage(int image_width, int image_height, int width, int height) {
+  const double s = std::min(double(width) / image_width, double(height) / image_height);
+  ImageArea a;
+  a.width = std::max(1, int(std::lround(image_width * s)));
+  a.height = std::max(1, int(std::lround(image_height * s)));
+  a.x0 = (width - a.width) / 2;
+  a.y0 = (height - a.height) / 2;
+  return a;
+}
+
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -292,6 +307,8 @@ void Viewer::Impl::Draw() {
   gl.Viewport(0, 0, fw, fh);
   gl.ClearColor(0, 0, 0, 1);
   gl.Clear(kGlColorBufferBit);
+  const ImageArea a = FitImage(camera.width(), camera.height(), fw, fh);
+  gl.Viewport(a.x0, fh - a.y0 - a.height, a.width, a.height);  // GL's y goes up
   gl.Enable(kGlTexture2D);
   gl.BindTexture(kGlTexture2D, texture);
   // Texel row 0 is the image's top row: it goes to the window's top (NDC y = +1).
@@ -356,16 +373,19 @@ Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
 
   // Callbacks reach the viewer through the window's user pointer (lambdas here may use Impl).
   glfwSetWindowUserPointer(m.window, this);
+  // Characters, not key codes, for what is printed on the key (any keyboard layout).
   glfwSetKeyCallback(m.window, [](GLFWwindow* w, int key, int, int action, int) {
-    if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
     Viewer* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-    const bool press = action == GLFW_PRESS;
-    if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) v->impl_->quit = true;
-    if (key == GLFW_KEY_SPACE && press) v->TogglePause();
-    if (key == GLFW_KEY_R && press) v->Restart();
-    if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) v->ChangeTransparency(0.1);
-    if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) v->ChangeTransparency(-0.1);
-    if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 && press) v->SelectMaterial(key - GLFW_KEY_1);
+    if (key == GLFW_KEY_ESCAPE && action == GLFW_PRESS) v->impl_->quit = true;
+    if (key == GLFW_KEY_SPACE && action == GLFW_PRESS) v->TogglePause();
+  });
+  glfwSetCharCallback(m.window, [](GLFWwindow* w, unsigned int c) {
+    Viewer* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+    if (c == 'q' || c == 'Q') v->impl_->quit = true;
+    if (c == 'r' || c == 'R') v->Restart();
+    if (c == '+' || c == '=') v->ChangeTransparency(0.1);
+    if (c == '-' || c == '_') v->ChangeTransparency(-0.1);
+    if (c >= '1' && c <= '9') v->SelectMaterial(int(c - '1'));
   });
   glfwSetMouseButtonCallback(m.window, [](GLFWwindow* w, int button, int action, int) {
     Viewer* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
@@ -451,8 +471,10 @@ void Viewer::DragHandTo(double x, double y) {
   if (!m.virtual_device) return;
   int ww = 1, wh = 1;
   glfwGetWindowSize(m.window, &ww, &wh);
-  m.hand_W = m.camera.Unproject(x * m.camera.width() / std::max(ww, 1),
-                                y * m.camera.height() / std::max(wh, 1), m.camera.Depth(m.hand_W));
+  const ImageArea a = FitImage(m.camera.width(), m.camera.height(), ww, wh);
+  m.hand_W =
+      m.camera.Unproject((x - a.x0) * m.camera.width() / a.width,
+                         (y - a.y0) * m.camera.height() / a.height, m.camera.Depth(m.hand_W));
   m.virtual_device->SetHandTarget(m.hand_W, m.device->rotation());
 }
 
