@@ -211,10 +211,11 @@ std::optional<SceneDevice> ParseDevice(TomlReader& root, const std::filesystem::
     d.kind = DeviceKind::kNull;
   else
     t->Fail("kind", "got \"" + kind + "\", expected \"virtual\", \"trajectory\" or \"null\"");
-  if (d.kind == DeviceKind::kTrajectory) {
-    if (!t->Has("trajectory")) t->Fail("trajectory", "a trajectory device needs a trajectory file");
+  // A trajectory may stay in the file when --set device.kind=virtual switches it off.
+  if (t->Has("trajectory"))
     d.trajectory = ResolveExisting(*t, "trajectory", base, "trajectory file");
-  }
+  else if (d.kind == DeviceKind::kTrajectory)
+    t->Fail("trajectory", "a trajectory device needs a trajectory file");
   if (t->Has("script")) d.script = ResolveExisting(*t, "script", base, "waypoint script");
   const std::string replay = t->String("replay", "kinematic");
   if (replay != "kinematic" && replay != "dynamic")

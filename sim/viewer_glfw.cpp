@@ -15,12 +15,11 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "devices/trajectory_io.h"
-#include "devices/trajectory_player.h"
 #include "devices/virtual_device.h"
 #include "geometry/check.h"
 #include "render/superz_builder.h"
 #include "sim/output_image.h"
+#include "sim/scene_objects.h"
 #include "sim/viewer.h"
 
 namespace superz {
@@ -231,29 +230,9 @@ void Viewer::Impl::MakeDevice() {
   virtual_device = nullptr;
   haptic_steps = 0;
   status.time = 0;
-  const auto& d = scene.description.device;
-  if (!d) return;
-  VirtualDeviceOptions options;
-  options.preset = ParseDevicePreset(d->preset);
-  options.workspace_centre_W = scene.bounds.center();
-  switch (d->kind) {
-    case DeviceKind::kTrajectory: {
-      PlayerOptions player;
-      player.mode = d->dynamic_replay ? ReplayMode::kDynamic : ReplayMode::kKinematic;
-      player.device = options;
-      device = std::make_unique<TrajectoryPlayer>(ReadTrajectory(d->trajectory.string()), player);
-      break;
-    }
-    case DeviceKind::kVirtual: {
-      auto v = std::make_unique<VirtualDevice>(options);
-      virtual_device = v.get();
-      device = std::move(v);
-      break;
-    }
-    case DeviceKind::kNull:
-      device = std::make_unique<NullDevice>();
-      break;
-  }
+  device = MakeSceneDevice(scene);
+  if (!device) return;
+  virtual_device = dynamic_cast<VirtualDevice*>(device.get());
   device->Open();
   hand_W = device->position();
   if (virtual_device) virtual_device->SetHandTarget(hand_W, device->rotation());
@@ -347,19 +326,8 @@ Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
   SuperZBuilder builder(m.camera, scene.description.render, build);
   m.buffer = builder.Build(m.materials);
   m.looks = LooksOf(m.materials);
-  std::vector<GeometryObject> objects;
-  if (const auto& probe = scene.description.probe) {
-    GeometryObject o;
-    o.name = "probe";
-    o.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
-    o.material.color = probe->color;
-    o.material.opacity = probe->opacity;
-    o.moving = true;
-    o.X_WB = probe->X_WP;
-    objects.push_back(std::move(o));
-  }
   m.frames = std::make_unique<FrameRenderer>(m.camera, scene.description.render, m.buffer, m.looks,
-                                             std::move(objects));
+                                             SceneGeometry(scene));
   m.haptic_period = 1.0 / scene.description.sim.haptic_rate;
   m.MakeDevice();
   if (m.virtual_device)
