@@ -166,7 +166,9 @@ void WriteSummary(const std::filesystem::path& file, const SceneModel& scene,
   for (double t : ts) out << (t == *ts.begin() ? "" : ", ") << General(t);
   out << "} given to every material, criteria linear and optical, modes paper and exact ("
       << rows.size() << " combinations). Every error is against the per-sample reference of the "
-      << "same mode (paper: alpha -> t*alpha; exact: alpha -> 1-(1-alpha)^t).\n\n";
+      << "same mode (paper: alpha -> t*alpha; exact: alpha -> 1-(1-alpha)^t). Composite times are "
+      << "one thread; build and reference times use the report's threads (all hardware threads "
+      << "by default), so reference/composite is not a per-thread ratio.\n\n";
 
   bool all_pass = true;
   out << "## Target: exact mode, delta = " << General(last_delta)
