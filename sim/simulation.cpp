@@ -22,19 +22,6 @@ double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// A penalty force out of the material the super-z query found, clamped to the device's limit.
-// Stand-in until the proxy (god-object) force model lands; never NaN, never unbounded.
-Eigen::Vector3d ContactForce(const Contact& c, const std::vector<SceneMaterial>& materials,
-                             double max_force) {
-  if (!c.inside || c.material < 0) return Eigen::Vector3d::Zero();
-  const double k = materials[std::size_t(c.material)].haptics.stiffness;
-  Eigen::Vector3d f = k * c.penetration * c.normal_W;
-  if (!f.allFinite()) return Eigen::Vector3d::Zero();
-  const double n = f.norm();
-  if (max_force > 0 && n > max_force) f *= max_force / n;
-  return f;
-}
-
 nlohmann::json ToJson(const Percentiles& p) {
   return {
       {"count", p.count}, {"mean", p.mean}, {"median", p.median}, {"p99", p.p99}, {"max", p.max}};
@@ -67,21 +54,6 @@ Eigen::Isometry3d Simulation::ProbePose() const {
   return X_WP;
 }
 
-HapticRecord Simulation::HapticStep(double t, double T) {
-  HapticRecord r;
-  r.t = t;
-  const auto start = Clock::now();
-  r.p_WT = device_->position();  // the probe frame's origin is its tip
-  r.superz = QuerySuperZ(buffer_, camera_, r.p_WT);
-  r.volume = QueryVolume(materials_, camera_, r.p_WT);
-  r.f_W = ContactForce(r.superz, scene_.materials, device_->spec().max_force);
-  r.query_seconds = Since(start);
-  device_->CommandForce(r.f_W);
-  device_->Step(T);
-  r.f_out_W = device_->output_force();
-  return r;
-}
-
 RunSummary Simulation::Run(const RunOptions& options) {
   const SimSettings& sim = scene_.description.sim;
   const double duration = options.duration.value_or(sim.duration.value_or(default_duration_));
@@ -104,6 +76,7 @@ RunSummary Simulation::Run(const RunOptions& options) {
   const long steps = device_ ? long(std::llround(duration * sim.haptic_rate)) : 0;
   const long num_frames = std::max(1L, long(std::floor(duration / frame_period + 1e-9)) + 1);
   if (device_) device_->Open();
+  const HapticStepper stepper(scene_.materials, materials_, camera_, buffer_);
 
   char line[512];
   long step = 0;
@@ -111,7 +84,7 @@ RunSummary Simulation::Run(const RunOptions& options) {
     const double t_frame = frame * frame_period;
     // Haptic steps up to this frame's time, on the simulated clock.
     for (; device_ && step < steps && step * T < t_frame + 1e-12; ++step) {
-      const HapticRecord r = HapticStep(step * T, T);
+      const HapticRecord r = stepper.Step(*device_, step * T, T);
       std::snprintf(
           line, sizeof line,
           "%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f\n", r.t,

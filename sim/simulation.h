@@ -14,7 +14,7 @@
 #include "render/camera.h"
 #include "render/frame_renderer.h"
 #include "render/superz_buffer.h"
-#include "sim/contact_query.h"
+#include "sim/haptic_step.h"
 #include "sim/percentiles.h"
 #include "sim/scene.h"
 
@@ -24,17 +24,6 @@ struct RunOptions {
   std::filesystem::path out_dir;   // frames/, frames.csv, haptics.csv, summary.json
   bool write_frames = true;        // PNG per frame
   std::optional<double> duration;  // s; overrides the scene's
-};
-
-/** One haptic step's record (haptics.csv). */
-struct HapticRecord {
-  double t = 0;                                       // s
-  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();     // probe tip, mm
-  Contact superz;                                     // the 2.5-D query
-  Contact volume;                                     // the 3-D ground truth
-  Eigen::Vector3d f_W = Eigen::Vector3d::Zero();      // force commanded, N
-  Eigen::Vector3d f_out_W = Eigen::Vector3d::Zero();  // force the device output, N
-  double query_seconds = 0;                           // both queries and the force
 };
 
 struct RunSummary {
@@ -64,7 +53,6 @@ class Simulation {
   bool has_device() const { return device_ != nullptr; }
 
  private:
-  HapticRecord HapticStep(double t, double T);
   Eigen::Isometry3d ProbePose() const;
 
   const SceneModel& scene_;

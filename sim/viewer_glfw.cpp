@@ -18,6 +18,7 @@
 #include "devices/virtual_device.h"
 #include "geometry/check.h"
 #include "render/superz_builder.h"
+#include "sim/haptic_step.h"
 #include "sim/output_image.h"
 #include "sim/scene_objects.h"
 #include "sim/viewer.h"
@@ -175,6 +176,7 @@ struct Viewer::Impl {
   Eigen::Vector3d hand_W = Eigen::Vector3d::Zero();  // virtual device's hand target, mm
   double haptic_period = 1e-3;                       // s
   long haptic_steps = 0;
+  std::unique_ptr<HapticStepper> stepper;  // contact queries and forces each step
 
   bool glfw_initialised = false;
   GLFWwindow* window = nullptr;
@@ -249,8 +251,7 @@ void Viewer::Impl::AdvanceClock(double dt) {
   if (!device) return;
   // The haptic steps up to the clock, as the run loop does (its frame 0 also takes one step).
   while (double(haptic_steps) * haptic_period < status.time + 1e-12) {
-    device->CommandForce(Eigen::Vector3d::Zero());
-    device->Step(haptic_period);
+    stepper->Step(*device, double(haptic_steps) * haptic_period, haptic_period);
     ++haptic_steps;
   }
 }
@@ -329,6 +330,7 @@ Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
   m.frames = std::make_unique<FrameRenderer>(m.camera, scene.description.render, m.buffer, m.looks,
                                              SceneGeometry(scene));
   m.haptic_period = 1.0 / scene.description.sim.haptic_rate;
+  m.stepper = std::make_unique<HapticStepper>(scene.materials, m.materials, m.camera, m.buffer);
   m.MakeDevice();
   if (m.virtual_device)
     m.status.mode = "virtual (drag: move, scroll: depth)";
