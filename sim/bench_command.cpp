@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 
 #include "geometry/check.h"
 #include "sim/command_line.h"
@@ -18,7 +19,8 @@ Frame-time regression check (DESIGN.md §10). Replays the scene's probe through 
 renderer for N frames (default 120; the scene's trajectory spread over its whole length, the
 fixed probe without a device, or the built-in probe swept across the volume when the scene has
 none) and measures in one run: per-frame rasterize, merge and total time (median, p99), a
-full-frame re-composite and a full re-cast (one thread), their ratios to the per-frame total,
+full-frame re-composite and a full re-cast (one thread; medians of 8 and 3, interleaved with
+the frames so that a changing load hits all alike), their ratios to the per-frame total,
 and deterministic work counters (pixels, segments, fragments, layers summed over the frames;
 list statistics). Against a baseline: counters must match within --counter-tolerance (default
 0.02, relative) and ratios must not fall below baseline x (1 - --ratio-tolerance) (default 0.5);
@@ -27,6 +29,7 @@ the baseline.
   --baseline FILE.json  compare with this baseline (bench/baselines/default.json)
   --update-baseline     write the run's counters and ratios to --baseline instead
   --machine TEXT        where the baseline was made, stored in it
+OSMesa's llvmpipe rasterizes on the calling thread here (LP_NUM_THREADS=0 unless set).
 )";
 
 }  // namespace
@@ -52,6 +55,10 @@ int BenchCommand(const Args& args) {
   const bool compare = baseline_file && !cl.Switch("--update-baseline");
   if (compare) baseline = ReadBaseline(*baseline_file);
 
+  // llvmpipe (OSMesa) hands each small dirty rectangle to its worker threads; on a loaded
+  // machine that hand-off dominates and swings the per-frame time by 2x from run to run.
+  // Rasterizing on the calling thread makes the ratios repeatable (an explicit setting wins).
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
   BenchOptions options;
   options.frames = int(cl.Integer("--frames", 2, 1000000).value_or(options.frames));

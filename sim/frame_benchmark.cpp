@@ -93,26 +93,18 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
   r.height = camera.height();
   r.frames = options.frames;
 
-  // The full re-cast is the build of the buffer the frames use.
+  // The first full re-cast builds the buffer the frames use.
   SuperZBuilder builder(camera, settings, {.threads = options.build_threads, .progress = {}});
   const SuperZBuffer buffer = builder.Build(materials);
-  r.full_recast_ms = builder.last_stats().seconds * 1e3;
+  std::vector<double> recast_ms{builder.last_stats().seconds * 1e3};
   r.lists = MeasureLists(buffer);
 
   const std::vector<MaterialLook> looks = LooksOf(materials);
-  {
-    Compositor compositor;
-    compositor.Reserve(buffer);
-    Image image;
-    compositor.Composite(buffer, looks, settings, image);  // warm-up
-    std::vector<double> ms;
-    for (int i = 0; i < std::max(1, options.composite_repeats); ++i) {
-      const auto start = Clock::now();
-      compositor.Composite(buffer, looks, settings, image);
-      ms.push_back(MillisecondsSince(start));
-    }
-    r.full_composite_ms = Summarize(ms).median;
-  }
+  Compositor full;  // its own compositor and image: the frames' image stays as it is
+  full.Reserve(buffer);
+  Image full_image;
+  full.Composite(buffer, looks, settings, full_image);  // warm-up
+  std::vector<double> composite_ms;
 
   GeometryObject probe;
   probe.name = "probe";
@@ -128,6 +120,15 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
   probe.X_WB = poses.front();
   FrameRenderer frames(camera, settings, buffer, looks, {probe});
 
+  // Frame k is followed by a full re-composite when k hits the composite schedule, and by a
+  // re-cast when it hits the re-cast schedule (evenly spread, the last ones after the last frame).
+  const int composites = std::max(1, options.composite_repeats);
+  const int recasts = std::max(1, options.recast_repeats) - 1;
+  auto due = [&](int k, int count) {
+    if (count <= 0) return 0;
+    const int n = options.frames;
+    return int((long(k + 1) * count) / n) - int((long(k) * count) / n);
+  };
   std::vector<double> rasterize, merge, total;
   double pixels = 0, segments = 0, fragments = 0, layers = 0;
   for (int k = 0; k < options.frames; ++k) {
@@ -136,11 +137,23 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
     segments += double(s.segments);
     fragments += double(s.fragments);
     layers += s.layers;
-    if (k == 0) continue;  // the full first frame is not the per-frame path
-    rasterize.push_back(s.rasterize_seconds * 1e3);
-    merge.push_back(s.merge_seconds * 1e3);
-    total.push_back(s.total_seconds * 1e3);
+    if (k > 0) {  // the full first frame is not the per-frame path
+      rasterize.push_back(s.rasterize_seconds * 1e3);
+      merge.push_back(s.merge_seconds * 1e3);
+      total.push_back(s.total_seconds * 1e3);
+    }
+    for (int i = due(k, composites); i > 0; --i) {
+      const auto start = Clock::now();
+      full.Composite(buffer, looks, settings, full_image);
+      composite_ms.push_back(MillisecondsSince(start));
+    }
+    for (int i = due(k, recasts); i > 0; --i) {
+      const SuperZBuffer again = builder.Build(materials);
+      recast_ms.push_back(builder.last_stats().seconds * 1e3);
+    }
   }
+  r.full_composite_ms = Summarize(composite_ms).median;
+  r.full_recast_ms = Summarize(recast_ms).median;
   r.rasterize_ms = Summarize(rasterize);
   r.merge_ms = Summarize(merge);
   r.total_ms = Summarize(total);

@@ -16,9 +16,12 @@
 namespace superz {
 
 struct BenchOptions {
-  int frames = 120;           // frames rendered (the first is the full frame)
-  int composite_repeats = 5;  // full re-composite time = median of this many
-  int build_threads = 1;      // threads of the timed full re-cast; 1 matches the frame path
+  int frames = 120;  // frames rendered (the first is the full frame)
+  // The full re-composites and re-casts are spread over the replay (interleaved with the frames)
+  // so that a shared machine's changing load affects them and the frames alike.
+  int composite_repeats = 8;  // full re-composite time = median of this many
+  int recast_repeats = 3;  // full re-cast time = median of this many (the first builds the lists)
+  int build_threads = 1;   // threads of the timed full re-cast; 1 matches the frame path
 };
 
 /** Where the probe goes in the benchmark. */
@@ -36,7 +39,7 @@ struct FrameBenchmark {
   BenchProbePath probe_path = BenchProbePath::kTrajectory;
   Percentiles rasterize_ms, merge_ms, total_ms;  // per frame, frames 1..N-1 (dirty rectangles)
   double full_composite_ms = 0;                  // whole image, one thread, median
-  double full_recast_ms = 0;                     // Build of every material, build_threads
+  double full_recast_ms = 0;                     // Build of every material, build_threads, median
   ListStatistics lists;
   /** Deterministic work: frames, width, height, pixels, segments, fragments, layers (summed over
    * every frame) and the list statistics (list_segments, list_covered_pixels, list_max_segments,
