@@ -207,7 +207,7 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       const double tp = CompositeTime(c, b, looks, st, im);
       const double gb = double(b.bytes()) / 1e9;
       std::printf(
-          "%-8s %5.1f %8.2f %8.2f %5u %8.1f %8.3f %9.3f %9.3f %9.3f %7.2f %7.2f %7.2f %8.1f\n",
+          "%-8s %5.2f %8.2f %8.2f %5u %8.1f %8.3f %9.3f %9.3f %9.3f %7.2f %7.2f %7.2f %8.1f\n",
           ToString(crit).c_str(), delta, ls.mean_all, ls.mean_covered, ls.max, ls.bytes_per_pixel,
           build, te * 1e3, tp * 1e3, te2 * 1e3, gb / te, gb / tp, gb / te2, build / te);
     }
