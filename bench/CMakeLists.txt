@@ -3,13 +3,9 @@ file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(source ${benches})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  # superz_bench needs only the renderer (so it builds while sim/ is in flux); the others sim.
-  if(name STREQUAL "superz_bench")
-    target_link_libraries(${name} PRIVATE superz::render superz::geometry benchmark::benchmark
-                          superz_warnings)
-  else()
-    target_link_libraries(${name} PRIVATE superz::sim benchmark::benchmark superz_warnings)
-  endif()
+  # The benchmarks measure the renderer alone.
+  target_link_libraries(${name} PRIVATE superz::render superz::geometry benchmark::benchmark
+                        superz_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   if(SUPERZ_BUILD_TESTS)
     add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0 --superz_smoke)

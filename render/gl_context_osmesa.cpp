@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +23,10 @@ struct GlContext::Impl {
 };
 
 GlContext::GlContext(int width, int height) : impl_(std::make_unique<Impl>()) {
+  // llvmpipe hands even a small dirty rectangle to its worker threads; that hand-off costs more
+  // than the drawing and makes frame times swing 2x under load. Rasterize on the calling thread
+  // unless the user asked otherwise (llvmpipe reads this when its first context is made).
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,

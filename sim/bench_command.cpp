@@ -1,5 +1,4 @@
 #include <cstdio>
-#include <cstdlib>
 
 #include "geometry/check.h"
 #include "sim/command_line.h"
@@ -29,7 +28,7 @@ the baseline.
   --baseline FILE.json  compare with this baseline (bench/baselines/default.json)
   --update-baseline     write the run's counters and ratios to --baseline instead
   --machine TEXT        where the baseline was made, stored in it
-OSMesa's llvmpipe rasterizes on the calling thread here (LP_NUM_THREADS=0 unless set).
+OSMesa's llvmpipe rasterizes on the calling thread (LP_NUM_THREADS=0 unless set).
 )";
 
 }  // namespace
@@ -55,10 +54,6 @@ int BenchCommand(const Args& args) {
   const bool compare = baseline_file && !cl.Switch("--update-baseline");
   if (compare) baseline = ReadBaseline(*baseline_file);
 
-  // llvmpipe (OSMesa) hands each small dirty rectangle to its worker threads; on a loaded
-  // machine that hand-off dominates and swings the per-frame time by 2x from run to run.
-  // Rasterizing on the calling thread makes the ratios repeatable (an explicit setting wins).
-  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
   BenchOptions options;
   options.frames = int(cl.Integer("--frames", 2, 1000000).value_or(options.frames));

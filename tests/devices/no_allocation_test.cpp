@@ -14,22 +14,7 @@
 #include "devices/trajectory_player.h"
 #include "devices/trajectory_recorder.h"
 #include "devices/virtual_device.h"
-
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/allocation_counter.h"
 
 namespace superz {
 namespace {
@@ -39,11 +24,9 @@ using Eigen::Vector3d;
 // Allocations made by f, counted.
 template <typename F>
 long AllocationsOf(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
+  const long before = superz::testing::Allocations();
   f();
-  g_counting = false;
-  return g_allocations;
+  return superz::testing::Allocations() - before;
 }
 
 TEST(NoAllocation, CounterWorks) {

@@ -9,18 +9,7 @@
 #include "render/compositor.h"
 #include "render/superz_builder.h"
 #include "render_test_scenes.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/allocation_counter.h"
 
 namespace superz {
 namespace {
@@ -38,7 +27,7 @@ TEST(CompositorAllocation, RectangleRecompositeAllocatesNothing) {
   const PixelRect rect{3, 4, 20, 22};
   for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
     st.mode = mode;
-    const long before = g_allocations.load();
+    const long before = superz::testing::Allocations();
     for (int i = 0; i < 3; ++i) {
       looks[0].transparency = 0.3 * (i + 1);
       const CompositeStats s = c.Composite(b, looks, st, rect, im);
@@ -46,17 +35,17 @@ TEST(CompositorAllocation, RectangleRecompositeAllocatesNothing) {
         EXPECT_GT(s.tidied_pixels, 0u);
       }
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << ToString(mode);
+    EXPECT_EQ(superz::testing::Allocations() - before, 0) << ToString(mode);
   }
   // Without Reserve, the first call may allocate, the next ones do not.
   Compositor fresh;
   st.mode = CompositeMode::kExact;
-  const long first = g_allocations.load();
+  const long first = superz::testing::Allocations();
   fresh.Composite(b, looks, st, rect, im);
-  EXPECT_GT(g_allocations.load() - first, 0);  // the counter sees the scratch growing
-  const long before = g_allocations.load();
+  EXPECT_GT(superz::testing::Allocations() - first, 0);  // the counter sees the scratch growing
+  const long before = superz::testing::Allocations();
   fresh.Composite(b, looks, st, rect, im);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(superz::testing::Allocations() - before, 0);
 }
 
 }  // namespace

@@ -15,17 +15,8 @@
 #include "render/gl_context.h"
 #include "render/mesh_reference.h"
 #include "render/superz_builder.h"
+#include "tests/allocation_counter.h"
 #include "tests/render/test_volumes.h"
-
-// Counts heap allocations of this process, to check that frames allocate nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace superz {
 namespace {
@@ -136,9 +127,11 @@ TEST_P(FrameRendererMoving, DirtyRectangleFrameEqualsAFullFrame) {
     EXPECT_GT(s.segments, 0u);
     // Outside the dirty rectangle: bit-identical to the previous frame.
     for (int y = 0; y < 64; ++y)
-      for (int x = 0; x < 80; ++x)
-        if (!s.rect.Contains(x, y))
+      for (int x = 0; x < 80; ++x) {
+        if (!s.rect.Contains(x, y)) {
           ASSERT_TRUE(BitEqual(frames.image().pixel(x, y), previous.pixel(x, y))) << x << "," << y;
+        }
+      }
     // The whole frame equals a full-frame render at this pose: no trail, nothing missing.
     FrameRenderer fresh(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
                         objects);
@@ -176,15 +169,15 @@ TEST(FrameRenderer, FramesAfterTheFirstAllocateNothing) {
   Scene scene(CompositeMode::kExact);
   for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
     scene.settings.merge = merge;
-    const long at_start = g_allocations.load();
+    const long at_start = superz::testing::Allocations();
     FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
                          {Probe(0.5)});
-    EXPECT_GT(g_allocations.load(), at_start) << "the counter counts";
+    EXPECT_GT(superz::testing::Allocations(), at_start) << "the counter counts";
     frames.RenderFrame(ProbePose(-10, -5, -5));
     frames.RenderFrame(ProbePose(-9, -5, -5));
-    const long before = g_allocations.load();
+    const long before = superz::testing::Allocations();
     for (int f = 0; f < 20; ++f) frames.RenderFrame(ProbePose(-8 + f, -5, -5 + 0.5 * f));
-    EXPECT_EQ(g_allocations.load() - before, 0) << ToString(merge);
+    EXPECT_EQ(superz::testing::Allocations() - before, 0) << ToString(merge);
   }
 }
 
