@@ -1,6 +1,8 @@
 #include "sim/cli.h"
 
 #include <gmock/gmock.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -34,7 +36,8 @@ std::string Read(const fs::path& p) {
 }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("superz_cli_" + name);
+  const fs::path d =
+      fs::temp_directory_path() / ("superz_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

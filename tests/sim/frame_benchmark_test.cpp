@@ -1,6 +1,8 @@
 #include "sim/frame_benchmark.h"
 
 #include <gmock/gmock.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,7 +59,8 @@ class FrameBenchmarkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     if (!kHasOsMesa) return;
-    dir_ = new fs::path(fs::temp_directory_path() / "superz_frame_benchmark_test");
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("superz_frame_benchmark_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     std::ofstream(*dir_ / "probe.csv") << kTrajectory;

@@ -1,6 +1,8 @@
 #include "sim/plot.h"
 
 #include <gmock/gmock.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -152,7 +154,8 @@ TEST(RenderPlot, LogAxisSpacesDecadesEquallyAndSkipsNonPositive) {
 }
 
 TEST(WritePlot, WritesAReadablePng) {
-  const auto file = std::filesystem::temp_directory_path() / "superz_plot_test.png";
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("superz_plot_test_" + std::to_string(::getpid()) + ".png");
   PlotSpec spec;
   spec.width = 300;
   spec.height = 200;

@@ -1,6 +1,8 @@
 #include "sim/report.h"
 
 #include <gmock/gmock.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -37,7 +39,8 @@ step = 1.0
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / "superz_report_test");
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("superz_report_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     std::ofstream(*dir_ / "scene.toml") << kScene;

@@ -1,6 +1,8 @@
 #include "sim/scene.h"
 
 #include <gmock/gmock.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -151,7 +153,8 @@ TEST(SceneParser, TransferMaterialNeedsItsScalarVolume) {
 }
 
 TEST(SceneParser, TransferIntensitiesMustIncrease) {
-  const auto dir = std::filesystem::temp_directory_path() / "superz_scene_test";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("superz_scene_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "t1.nii") << "x";
   const std::string text =
