@@ -5,38 +5,65 @@
 
 #include "geometry/check.h"
 #include "render/compositor.h"
+#include "render/deep_exr.h"
+#include "render/frame_renderer.h"
 #include "render/image.h"
+#include "render/mesh_reference.h"
+#include "render/overlap_view.h"
+#include "render/reference_renderer.h"
 #include "render/superz_builder.h"
 #include "sim/command_line.h"
 #include "sim/commands.h"
 #include "sim/list_statistics.h"
 #include "sim/output_image.h"
+#include "sim/report.h"
 #include "sim/scene.h"
+#include "sim/scene_objects.h"
 
 namespace superz {
 namespace {
 
 constexpr const char* kUsage = R"(usage: superz render SCENE --out IMAGE [--set KEY=VALUE]...
-                     [--deep FILE.exr] [--stats FILE.json] [--reference]
+                     [--deep FILE.exr] [--stats FILE.json] [--reference [FILE]] [--overlap FILE]
 
-Renders one frame of SCENE. IMAGE by extension: .png (8-bit sRGB), .pfm or .exr (linear float
-RGBA, alpha kept).
-  --set KEY=VALUE   override a scene key (render.delta=0.3, material.bone.transparency=0.5)
-  --deep FILE.exr   also write the super-z buffer as a deep OpenEXR image
-  --stats FILE.json list statistics and timings (and, with --reference, errors against the
-                    full per-sample ray cast)
-  --reference       also render the reference and report mean/max opacity error and PSNR
+Renders one frame of SCENE (with its probe at the scene pose, when it has one). IMAGE by
+extension: .png (8-bit sRGB, opaque over the background), .pfm or .exr (linear float, alpha kept
+in .exr).
+  --set KEY=VALUE    override a scene key (render.delta=0.3, material.bone.transparency=0.5)
+  --deep FILE.exr    also write the super-z buffer as a deep OpenEXR image (Z, ZBack, RGBA)
+  --stats FILE.json  list statistics and timings (with --reference, errors against it)
+  --reference [FILE] also render the full per-sample ray cast (with exact ray-mesh hits for the
+                     probe) in the scene's mode, report mean/max opacity error, colour error and
+                     PSNR, and write it to FILE when given
+  --overlap FILE     the overlap view (the paper's Fig. 15k): segments per ray as colours
 )";
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 }  // namespace
 
-int RenderCommand(const Args& args) {
-  if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {"--out", "--set", "--deep", "--stats"}, {"--reference"});
+int RenderCommand(const Args& raw_args) {
+  if (WantsHelp(raw_args, kUsage)) return 0;
+  // --reference takes an optional file: split it off before the generic parser sees it.
+  Args args;
+  bool reference = false;
+  std::optional<std::string> reference_file;
+  for (std::size_t i = 0; i < raw_args.size(); ++i) {
+    if (raw_args[i] != "--reference") {
+      args.push_back(raw_args[i]);
+      continue;
+    }
+    reference = true;
+    if (i + 1 < raw_args.size() && raw_args[i + 1].rfind("--", 0) != 0 &&
+        (raw_args[i + 1].ends_with(".png") || raw_args[i + 1].ends_with(".exr") ||
+         raw_args[i + 1].ends_with(".pfm")))
+      reference_file = raw_args[++i];
+  }
+  const CommandLine cl(args, {"--out", "--set", "--deep", "--stats", "--overlap"}, {});
   if (cl.positionals().size() != 1 || !cl.Value("--out")) {
     std::fputs(kUsage, stderr);
     return 2;
@@ -45,6 +72,7 @@ int RenderCommand(const Args& args) {
   const Camera camera(scene.description.camera);
   const RenderSettings& settings = scene.description.render;
   const std::vector<RenderMaterial> materials = RenderMaterials(scene);
+  const std::vector<MaterialLook> looks = LooksOf(materials);
 
   BuildOptions options;
   options.progress = StderrProgress();
@@ -52,37 +80,77 @@ int RenderCommand(const Args& args) {
   const SuperZBuffer buffer = builder.Build(materials);
   const BuildStats build = builder.last_stats();
 
-  const std::vector<MaterialLook> looks = LooksOf(materials);
-  Compositor compositor;
-  Image image;
-  const auto composite_start = std::chrono::steady_clock::now();
-  const CompositeStats composite = compositor.Composite(buffer, looks, settings, image);
-  const double composite_seconds = Seconds(composite_start);
-  WriteOutputImage(*cl.Value("--out"), image);
+  // The first frame of a frame renderer is the full composite, merged with the probe if any.
+  std::vector<GeometryObject> objects = SceneGeometry(scene);
+  FrameRenderer frames(camera, settings, buffer, looks, objects);
+  const auto composite_start = Clock::now();
+  const FrameStats& frame =
+      frames.has_geometry() ? frames.RenderFrame(objects[0].X_WB) : frames.RenderFrame();
+  const double composite_seconds = Since(composite_start);
+  WriteOutputImage(*cl.Value("--out"), frames.image());
 
   const ListStatistics lists = MeasureLists(buffer);
-  std::printf(
-      "superz render: %dx%d, %zu segments (%.2f per covered pixel, max %zu), %.1f bytes/px\n",
-      buffer.width, buffer.height, lists.segments, lists.mean_segments, lists.max_segments,
-      lists.bytes_per_pixel);
-  std::printf("superz render: build %.3f s, composite %.4f s (%s mode) -> %s\n", build.seconds,
-              composite_seconds, ToString(composite.mode).c_str(), cl.Value("--out")->c_str());
+  std::printf("superz render: %dx%d, %zu segments (%.2f per covered pixel, max %zu), %.1f B/px\n",
+              buffer.width, buffer.height, lists.segments, lists.mean_segments, lists.max_segments,
+              lists.bytes_per_pixel);
+  std::printf("superz render: build %.3f s, composite%s %.4f s (%s mode) -> %s\n", build.seconds,
+              frames.has_geometry() ? " + probe" : "", composite_seconds,
+              ToString(settings.mode).c_str(), cl.Value("--out")->c_str());
+
+  if (const auto deep = cl.Value("--deep")) {
+    WriteDeepExr(*deep, buffer, looks);
+    std::printf("superz render: deep buffer -> %s\n", deep->c_str());
+  }
+  if (const auto overlap = cl.Value("--overlap"))
+    WriteOutputImage(*overlap, OverlapView(buffer, looks));
+
+  nlohmann::json j;
+  if (reference) {
+    const auto start = Clock::now();
+    Image ref;
+    if (objects.empty()) {
+      ReferenceRenderer renderer(camera, settings);
+      ref = renderer.Render(materials, looks, settings.mode);
+    } else {
+      const MeshReference meshes(camera, settings.light_direction, objects);
+      const Eigen::Isometry3d X_WP = objects[0].X_WB;
+      ref = RenderReferenceWithGeometry(camera, settings, materials, looks, settings.mode, meshes,
+                                        std::span(&X_WP, 1), {},
+                                        PixelRect::Full(camera.width(), camera.height()));
+    }
+    const double reference_seconds = Since(start);
+    const ImageErrors e = CompareImages(frames.image(), ref);
+    std::printf(
+        "superz render: reference %.3f s (%.0fx the composite); %s mode error: mean "
+        "opacity %.5f, max %.5f, mean colour %.5f, PSNR %.1f dB\n",
+        reference_seconds, reference_seconds / composite_seconds, ToString(settings.mode).c_str(),
+        e.mean_opacity, e.max_opacity, e.mean_color, e.psnr_db);
+    if (reference_file) WriteOutputImage(*reference_file, ref);
+    j["reference"] = {{"seconds", reference_seconds},
+                      {"mean_opacity_error", e.mean_opacity},
+                      {"max_opacity_error", e.max_opacity},
+                      {"mean_color_error", e.mean_color},
+                      {"psnr_db", e.psnr_db}};
+  }
 
   if (const auto stats_file = cl.Value("--stats")) {
-    nlohmann::json j;
     j["scene"] = scene.description.file.string();
     j["width"] = buffer.width;
     j["height"] = buffer.height;
     j["mode"] = ToString(settings.mode);
+    j["merge"] = ToString(settings.merge);
     j["criterion"] = ToString(settings.criterion);
     j["delta"] = settings.delta;
+    j["has_geometry"] = frames.has_geometry();
     j["lists"] = {{"segments", lists.segments},
                   {"covered_pixels", lists.covered_pixels},
                   {"mean_segments_per_covered_pixel", lists.mean_segments},
                   {"max_segments", lists.max_segments},
                   {"bytes", lists.bytes},
                   {"bytes_per_pixel", lists.bytes_per_pixel}};
-    j["timings"] = {{"build_seconds", build.seconds}, {"composite_seconds", composite_seconds}};
+    j["timings"] = {{"build_seconds", build.seconds},
+                    {"composite_seconds", composite_seconds},
+                    {"rasterize_seconds", frame.rasterize_seconds}};
     std::ofstream out(*stats_file);
     if (!out) throw InputError(*stats_file + ": cannot write the stats file");
     out << j.dump(2) << "\n";

@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "geometry/volume_io.h"
+#include "render/deep_exr.h"
 
 namespace superz {
 namespace {
@@ -94,6 +96,26 @@ TEST(Cli, RenderWritesTheImageAndStats) {
   testing::internal::GetCapturedStdout();
   EXPECT_GT(fs::file_size(dir / "a.png"), 100u);
   EXPECT_THAT(Read(dir / "a.json"), HasSubstr("\"delta\": 0.5"));
+}
+
+TEST(Cli, RenderWritesDeepBufferAndMeasuresItAgainstTheReference) {
+  const fs::path dir = TempDir("render_reference");
+  std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
+                                   "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n"
+                                   "[probe]\nmesh = \"sphere\"\nposition = [12, 12, 12]\n";
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"render", (dir / "s.toml").string(), "--out", (dir / "a.exr").string(),
+                    "--reference", (dir / "ref.exr").string(), "--deep",
+                    (dir / "deep.exr").string(), "--stats", (dir / "a.json").string()}),
+            0);
+  EXPECT_THAT(testing::internal::GetCapturedStdout(), HasSubstr("exact mode error"));
+  const auto stats = nlohmann::json::parse(Read(dir / "a.json"));
+  EXPECT_TRUE(stats["has_geometry"].get<bool>());
+  // Exact mode with the probe merged stays within the DESIGN target of its reference.
+  EXPECT_LT(stats["reference"]["mean_opacity_error"].get<double>(), 0.01);
+  EXPECT_TRUE(fs::exists(dir / "ref.exr"));
+  EXPECT_EQ(ReadDeepExr(dir / "deep.exr").num_segments(),
+            stats["lists"]["segments"].get<std::size_t>());
 }
 
 TEST(Cli, RecordRegeneratesACommittedTrajectoryBitForBit) {
