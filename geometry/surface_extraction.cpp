@@ -201,7 +201,8 @@ Mesh DecimateMesh(const Mesh& mesh, int target_triangles) {
   OpenMesh::Decimater::ModNormalFlippingT<OmMesh>::Handle no_flip;
   decimater.add(quadric);
   decimater.add(no_flip);
-  decimater.module(no_flip).set_max_normal_deviation(60.0);
+  // A small bound keeps thin shells (the skin) from folding into slots.
+  decimater.module(no_flip).set_max_normal_deviation(20.0);
   decimater.initialize();
   decimater.decimate_to_faces(0, std::size_t(target_triangles));
   om.garbage_collection();

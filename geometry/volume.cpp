@@ -95,4 +95,29 @@ ScalarVolume LabelIndicator(const LabelVolume& volume, std::uint16_t label) {
   return ScalarVolume(crop, std::move(values));
 }
 
+ScalarVolume Downsample(const ScalarVolume& volume, int factor) {
+  SUPERZ_CHECK(factor >= 1, "downsampling factor must be at least 1");
+  if (factor == 1) return volume;
+  const GridGeometry& g = volume.geometry();
+  GridGeometry coarse;
+  coarse.dims = (g.dims.array() + factor - 1) / factor;
+  coarse.spacing = g.spacing * factor;
+  coarse.origin = g.origin + 0.5 * (factor - 1) * g.spacing;
+  std::vector<float> values(coarse.num_voxels(), 0.0f);
+  for (int z = 0; z < coarse.dims.z(); ++z)
+    for (int y = 0; y < coarse.dims.y(); ++y)
+      for (int x = 0; x < coarse.dims.x(); ++x) {
+        double sum = 0;
+        int n = 0;
+        for (int k = z * factor; k < std::min((z + 1) * factor, g.dims.z()); ++k)
+          for (int j = y * factor; j < std::min((y + 1) * factor, g.dims.y()); ++j)
+            for (int i = x * factor; i < std::min((x + 1) * factor, g.dims.x()); ++i) {
+              sum += volume.at(i, j, k);
+              ++n;
+            }
+        values[coarse.Index(x, y, z)] = float(sum / n);
+      }
+  return ScalarVolume(coarse, std::move(values), volume.outside());
+}
+
 }  // namespace superz

@@ -90,4 +90,8 @@ class ScalarVolume {
  * gives an empty grid. */
 ScalarVolume LabelIndicator(const LabelVolume& volume, std::uint16_t label);
 
+/** A coarser grid: the mean of each factor³ block of voxels (partial blocks at the far edges
+ * average what they hold), its centre at the block's centre. factor 1 returns a copy. */
+ScalarVolume Downsample(const ScalarVolume& volume, int factor);
+
 }  // namespace superz

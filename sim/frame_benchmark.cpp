@@ -16,6 +16,7 @@
 #include "render/compositor.h"
 #include "render/frame_renderer.h"
 #include "render/superz_builder.h"
+#include "sim/scene_objects.h"
 
 namespace superz {
 namespace {
@@ -106,19 +107,19 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
   full.Composite(buffer, looks, settings, full_image);  // warm-up
   std::vector<double> composite_ms;
 
-  GeometryObject probe;
-  probe.name = "probe";
-  if (scene.probe_mesh) {
-    probe.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
-    probe.material.color = scene.description.probe->color;
-    probe.material.opacity = scene.description.probe->opacity;
-  } else {
+  // The scene's objects (probe first, then static surfaces); a scene without a probe gets the
+  // built-in one, swept across the volume.
+  std::vector<GeometryObject> objects = SceneGeometry(scene);
+  if (!scene.description.probe) {
+    GeometryObject probe;
+    probe.name = "probe";
     probe.mesh = std::make_shared<const Mesh>(MakeProbeMesh());
+    probe.moving = true;
+    objects.insert(objects.begin(), std::move(probe));
   }
-  probe.moving = true;
   const std::vector<Eigen::Isometry3d> poses = ProbePoses(scene, options.frames, &r.probe_path);
-  probe.X_WB = poses.front();
-  FrameRenderer frames(camera, settings, buffer, looks, {probe});
+  objects.front().X_WB = poses.front();
+  FrameRenderer frames(camera, settings, buffer, looks, std::move(objects));
 
   // Frame k is followed by a full re-composite when k hits the composite schedule, and by a
   // re-cast when it hits the re-cast schedule (evenly spread, the last ones after the last frame).

@@ -85,7 +85,7 @@ int RenderCommand(const Args& raw_args) {
   FrameRenderer frames(camera, settings, buffer, looks, objects);
   const auto composite_start = Clock::now();
   const FrameStats& frame =
-      frames.has_geometry() ? frames.RenderFrame(objects[0].X_WB) : frames.RenderFrame();
+      frames.num_moving() > 0 ? frames.RenderFrame(objects[0].X_WB) : frames.RenderFrame();
   const double composite_seconds = Since(composite_start);
   WriteOutputImage(*cl.Value("--out"), frames.image());
 
@@ -113,10 +113,10 @@ int RenderCommand(const Args& raw_args) {
       ref = renderer.Render(materials, looks, settings.mode);
     } else {
       const MeshReference meshes(camera, settings.light_direction, objects);
-      const Eigen::Isometry3d X_WP = objects[0].X_WB;
+      std::vector<Eigen::Isometry3d> X_WB;
+      for (const GeometryObject& o : objects) X_WB.push_back(o.X_WB);
       ref = RenderReferenceWithGeometry(camera, settings, materials, looks, settings.mode, meshes,
-                                        std::span(&X_WP, 1), {},
-                                        PixelRect::Full(camera.width(), camera.height()));
+                                        X_WB, {}, PixelRect::Full(camera.width(), camera.height()));
     }
     const double reference_seconds = Since(start);
     const ImageErrors e = CompareImages(frames.image(), ref);

@@ -198,6 +198,31 @@ std::optional<ProbeSpec> ParseProbe(TomlReader& root, const std::filesystem::pat
   return p;
 }
 
+std::vector<SurfaceSpec> ParseSurfaces(TomlReader& root, const std::filesystem::path& base) {
+  std::vector<SurfaceSpec> surfaces;
+  for (TomlReader& t : root.TableArray("surface")) {
+    SurfaceSpec s;
+    const auto name = t.OptionalString("name");
+    if (!name || name->empty()) t.Fail("name", "every [[surface]] needs a non-empty name");
+    s.name = *name;
+    if (t.Has("label") == t.Has("mesh"))
+      t.Fail(t.Has("mesh") ? "mesh" : "name", "expected exactly one of 'label' and 'mesh'");
+    if (t.Has("label"))
+      s.label = int(*t.OptionalInteger("label", 1, 65535));
+    else
+      s.mesh_file = ResolveExisting(t, "mesh", base, "mesh file");
+    s.target_triangles = int(t.Integer("target_triangles", s.target_triangles, 4, 10000000));
+    s.smoothing_passes = int(t.Integer("smoothing_passes", s.smoothing_passes, 0, 10));
+    s.downsample = int(t.Integer("downsample", s.downsample, 1, 16));
+    s.color = t.Vector3("color", s.color.cast<double>()).cast<float>();
+    s.opacity = t.NumberIn("opacity", s.opacity, 0, 1);
+    s.wireframe = t.Bool("wireframe", s.wireframe);
+    t.RejectUnknownKeys();
+    surfaces.push_back(std::move(s));
+  }
+  return surfaces;
+}
+
 std::optional<SceneDevice> ParseDevice(TomlReader& root, const std::filesystem::path& base) {
   auto t = root.Table("device");
   if (!t) return std::nullopt;
@@ -254,6 +279,7 @@ SceneDescription Parse(toml::table& root_table, const std::string& file_name,
   ParseCamera(root, scene);
   ParseRender(root, scene);
   scene.probe = ParseProbe(root, base);
+  scene.surfaces = ParseSurfaces(root, base);
   scene.device = ParseDevice(root, base);
   scene.sim = ParseSim(root);
   root.RejectUnknownKeys();

@@ -49,6 +49,20 @@ struct ProbeSpec {
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  // pose when no device drives it
 };
 
+/** A static polygonal object: a label's surface extracted as a mesh (the paper's skin as
+ * polygons, Fig. 17e), or a mesh file. Merged with the volume like the probe. */
+struct SurfaceSpec {
+  std::string name;
+  int label = -1;                   // extract this label's surface (exactly one of label, mesh)
+  std::filesystem::path mesh_file;  // absolute
+  int target_triangles = 4000;      // decimate an extracted surface to at most this many
+  int smoothing_passes = 1;         // of the label's indicator before extraction
+  int downsample = 1;               // extract from the indicator averaged over n³ voxel blocks
+  Eigen::Vector3f color{0.9f, 0.7f, 0.6f};
+  double opacity = 1.0;
+  bool wireframe = false;
+};
+
 enum class DeviceKind { kVirtual, kTrajectory, kNull };
 
 struct SceneDevice {
@@ -72,7 +86,8 @@ struct SceneDescription {
   CameraSpec camera;
   bool camera_given = false;  // false: framed on the volume by LoadScene
   RenderSettings render;
-  std::optional<ProbeSpec> probe;     // absent: no geometry, no GL context
+  std::optional<ProbeSpec> probe;     // absent (and no surfaces): no geometry, no GL context
+  std::vector<SurfaceSpec> surfaces;  // static polygonal objects
   std::optional<SceneDevice> device;  // absent: no haptic loop
   SimSettings sim;
 };
@@ -94,6 +109,7 @@ struct SceneModel {
   std::map<std::string, std::shared_ptr<const ScalarVolume>> scalars;
   std::vector<SceneMaterial> materials;  // look.field set
   std::optional<Mesh> probe_mesh;        // only with a probe
+  std::vector<Mesh> surface_meshes;      // one per description.surfaces
   Eigen::AlignedBox3d bounds;            // of the volume, mm
 };
 

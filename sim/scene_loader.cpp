@@ -1,6 +1,7 @@
 #include <array>
 
 #include "geometry/check.h"
+#include "geometry/surface_extraction.h"
 #include "geometry/volume_io.h"
 #include "sim/scene.h"
 
@@ -102,6 +103,23 @@ SceneModel LoadScene(const SceneDescription& description) {
       model.probe_mesh = MakeSphereMesh(5.0);
     else
       model.probe_mesh = LoadMesh(probe->mesh_file);
+  }
+  for (const SurfaceSpec& surface : description.surfaces) {
+    if (!surface.mesh_file.empty()) {
+      model.surface_meshes.push_back(LoadMesh(surface.mesh_file));
+      continue;
+    }
+    SurfaceOptions options;
+    options.smoothing_passes = surface.smoothing_passes;
+    options.target_triangles = surface.target_triangles;
+    const ScalarVolume indicator = LabelIndicator(*model.labels, std::uint16_t(surface.label));
+    Mesh mesh = indicator.values().empty()
+                    ? Mesh()
+                    : ExtractSurface(Downsample(indicator, surface.downsample), options);
+    if (mesh.num_triangles() == 0)
+      throw InputError(description.file.string() + ": surface '" + surface.name + "': label " +
+                       std::to_string(surface.label) + " is not in the volume");
+    model.surface_meshes.push_back(std::move(mesh));
   }
   return model;
 }

@@ -18,6 +18,17 @@ std::vector<GeometryObject> SceneGeometry(const SceneModel& scene) {
     o.X_WB = probe->X_WP;
     objects.push_back(std::move(o));
   }
+  for (std::size_t i = 0; i < scene.description.surfaces.size(); ++i) {
+    const SurfaceSpec& surface = scene.description.surfaces[i];
+    GeometryObject o;
+    o.name = surface.name;
+    o.mesh = std::make_shared<const Mesh>(scene.surface_meshes[i]);
+    o.material.color = surface.color;
+    o.material.opacity = surface.opacity;
+    o.material.wireframe = surface.wireframe;
+    o.moving = false;
+    objects.push_back(std::move(o));
+  }
   return objects;
 }
 

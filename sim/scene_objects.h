@@ -10,8 +10,8 @@
 
 namespace superz {
 
-/** The scene's polygonal objects: the probe (moving, at its scene pose until a device moves it)
- * when the scene has one; none otherwise (then no GL context is made). */
+/** The scene's polygonal objects: the probe first (moving, at its scene pose until a device moves
+ * it) when the scene has one, then the static [[surface]] models. None: no GL context is made. */
 std::vector<GeometryObject> SceneGeometry(const SceneModel& scene);
 
 /** The scene's device, or null when it has none (no haptic loop). A trajectory device replays its

@@ -168,6 +168,35 @@ TEST(SceneParser, TransferIntensitiesMustIncrease) {
   }
 }
 
+TEST(SceneParser, SurfaceNeedsExactlyOneSource) {
+  const std::string text = std::string(kScene) + "[[surface]]\nname = \"s\"\n";
+  EXPECT_THAT(ErrorOf(text), HasSubstr("expected exactly one of 'label' and 'mesh'"));
+  EXPECT_THAT(ErrorOf(std::string(kScene) + "[[surface]]\nname = \"s\"\nlabel = 1\n"
+                                            "downsample = 0\n"),
+              HasSubstr("surface[0].downsample: expected an integer in [1, 16], got 0"));
+}
+
+TEST(SceneLoader, ExtractsALabelSurfaceAsAStaticObject) {
+  const SceneModel scene = LoadScene(ParseSceneText(
+      "[volume]\nphantom = \"sphere\"\nsize = [24, 24, 24]\n[[surface]]\nname = \"ball\"\n"
+      "label = 1\ntarget_triangles = 200\n",
+      "scene.toml", "."));
+  ASSERT_EQ(scene.surface_meshes.size(), 1u);
+  EXPECT_LE(scene.surface_meshes[0].num_triangles(), 200u);
+  EXPECT_GT(scene.surface_meshes[0].num_triangles(), 50u);
+  // The sphere's radius is 0.3 · 24 = 7.2 mm around the grid centre.
+  const Eigen::AlignedBox3f box = scene.surface_meshes[0].Bounds();
+  EXPECT_NEAR(box.sizes().x(), 2 * 7.2, 1.0);
+  EXPECT_THAT(
+      [] {
+        LoadScene(
+            ParseSceneText("[volume]\nphantom = \"sphere\"\nsize = [24, 24, 24]\n"
+                           "[[surface]]\nname = \"x\"\nlabel = 9\n",
+                           "scene.toml", "."));
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("label 9 is not in the volume")));
+}
+
 TEST(SceneParser, DefaultSceneParses) {
   const std::filesystem::path file =
       std::filesystem::path(SUPERZ_SOURCE_DIR) / "scenes" / "default.toml";
