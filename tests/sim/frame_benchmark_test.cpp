@@ -1,4 +1,5 @@
 #include "sim/frame_benchmark.h"
+#include "tests/sim/small_knee_scene.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>
@@ -18,21 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-constexpr const char* kVolume = R"(
-[volume]
-phantom = "knee"
-size = [48, 48, 48]
-
-[camera]
-from = [23.5, -100.0, 23.5]
-at = [23.5, 23.5, 23.5]
-view_width = 60.0
-
-[render]
-width = 64
-height = 64
-step = 1.0
-)";
+const std::string kVolume = testing::SmallKneeScene(64);
 
 constexpr const char* kProbeAndDevice = R"(
 [probe]

@@ -1,4 +1,5 @@
 #include "sim/report.h"
+#include "tests/sim/small_knee_scene.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>
@@ -20,21 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-constexpr const char* kScene = R"(
-[volume]
-phantom = "knee"
-size = [48, 48, 48]
-
-[camera]
-from = [23.5, -100.0, 23.5]
-at = [23.5, 23.5, 23.5]
-view_width = 60.0
-
-[render]
-width = 48
-height = 48
-step = 1.0
-)";
+const std::string kScene = testing::SmallKneeScene(48);
 
 class ReportTest : public ::testing::Test {
  protected:

@@ -1,4 +1,5 @@
 #include "sim/simulation.h"
+#include "tests/sim/small_knee_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -15,21 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kVolume = R"(
-[volume]
-phantom = "knee"
-size = [48, 48, 48]
-
-[camera]
-from = [23.5, -100.0, 23.5]
-at = [23.5, 23.5, 23.5]
-view_width = 60.0
-
-[render]
-width = 48
-height = 48
-step = 1.0
-)";
+const std::string kVolume = testing::SmallKneeScene(48);
 
 // A probe descending along -z over 0.5 s in front of the phantom, then into it.
 constexpr const char* kTrajectory =
