@@ -11,10 +11,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <vector>
 
+#include "bench/bench_flags.h"
 #include "geometry/mesh.h"
 #include "geometry/phantom.h"
 #include "render/compositor.h"
@@ -269,13 +269,8 @@ BENCHMARK(BM_FullRecomposite)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)
 }  // namespace superz
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--superz_smoke") == 0)
-      superz::g_smoke = true;
-    else
-      args.push_back(argv[i]);
-  }
+  std::vector<char*> args =
+      superz::TakeSuperzFlags(argc, argv, {{"--superz_smoke", &superz::g_smoke}});
   int n = int(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;

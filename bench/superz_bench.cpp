@@ -15,13 +15,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <numeric>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "bench/bench_flags.h"
 #include "geometry/phantom.h"
 #include "render/compositor.h"
 #include "render/reference_renderer.h"
@@ -311,17 +311,10 @@ BENCHMARK(BM_Composite)
 }  // namespace superz
 
 int main(int argc, char** argv) {
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--superz_smoke") == 0)
-      superz::g_smoke = true;
-    else if (std::strcmp(argv[i], "--superz_quick") == 0)
-      superz::g_quick = true;
-    else if (std::strcmp(argv[i], "--superz_no_report") == 0)
-      superz::g_no_report = true;
-    else
-      args.push_back(argv[i]);
-  }
+  std::vector<char*> args = superz::TakeSuperzFlags(argc, argv,
+                                                    {{"--superz_smoke", &superz::g_smoke},
+                                                     {"--superz_quick", &superz::g_quick},
+                                                     {"--superz_no_report", &superz::g_no_report}});
   int n = int(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
