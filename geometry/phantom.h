@@ -22,8 +22,8 @@ std::string ToString(PhantomKind kind);
 
 struct PhantomSpec {
   PhantomKind kind = PhantomKind::kSpheres;
-  Eigen::Vector3i size = Eigen::Vector3i::Constant(128);   // voxels
-  Eigen::Vector3d spacing = Eigen::Vector3d::Ones();       // mm
+  Eigen::Vector3i size = Eigen::Vector3i::Constant(128);  // voxels
+  Eigen::Vector3d spacing = Eigen::Vector3d::Ones();      // mm
 };
 
 struct PhantomMaterial {
