@@ -56,4 +56,13 @@ std::unique_ptr<HapticDevice> MakeSceneDevice(const SceneModel& scene, double* d
   return nullptr;
 }
 
+Eigen::Isometry3d ProbePose(const SceneModel& scene, const HapticDevice* device) {
+  if (!device)
+    return scene.description.probe ? scene.description.probe->X_WP : Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.linear() = device->rotation().normalized().toRotationMatrix();
+  X_WP.translation() = device->position();
+  return X_WP;
+}
+
 }  // namespace superz

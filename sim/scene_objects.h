@@ -19,4 +19,8 @@ std::vector<GeometryObject> SceneGeometry(const SceneModel& scene);
  * other devices). The virtual device's workspace is centred on the volume. */
 std::unique_ptr<HapticDevice> MakeSceneDevice(const SceneModel& scene, double* duration = nullptr);
 
+/** The probe pose X_WP: the device's pose (its tip frame is the probe frame) when there is a
+ * device, else the scene's probe pose, else identity. */
+Eigen::Isometry3d ProbePose(const SceneModel& scene, const HapticDevice* device);
+
 }  // namespace superz

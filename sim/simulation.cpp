@@ -1,6 +1,5 @@
 #include "sim/simulation.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -37,16 +36,6 @@ Simulation::Simulation(const SceneModel& scene)
 }
 
 Simulation::~Simulation() = default;
-
-Eigen::Isometry3d Simulation::ProbePose() const {
-  if (!device_)
-    return scene_.description.probe ? scene_.description.probe->X_WP
-                                    : Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
-  X_WP.linear() = device_->rotation().normalized().toRotationMatrix();
-  X_WP.translation() = device_->position();
-  return X_WP;
-}
 
 RunSummary Simulation::Run(const RunOptions& options) {
   const SimSettings& sim = scene_.description.sim;
@@ -93,8 +82,9 @@ RunSummary Simulation::Run(const RunOptions& options) {
       if (r.superz.inside && r.volume.inside)
         penetration_error.push_back(std::abs(r.superz.penetration - r.volume.penetration));
     }
-    const FrameStats& s =
-        scene_.description.probe ? frames_->RenderFrame(ProbePose()) : frames_->RenderFrame();
+    const FrameStats& s = scene_.description.probe
+                              ? frames_->RenderFrame(ProbePose(scene_, device_.get()))
+                              : frames_->RenderFrame();
     std::snprintf(line, sizeof line, "%ld,%.6f,%d,%d,%d,%d,%zu,%zu,%zu,%d,%.4f,%.4f,%.4f\n", frame,
                   t_frame, s.rect.x0, s.rect.y0, s.rect.x1, s.rect.y1, s.pixels, s.segments,
                   s.fragments, s.layers, s.rasterize_seconds * 1e3, s.merge_seconds * 1e3,

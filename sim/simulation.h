@@ -53,8 +53,6 @@ class Simulation {
   bool has_device() const { return device_ != nullptr; }
 
  private:
-  Eigen::Isometry3d ProbePose() const;
-
   const SceneModel& scene_;
   Camera camera_;
   std::vector<RenderMaterial> materials_;

@@ -256,14 +256,7 @@ void Viewer::Impl::AdvanceClock(double dt) {
   }
 }
 
-Eigen::Isometry3d Viewer::Impl::ProbePose() const {
-  if (!device)
-    return scene.description.probe ? scene.description.probe->X_WP : Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
-  X_WP.linear() = device->rotation().normalized().toRotationMatrix();
-  X_WP.translation() = device->position();
-  return X_WP;
-}
+Eigen::Isometry3d Viewer::Impl::ProbePose() const { return superz::ProbePose(scene, device.get()); }
 
 void Viewer::Impl::Upload(const Image& image) {
   // Only pixels that changed are converted (the frame renderer touches its dirty rectangles).
