@@ -10,57 +10,20 @@
 #include <thread>
 
 #include "geometry/check.h"
+#include "render/opacity_math.h"
 
 namespace superz {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr float kInfF = std::numeric_limits<float>::infinity();
 
 // Opacity of optical depth τ, stable for small τ and exact (1) for τ = +inf.
 inline double AlphaOf(double tau) { return -std::expm1(-tau); }
-
-// 1 − e^(−x) and e^(−x) for x >= 0 in float, each to ~1.2e-7 relative (e^(−x) = 2^n·e^f with
-// a Cody-Waite reduction; 1 − e^(−x) from e^f − 1 without cancellation). Branch-free (the clamp
-// is an integer min on the bits of a non-negative float) so a loop of it vectorises. x >= 87,
-// +inf included, gives a = 1, e = e^-87 ≈ 1.6e-38.
-inline void OpacityTransmittance(float x, float& a, float& e) {
-  std::int32_t xi = std::bit_cast<std::int32_t>(x);
-  constexpr std::int32_t kCap = std::bit_cast<std::int32_t>(87.0f);
-  xi = xi < kCap ? xi : kCap;
-  const float xc = std::bit_cast<float>(xi);
-  const float n = (-xc * 1.44269504089f + 12582912.0f) - 12582912.0f;  // round(−x / ln 2)
-  const float f = (-xc - n * 0.693359375f) - n * -2.12194440e-4f;      // in [−0.35, 0.35]
-  float p = 1.0f / 5040;
-  p = p * f + 1.0f / 720;
-  p = p * f + 1.0f / 120;
-  p = p * f + 1.0f / 24;
-  p = p * f + 1.0f / 6;
-  p = p * f + 0.5f;
-  p = p * f + 1.0f;
-  const float em1 = p * f;  // e^f − 1
-  const float scale = std::bit_cast<float>((std::int32_t(n) + 127) << 23);
-  e = scale + scale * em1;
-  a = -(scale * em1 + (scale - 1.0f));
-}
 
 // 1 − e^(−x) and e^(−x) in double, each accurate relative to itself (the tidy path).
 inline void OpacityTransmittanceD(double x, double& a, double& e) {
   a = -std::expm1(-x);
   e = a < 0.5 ? 1.0 - a : std::exp(-x);
-}
-
-// kFast: the float evaluation (each of a and e to ~1e-7 relative: the image is float anyway);
-// else libm in double (the public per-pixel primitive).
-template <bool kFast>
-inline void Exp(double x, double& a, double& e) {
-  if constexpr (kFast) {
-    float af, ef;
-    OpacityTransmittance(float(x), af, ef);
-    e = ef;
-    a = x < 0.25 ? double(af) : 1.0 - double(ef);
-  } else {
-    OpacityTransmittanceD(x, a, e);
-  }
 }
 
 // Front-to-back state in transmittance form: C ← C + T·c, T ← T·(1 − a).
@@ -117,7 +80,6 @@ void PixelScratch::Reserve(std::size_t n_segments, std::size_t n_fragments) {
 namespace {
 
 // The tidy sweep of CompositeExactPixel, continuing from `acc`; stops once acc.T <= t_stop.
-template <bool kFast>
 void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> frags, double t_stop,
                PixelScratch& sc, Accum& acc) {
   const int ns = int(segs.size()), nf = int(frags.size());
@@ -172,7 +134,7 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
         sc.active[na++] = s;
       } else if (segs[s].tau > 0) {  // zero length: a point sample
         double a, e;
-        Exp<kFast>(segs[s].tau, a, e);
+        OpacityTransmittanceD(segs[s].tau, a, e);
         acc.Add(e, a * segs[s].r, a * segs[s].g, a * segs[s].b);
       }
     }
@@ -204,7 +166,7 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
       acc.Add(0.0, ir / inf_w, ig / inf_w, ib / inf_w);
     } else if (sum_tau > 0) {
       double a, e;
-      Exp<kFast>(sum_tau, a, e);
+      OpacityTransmittanceD(sum_tau, a, e);
       const double f = a / sum_tau;
       acc.Add(e, r * f, g * f, b * f);
     }
@@ -221,7 +183,7 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
 PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<const Fragment> frags,
                               double early_termination, PixelScratch& sc) {
   Accum acc;
-  ExactCore<false>(segs, frags, 1.0 - early_termination, sc, acc);
+  ExactCore(segs, frags, 1.0 - early_termination, sc, acc);
   return {acc.r, acc.g, acc.b, 1.0 - acc.T};
 }
 
@@ -237,14 +199,27 @@ void Compositor::Prepare(const SuperZBuffer& buffer, std::span<const MaterialLoo
     throw InputError("compositor: got " + std::to_string(looks.size()) +
                      " material looks, the buffer has " +
                      std::to_string(buffer.material_rects.size()) + " materials");
-  if (pre_.size() < looks.size()) pre_.resize(looks.size());
-  if (t_.size() < looks.size()) t_.resize(looks.size());
+  if (looks.size() > TidyLists::kMaterialMask)
+    throw InputError("compositor: got " + std::to_string(looks.size()) +
+                     " material looks, at most " + std::to_string(TidyLists::kMaterialMask) +
+                     " are supported");
+  Grow(pre_, looks.size());
+  Grow(t_, looks.size());
   for (std::size_t i = 0; i < looks.size(); ++i) {
     const MaterialLook& l = looks[i];
-    pre_[i] = {l.transparency,       l.color.x(),          l.color.y(),         l.color.z(),
-               l.specular_color.x(), l.specular_color.y(), l.specular_color.z()};
+    pre_[i].color = Float4{l.color.x(), l.color.y(), l.color.z(), 0};
+    pre_[i].specular = Float4{l.specular_color.x(), l.specular_color.y(), l.specular_color.z(), 0};
     t_[i] = float(l.transparency);
   }
+}
+
+const TidyLists& Compositor::Tidied(const SuperZBuffer& buffer) {
+  if (tidy_ && buffer.revision != 0 && tidy_->revision == buffer.revision &&
+      tidy_->width == buffer.width && tidy_->height == buffer.height)
+    return *tidy_;
+  if (!tidy_ || tidy_.use_count() > 1) tidy_ = std::make_shared<TidyLists>();
+  TidyBuffer(buffer, *tidy_);
+  return *tidy_;
 }
 
 void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
@@ -273,142 +248,144 @@ void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const Materi
 }
 
 void Compositor::Reserve(const SuperZBuffer& buffer, std::size_t max_fragments) {
-  std::size_t longest = 0, row = 0;
+  std::size_t longest = 0;
   for (std::size_t p = 0; p + 1 < buffer.offset.size(); ++p)
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
-  for (int y = 0; y < buffer.height; ++y)
-    row = std::max<std::size_t>(row, buffer.offset[std::size_t(y + 1) * buffer.width] -
-                                         buffer.offset[std::size_t(y) * buffer.width]);
   if (looked_.capacity() < longest) looked_.reserve(longest);
   scratch_.Reserve(longest, max_fragments);
-  Grow(alpha_, row);
-  Grow(trans_, row);
+  const TidyLists& tidy = Tidied(buffer);
+  std::size_t row = 0;
+  for (int y = 0; y < buffer.height; ++y) {
+    const std::size_t p0 = std::size_t(y) * buffer.width, p1 = p0 + buffer.width;
+    row = std::max<std::size_t>(row, buffer.offset[p1] - buffer.offset[p0]);
+    row = std::max<std::size_t>(row, tidy.offset[p1] - tidy.offset[p0]);
+  }
   Grow(factor_, row);
-  if (pre_.size() < buffer.material_rects.size()) pre_.resize(buffer.material_rects.size());
-  if (t_.size() < buffer.material_rects.size()) t_.resize(buffer.material_rects.size());
+  Grow(trans_, row);
+  Grow(pre_, buffer.material_rects.size());
+  Grow(t_, buffer.material_rects.size());
 }
 
-// Per segment of [s0, s1): opacity a' and transmittance 1 − a' after the look, and the factor
-// that scales the stored premultiplied colour (exact: a'/a; paper: t).
-void Compositor::PrepareSegments(const SuperZBuffer& buf, std::uint32_t s0, std::uint32_t s1,
-                                 bool exact) {
+// Per piece of [s0, s1): transparency scales τ, so a' = 1 − e^(−tτ) and the colour factor is a'
+// (the piece stores colour per unit opacity). A piece of τ = +inf (stored as −x) stays opaque for
+// any t > 0. Branch-free so that it vectorises.
+void Compositor::PrepareExactRow(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1) {
   const std::size_t n = s1 - s0;
-  Grow(alpha_, n);
-  Grow(trans_, n);
   Grow(factor_, n);
+  Grow(trans_, n);
+  const float* tau = tidy.tau.data() + s0;
+  const std::uint16_t* mat = tidy.material.data() + s0;
+  float* fa = factor_.data();
+  float* tr = trans_.data();
+  for (std::size_t i = 0; i < n; ++i) fa[i] = t_[mat[i] & TidyLists::kMaterialMask];
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Float4 t, x, a, e;
+    std::memcpy(&t, fa + i, sizeof t);
+    std::memcpy(&x, tau + i, sizeof x);
+    const Float4 opaque = t > 0.0f ? Float4{} + kInfF : Float4{};
+    x = x < 0.0f ? opaque : t * x;
+    OpacityTransmittance(x, a, e);
+    std::memcpy(fa + i, &a, sizeof a);
+    std::memcpy(tr + i, &e, sizeof e);
+  }
+  for (; i < n; ++i) {
+    const float t = fa[i];
+    const float x = tau[i] < 0.0f ? (t > 0.0f ? kInfF : 0.0f) : t * tau[i];
+    OpacityTransmittance(x, fa[i], tr[i]);
+  }
+}
+
+// Per segment of [s0, s1): paper mode scales opacity, a' = t·a, so the colour factor is t.
+void Compositor::PreparePaperRow(const SuperZBuffer& buf, std::uint32_t s0, std::uint32_t s1) {
+  const std::size_t n = s1 - s0;
+  Grow(factor_, n);
+  Grow(trans_, n);
   const float* tau = buf.tau.data() + s0;
   const std::uint16_t* mat = buf.material.data() + s0;
-  const float* t = t_.data();
-  float* al = alpha_.data();
-  float* tr = trans_.data();
   float* fa = factor_.data();
-  // The look's transparency per segment first (a gather), then branch-free math that vectorises.
-  for (std::size_t i = 0; i < n; ++i) fa[i] = t[mat[i]];
-  if (exact) {
-    for (std::size_t i = 0; i < n; ++i) {
-      float a, e, a0, e0;
-      OpacityTransmittance(fa[i] * tau[i], a, e);
-      OpacityTransmittance(tau[i], a0, e0);
-      al[i] = a;
-      tr[i] = e;
-      fa[i] = a / (a0 + 1e-30f);  // c' = c·a'/a (a0 > 0 for every stored segment)
-    }
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      float a0, e0;
-      OpacityTransmittance(tau[i], a0, e0);
-      al[i] = fa[i] * a0;
-      tr[i] = 1.0f - fa[i] * a0;
-    }
+  float* tr = trans_.data();
+  for (std::size_t i = 0; i < n; ++i) fa[i] = t_[mat[i]];
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Float4 t, x, a, e;
+    std::memcpy(&t, fa + i, sizeof t);
+    std::memcpy(&x, tau + i, sizeof x);
+    OpacityTransmittance(x, a, e);
+    const Float4 trans = 1.0f - t * a;
+    std::memcpy(tr + i, &trans, sizeof trans);
+  }
+  for (; i < n; ++i) {
+    float a, e;
+    OpacityTransmittance(tau[i], a, e);
+    tr[i] = 1.0f - fa[i] * a;
   }
 }
 
-// One pixel front to back in transmittance form (T ← T·(1 − a), C ← C + T·c): T in double keeps
-// the light left behind near-opaque segments. Exact mode composites runs of overlapping segments
-// ("clusters") through the tidy primitive; single segments directly.
-PixelRgba Compositor::ExactPixel(const SuperZBuffer& buf, std::size_t p, std::uint32_t s0,
-                                 double et, CompositeStats& stats) {
-  double T = 1.0, R = 0, G = 0, B = 0;
-  const double t_stop = 1.0 - et;
-  const std::uint32_t b0 = buf.offset[p], b1 = buf.offset[p + 1];
-  bool tidied = false;
-  for (std::uint32_t i = b0; i < b1;) {
-    const LookPre& L = pre_[buf.material[i]];
-    if (!(L.t > 0.0)) {
+// One pixel's tidied pieces front to back. A single piece uses the row's prepared a' and e'; a
+// group of coincident pieces is merged first (τ' adds, colour is the τ'-weighted mean of the
+// pieces' colours per unit opacity; pieces of infinite τ' make it opaque with their length-weighted
+// mean colour).
+Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, std::uint32_t s0,
+                                         float t_stop, bool& overlapped) const {
+  Pixel px;
+  const std::uint32_t b1 = tidy.offset[p + 1];
+  for (std::uint32_t i = tidy.offset[p]; i < b1;) {
+    const std::uint16_t mi = tidy.material[i];
+    if (!(mi & TidyLists::kGroupContinues)) {
+      const LookPre& L = pre_[mi];
+      const Float4 c = L.color * tidy.diffuse[i] + L.specular * tidy.specular[i];
+      px.c += (px.T * factor_[i - s0]) * c;
+      px.T *= trans_[i - s0];
       ++i;
-      continue;
-    }
-    // Extend over the segments that overlap this one (directly or through each other).
-    float back = buf.z_back[i];
-    std::uint32_t j = i + 1;
-    int visible = 1;
-    for (; j < b1 && buf.z_front[j] < back; ++j)
-      if (pre_[buf.material[j]].t > 0.0) {
-        back = std::max(back, buf.z_back[j]);
-        ++visible;
-      }
-    if (visible == 1) {
-      const std::size_t k = i - s0;
-      const double sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
-      const double w = T * factor_[k];
-      R += w * (L.r * sd + L.sr * ss);
-      G += w * (L.g * sd + L.sg * ss);
-      B += w * (L.b * sd + L.sb * ss);
-      T *= trans_[k];
-      stats.segments += j - i;
     } else {
-      tidied = true;
-      looked_.clear();
-      for (std::uint32_t k = i; k < j; ++k) {
-        const LookPre& M = pre_[buf.material[k]];
-        const std::size_t q = k - s0;
-        if (!(M.t > 0.0) || !(alpha_[q] > 0.0f)) continue;
-        // k = c'/a' = c·(a'/a)/a'.
-        const double sd = buf.shade_diffuse[k], ss = buf.shade_specular[k];
-        const double inv = double(factor_[q]) / double(alpha_[q]);
-        LookedSegment sg;
-        sg.z_front = buf.z_front[k];
-        sg.z_back = buf.z_back[k];
-        sg.tau = M.t * double(buf.tau[k]);
-        sg.r = float((M.r * sd + M.sr * ss) * inv);
-        sg.g = float((M.g * sd + M.sg * ss) * inv);
-        sg.b = float((M.b * sd + M.sb * ss) * inv);
-        looked_.push_back(sg);
+      // The group's opacity and transmittance from its pieces' (1 − Π(1 − a_j) accumulated
+      // without cancellation, so no exp here); its colour weights need τ'_j = t·τ_j.
+      overlapped = true;
+      float ag = 0, eg = 1, sum = 0, inf_w = 0;
+      Float4 c = {0, 0, 0, 0}, inf_c = {0, 0, 0, 0};
+      bool more = true;
+      for (; more; ++i) {
+        const std::uint16_t m = tidy.material[i];
+        more = m & TidyLists::kGroupContinues;
+        const std::uint16_t mm = m & TidyLists::kMaterialMask;
+        const Float4 k = pre_[mm].color * tidy.diffuse[i] + pre_[mm].specular * tidy.specular[i];
+        const float a = factor_[i - s0], t = t_[mm], tau = tidy.tau[i];
+        ag += (1.0f - ag) * a;
+        eg *= trans_[i - s0];
+        if (tau >= 0.0f) {
+          sum += t * tau;
+          c += (t * tau) * k;
+        } else if (t > 0.0f) {
+          inf_w -= tau;
+          inf_c -= tau * k;
+        }
       }
-      Accum acc{T, R, G, B};
-      ExactCore<true>(looked_, {}, t_stop, scratch_, acc);
-      T = acc.T;
-      R = acc.r;
-      G = acc.g;
-      B = acc.b;
-      stats.segments += j - i;
+      if (inf_w > 0.0f) {
+        px.c += (px.T / inf_w) * inf_c;
+        px.T = 0;
+      } else if (sum > 0.0f) {
+        px.c += (px.T * (ag / sum)) * c;
+        px.T *= eg;
+      }
     }
-    i = j;
-    if (T <= t_stop) break;
+    if (px.T <= t_stop) break;
   }
-  stats.tidied_pixels += tidied;
-  return {R, G, B, 1.0 - T};
+  return px;
 }
 
-PixelRgba Compositor::PaperPixel(const SuperZBuffer& buf, std::size_t p, std::uint32_t s0,
-                                 double et, CompositeStats& stats) const {
-  double T = 1.0, R = 0, G = 0, B = 0;
-  const double t_stop = 1.0 - et;
-  const std::uint32_t b0 = buf.offset[p], b1 = buf.offset[p + 1];
-  for (std::uint32_t i = b0; i < b1; ++i) {
+Compositor::Pixel Compositor::PaperPixel(const SuperZBuffer& buf, std::size_t p, std::uint32_t s0,
+                                         float t_stop) const {
+  Pixel px;
+  const std::uint32_t b1 = buf.offset[p + 1];
+  for (std::uint32_t i = buf.offset[p]; i < b1; ++i) {
     const LookPre& L = pre_[buf.material[i]];
-    if (!(L.t > 0.0)) continue;
-    ++stats.segments;
-    const std::size_t k = i - s0;
-    const double sd = buf.shade_diffuse[i], ss = buf.shade_specular[i];
-    const double w = T * factor_[k];
-    R += w * (L.r * sd + L.sr * ss);
-    G += w * (L.g * sd + L.sg * ss);
-    B += w * (L.b * sd + L.sb * ss);
-    T *= trans_[k];
-    if (T <= t_stop) break;
+    const Float4 c = L.color * buf.shade_diffuse[i] + L.specular * buf.shade_specular[i];
+    px.c += (px.T * factor_[i - s0]) * c;
+    px.T *= trans_[i - s0];
+    if (px.T <= t_stop) break;
   }
-  return {R, G, B, 1.0 - T};
+  return px;
 }
 
 CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
@@ -428,35 +405,40 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   if (!(et >= 0.0 && et <= 1.0))
     throw InputError("render.early_termination: expected a value in [0, 1]");
   Prepare(buffer, looks);
+  const bool exact = settings.mode == CompositeMode::kExact;
+  const TidyLists* tidy = exact ? &Tidied(buffer) : nullptr;
 
   CompositeStats stats;
   stats.mode = settings.mode;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
-  const float bg_r = settings.background.x(), bg_g = settings.background.y(),
-              bg_b = settings.background.z();
-  const bool exact = settings.mode == CompositeMode::kExact;
+  const Float4 bg = {settings.background.x(), settings.background.y(), settings.background.z(), 0};
+  const float t_stop = float(1.0 - et);
+  const std::vector<std::uint32_t>& offset = exact ? tidy->offset : buffer.offset;
   for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
     const std::size_t row = std::size_t(y) * buffer.width;
-    const std::uint32_t s0 = buffer.offset[row + stats.rect.x0];
-    const std::uint32_t s1 = buffer.offset[row + stats.rect.x1];
-    PrepareSegments(buffer, s0, s1, exact);
+    const std::uint32_t s0 = offset[row + stats.rect.x0], s1 = offset[row + stats.rect.x1];
+    if (exact) {
+      PrepareExactRow(*tidy, s0, s1);
+      stats.pieces += s1 - s0;
+    } else {
+      PreparePaperRow(buffer, s0, s1);
+    }
+    stats.segments += buffer.offset[row + stats.rect.x1] - buffer.offset[row + stats.rect.x0];
     float* out = image.pixel(stats.rect.x0, y);
     for (int x = stats.rect.x0; x < stats.rect.x1; ++x, out += 4) {
       const std::size_t p = row + x;
-      if (buffer.offset[p] == buffer.offset[p + 1]) {
-        out[0] = bg_r;
-        out[1] = bg_g;
-        out[2] = bg_b;
-        out[3] = 0.0f;
-        continue;
+      Pixel px;
+      if (offset[p] != offset[p + 1]) {
+        bool overlapped = false;
+        px = exact ? ExactPixel(*tidy, p, s0, t_stop, overlapped)
+                   : PaperPixel(buffer, p, s0, t_stop);
+        stats.tidied_pixels += overlapped;
       }
-      const PixelRgba c =
-          exact ? ExactPixel(buffer, p, s0, et, stats) : PaperPixel(buffer, p, s0, et, stats);
-      const double w = 1.0 - c.a;
-      out[0] = float(c.r + w * bg_r);
-      out[1] = float(c.g + w * bg_g);
-      out[2] = float(c.b + w * bg_b);
-      out[3] = float(c.a);
+      const Float4 v = px.c + px.T * bg;
+      out[0] = v[0];
+      out[1] = v[1];
+      out[2] = v[2];
+      out[3] = 1.0f - px.T;
     }
   }
   return stats;
@@ -489,6 +471,10 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     image = Image(buffer.width, buffer.height);
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   const int n = std::max(1, std::min(int(lanes.size()), rect.height()));
+  if (settings.mode == CompositeMode::kExact && buffer.revision != 0) {
+    lanes[0].Tidied(buffer);  // once, then shared: the lanes only read it
+    for (int i = 1; i < n; ++i) lanes[i].tidy_ = lanes[0].tidy_;
+  }
   std::vector<CompositeStats> stats(n);
   std::vector<std::exception_ptr> errors(n);
   auto band = [&](int i) {
@@ -512,6 +498,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   total.rect = rect;
   for (const CompositeStats& s : stats) {
     total.segments += s.segments;
+    total.pieces += s.pieces;
     total.tidied_pixels += s.tidied_pixels;
   }
   return total;

@@ -5,9 +5,12 @@
 //  - kPaper (Eqs. 9-11): segments in z_front order, a → t·a, c → t·c; overlaps ignored.
 //  - kExact: optical density scaled, τ → t·τ, a' = 1 − e^(−tτ), c' = c·a'/a; overlapping segments
 //    of different materials tidied as OpenEXR deep images (split at every other segment's ends,
-//    α_part = 1 − (1 − α)^x, colour ∝ α_part/α; coincident pieces merged by optical depth).
-// Front to back: A ← A + (1 − A)·a_k, C ← C + (1 − A)·c_k, stopping at A >= early_termination.
-// Arithmetic is in double; a segment with τ = +inf (fully opaque) is handled exactly.
+//    α_part = 1 − (1 − α)^x, colour ∝ α_part/α; coincident pieces merged by optical depth). The
+//    split does not depend on the looks, so it is done once per buffer (TidyLists).
+// Front to back in transmittance form: C ← C + T·c_k, T ← T·(1 − a_k), stopping at
+// 1 − T >= early_termination. Composite() works in float (T keeps its relative precision as it
+// falls, so the light left behind near-opaque segments is kept) with the opacity math vectorised
+// per row; CompositeExactPixel() works in double. τ = +inf (fully opaque) is handled exactly.
 //
 // The output Image holds, per pixel, rgb = C + (1 − A)·background and alpha = A (linear; with the
 // default black background rgb is premultiplied by alpha).
@@ -18,15 +21,18 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "render/image.h"
 #include "render/material.h"
+#include "render/opacity_math.h"
 #include "render/pixel_rect.h"
 #include "render/render_settings.h"
 #include "render/superz_buffer.h"
+#include "render/tidy_lists.h"
 
 namespace superz {
 
@@ -83,7 +89,8 @@ PixelRgba CompositeExactPixel(std::span<const LookedSegment> segments,
 struct CompositeStats {
   CompositeMode mode = CompositeMode::kExact;  // which mode produced the pixels
   PixelRect rect;                              // pixels written
-  std::size_t segments = 0;                    // segments read
+  std::size_t segments = 0;                    // segments of the pixels written
+  std::size_t pieces = 0;                      // tidied pieces of those pixels (exact mode)
   std::size_t tidied_pixels = 0;               // pixels whose lists overlapped (exact mode)
   std::string ToString() const;
 };
@@ -94,7 +101,8 @@ class Compositor {
    * (one per material index of the buffer) in settings.mode, with settings.background and
    * settings.early_termination. Pixels outside `rect` are left untouched. `image` must be
    * buffer-sized or empty (then it is allocated). Throws InputError for a look whose transparency
-   * is outside [0, 1] or NaN, too few looks, or an image of another size. */
+   * is outside [0, 1] or NaN, too few looks, or an image of another size. Exact mode tidies the
+   * buffer once (TidyLists) and keeps it while buffer.revision stays the same. */
   CompositeStats Composite(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                            const RenderSettings& settings, PixelRect rect, Image& image);
   /** The whole image. */
@@ -112,27 +120,38 @@ class Compositor {
   static void LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks, int x,
                            int y, std::vector<LookedSegment>& out);
 
-  /** Grows the scratch space so that no later call allocates for this buffer. */
+  /** Tidies the buffer for exact mode and grows the scratch space, so that no later call
+   * allocates for this buffer revision. */
   void Reserve(const SuperZBuffer& buffer, std::size_t max_fragments = 0);
 
  private:
+  friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
+                                          const RenderSettings&, PixelRect, Image&,
+                                          std::span<Compositor>);
   struct LookPre {  // a look prepared for the inner loop
-    double t, r, g, b, sr, sg, sb;
+    Float4 color, specular;  // (r, g, b, 0)
+  };
+  struct Pixel {  // front-to-back state: C ← C + T·c, T ← T·(1 − a)
+    Float4 c = {0, 0, 0, 0};
+    float T = 1;
   };
   void Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks);
-  void PrepareSegments(const SuperZBuffer& buffer, std::uint32_t s0, std::uint32_t s1, bool exact);
-  PixelRgba ExactPixel(const SuperZBuffer& buffer, std::size_t p, std::uint32_t s0,
-                       double early_termination, CompositeStats& stats);
-  PixelRgba PaperPixel(const SuperZBuffer& buffer, std::size_t p, std::uint32_t s0,
-                       double early_termination, CompositeStats& stats) const;
+  const TidyLists& Tidied(const SuperZBuffer& buffer);
+  void PrepareExactRow(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1);
+  void PreparePaperRow(const SuperZBuffer& buffer, std::uint32_t s0, std::uint32_t s1);
+  Pixel ExactPixel(const TidyLists& tidy, std::size_t p, std::uint32_t s0, float t_stop,
+                   bool& overlapped) const;
+  Pixel PaperPixel(const SuperZBuffer& buffer, std::size_t p, std::uint32_t s0,
+                   float t_stop) const;
 
+  std::shared_ptr<TidyLists> tidy_;  // exact mode's pieces of the last buffer (shared by lanes)
   PixelScratch scratch_;
   std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
   std::vector<LookPre> pre_;           // (num materials)
   std::vector<float> t_;               // (num materials) transparency
-  // One row of the rectangle, per segment (row segments): opacity after the look, 1 − opacity,
-  // factor on the stored premultiplied colour.
-  std::vector<float> alpha_, trans_, factor_;
+  // One row of the rectangle, per record (exact: piece, paper: segment): the factor on its
+  // colour terms and its transmittance after the look.
+  std::vector<float> factor_, trans_;
 };
 
 /** Composites `rect` with one thread per Compositor in `lanes` (rows split into bands; lanes[0]

@@ -232,6 +232,7 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
   } catch (const std::exception& e) {
     throw InputError(path.string() + ": deep OpenEXR read failed: " + e.what());
   }
+  b.revision = NewBufferRevision();
   return b;
 }
 

@@ -14,6 +14,10 @@ struct SuperZBuffer {
   int width = 0;
   int height = 0;
   double step = 0.5;  // mm between samples along a ray when built
+  // Identifies the contents for caches (the compositor's tidied lists): the builder, its update
+  // and the deep EXR reader give each result a new NewBufferRevision(). 0 means unknown, so
+  // nothing is cached; code that edits the arrays by hand must set a new one or 0.
+  std::uint64_t revision = 0;
 
   // CSR: pixel p = y·width + x holds segments [offset[p], offset[p + 1]).
   std::vector<std::uint32_t> offset;  // (width·height + 1)
@@ -33,5 +37,8 @@ struct SuperZBuffer {
   std::size_t num_segments() const { return z_front.size(); }
   std::size_t bytes() const;
 };
+
+/** A revision no buffer of this process has had (thread-safe, never 0). */
+std::uint64_t NewBufferRevision();
 
 }  // namespace superz

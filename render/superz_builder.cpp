@@ -248,6 +248,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   stats_.segments = total;
   stats_.recast_rect = PixelRect::Full(W, H);
   stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  b.revision = NewBufferRevision();
   return b;
 }
 
@@ -351,6 +352,7 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
     stats_.samples += r.samples;
     stats_.rays += r.rays;
   }
+  out.revision = NewBufferRevision();
   buffer = std::move(out);
   stats_.recast_rect = rect;
   stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();

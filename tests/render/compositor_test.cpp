@@ -282,7 +282,9 @@ TEST(Compositor, ZeroTransparencyEqualsCastWithoutMaterial) {
     Image a, b;
     c.Composite(both, looks, st, a);
     c.Composite(red, looks, st, b);
-    EXPECT_EQ(MaxDiff(a, b), 0.0) << ToString(mode);
+    // Exact mode's tidy splits the red segments where hidden blue ones overlap them; the pieces
+    // composite to the whole segment up to float rounding.
+    EXPECT_LE(MaxDiff(a, b), mode == CompositeMode::kExact ? 3e-7 : 0.0) << ToString(mode);
   }
 }
 

@@ -1,0 +1,48 @@
+#pragma once
+// Opacity and transmittance of an optical depth in float, scalar or four lanes at once (GCC/Clang
+// vector extensions, so it compiles to SSE2 on x86-64 and NEON on ARM without target flags).
+
+#include <bit>
+#include <cstdint>
+
+namespace superz {
+
+using Float4 = float __attribute__((vector_size(16)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+
+namespace opacity_math {
+inline std::int32_t Bits(float x) { return std::bit_cast<std::int32_t>(x); }
+inline Int4 Bits(Float4 x) { return std::bit_cast<Int4>(x); }
+inline float FromBits(std::int32_t i) { return std::bit_cast<float>(i); }
+inline Float4 FromBits(Int4 i) { return std::bit_cast<Float4>(i); }
+inline std::int32_t ToInt(float x) { return std::int32_t(x); }
+inline Int4 ToInt(Float4 x) { return __builtin_convertvector(x, Int4); }
+}  // namespace opacity_math
+
+/** 1 − e^(−x) and e^(−x) for x >= 0 (F = float or Float4), each to ~1.2e-7 relative:
+ * e^(−x) = 2^n·e^f with a Cody-Waite reduction, and 1 − e^(−x) from e^f − 1 without
+ * cancellation. Branch-free: the clamp is an integer min on the bits of a non-negative float.
+ * x >= 87, +inf included, gives a = 1 and e = e^-87 ≈ 1.6e-38. */
+template <typename F>
+inline void OpacityTransmittance(F x, F& a, F& e) {
+  using namespace opacity_math;
+  auto xi = Bits(x);
+  const auto cap = decltype(xi){} + Bits(87.0f);
+  xi = xi < cap ? xi : cap;
+  const F xc = FromBits(xi);
+  const F n = (-xc * 1.44269504089f + 12582912.0f) - 12582912.0f;  // round(−x / ln 2)
+  const F f = (-xc - n * 0.693359375f) - n * -2.12194440e-4f;      // in [−0.35, 0.35]
+  F p = F{} + 1.0f / 5040;
+  p = p * f + 1.0f / 720;
+  p = p * f + 1.0f / 120;
+  p = p * f + 1.0f / 24;
+  p = p * f + 1.0f / 6;
+  p = p * f + 0.5f;
+  p = p * f + 1.0f;
+  const F em1 = p * f;  // e^f − 1
+  const F scale = FromBits((ToInt(n) + 127) << 23);
+  e = scale + scale * em1;
+  a = -(scale * em1 + (scale - 1.0f));
+}
+
+}  // namespace superz

@@ -1,0 +1,130 @@
+#include "render/tidy_lists.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "geometry/check.h"
+
+namespace superz {
+namespace {
+
+struct Appender {
+  const SuperZBuffer& b;
+  TidyLists& out;
+  std::vector<float> bounds;          // scratch of one cluster
+  std::vector<std::uint32_t> active;  // scratch of one cluster
+
+  // One piece: the fraction x of segment i.
+  void Piece(std::uint32_t i, double x, bool continues) {
+    const double tau = b.tau[i];
+    const double a = std::isinf(tau) ? 1.0 : -std::expm1(-tau);
+    out.tau.push_back(std::isinf(tau) ? float(-x) : float(x * tau));
+    out.diffuse.push_back(float(b.shade_diffuse[i] / a));
+    out.specular.push_back(float(b.shade_specular[i] / a));
+    out.material.push_back(b.material[i] | (continues ? TidyLists::kGroupContinues : 0));
+  }
+};
+
+bool Visible(const SuperZBuffer& b, std::uint32_t i) { return b.tau[i] > 0.0f; }
+
+// The OpenEXR tidy of one cluster [i0, i1) (segments sorted by z_front, overlapping directly or
+// through each other): every segment end is a boundary; between two boundaries the segments that
+// span them give one group of coincident pieces. A zero-length segment is a point piece at its
+// depth. Returns whether some group has two or more pieces.
+bool TidyCluster(Appender& app, std::uint32_t i0, std::uint32_t i1) {
+  const SuperZBuffer& b = app.b;
+  const std::size_t n = i1 - i0;
+  if (app.bounds.size() < 2 * n) app.bounds.resize(2 * n);
+  if (app.active.size() < n) app.active.resize(n);
+  float* bounds = app.bounds.data();
+  std::uint32_t* active = app.active.data();
+  std::size_t nb = 0;
+  for (std::uint32_t i = i0; i < i1; ++i) {
+    bounds[nb++] = b.z_front[i];
+    bounds[nb++] = b.z_back[i];
+  }
+  std::sort(bounds, bounds + nb);
+  nb = std::size_t(std::unique(bounds, bounds + nb) - bounds);
+
+  bool overlapped = false;
+  std::uint32_t si = i0;
+  std::size_t na = 0;
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const float lo = bounds[bi];
+    for (; si < i1 && b.z_front[si] <= lo; ++si) {
+      if (!Visible(b, si)) continue;
+      if (b.z_back[si] > b.z_front[si]) {
+        active[na++] = si;
+      } else {
+        app.Piece(si, 1.0, false);
+      }
+    }
+    std::size_t keep = 0;
+    for (std::size_t k = 0; k < na; ++k)
+      if (b.z_back[active[k]] > lo) active[keep++] = active[k];
+    na = keep;
+    if (bi + 1 == nb || na == 0) continue;
+    const double span = double(bounds[bi + 1]) - double(lo);
+    for (std::size_t k = 0; k < na; ++k) {
+      const std::uint32_t s = active[k];
+      app.Piece(s, span / (double(b.z_back[s]) - double(b.z_front[s])), k + 1 < na);
+    }
+    overlapped |= na > 1;
+  }
+  return overlapped;
+}
+
+}  // namespace
+
+std::size_t TidyLists::bytes() const {
+  return offset.size() * sizeof(std::uint32_t) +
+         num_pieces() * (3 * sizeof(float) + sizeof(std::uint16_t));
+}
+
+void TidyBuffer(const SuperZBuffer& b, TidyLists& out) {
+  const std::size_t pixels = b.num_pixels();
+  if (b.offset.size() != pixels + 1)
+    throw InputError("tidy: buffer offsets hold " + std::to_string(b.offset.size()) +
+                     " entries, expected " + std::to_string(pixels + 1));
+  out.width = b.width;
+  out.height = b.height;
+  out.revision = b.revision;
+  out.overlapping_pixels = 0;
+  out.offset.resize(pixels + 1);
+  out.tau.clear();
+  out.diffuse.clear();
+  out.specular.clear();
+  out.material.clear();
+  // Pieces are about as many as segments; more where materials overlap.
+  const std::size_t guess = b.num_segments() + b.num_segments() / 4;
+  out.tau.reserve(guess);
+  out.diffuse.reserve(guess);
+  out.specular.reserve(guess);
+  out.material.reserve(guess);
+  Appender app{b, out, {}, {}};
+  out.offset[0] = 0;
+  for (std::size_t p = 0; p < pixels; ++p) {
+    const std::uint32_t b1 = b.offset[p + 1];
+    bool overlapped = false;
+    for (std::uint32_t i = b.offset[p]; i < b1;) {
+      // The cluster of segments overlapping segment i, directly or through each other.
+      float back = b.z_back[i];
+      std::uint32_t j = i + 1;
+      for (; j < b1 && b.z_front[j] < back; ++j) back = std::max(back, b.z_back[j]);
+      if (j == i + 1) {
+        if (Visible(b, i)) app.Piece(i, 1.0, false);
+      } else {
+        overlapped |= TidyCluster(app, i, j);
+      }
+      i = j;
+    }
+    out.overlapping_pixels += overlapped;
+    if (out.num_pieces() >= std::numeric_limits<std::uint32_t>::max())
+      throw InputError("tidy: more than 2^32 pieces; raise delta or lower the image size");
+    out.offset[p + 1] = std::uint32_t(out.num_pieces());
+  }
+}
+
+}  // namespace superz

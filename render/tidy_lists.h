@@ -1,0 +1,45 @@
+#pragma once
+// The super-z lists tidied once for exact-mode compositing (DESIGN.md §5). In exact mode the split
+// of overlapping segments does not depend on the looks: a piece covering the fraction x of a
+// segment carries optical depth x·τ and the segment's colour per unit opacity k = c/a, and a
+// transparency t scales every piece's τ alike. So the OpenEXR tidy is done here, once per buffer,
+// and a re-composite only sums, per group of coincident pieces, t·τ and t·τ·k (the merge rule).
+//
+// Each pixel's pieces are in depth order. Pieces either do not overlap or coincide; coincident
+// pieces are adjacent and form a group: every piece but a group's last has kGroupContinues set in
+// its material field. A piece of a fully opaque segment (τ = +inf) stores −x in `tau` so that the
+// merge can still weight it by its length fraction.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "render/superz_buffer.h"
+
+namespace superz {
+
+struct TidyLists {
+  static constexpr std::uint16_t kGroupContinues = 0x8000;  // in `material`
+  static constexpr std::uint16_t kMaterialMask = 0x7fff;
+
+  int width = 0;
+  int height = 0;
+  std::uint64_t revision = 0;  // SuperZBuffer::revision it was made from (0: none)
+
+  // CSR: pixel p holds pieces [offset[p], offset[p + 1]).
+  std::vector<std::uint32_t> offset;    // (width·height + 1)
+  std::vector<float> tau;               // (pieces) x·τ, or −x for a segment of τ = +inf
+  std::vector<float> diffuse;           // (pieces) shade_diffuse / a of its segment
+  std::vector<float> specular;          // (pieces) shade_specular / a of its segment
+  std::vector<std::uint16_t> material;  // (pieces) material index | kGroupContinues
+  std::size_t overlapping_pixels = 0;   // pixels with at least one group of two or more
+
+  std::size_t num_pieces() const { return tau.size(); }
+  std::size_t bytes() const;
+};
+
+/** Tidies every pixel of `buffer` into `out`, reusing its capacity.
+ * Segments of zero optical depth are left out: no look can make them visible. */
+void TidyBuffer(const SuperZBuffer& buffer, TidyLists& out);
+
+}  // namespace superz
