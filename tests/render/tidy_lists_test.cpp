@@ -1,0 +1,169 @@
+#include "render/tidy_lists.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "render/compositor.h"
+#include "render/superz_builder.h"
+#include "render_test_scenes.h"
+
+namespace superz {
+namespace {
+
+struct Seg {
+  float zf, zb, tau, diffuse;
+  std::uint16_t material;
+};
+
+// A buffer of `lists.size()` pixels in one row (each list sorted by z_front).
+SuperZBuffer Row(const std::vector<std::vector<Seg>>& lists, int materials) {
+  SuperZBuffer b;
+  b.width = int(lists.size());
+  b.height = 1;
+  b.offset = {0};
+  for (const std::vector<Seg>& list : lists) {
+    for (const Seg& s : list) {
+      b.z_front.push_back(s.zf);
+      b.z_back.push_back(s.zb);
+      b.tau.push_back(s.tau);
+      b.shade_diffuse.push_back(s.diffuse);
+      b.shade_specular.push_back(0.0f);
+      b.material.push_back(s.material);
+      b.count.push_back(1);
+    }
+    b.offset.push_back(std::uint32_t(b.z_front.size()));
+  }
+  b.material_rects.assign(materials, PixelRect{0, 0, b.width, 1});
+  return b;
+}
+
+bool Continues(const TidyLists& t, std::size_t i) {
+  return t.material[i] & TidyLists::kGroupContinues;
+}
+
+TEST(TidyLists, OverlapSplitsIntoOneCoincidentGroup) {
+  // A = [10,12] and B = [11,13]: A's front half, {A's back half, B's front half}, B's back half.
+  const float ta = 2.0f, tb = 4.0f;
+  const SuperZBuffer b = Row({{{10, 12, ta, 0.5f, 0}, {11, 13, tb, 0.9f, 1}}}, 2);
+  TidyLists t;
+  TidyBuffer(b, t);
+  ASSERT_EQ(t.num_pieces(), 4u);
+  EXPECT_EQ(t.offset[1], 4u);
+  EXPECT_FLOAT_EQ(t.tau[0], ta / 2);
+  EXPECT_FALSE(Continues(t, 0));
+  EXPECT_TRUE(Continues(t, 1));  // the group of two
+  EXPECT_FALSE(Continues(t, 2));
+  EXPECT_FLOAT_EQ(t.tau[1], ta / 2);
+  EXPECT_FLOAT_EQ(t.tau[2], tb / 2);
+  EXPECT_EQ(t.material[1] & TidyLists::kMaterialMask, 0);
+  EXPECT_EQ(t.material[2] & TidyLists::kMaterialMask, 1);
+  EXPECT_FLOAT_EQ(t.tau[3], tb / 2);
+  EXPECT_EQ(t.material[3], 1);
+  // Colour per unit opacity: shade / (1 − e^−τ), the same for every piece of a segment.
+  EXPECT_FLOAT_EQ(t.diffuse[0], float(0.5 / -std::expm1(-double(ta))));
+  EXPECT_FLOAT_EQ(t.diffuse[1], t.diffuse[0]);
+  EXPECT_EQ(t.overlapping_pixels, 1u);
+}
+
+TEST(TidyLists, DisjointTouchingOpaqueAndEmptySegments) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const SuperZBuffer b = Row({{{0, 1, 1, 1, 0}, {1, 2, 1, 1, 1}},  // touching: no split
+                              {{0, 4, inf, 1, 0}, {2, 3, 1, 1, 1}},
+                              {{0, 1, 0, 0, 0}, {3, 3, 0.5f, 0.2f, 1}}},
+                             2);
+  TidyLists t;
+  TidyBuffer(b, t);
+  ASSERT_EQ(t.offset.size(), 4u);
+  EXPECT_EQ(t.offset[1], 2u);
+  EXPECT_FALSE(Continues(t, 0));
+  EXPECT_FALSE(Continues(t, 1));
+  // The opaque one is cut at 2 and 3; its pieces carry −x, the length fraction.
+  ASSERT_EQ(t.offset[2] - t.offset[1], 4u);
+  EXPECT_FLOAT_EQ(t.tau[2], -0.5f);
+  EXPECT_FLOAT_EQ(t.tau[3], -0.25f);
+  EXPECT_TRUE(Continues(t, 3));
+  EXPECT_FLOAT_EQ(t.tau[4], 1.0f);
+  EXPECT_FLOAT_EQ(t.tau[5], -0.25f);
+  // τ = 0 can never show and is dropped; a zero-length segment is one point piece.
+  ASSERT_EQ(t.offset[3] - t.offset[2], 1u);
+  EXPECT_FLOAT_EQ(t.tau[6], 0.5f);
+  EXPECT_EQ(t.overlapping_pixels, 1u);
+}
+
+TEST(TidyLists, CompositeMatchesTheDoublePrecisionPixelPrimitive) {
+  // Random overlapping lists of three materials; the float composite of the tidied pieces must
+  // equal CompositeExactPixel (double, tidying per call) for several looks.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> z(0.0f, 20.0f), len(0.0f, 6.0f), tau(0.0f, 3.0f);
+  std::vector<std::vector<Seg>> lists(64);
+  for (std::vector<Seg>& list : lists) {
+    const int n = int(rng() % 7);
+    for (int i = 0; i < n; ++i) {
+      const float f = z(rng);
+      list.push_back({f, f + len(rng), i == 3 ? std::numeric_limits<float>::infinity() : tau(rng),
+                      0.3f + 0.1f * i, std::uint16_t(rng() % 3)});
+    }
+    std::sort(list.begin(), list.end(), [](const Seg& a, const Seg& b) { return a.zf < b.zf; });
+  }
+  const SuperZBuffer b = Row(lists, 3);
+  RenderSettings st;
+  st.mode = CompositeMode::kExact;
+  st.early_termination = 1.0;
+  Compositor c;
+  std::vector<LookedSegment> looked;
+  PixelScratch scratch;
+  for (double t0 : {1.0, 0.5, 0.05, 0.0}) {
+    std::vector<MaterialLook> looks(3);
+    looks[0].transparency = t0;
+    looks[1].transparency = 1.0 - 0.5 * t0;
+    looks[2].color = {0.1f, 0.9f, 0.4f};
+    looks[2].transparency = 0.7;
+    Image im;
+    c.Composite(b, looks, st, im);
+    for (int x = 0; x < b.width; ++x) {
+      Compositor::LookSegments(b, looks, x, 0, looked);
+      const PixelRgba p = CompositeExactPixel(looked, {}, 1.0, scratch);
+      const float* q = im.pixel(x, 0);
+      EXPECT_NEAR(q[0], p.r, 2e-6) << "pixel " << x << " t " << t0;
+      EXPECT_NEAR(q[1], p.g, 2e-6) << "pixel " << x << " t " << t0;
+      EXPECT_NEAR(q[3], p.a, 2e-6) << "pixel " << x << " t " << t0;
+    }
+  }
+}
+
+TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
+  std::vector<RenderMaterial> mats = testing::TwoBalls();
+  const Camera camera = testing::CubeCamera(24.0, 24);
+  RenderSettings st;
+  st.mode = CompositeMode::kExact;
+  SuperZBuilder builder(camera, st);
+  SuperZBuffer buffer = builder.Build(mats);
+  const std::uint64_t first = buffer.revision;
+  EXPECT_NE(first, 0u);
+  const std::vector<MaterialLook> looks = LooksOf(mats);
+  Compositor c;
+  Image before, after, fresh;
+  c.Composite(buffer, looks, st, before);
+  // A sub-object update gives a new revision, so the compositor re-tidies.
+  mats[1].field = testing::Ball(24, 1.0, {16, 10, 9}, 5.0);
+  builder.Update(buffer, mats, 1);
+  EXPECT_NE(buffer.revision, first);
+  c.Composite(buffer, looks, st, after);
+  Compositor().Composite(buffer, looks, st, fresh);
+  EXPECT_EQ(after.rgba, fresh.rgba);
+  EXPECT_NE(after.rgba, before.rgba);
+  // Revision 0 (edited by hand) is tidied on every call.
+  buffer.revision = 0;
+  for (float& tau : buffer.tau) tau *= 0.5f;
+  Image halved;
+  c.Composite(buffer, looks, st, halved);
+  Compositor().Composite(buffer, looks, st, fresh);
+  EXPECT_EQ(halved.rgba, fresh.rgba);
+  EXPECT_NE(halved.rgba, after.rgba);
+}
+
+}  // namespace
+}  // namespace superz
