@@ -12,10 +12,17 @@
 #include "geometry/check.h"
 #include "render/opacity_math.h"
 
+// The 32-byte vectors of the AVX2 clone pass through inline helpers only (see opacity_math.h).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace superz {
 namespace {
 
 constexpr float kInfF = std::numeric_limits<float>::infinity();
+// Pieces prepared at a time: their opacity and transmittance (8 bytes each) stay in L1.
+constexpr std::uint32_t kPreparedRun = 2048;
 
 // Opacity of optical depth τ, stable for small τ and exact (1) for τ = +inf.
 inline double AlphaOf(double tau) { return -std::expm1(-tau); }
@@ -210,7 +217,32 @@ void Compositor::Prepare(const SuperZBuffer& buffer, std::span<const MaterialLoo
     pre_[i].color = Float4{l.color.x(), l.color.y(), l.color.z(), 0};
     pre_[i].specular = Float4{l.specular_color.x(), l.specular_color.y(), l.specular_color.z(), 0};
     t_[i] = float(l.transparency);
+    pre_[i].t = t_[i];
   }
+}
+
+const std::vector<float>& Compositor::Opacities(const SuperZBuffer& buffer) {
+  if (opacity_ && buffer.revision != 0 && opacity_->revision == buffer.revision &&
+      opacity_->alpha.size() == buffer.num_segments())
+    return opacity_->alpha;
+  if (!opacity_ || opacity_.use_count() > 1) opacity_ = std::make_shared<SegmentOpacity>();
+  const std::size_t n = buffer.num_segments();
+  const float* tau = buffer.tau.data();
+  std::vector<float>& alpha = opacity_->alpha;
+  alpha.resize(n);
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Float4 x, a, e;
+    std::memcpy(&x, tau + i, sizeof x);
+    OpacityTransmittance(x, a, e);
+    std::memcpy(alpha.data() + i, &a, sizeof a);
+  }
+  for (; i < n; ++i) {
+    float e;
+    OpacityTransmittance(tau[i], alpha[i], e);
+  }
+  opacity_->revision = buffer.revision;
+  return alpha;
 }
 
 const TidyLists& Compositor::Tidied(const SuperZBuffer& buffer) {
@@ -253,11 +285,11 @@ void Compositor::Reserve(const SuperZBuffer& buffer, std::size_t max_fragments) 
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
   if (looked_.capacity() < longest) looked_.reserve(longest);
   scratch_.Reserve(longest, max_fragments);
+  Opacities(buffer);
   const TidyLists& tidy = Tidied(buffer);
   std::size_t row = 0;
   for (int y = 0; y < buffer.height; ++y) {
     const std::size_t p0 = std::size_t(y) * buffer.width, p1 = p0 + buffer.width;
-    row = std::max<std::size_t>(row, buffer.offset[p1] - buffer.offset[p0]);
     row = std::max<std::size_t>(row, tidy.offset[p1] - tidy.offset[p0]);
   }
   Grow(factor_, row);
@@ -266,60 +298,45 @@ void Compositor::Reserve(const SuperZBuffer& buffer, std::size_t max_fragments) 
   Grow(t_, buffer.material_rects.size());
 }
 
-// Per piece of [s0, s1): transparency scales τ, so a' = 1 − e^(−tτ) and the colour factor is a'
-// (the piece stores colour per unit opacity). A piece of τ = +inf (stored as −x) stays opaque for
-// any t > 0. Branch-free so that it vectorises.
-void Compositor::PrepareExactRow(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1) {
-  const std::size_t n = s1 - s0;
-  Grow(factor_, n);
-  Grow(trans_, n);
-  const float* tau = tidy.tau.data() + s0;
-  const std::uint16_t* mat = tidy.material.data() + s0;
-  float* fa = factor_.data();
-  float* tr = trans_.data();
-  for (std::size_t i = 0; i < n; ++i) fa[i] = t_[mat[i] & TidyLists::kMaterialMask];
+namespace {
+
+// Per piece: transparency scales τ, so a' = 1 − e^(−tτ) and the colour factor is a' (the piece
+// stores colour per unit opacity); a piece of τ = +inf (stored as −x) stays opaque for any t > 0.
+// Eight lanes, branch-free; on x86-64 an AVX2 clone is picked at load time where the CPU has it
+// (same IEEE operations lane by lane, so the same bits as the SSE2 default).
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void PrepareExactPieces(const float* tau, const std::uint16_t* mat, const float* t_of, std::size_t n,
+                        float* fa, float* tr) {
+  using Float8 = float __attribute__((vector_size(32)));
+  constexpr std::uint16_t kMask = TidyLists::kMaterialMask;
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    Float4 t, x, a, e;
-    std::memcpy(&t, fa + i, sizeof t);
+  for (; i + 8 <= n; i += 8) {
+    Float8 t, x, a, e;
+    for (int k = 0; k < 8; ++k) t[k] = t_of[mat[i + k] & kMask];
     std::memcpy(&x, tau + i, sizeof x);
-    const Float4 opaque = t > 0.0f ? Float4{} + kInfF : Float4{};
+    const Float8 opaque = t > 0.0f ? Float8{} + kInfF : Float8{};
     x = x < 0.0f ? opaque : t * x;
     OpacityTransmittance(x, a, e);
     std::memcpy(fa + i, &a, sizeof a);
     std::memcpy(tr + i, &e, sizeof e);
   }
   for (; i < n; ++i) {
-    const float t = fa[i];
+    const float t = t_of[mat[i] & kMask];
     const float x = tau[i] < 0.0f ? (t > 0.0f ? kInfF : 0.0f) : t * tau[i];
     OpacityTransmittance(x, fa[i], tr[i]);
   }
 }
 
-// Per segment of [s0, s1): paper mode scales opacity, a' = t·a, so the colour factor is t.
-void Compositor::PreparePaperRow(const SuperZBuffer& buf, std::uint32_t s0, std::uint32_t s1) {
+}  // namespace
+
+void Compositor::PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1) {
   const std::size_t n = s1 - s0;
   Grow(factor_, n);
   Grow(trans_, n);
-  const float* tau = buf.tau.data() + s0;
-  const std::uint16_t* mat = buf.material.data() + s0;
-  float* fa = factor_.data();
-  float* tr = trans_.data();
-  for (std::size_t i = 0; i < n; ++i) fa[i] = t_[mat[i]];
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    Float4 t, x, a, e;
-    std::memcpy(&t, fa + i, sizeof t);
-    std::memcpy(&x, tau + i, sizeof x);
-    OpacityTransmittance(x, a, e);
-    const Float4 trans = 1.0f - t * a;
-    std::memcpy(tr + i, &trans, sizeof trans);
-  }
-  for (; i < n; ++i) {
-    float a, e;
-    OpacityTransmittance(tau[i], a, e);
-    tr[i] = 1.0f - fa[i] * a;
-  }
+  PrepareExactPieces(tidy.tau.data() + s0, tidy.material.data() + s0, t_.data(), n, factor_.data(),
+                     trans_.data());
 }
 
 // One pixel's tidied pieces front to back. A single piece uses the row's prepared a' and e'; a
@@ -374,15 +391,16 @@ Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, s
   return px;
 }
 
-Compositor::Pixel Compositor::PaperPixel(const SuperZBuffer& buf, std::size_t p, std::uint32_t s0,
+// One pixel's segments front to back with a → t·a (Eq. 11), in z_front order.
+Compositor::Pixel Compositor::PaperPixel(const SuperZBuffer& buf, const float* alpha, std::size_t p,
                                          float t_stop) const {
   Pixel px;
   const std::uint32_t b1 = buf.offset[p + 1];
   for (std::uint32_t i = buf.offset[p]; i < b1; ++i) {
     const LookPre& L = pre_[buf.material[i]];
     const Float4 c = L.color * buf.shade_diffuse[i] + L.specular * buf.shade_specular[i];
-    px.c += (px.T * factor_[i - s0]) * c;
-    px.T *= trans_[i - s0];
+    px.c += (px.T * L.t) * c;
+    px.T *= 1.0f - L.t * alpha[i];
     if (px.T <= t_stop) break;
   }
   return px;
@@ -407,6 +425,7 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   Prepare(buffer, looks);
   const bool exact = settings.mode == CompositeMode::kExact;
   const TidyLists* tidy = exact ? &Tidied(buffer) : nullptr;
+  const float* alpha = exact ? nullptr : Opacities(buffer).data();
 
   CompositeStats stats;
   stats.mode = settings.mode;
@@ -416,29 +435,32 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   const std::vector<std::uint32_t>& offset = exact ? tidy->offset : buffer.offset;
   for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
     const std::size_t row = std::size_t(y) * buffer.width;
-    const std::uint32_t s0 = offset[row + stats.rect.x0], s1 = offset[row + stats.rect.x1];
-    if (exact) {
-      PrepareExactRow(*tidy, s0, s1);
-      stats.pieces += s1 - s0;
-    } else {
-      PreparePaperRow(buffer, s0, s1);
-    }
     stats.segments += buffer.offset[row + stats.rect.x1] - buffer.offset[row + stats.rect.x0];
-    float* out = image.pixel(stats.rect.x0, y);
-    for (int x = stats.rect.x0; x < stats.rect.x1; ++x, out += 4) {
-      const std::size_t p = row + x;
-      Pixel px;
-      if (offset[p] != offset[p + 1]) {
-        bool overlapped = false;
-        px = exact ? ExactPixel(*tidy, p, s0, t_stop, overlapped)
-                   : PaperPixel(buffer, p, s0, t_stop);
-        stats.tidied_pixels += overlapped;
+    // Runs of pixels whose pieces fit the prepared arrays in L1 (at least one pixel).
+    for (int x = stats.rect.x0, x_end; x < stats.rect.x1; x = x_end) {
+      const std::uint32_t s0 = offset[row + x];
+      x_end = x + 1;
+      while (x_end < stats.rect.x1 && offset[row + x_end + 1] - s0 <= kPreparedRun) ++x_end;
+      if (exact) {
+        PrepareExactRun(*tidy, s0, offset[row + x_end]);
+        stats.pieces += offset[row + x_end] - s0;
       }
-      const Float4 v = px.c + px.T * bg;
-      out[0] = v[0];
-      out[1] = v[1];
-      out[2] = v[2];
-      out[3] = 1.0f - px.T;
+      float* out = image.pixel(x, y);
+      for (int xi = x; xi < x_end; ++xi, out += 4) {
+        const std::size_t p = row + xi;
+        Pixel px;
+        if (offset[p] != offset[p + 1]) {
+          bool overlapped = false;
+          px = exact ? ExactPixel(*tidy, p, s0, t_stop, overlapped)
+                     : PaperPixel(buffer, alpha, p, t_stop);
+          stats.tidied_pixels += overlapped;
+        }
+        const Float4 v = px.c + px.T * bg;
+        out[0] = v[0];
+        out[1] = v[1];
+        out[2] = v[2];
+        out[3] = 1.0f - px.T;
+      }
     }
   }
   return stats;
@@ -471,9 +493,14 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     image = Image(buffer.width, buffer.height);
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   const int n = std::max(1, std::min(int(lanes.size()), rect.height()));
-  if (settings.mode == CompositeMode::kExact && buffer.revision != 0) {
-    lanes[0].Tidied(buffer);  // once, then shared: the lanes only read it
-    for (int i = 1; i < n; ++i) lanes[i].tidy_ = lanes[0].tidy_;
+  if (buffer.revision != 0) {  // made once, then shared: the lanes only read them
+    if (settings.mode == CompositeMode::kExact) {
+      lanes[0].Tidied(buffer);
+      for (int i = 1; i < n; ++i) lanes[i].tidy_ = lanes[0].tidy_;
+    } else {
+      lanes[0].Opacities(buffer);
+      for (int i = 1; i < n; ++i) lanes[i].opacity_ = lanes[0].opacity_;
+    }
   }
   std::vector<CompositeStats> stats(n);
   std::vector<std::exception_ptr> errors(n);

@@ -128,8 +128,13 @@ class Compositor {
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>);
-  struct LookPre {  // a look prepared for the inner loop
+  struct LookPre {           // a look prepared for the inner loop
     Float4 color, specular;  // (r, g, b, 0)
+    float t;                 // transparency
+  };
+  struct SegmentOpacity {  // paper mode: the buffer's per-segment opacity, 1 − e^(−τ)
+    std::uint64_t revision = 0;
+    std::vector<float> alpha;  // (segments)
   };
   struct Pixel {  // front-to-back state: C ← C + T·c, T ← T·(1 − a)
     Float4 c = {0, 0, 0, 0};
@@ -137,20 +142,21 @@ class Compositor {
   };
   void Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks);
   const TidyLists& Tidied(const SuperZBuffer& buffer);
-  void PrepareExactRow(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1);
-  void PreparePaperRow(const SuperZBuffer& buffer, std::uint32_t s0, std::uint32_t s1);
+  const std::vector<float>& Opacities(const SuperZBuffer& buffer);
+  void PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1);
   Pixel ExactPixel(const TidyLists& tidy, std::size_t p, std::uint32_t s0, float t_stop,
                    bool& overlapped) const;
-  Pixel PaperPixel(const SuperZBuffer& buffer, std::size_t p, std::uint32_t s0,
+  Pixel PaperPixel(const SuperZBuffer& buffer, const float* alpha, std::size_t p,
                    float t_stop) const;
 
-  std::shared_ptr<TidyLists> tidy_;  // exact mode's pieces of the last buffer (shared by lanes)
+  // Look-independent data of the last buffer, kept while its revision holds (shared by lanes).
+  std::shared_ptr<TidyLists> tidy_;          // exact mode's pieces
+  std::shared_ptr<SegmentOpacity> opacity_;  // paper mode's segment opacities
   PixelScratch scratch_;
   std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
   std::vector<LookPre> pre_;           // (num materials)
   std::vector<float> t_;               // (num materials) transparency
-  // One row of the rectangle, per record (exact: piece, paper: segment): the factor on its
-  // colour terms and its transmittance after the look.
+  // A run of exact-mode pieces: each one's opacity and transmittance after the look.
   std::vector<float> factor_, trans_;
 };
 

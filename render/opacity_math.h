@@ -5,10 +5,18 @@
 #include <bit>
 #include <cstdint>
 
+// 32-byte vectors pass through inline helpers only, so the AVX calling convention never matters.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace superz {
 
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = std::int32_t __attribute__((vector_size(16)));
+using Float8 = float __attribute__((vector_size(32)));
+using Int8 = std::int32_t __attribute__((vector_size(32)));
 
 namespace opacity_math {
 inline std::int32_t Bits(float x) { return std::bit_cast<std::int32_t>(x); }
@@ -17,6 +25,9 @@ inline float FromBits(std::int32_t i) { return std::bit_cast<float>(i); }
 inline Float4 FromBits(Int4 i) { return std::bit_cast<Float4>(i); }
 inline std::int32_t ToInt(float x) { return std::int32_t(x); }
 inline Int4 ToInt(Float4 x) { return __builtin_convertvector(x, Int4); }
+inline Int8 Bits(Float8 x) { return std::bit_cast<Int8>(x); }
+inline Float8 FromBits(Int8 i) { return std::bit_cast<Float8>(i); }
+inline Int8 ToInt(Float8 x) { return __builtin_convertvector(x, Int8); }
 }  // namespace opacity_math
 
 /** 1 − e^(−x) and e^(−x) for x >= 0 (F = float or Float4), each to ~1.2e-7 relative:
@@ -46,3 +57,7 @@ inline void OpacityTransmittance(F x, F& a, F& e) {
 }
 
 }  // namespace superz
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif

@@ -22,11 +22,11 @@ struct SuperZBuffer {
   // CSR: pixel p = y·width + x holds segments [offset[p], offset[p + 1]).
   std::vector<std::uint32_t> offset;  // (width·height + 1)
   // One entry per segment (num_segments):
-  std::vector<float> z_front;         // depth of the first sample, mm
-  std::vector<float> z_back;          // depth of the last sample + one step, mm
-  std::vector<float> tau;             // optical depth −log(1 − A), additive, may be +inf
-  std::vector<float> shade_diffuse;   // Σ w_i (ambient + diffuse·max(0, n·l)), w_i = (1 − A_i)α_i
-  std::vector<float> shade_specular;  // Σ w_i specular·max(0, n·h)^shininess
+  std::vector<float> z_front;        // depth of the first sample, mm
+  std::vector<float> z_back;         // depth of the last sample + one step, mm
+  std::vector<float> tau;            // optical depth −log(1 − A), additive, may be +inf
+  std::vector<float> shade_diffuse;  // Σ w_i (ambient + diffuse·max(0, n·l)), w_i = (1 − A_i)α_i
+  std::vector<float> shade_specular;    // Σ w_i specular·max(0, n·h)^shininess
   std::vector<std::uint16_t> material;  // index into the scene's materials
   std::vector<std::uint16_t> count;     // samples in the segment
 
