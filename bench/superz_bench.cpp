@@ -2,9 +2,9 @@
 // and solids 256^3 phantoms at 256^2 and 512^2 it prints, measured in one run,
 //  - segments per pixel (mean over all pixels, mean over covered pixels, max) and bytes per pixel
 //    against δ (0 to 1 by 0.1) for both criteria, with build time;
-//  - full re-composite time (exact and paper), its throughput against this machine's sequential
-//    read bandwidth (measured here, one thread, like the compositor), and the render/composite
-//    ratio (build time / exact re-composite time);
+//  - full re-composite time (exact and paper, one and two threads), its throughput against this
+//    machine's sequential read bandwidth measured here with as many threads, exact mode's one-off
+//    tidy, and the render/composite ratio (build time / exact re-composite time);
 //  - mean opacity error against the per-sample reference against δ and t, in both modes.
 // Then Google Benchmark timings. Flags: --superz_smoke (tiny sizes, one pass, for ctest),
 // --superz_quick (fewer δ and t values, 256^2 errors only), --superz_no_report (timings only).
@@ -19,6 +19,7 @@
 #include <numeric>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "bench/bench_flags.h"
@@ -26,6 +27,7 @@
 #include "render/compositor.h"
 #include "render/reference_renderer.h"
 #include "render/superz_builder.h"
+#include "render/tidy_lists.h"
 
 namespace superz {
 namespace {
@@ -139,9 +141,8 @@ double CompositeTime(Compositor& c, const SuperZBuffer& b, std::span<const Mater
 }
 
 // Best-of-n wall time of a full re-composite on two threads, seconds.
-double CompositeTime2(const SuperZBuffer& b, std::span<const MaterialLook> looks,
-                      const RenderSettings& st, Image& im) {
-  std::vector<Compositor> lanes(2);
+double CompositeTime2(std::span<Compositor> lanes, const SuperZBuffer& b,
+                      std::span<const MaterialLook> looks, const RenderSettings& st, Image& im) {
   CompositeParallel(b, looks, st, PixelRect::Full(b.width, b.height), im, lanes);
   double best = 1e300;
   for (int i = 0; i < (g_smoke ? 1 : 5); ++i) {
@@ -150,6 +151,15 @@ double CompositeTime2(const SuperZBuffer& b, std::span<const MaterialLook> looks
     best = std::min(best, Seconds(t0));
   }
   return best;
+}
+
+// Wall time of exact mode's one-off tidy of a buffer (TidyLists), seconds, and its pieces.
+std::pair<double, std::size_t> TidyTime(const SuperZBuffer& b) {
+  TidyLists t;
+  TidyBuffer(b, t);  // first touch of the memory
+  const auto t0 = Clock::now();
+  TidyBuffer(b, t);
+  return {Seconds(t0), t.num_pieces()};
 }
 
 double MeanOpacityError(const Image& a, const Image& ref) {
@@ -180,15 +190,18 @@ std::vector<double> ListDeltas() {
 void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   std::printf("\n== %s: lists against delta (step 0.5 mm, alpha_min 0.005) ==\n",
               scene.name.c_str());
-  std::printf("%-8s %5s %8s %8s %5s %8s %8s %9s %9s %9s %7s %7s %7s %8s\n", "crit", "delta",
-              "seg/px", "seg/cov", "max", "B/px", "build_s", "exact_ms", "paper_ms", "exact2_ms",
-              "GB/s", "GB/s_p", "GB/s_2", "ratio");
+  std::printf("%-8s %5s %7s %7s %4s %7s %7s %7s %7s %8s %8s %8s %8s %6s %6s %6s %6s %7s\n", "crit",
+              "delta", "seg/px", "seg/cov", "max", "B/px", "pc/seg", "build_s", "tidy_ms",
+              "exact_ms", "paper_ms", "exact2ms", "paper2ms", "GB/s", "GB/s_p", "GB/s_2", "GBs_p2",
+              "ratio");
   const std::vector<double> deltas =
       g_smoke ? std::vector<double>{0.0, 1.0}
               : (g_quick ? std::vector<double>{0.0, 0.02, 0.5, 1.0} : ListDeltas());
   const std::vector<MaterialLook> looks = LooksOf(scene.materials);
   Compositor c;
+  std::vector<Compositor> lanes(2);
   Image im;
+  double worst1 = 1e300, worst2 = 1e300;  // lowest fraction of the read bandwidth
   for (SegmentCriterion crit : {SegmentCriterion::kLinear, SegmentCriterion::kOptical}) {
     for (double delta : deltas) {
       RenderSettings st;
@@ -200,23 +213,32 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       const SuperZBuffer b = builder.Build(scene.materials);
       const double build = builder.last_stats().seconds;
       const ListStats ls = Lists(b);
+      const auto [tidy, pieces] = TidyTime(b);
       st.mode = CompositeMode::kExact;
       const double te = CompositeTime(c, b, looks, st, im);
-      const double te2 = CompositeTime2(b, looks, st, im);
+      const double te2 = CompositeTime2(lanes, b, looks, st, im);
       st.mode = CompositeMode::kPaper;
       const double tp = CompositeTime(c, b, looks, st, im);
+      const double tp2 = CompositeTime2(lanes, b, looks, st, im);
       const double gb = double(b.bytes()) / 1e9;
+      worst1 = std::min(worst1, std::min(gb / te, gb / tp) * 1e9 / bandwidth);
+      worst2 = std::min(worst2, std::min(gb / te2, gb / tp2) * 1e9 / bandwidth2);
       std::printf(
-          "%-8s %5.2f %8.2f %8.2f %5u %8.1f %8.3f %9.3f %9.3f %9.3f %7.2f %7.2f %7.2f %8.1f\n",
+          "%-8s %5.2f %7.2f %7.2f %4u %7.1f %7.2f %7.3f %7.2f %8.3f %8.3f %8.3f %8.3f %6.2f %6.2f "
+          "%6.2f %6.2f %7.1f\n",
           ToString(crit).c_str(), delta, ls.mean_all, ls.mean_covered, ls.max, ls.bytes_per_pixel,
-          build, te * 1e3, tp * 1e3, te2 * 1e3, gb / te, gb / tp, gb / te2, build / te);
+          b.num_segments() ? double(pieces) / double(b.num_segments()) : 0.0, build, tidy * 1e3,
+          te * 1e3, tp * 1e3, te2 * 1e3, tp2 * 1e3, gb / te, gb / tp, gb / te2, gb / tp2,
+          build / te);
     }
   }
   std::printf(
-      "sequential read bandwidth: %.2f GB/s (1 thread), %.2f GB/s (2 threads); target: "
-      "re-composite >= half of it. GB/s = buffer bytes / exact (paper: _p; exact on 2 "
-      "threads: _2) re-composite time; ratio = build / exact re-composite\n",
-      bandwidth / 1e9, bandwidth2 / 1e9);
+      "sequential read bandwidth: %.2f GB/s (1 thread), %.2f GB/s (2 threads). GB/s = buffer bytes "
+      "/ full re-composite time (exact; _p paper; _2 on 2 threads); pc/seg = exact mode's tidied "
+      "pieces per segment, tidy_ms their one-off cost per buffer; ratio = build / exact "
+      "re-composite.\ntarget re-composite >= half of the read bandwidth: lowest fraction here "
+      "%.2f (1 thread), %.2f (2 threads)\n",
+      bandwidth / 1e9, bandwidth2 / 1e9, worst1, worst2);
 }
 
 void ErrorReport(const Scene& scene) {

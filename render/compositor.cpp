@@ -1,7 +1,6 @@
 #include "render/compositor.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -27,7 +26,7 @@ constexpr std::uint32_t kPreparedRun = 2048;
 // Opacity of optical depth τ, stable for small τ and exact (1) for τ = +inf.
 inline double AlphaOf(double tau) { return -std::expm1(-tau); }
 
-// 1 − e^(−x) and e^(−x) in double, each accurate relative to itself (the tidy path).
+// 1 − e^(−x) and e^(−x) in double, each accurate relative to itself (CompositeExactPixel).
 inline void OpacityTransmittanceD(double x, double& a, double& e) {
   a = -std::expm1(-x);
   e = a < 0.5 ? 1.0 - a : std::exp(-x);
@@ -196,8 +195,9 @@ PixelRgba CompositeExactPixel(std::span<const LookedSegment> segs, std::span<con
 
 std::string CompositeStats::ToString() const {
   return superz::ToString(mode) + " composite of " + rect.ToString() + ": " +
-         std::to_string(segments) + " segments, " + std::to_string(tidied_pixels) +
-         " pixels tidied";
+         std::to_string(segments) + " segments, " + std::to_string(pieces) + " pieces, " +
+         std::to_string(tidied_pixels) + " pixels tidied" +
+         (tidied_buffer ? " (buffer tidied in this call)" : "");
 }
 
 void Compositor::Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks) {
@@ -245,10 +245,11 @@ const std::vector<float>& Compositor::Opacities(const SuperZBuffer& buffer) {
   return alpha;
 }
 
-const TidyLists& Compositor::Tidied(const SuperZBuffer& buffer) {
-  if (tidy_ && buffer.revision != 0 && tidy_->revision == buffer.revision &&
-      tidy_->width == buffer.width && tidy_->height == buffer.height)
-    return *tidy_;
+const TidyLists& Compositor::Tidied(const SuperZBuffer& buffer, bool* rebuilt) {
+  const bool valid = tidy_ && buffer.revision != 0 && tidy_->revision == buffer.revision &&
+                     tidy_->width == buffer.width && tidy_->height == buffer.height;
+  if (rebuilt) *rebuilt = !valid;
+  if (valid) return *tidy_;
   if (!tidy_ || tidy_.use_count() > 1) tidy_ = std::make_shared<TidyLists>();
   TidyBuffer(buffer, *tidy_);
   return *tidy_;
@@ -424,11 +425,13 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
     throw InputError("render.early_termination: expected a value in [0, 1]");
   Prepare(buffer, looks);
   const bool exact = settings.mode == CompositeMode::kExact;
-  const TidyLists* tidy = exact ? &Tidied(buffer) : nullptr;
+  bool tidied_buffer = false;
+  const TidyLists* tidy = exact ? &Tidied(buffer, &tidied_buffer) : nullptr;
   const float* alpha = exact ? nullptr : Opacities(buffer).data();
 
   CompositeStats stats;
   stats.mode = settings.mode;
+  stats.tidied_buffer = tidied_buffer;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   const Float4 bg = {settings.background.x(), settings.background.y(), settings.background.z(), 0};
   const float t_stop = float(1.0 - et);
@@ -527,6 +530,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     total.segments += s.segments;
     total.pieces += s.pieces;
     total.tidied_pixels += s.tidied_pixels;
+    total.tidied_buffer |= s.tidied_buffer;
   }
   return total;
 }

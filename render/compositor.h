@@ -92,6 +92,7 @@ struct CompositeStats {
   std::size_t segments = 0;                    // segments of the pixels written
   std::size_t pieces = 0;                      // tidied pieces of those pixels (exact mode)
   std::size_t tidied_pixels = 0;               // pixels whose lists overlapped (exact mode)
+  bool tidied_buffer = false;  // exact mode had to tidy the buffer (a new revision) in this call
   std::string ToString() const;
 };
 
@@ -141,7 +142,7 @@ class Compositor {
     float T = 1;
   };
   void Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks);
-  const TidyLists& Tidied(const SuperZBuffer& buffer);
+  const TidyLists& Tidied(const SuperZBuffer& buffer, bool* rebuilt = nullptr);
   const std::vector<float>& Opacities(const SuperZBuffer& buffer);
   void PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1);
   Pixel ExactPixel(const TidyLists& tidy, std::size_t p, std::uint32_t s0, float t_stop,

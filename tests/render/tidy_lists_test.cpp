@@ -146,12 +146,13 @@ TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
   const std::vector<MaterialLook> looks = LooksOf(mats);
   Compositor c;
   Image before, after, fresh;
-  c.Composite(buffer, looks, st, before);
+  EXPECT_TRUE(c.Composite(buffer, looks, st, before).tidied_buffer);
+  EXPECT_FALSE(c.Composite(buffer, looks, st, PixelRect{2, 2, 9, 9}, before).tidied_buffer);
   // A sub-object update gives a new revision, so the compositor re-tidies.
   mats[1].field = testing::Ball(24, 1.0, {16, 10, 9}, 5.0);
   builder.Update(buffer, mats, 1);
   EXPECT_NE(buffer.revision, first);
-  c.Composite(buffer, looks, st, after);
+  EXPECT_TRUE(c.Composite(buffer, looks, st, after).tidied_buffer);
   Compositor().Composite(buffer, looks, st, fresh);
   EXPECT_EQ(after.rgba, fresh.rgba);
   EXPECT_NE(after.rgba, before.rgba);
@@ -159,7 +160,7 @@ TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
   buffer.revision = 0;
   for (float& tau : buffer.tau) tau *= 0.5f;
   Image halved;
-  c.Composite(buffer, looks, st, halved);
+  EXPECT_TRUE(c.Composite(buffer, looks, st, halved).tidied_buffer);
   Compositor().Composite(buffer, looks, st, fresh);
   EXPECT_EQ(halved.rgba, fresh.rgba);
   EXPECT_NE(halved.rgba, after.rgba);
