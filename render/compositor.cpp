@@ -346,31 +346,55 @@ void Compositor::PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::u
 // mean colour).
 Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, std::uint32_t s0,
                                          float t_stop, bool& overlapped) const {
+  // The arrays as local pointers: loads through the vectors would be repeated every piece.
+  const std::uint16_t* mat = tidy.material.data();
+  const float *diffuse = tidy.diffuse.data(), *specular = tidy.specular.data();
+  const float *tau_of = tidy.tau.data(), *t_of = t_.data();
+  const float *fa = factor_.data() - s0, *tr = trans_.data() - s0;  // indexed by piece
+  const LookPre* pre = pre_.data();
+  bool grouped = false;
   Pixel px;
   const std::uint32_t b1 = tidy.offset[p + 1];
   for (std::uint32_t i = tidy.offset[p]; i < b1;) {
-    const std::uint16_t mi = tidy.material[i];
+    const std::uint16_t mi = mat[i];
     if (!(mi & TidyLists::kGroupContinues)) {
-      const LookPre& L = pre_[mi];
-      const Float4 c = L.color * tidy.diffuse[i] + L.specular * tidy.specular[i];
-      px.c += (px.T * factor_[i - s0]) * c;
-      px.T *= trans_[i - s0];
-      ++i;
+      const LookPre& L = pre[mi];
+      const Float4 c0 = (L.color * diffuse[i] + L.specular * specular[i]) * fa[i];
+      const float e0 = tr[i];
+      if (i + 1 < b1 && !(mat[i + 1] & TidyLists::kGroupContinues)) {
+        // Two single pieces: their own over (c0 + e0·c1, e0·e1) does not wait on T, which halves
+        // the chain through T. Stops after the first where one at a time would.
+        const LookPre& M = pre[mat[i + 1]];
+        const Float4 c1 = (M.color * diffuse[i + 1] + M.specular * specular[i + 1]) * fa[i + 1];
+        const float T0 = px.T * e0;
+        if (T0 <= t_stop) {
+          px.c += px.T * c0;
+          px.T = T0;
+          break;
+        }
+        px.c += px.T * (c0 + e0 * c1);
+        px.T *= e0 * tr[i + 1];
+        i += 2;
+      } else {
+        px.c += px.T * c0;
+        px.T *= e0;
+        ++i;
+      }
     } else {
       // The group's opacity and transmittance from its pieces' (1 − Π(1 − a_j) accumulated
       // without cancellation, so no exp here); its colour weights need τ'_j = t·τ_j.
-      overlapped = true;
+      grouped = true;
       float ag = 0, eg = 1, sum = 0, inf_w = 0;
       Float4 c = {0, 0, 0, 0}, inf_c = {0, 0, 0, 0};
       bool more = true;
       for (; more; ++i) {
-        const std::uint16_t m = tidy.material[i];
+        const std::uint16_t m = mat[i];
         more = m & TidyLists::kGroupContinues;
         const std::uint16_t mm = m & TidyLists::kMaterialMask;
-        const Float4 k = pre_[mm].color * tidy.diffuse[i] + pre_[mm].specular * tidy.specular[i];
-        const float a = factor_[i - s0], t = t_[mm], tau = tidy.tau[i];
+        const Float4 k = pre[mm].color * diffuse[i] + pre[mm].specular * specular[i];
+        const float a = fa[i], t = t_of[mm], tau = tau_of[i];
         ag += (1.0f - ag) * a;
-        eg *= trans_[i - s0];
+        eg *= tr[i];
         if (tau >= 0.0f) {
           sum += t * tau;
           c += (t * tau) * k;
@@ -389,20 +413,40 @@ Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, s
     }
     if (px.T <= t_stop) break;
   }
+  overlapped = grouped;
   return px;
 }
 
 // One pixel's segments front to back with a → t·a (Eq. 11), in z_front order.
 Compositor::Pixel Compositor::PaperPixel(const SuperZBuffer& buf, const float* alpha, std::size_t p,
                                          float t_stop) const {
+  const std::uint16_t* mat = buf.material.data();
+  const float *diffuse = buf.shade_diffuse.data(), *specular = buf.shade_specular.data();
+  const LookPre* pre = pre_.data();
   Pixel px;
   const std::uint32_t b1 = buf.offset[p + 1];
-  for (std::uint32_t i = buf.offset[p]; i < b1; ++i) {
-    const LookPre& L = pre_[buf.material[i]];
-    const Float4 c = L.color * buf.shade_diffuse[i] + L.specular * buf.shade_specular[i];
-    px.c += (px.T * L.t) * c;
+  std::uint32_t i = buf.offset[p];
+  // Two segments at a time, as in ExactPixel.
+  for (; i + 1 < b1; i += 2) {
+    const LookPre& L = pre[mat[i]];
+    const LookPre& M = pre[mat[i + 1]];
+    const Float4 c0 = (L.color * diffuse[i] + L.specular * specular[i]) * L.t;
+    const Float4 c1 = (M.color * diffuse[i + 1] + M.specular * specular[i + 1]) * M.t;
+    const float e0 = 1.0f - L.t * alpha[i], e1 = 1.0f - M.t * alpha[i + 1];
+    const float T0 = px.T * e0;
+    if (T0 <= t_stop) {
+      px.c += px.T * c0;
+      px.T = T0;
+      return px;
+    }
+    px.c += px.T * (c0 + e0 * c1);
+    px.T *= e0 * e1;
+    if (px.T <= t_stop) return px;
+  }
+  if (i < b1) {
+    const LookPre& L = pre[mat[i]];
+    px.c += px.T * ((L.color * diffuse[i] + L.specular * specular[i]) * L.t);
     px.T *= 1.0f - L.t * alpha[i];
-    if (px.T <= t_stop) break;
   }
   return px;
 }
