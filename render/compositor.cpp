@@ -206,10 +206,6 @@ void Compositor::Prepare(const SuperZBuffer& buffer, std::span<const MaterialLoo
     throw InputError("compositor: got " + std::to_string(looks.size()) +
                      " material looks, the buffer has " +
                      std::to_string(buffer.material_rects.size()) + " materials");
-  if (looks.size() > TidyLists::kMaterialMask)
-    throw InputError("compositor: got " + std::to_string(looks.size()) +
-                     " material looks, at most " + std::to_string(TidyLists::kMaterialMask) +
-                     " are supported");
   Grow(pre_, looks.size());
   Grow(t_, looks.size());
   for (std::size_t i = 0; i < looks.size(); ++i) {
@@ -225,7 +221,11 @@ const std::vector<float>& Compositor::Opacities(const SuperZBuffer& buffer) {
   if (opacity_ && buffer.revision != 0 && opacity_->revision == buffer.revision &&
       opacity_->alpha.size() == buffer.num_segments())
     return opacity_->alpha;
-  if (!opacity_ || opacity_.use_count() > 1) opacity_ = std::make_shared<SegmentOpacity>();
+  if (!opacity_ || opacity_shared_) {  // never rebuild what other lanes may still read
+    opacity_ = std::make_shared<SegmentOpacity>();
+    opacity_shared_ = false;
+  }
+  opacity_->revision = 0;
   const std::size_t n = buffer.num_segments();
   const float* tau = buffer.tau.data();
   std::vector<float>& alpha = opacity_->alpha;
@@ -250,7 +250,10 @@ const TidyLists& Compositor::Tidied(const SuperZBuffer& buffer, bool* rebuilt) {
                      tidy_->width == buffer.width && tidy_->height == buffer.height;
   if (rebuilt) *rebuilt = !valid;
   if (valid) return *tidy_;
-  if (!tidy_ || tidy_.use_count() > 1) tidy_ = std::make_shared<TidyLists>();
+  if (!tidy_ || tidy_shared_) {  // never rebuild what other lanes may still read
+    tidy_ = std::make_shared<TidyLists>();
+    tidy_shared_ = false;
+  }
   TidyBuffer(buffer, *tidy_);
   return *tidy_;
 }
@@ -310,7 +313,6 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void PrepareExactPieces(const float* tau, const std::uint16_t* mat, const float* t_of, std::size_t n,
                         float* fa, float* tr) {
-  using Float8 = float __attribute__((vector_size(32)));
   constexpr std::uint16_t kMask = TidyLists::kMaterialMask;
   std::size_t i = 0;
   for (; i + 8 <= n; i += 8) {
@@ -350,7 +352,7 @@ Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, s
   const std::uint16_t* mat = tidy.material.data();
   const float *diffuse = tidy.diffuse.data(), *specular = tidy.specular.data();
   const float *tau_of = tidy.tau.data(), *t_of = t_.data();
-  const float *fa = factor_.data() - s0, *tr = trans_.data() - s0;  // indexed by piece
+  const float *fa = factor_.data(), *tr = trans_.data();  // indexed by piece − s0
   const LookPre* pre = pre_.data();
   bool grouped = false;
   Pixel px;
@@ -359,13 +361,14 @@ Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, s
     const std::uint16_t mi = mat[i];
     if (!(mi & TidyLists::kGroupContinues)) {
       const LookPre& L = pre[mi];
-      const Float4 c0 = (L.color * diffuse[i] + L.specular * specular[i]) * fa[i];
-      const float e0 = tr[i];
+      const Float4 c0 = (L.color * diffuse[i] + L.specular * specular[i]) * fa[i - s0];
+      const float e0 = tr[i - s0];
       if (i + 1 < b1 && !(mat[i + 1] & TidyLists::kGroupContinues)) {
         // Two single pieces: their own over (c0 + e0·c1, e0·e1) does not wait on T, which halves
         // the chain through T. Stops after the first where one at a time would.
         const LookPre& M = pre[mat[i + 1]];
-        const Float4 c1 = (M.color * diffuse[i + 1] + M.specular * specular[i + 1]) * fa[i + 1];
+        const Float4 c1 =
+            (M.color * diffuse[i + 1] + M.specular * specular[i + 1]) * fa[i + 1 - s0];
         const float T0 = px.T * e0;
         if (T0 <= t_stop) {
           px.c += px.T * c0;
@@ -373,7 +376,7 @@ Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, s
           break;
         }
         px.c += px.T * (c0 + e0 * c1);
-        px.T *= e0 * tr[i + 1];
+        px.T *= e0 * tr[i + 1 - s0];
         i += 2;
       } else {
         px.c += px.T * c0;
@@ -392,9 +395,9 @@ Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, s
         more = m & TidyLists::kGroupContinues;
         const std::uint16_t mm = m & TidyLists::kMaterialMask;
         const Float4 k = pre[mm].color * diffuse[i] + pre[mm].specular * specular[i];
-        const float a = fa[i], t = t_of[mm], tau = tau_of[i];
+        const float a = fa[i - s0], t = t_of[mm], tau = tau_of[i];
         ag += (1.0f - ag) * a;
-        eg *= tr[i];
+        eg *= tr[i - s0];
         if (tau >= 0.0f) {
           sum += t * tau;
           c += (t * tau) * k;
@@ -478,7 +481,8 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   stats.tidied_buffer = tidied_buffer;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   const Float4 bg = {settings.background.x(), settings.background.y(), settings.background.z(), 0};
-  const float t_stop = float(1.0 - et);
+  // Rounded down so that et > 0 never stops at T = 1 (nothing composited yet).
+  const float t_stop = std::min(float(1.0 - et), et > 0.0 ? std::nextafter(1.0f, 0.0f) : 1.0f);
   const std::vector<std::uint32_t>& offset = exact ? tidy->offset : buffer.offset;
   for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
     const std::size_t row = std::size_t(y) * buffer.width;
@@ -540,13 +544,20 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     image = Image(buffer.width, buffer.height);
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   const int n = std::max(1, std::min(int(lanes.size()), rect.height()));
+  bool tidied = false;
   if (buffer.revision != 0) {  // made once, then shared: the lanes only read them
     if (settings.mode == CompositeMode::kExact) {
-      lanes[0].Tidied(buffer);
-      for (int i = 1; i < n; ++i) lanes[i].tidy_ = lanes[0].tidy_;
+      lanes[0].Tidied(buffer, &tidied);
+      for (int i = 0; i < n; ++i) {
+        lanes[i].tidy_ = lanes[0].tidy_;
+        lanes[i].tidy_shared_ = n > 1;
+      }
     } else {
       lanes[0].Opacities(buffer);
-      for (int i = 1; i < n; ++i) lanes[i].opacity_ = lanes[0].opacity_;
+      for (int i = 0; i < n; ++i) {
+        lanes[i].opacity_ = lanes[0].opacity_;
+        lanes[i].opacity_shared_ = n > 1;
+      }
     }
   }
   std::vector<CompositeStats> stats(n);
@@ -570,6 +581,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   CompositeStats total;
   total.mode = settings.mode;
   total.rect = rect;
+  total.tidied_buffer = tidied;
   for (const CompositeStats& s : stats) {
     total.segments += s.segments;
     total.pieces += s.pieces;

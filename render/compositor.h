@@ -10,7 +10,8 @@
 // Front to back in transmittance form: C ← C + T·c_k, T ← T·(1 − a_k), stopping at
 // 1 − T >= early_termination. Composite() works in float (T keeps its relative precision as it
 // falls, so the light left behind near-opaque segments is kept) with the opacity math vectorised
-// per row; CompositeExactPixel() works in double. τ = +inf (fully opaque) is handled exactly.
+// over runs of pieces; CompositeExactPixel() works in double. τ = +inf (fully opaque) is handled
+// exactly.
 //
 // The output Image holds, per pixel, rgb = C + (1 − A)·background and alpha = A (linear; with the
 // default black background rgb is premultiplied by alpha).
@@ -91,8 +92,8 @@ struct CompositeStats {
   PixelRect rect;                              // pixels written
   std::size_t segments = 0;                    // segments of the pixels written
   std::size_t pieces = 0;                      // tidied pieces of those pixels (exact mode)
-  std::size_t tidied_pixels = 0;               // pixels whose lists overlapped (exact mode)
-  bool tidied_buffer = false;  // exact mode had to tidy the buffer (a new revision) in this call
+  std::size_t tidied_pixels = 0;  // pixels that reached a group of coincident pieces (exact mode)
+  bool tidied_buffer = false;     // exact mode had to tidy the buffer (a new revision) in this call
   std::string ToString() const;
 };
 
@@ -151,8 +152,9 @@ class Compositor {
                    float t_stop) const;
 
   // Look-independent data of the last buffer, kept while its revision holds (shared by lanes).
-  std::shared_ptr<TidyLists> tidy_;          // exact mode's pieces
-  std::shared_ptr<SegmentOpacity> opacity_;  // paper mode's segment opacities
+  std::shared_ptr<TidyLists> tidy_;                    // exact mode's pieces
+  std::shared_ptr<SegmentOpacity> opacity_;            // paper mode's segment opacities
+  bool tidy_shared_ = false, opacity_shared_ = false;  // handed to other lanes
   PixelScratch scratch_;
   std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
   std::vector<LookPre> pre_;           // (num materials)

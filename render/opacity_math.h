@@ -1,6 +1,7 @@
 #pragma once
-// Opacity and transmittance of an optical depth in float, scalar or four lanes at once (GCC/Clang
-// vector extensions, so it compiles to SSE2 on x86-64 and NEON on ARM without target flags).
+// Opacity and transmittance of an optical depth in float, scalar or four or eight lanes at once
+// (GCC/Clang vector extensions: SSE2 on x86-64 and NEON on ARM without target flags; eight lanes
+// are two registers there, one in an AVX2 clone).
 
 #include <bit>
 #include <cstdint>
@@ -30,7 +31,7 @@ inline Float8 FromBits(Int8 i) { return std::bit_cast<Float8>(i); }
 inline Int8 ToInt(Float8 x) { return __builtin_convertvector(x, Int8); }
 }  // namespace opacity_math
 
-/** 1 − e^(−x) and e^(−x) for x >= 0 (F = float or Float4), each to ~1.2e-7 relative:
+/** 1 − e^(−x) and e^(−x) for x >= 0 (F = float, Float4 or Float8), each to ~1.2e-7 relative:
  * e^(−x) = 2^n·e^f with a Cody-Waite reduction, and 1 − e^(−x) from e^f − 1 without
  * cancellation. Branch-free: the clamp is an integer min on the bits of a non-negative float.
  * x >= 87, +inf included, gives a = 1 and e = e^-87 ≈ 1.6e-38. */

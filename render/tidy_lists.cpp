@@ -10,17 +10,18 @@
 namespace superz {
 namespace {
 
+// Far beyond opacity 1 in float, small enough that sums of a few pieces stay finite.
+constexpr double kMaxPieceTau = 1e30;
+
 struct Appender {
   const SuperZBuffer& b;
   TidyLists& out;
-  std::vector<float> bounds;          // scratch of one cluster
-  std::vector<std::uint32_t> active;  // scratch of one cluster
 
   // One piece: the fraction x of segment i.
   void Piece(std::uint32_t i, double x, bool continues) {
     const double tau = b.tau[i];
     const double a = std::isinf(tau) ? 1.0 : -std::expm1(-tau);
-    out.tau.push_back(std::isinf(tau) ? float(-x) : float(x * tau));
+    out.tau.push_back(std::isinf(tau) ? float(-x) : float(std::min(x * tau, kMaxPieceTau)));
     out.diffuse.push_back(float(b.shade_diffuse[i] / a));
     out.specular.push_back(float(b.shade_specular[i] / a));
     out.material.push_back(b.material[i] | (continues ? TidyLists::kGroupContinues : 0));
@@ -36,12 +37,14 @@ bool Visible(const SuperZBuffer& b, std::uint32_t i) { return b.tau[i] > 0.0f; }
 bool TidyCluster(Appender& app, std::uint32_t i0, std::uint32_t i1) {
   const SuperZBuffer& b = app.b;
   const std::size_t n = i1 - i0;
-  if (app.bounds.size() < 2 * n) app.bounds.resize(2 * n);
-  if (app.active.size() < n) app.active.resize(n);
-  float* bounds = app.bounds.data();
-  std::uint32_t* active = app.active.data();
+  TidyLists::Scratch& sc = app.out.scratch;
+  if (sc.bounds.size() < 2 * n) sc.bounds.resize(2 * n);
+  if (sc.active.size() < n) sc.active.resize(n);
+  float* bounds = sc.bounds.data();
+  std::uint32_t* active = sc.active.data();
   std::size_t nb = 0;
   for (std::uint32_t i = i0; i < i1; ++i) {
+    SUPERZ_DCHECK(i == i0 || b.z_front[i - 1] <= b.z_front[i]);  // lists sorted by z_front
     bounds[nb++] = b.z_front[i];
     bounds[nb++] = b.z_back[i];
   }
@@ -78,19 +81,18 @@ bool TidyCluster(Appender& app, std::uint32_t i0, std::uint32_t i1) {
 
 }  // namespace
 
-std::size_t TidyLists::bytes() const {
-  return offset.size() * sizeof(std::uint32_t) +
-         num_pieces() * (3 * sizeof(float) + sizeof(std::uint16_t));
-}
-
 void TidyBuffer(const SuperZBuffer& b, TidyLists& out) {
   const std::size_t pixels = b.num_pixels();
   if (b.offset.size() != pixels + 1)
     throw InputError("tidy: buffer offsets hold " + std::to_string(b.offset.size()) +
                      " entries, expected " + std::to_string(pixels + 1));
+  for (std::uint16_t m : b.material)
+    if (m > TidyLists::kMaterialMask)
+      throw InputError("tidy: segment of material " + std::to_string(m) + ", at most " +
+                       std::to_string(TidyLists::kMaterialMask) + " are supported in exact mode");
+  out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
   out.width = b.width;
   out.height = b.height;
-  out.revision = b.revision;
   out.overlapping_pixels = 0;
   out.offset.resize(pixels + 1);
   out.tau.clear();
@@ -103,7 +105,7 @@ void TidyBuffer(const SuperZBuffer& b, TidyLists& out) {
   out.diffuse.reserve(guess);
   out.specular.reserve(guess);
   out.material.reserve(guess);
-  Appender app{b, out, {}, {}};
+  Appender app{b, out};
   out.offset[0] = 0;
   for (std::size_t p = 0; p < pixels; ++p) {
     const std::uint32_t b1 = b.offset[p + 1];
@@ -125,6 +127,7 @@ void TidyBuffer(const SuperZBuffer& b, TidyLists& out) {
       throw InputError("tidy: more than 2^32 pieces; raise delta or lower the image size");
     out.offset[p + 1] = std::uint32_t(out.num_pieces());
   }
+  out.revision = b.revision;
 }
 
 }  // namespace superz

@@ -5,10 +5,10 @@
 // transparency t scales every piece's τ alike. So the OpenEXR tidy is done here, once per buffer,
 // and a re-composite only sums, per group of coincident pieces, t·τ and t·τ·k (the merge rule).
 //
-// Each pixel's pieces are in depth order. Pieces either do not overlap or coincide; coincident
-// pieces are adjacent and form a group: every piece but a group's last has kGroupContinues set in
-// its material field. A piece of a fully opaque segment (τ = +inf) stores −x in `tau` so that the
-// merge can still weight it by its length fraction.
+// Each pixel's pieces are in depth order (the lists must be sorted by z_front). Pieces either do
+// not overlap or coincide; coincident pieces are adjacent and form a group: every piece but a
+// group's last has kGroupContinues set in its material field. A piece of a fully opaque segment (τ
+// = +inf) stores −x in `tau` so that the merge can still weight it by its length fraction.
 
 #include <cstddef>
 #include <cstdint>
@@ -34,12 +34,20 @@ struct TidyLists {
   std::vector<std::uint16_t> material;  // (pieces) material index | kGroupContinues
   std::size_t overlapping_pixels = 0;   // pixels with at least one group of two or more
 
+  struct Scratch {  // of one cluster, kept so that re-tidying allocates only to grow
+    std::vector<float> bounds;
+    std::vector<std::uint32_t> active;
+  } scratch;
+
   std::size_t num_pieces() const { return tau.size(); }
-  std::size_t bytes() const;
 };
 
-/** Tidies every pixel of `buffer` into `out`, reusing its capacity.
- * Segments of zero optical depth are left out: no look can make them visible. */
+/** Tidies every pixel of `buffer` into `out`, reusing its capacity. Segments of zero optical depth
+ * give no pieces (no look can make them visible), though their ends still split the segments
+ * they overlap. Every segment (of any look) splits the others, so with early termination a pixel
+ * may stop inside a segment where a list without a hidden material would not: the results differ
+ * by at most 1 − early_termination. Throws InputError for a material index above kMaterialMask;
+ * on a throw `out` has revision 0. */
 void TidyBuffer(const SuperZBuffer& buffer, TidyLists& out);
 
 }  // namespace superz

@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "geometry/check.h"
 #include "render/compositor.h"
 #include "render/superz_builder.h"
 #include "render_test_scenes.h"
@@ -103,7 +104,8 @@ TEST(TidyLists, CompositeMatchesTheDoublePrecisionPixelPrimitive) {
     const int n = int(rng() % 7);
     for (int i = 0; i < n; ++i) {
       const float f = z(rng);
-      list.push_back({f, f + len(rng), i == 3 ? std::numeric_limits<float>::infinity() : tau(rng),
+      const float length = i == 2 ? 0.0f : len(rng);  // some point samples inside clusters
+      list.push_back({f, f + length, i == 3 ? std::numeric_limits<float>::infinity() : tau(rng),
                       0.3f + 0.1f * i, std::uint16_t(rng() % 3)});
     }
     std::sort(list.begin(), list.end(), [](const Seg& a, const Seg& b) { return a.zf < b.zf; });
@@ -129,9 +131,33 @@ TEST(TidyLists, CompositeMatchesTheDoublePrecisionPixelPrimitive) {
       const float* q = im.pixel(x, 0);
       EXPECT_NEAR(q[0], p.r, 2e-6) << "pixel " << x << " t " << t0;
       EXPECT_NEAR(q[1], p.g, 2e-6) << "pixel " << x << " t " << t0;
+      EXPECT_NEAR(q[2], p.b, 2e-6) << "pixel " << x << " t " << t0;
       EXPECT_NEAR(q[3], p.a, 2e-6) << "pixel " << x << " t " << t0;
     }
   }
+  // With early termination a hidden material's ends may stop a pixel inside a segment: the result
+  // stays within 1 − early_termination of the primitive's.
+  st.early_termination = 0.99;
+  std::vector<MaterialLook> looks(3);
+  looks[1].transparency = 0.0;
+  Image im;
+  c.Composite(b, looks, st, im);
+  for (int x = 0; x < b.width; ++x) {
+    Compositor::LookSegments(b, looks, x, 0, looked);
+    const PixelRgba p = CompositeExactPixel(looked, {}, st.early_termination, scratch);
+    EXPECT_NEAR(im.pixel(x, 0)[3], p.a, 1 - st.early_termination + 2e-6) << "pixel " << x;
+  }
+}
+
+TEST(TidyLists, AFailedTidyLeavesNoValidRevision) {
+  SuperZBuffer b = Row({{{0, 1, 1, 1, 0}}, {{0, 1, 1, 1, 0x8000}}}, 1);
+  b.revision = NewBufferRevision();
+  TidyLists t;
+  EXPECT_THROW(TidyBuffer(b, t), InputError);
+  EXPECT_EQ(t.revision, 0u);
+  b.material[1] = 0;
+  TidyBuffer(b, t);
+  EXPECT_EQ(t.revision, b.revision);
 }
 
 TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
@@ -164,6 +190,29 @@ TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
   Compositor().Composite(buffer, looks, st, fresh);
   EXPECT_EQ(halved.rgba, fresh.rgba);
   EXPECT_NE(halved.rgba, after.rgba);
+}
+
+TEST(Compositor, ParallelLanesShareAndRenewTheTidy) {
+  std::vector<RenderMaterial> mats = testing::TwoBalls();
+  const Camera camera = testing::CubeCamera(24.0, 24);
+  RenderSettings st;
+  st.mode = CompositeMode::kExact;
+  SuperZBuilder builder(camera, st);
+  SuperZBuffer buffer = builder.Build(mats);
+  const std::vector<MaterialLook> looks = LooksOf(mats);
+  std::vector<Compositor> lanes(2);
+  const PixelRect full = PixelRect::Full(24, 24);
+  Image a, b;
+  EXPECT_TRUE(CompositeParallel(buffer, looks, st, full, a, lanes).tidied_buffer);
+  EXPECT_FALSE(CompositeParallel(buffer, looks, st, full, a, lanes).tidied_buffer);
+  mats[1].field = testing::Ball(24, 1.0, {16, 10, 9}, 5.0);
+  builder.Update(buffer, mats, 1);
+  EXPECT_TRUE(CompositeParallel(buffer, looks, st, full, a, lanes).tidied_buffer);
+  Compositor().Composite(buffer, looks, st, b);
+  EXPECT_EQ(a.rgba, b.rgba);
+  // A lane used alone afterwards sees the same buffer without re-tidying.
+  EXPECT_FALSE(lanes[1].Composite(buffer, looks, st, b).tidied_buffer);
+  EXPECT_EQ(a.rgba, b.rgba);
 }
 
 }  // namespace
