@@ -283,23 +283,27 @@ void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const Materi
   }
 }
 
-void Compositor::Reserve(const SuperZBuffer& buffer, std::size_t max_fragments) {
+void Compositor::Reserve(const SuperZBuffer& buffer, CompositeMode mode,
+                         std::size_t max_fragments) {
   std::size_t longest = 0;
   for (std::size_t p = 0; p + 1 < buffer.offset.size(); ++p)
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
   if (looked_.capacity() < longest) looked_.reserve(longest);
   scratch_.Reserve(longest, max_fragments);
-  Opacities(buffer);
-  const TidyLists& tidy = Tidied(buffer);
-  std::size_t row = 0;
-  for (int y = 0; y < buffer.height; ++y) {
-    const std::size_t p0 = std::size_t(y) * buffer.width, p1 = p0 + buffer.width;
-    row = std::max<std::size_t>(row, tidy.offset[p1] - tidy.offset[p0]);
-  }
-  Grow(factor_, row);
-  Grow(trans_, row);
   Grow(pre_, buffer.material_rects.size());
   Grow(t_, buffer.material_rects.size());
+  if (mode == CompositeMode::kPaper) {
+    Opacities(buffer);
+    return;
+  }
+  const TidyLists& tidy = Tidied(buffer);
+  std::size_t run = 0;
+  for (int y = 0; y < buffer.height; ++y) {
+    const std::size_t p0 = std::size_t(y) * buffer.width, p1 = p0 + buffer.width;
+    run = std::max<std::size_t>(run, tidy.offset[p1] - tidy.offset[p0]);
+  }
+  Grow(factor_, run);
+  Grow(trans_, run);
 }
 
 namespace {

@@ -122,9 +122,10 @@ class Compositor {
   static void LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks, int x,
                            int y, std::vector<LookedSegment>& out);
 
-  /** Tidies the buffer for exact mode and grows the scratch space, so that no later call
-   * allocates for this buffer revision. */
-  void Reserve(const SuperZBuffer& buffer, std::size_t max_fragments = 0);
+  /** Makes the mode's look-independent data of the buffer (exact: its tidy; paper: its segment
+   * opacities) and grows the scratch space, so that no later call in that mode allocates for
+   * this buffer revision. */
+  void Reserve(const SuperZBuffer& buffer, CompositeMode mode, std::size_t max_fragments = 0);
 
  private:
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,

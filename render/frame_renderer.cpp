@@ -50,7 +50,7 @@ FrameRenderer::FrameRenderer(const Camera& camera, const RenderSettings& setting
   if (!objects_.empty())
     rasterizer_ = std::make_unique<Rasterizer>(camera, settings.light_direction, objects_,
                                                options.rasterizer);
-  compositor_.Reserve(buffer, std::size_t(options.rasterizer.max_layers));
+  compositor_.Reserve(buffer, settings.mode, std::size_t(options.rasterizer.max_layers));
 }
 
 FrameRenderer::~FrameRenderer() = default;
@@ -133,7 +133,7 @@ void FrameRenderer::SetObjectMaterial(int i, const GeometryMaterial& material) {
 
 void FrameRenderer::BufferChanged(const PixelRect& rect) {
   merger_.SetBuffer(buffer_);
-  compositor_.Reserve(buffer_);
+  compositor_.Reserve(buffer_, settings_.mode);
   // The paper planes may have moved: its merge must redo the whole image.
   Invalidate(settings_.merge == CompositeMode::kPaper && rasterizer_
                  ? PixelRect::Full(camera_.width(), camera_.height())

@@ -102,7 +102,7 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
 
   const std::vector<MaterialLook> looks = LooksOf(materials);
   Compositor full;  // its own compositor and image: the frames' image stays as it is
-  full.Reserve(buffer);
+  full.Reserve(buffer, settings.mode);
   Image full_image;
   full.Composite(buffer, looks, settings, full_image);  // warm-up
   std::vector<double> composite_ms;

@@ -299,7 +299,7 @@ std::vector<ReportRow> RunReport(const SceneModel& scene, const ReportOptions& o
       const SuperZBuffer buffer = builder.Build(materials);
       const double build_seconds = builder.last_stats().seconds;
       const ListStatistics lists = MeasureLists(buffer);
-      compositor.Reserve(buffer);
+      for (CompositeMode mode : kModes) compositor.Reserve(buffer, mode);
       for (CompositeMode mode : kModes)
         for (double t : ts) {
           RenderSettings s = settings;

@@ -23,7 +23,7 @@ TEST(CompositorAllocation, RectangleRecompositeAllocatesNothing) {
   std::vector<MaterialLook> looks = LooksOf(mats);
   Compositor c;
   Image im(24, 24);
-  c.Reserve(b);
+  for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) c.Reserve(b, mode);
   const PixelRect rect{3, 4, 20, 22};
   for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
     st.mode = mode;
