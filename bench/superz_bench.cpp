@@ -256,7 +256,7 @@ void ErrorReport(const Scene& scene) {
     st.delta = delta;
     buffers.push_back(SuperZBuilder(scene.camera, st).Build(scene.materials));
   }
-  Compositor c;
+  std::vector<Compositor> compositors(buffers.size());  // one per buffer: each tidies once
   Image im;
   double worst_exact_delta1 = 0;
   for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
@@ -271,7 +271,7 @@ void ErrorReport(const Scene& scene) {
       rs.mode = mode;
       const Image ref = ReferenceRenderer(scene.camera, rs).Render(scene.materials, looks, mode);
       for (std::size_t i = 0; i < deltas.size(); ++i) {
-        c.Composite(buffers[i], looks, rs, im);
+        compositors[i].Composite(buffers[i], looks, rs, im);
         err[i][j] = MeanOpacityError(im, ref);
         if (mode == CompositeMode::kExact && deltas[i] == 1.0)
           worst_exact_delta1 = std::max(worst_exact_delta1, err[i][j]);
