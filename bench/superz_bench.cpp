@@ -201,7 +201,8 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   Compositor c;
   std::vector<Compositor> lanes(2);
   Image im;
-  double worst1 = 1e300, worst2 = 1e300;  // lowest fraction of the read bandwidth
+  // Rows whose re-composite reaches half the read bandwidth, per mode and thread count.
+  int rows = 0, met_exact1 = 0, met_paper1 = 0, met_exact2 = 0, met_paper2 = 0;
   for (SegmentCriterion crit : {SegmentCriterion::kLinear, SegmentCriterion::kOptical}) {
     for (double delta : deltas) {
       RenderSettings st;
@@ -221,8 +222,12 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       const double tp = CompositeTime(c, b, looks, st, im);
       const double tp2 = CompositeTime2(lanes, b, looks, st, im);
       const double gb = double(b.bytes()) / 1e9;
-      worst1 = std::min(worst1, std::min(gb / te, gb / tp) * 1e9 / bandwidth);
-      worst2 = std::min(worst2, std::min(gb / te2, gb / tp2) * 1e9 / bandwidth2);
+      const double half1 = 0.5 * bandwidth / 1e9, half2 = 0.5 * bandwidth2 / 1e9;
+      ++rows;
+      met_exact1 += gb / te >= half1;
+      met_paper1 += gb / tp >= half1;
+      met_exact2 += gb / te2 >= half2;
+      met_paper2 += gb / tp2 >= half2;
       std::printf(
           "%-8s %5.2f %7.2f %7.2f %4u %7.1f %7.2f %7.3f %7.2f %8.3f %8.3f %8.3f %8.3f %6.2f %6.2f "
           "%6.2f %6.2f %7.1f\n",
@@ -236,9 +241,9 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       "sequential read bandwidth: %.2f GB/s (1 thread), %.2f GB/s (2 threads). GB/s = buffer bytes "
       "/ full re-composite time (exact; _p paper; _2 on 2 threads); pc/seg = exact mode's tidied "
       "pieces per segment, tidy_ms their one-off cost per buffer; ratio = build / exact "
-      "re-composite.\ntarget re-composite >= half of the read bandwidth: lowest fraction here "
-      "%.2f (1 thread), %.2f (2 threads)\n",
-      bandwidth / 1e9, bandwidth2 / 1e9, worst1, worst2);
+      "re-composite.\ntarget re-composite >= half of the read bandwidth, rows that reach it of "
+      "%d: exact %d, paper %d (1 thread); exact %d, paper %d (2 threads)\n",
+      bandwidth / 1e9, bandwidth2 / 1e9, rows, met_exact1, met_paper1, met_exact2, met_paper2);
 }
 
 void ErrorReport(const Scene& scene) {
