@@ -350,8 +350,9 @@ void Compositor::PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::u
 // group of coincident pieces is merged first (τ' adds, colour is the τ'-weighted mean of the
 // pieces' colours per unit opacity; pieces of infinite τ' make it opaque with their length-weighted
 // mean colour).
-Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, std::uint32_t s0,
-                                         float t_stop, bool& overlapped) const {
+// Inlined into the pixel loop: at about one segment a pixel the call itself would dominate.
+[[gnu::always_inline]] inline Compositor::Pixel Compositor::ExactPixel(
+    const TidyLists& tidy, std::size_t p, std::uint32_t s0, float t_stop, bool& overlapped) const {
   // The arrays as local pointers: loads through the vectors would be repeated every piece.
   const std::uint16_t* mat = tidy.material.data();
   const float *diffuse = tidy.diffuse.data(), *specular = tidy.specular.data();
@@ -425,8 +426,10 @@ Compositor::Pixel Compositor::ExactPixel(const TidyLists& tidy, std::size_t p, s
 }
 
 // One pixel's segments front to back with a → t·a (Eq. 11), in z_front order.
-Compositor::Pixel Compositor::PaperPixel(const SuperZBuffer& buf, const float* alpha, std::size_t p,
-                                         float t_stop) const {
+[[gnu::always_inline]] inline Compositor::Pixel Compositor::PaperPixel(const SuperZBuffer& buf,
+                                                                       const float* alpha,
+                                                                       std::size_t p,
+                                                                       float t_stop) const {
   const std::uint16_t* mat = buf.material.data();
   const float *diffuse = buf.shade_diffuse.data(), *specular = buf.shade_specular.data();
   const LookPre* pre = pre_.data();
@@ -484,39 +487,52 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   stats.mode = settings.mode;
   stats.tidied_buffer = tidied_buffer;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
-  const Float4 bg = {settings.background.x(), settings.background.y(), settings.background.z(), 0};
+  // Lane 3 is −1 so that v = C + T·bg + (0, 0, 0, 1) puts A = 1 − T there (colours have 0).
+  const Float4 bg = {settings.background.x(), settings.background.y(), settings.background.z(),
+                     -1.0f};
   // Rounded down so that et > 0 never stops at T = 1 (nothing composited yet).
   const float t_stop = std::min(float(1.0 - et), et > 0.0 ? std::nextafter(1.0f, 0.0f) : 1.0f);
-  const std::vector<std::uint32_t>& offset = exact ? tidy->offset : buffer.offset;
-  for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
-    const std::size_t row = std::size_t(y) * buffer.width;
-    stats.segments += buffer.offset[row + stats.rect.x1] - buffer.offset[row + stats.rect.x0];
-    // Runs of pixels whose pieces fit the prepared arrays in L1 (at least one pixel).
-    for (int x = stats.rect.x0, x_end; x < stats.rect.x1; x = x_end) {
-      const std::uint32_t s0 = offset[row + x];
-      x_end = x + 1;
-      while (x_end < stats.rect.x1 && offset[row + x_end + 1] - s0 <= kPreparedRun) ++x_end;
-      if (exact) {
-        PrepareExactRun(*tidy, s0, offset[row + x_end]);
-        stats.pieces += offset[row + x_end] - s0;
-      }
-      float* out = image.pixel(x, y);
-      for (int xi = x; xi < x_end; ++xi, out += 4) {
-        const std::size_t p = row + xi;
-        Pixel px;
-        if (offset[p] != offset[p + 1]) {
-          bool overlapped = false;
-          px = exact ? ExactPixel(*tidy, p, s0, t_stop, overlapped)
-                     : PaperPixel(buffer, alpha, p, t_stop);
-          stats.tidied_pixels += overlapped;
+  // One loop per mode, each with its pixel function inlined.
+  auto rows = [&]<bool kExact>() {
+    const std::vector<std::uint32_t>& offset = kExact ? tidy->offset : buffer.offset;
+    std::size_t tidied_pixels = 0;
+    for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
+      const std::size_t row = std::size_t(y) * buffer.width;
+      stats.segments += buffer.offset[row + stats.rect.x1] - buffer.offset[row + stats.rect.x0];
+      // Exact mode: runs of pixels whose pieces fit the prepared arrays in L1 (at least one
+      // pixel). Paper mode prepares nothing: one run a row.
+      for (int x = stats.rect.x0, x_end; x < stats.rect.x1; x = x_end) {
+        const std::uint32_t s0 = offset[row + x];
+        x_end = kExact ? x + 1 : stats.rect.x1;
+        if constexpr (kExact) {
+          while (x_end < stats.rect.x1 && offset[row + x_end + 1] - s0 <= kPreparedRun) ++x_end;
+          PrepareExactRun(*tidy, s0, offset[row + x_end]);
+          stats.pieces += offset[row + x_end] - s0;
         }
-        const Float4 v = px.c + px.T * bg;
-        out[0] = v[0];
-        out[1] = v[1];
-        out[2] = v[2];
-        out[3] = 1.0f - px.T;
+        float* out = image.pixel(x, y);
+        for (int xi = x; xi < x_end; ++xi, out += 4) {
+          const std::size_t p = row + xi;
+          Pixel px;
+          if (offset[p] != offset[p + 1]) {
+            if constexpr (kExact) {
+              bool overlapped = false;
+              px = ExactPixel(*tidy, p, s0, t_stop, overlapped);
+              tidied_pixels += overlapped;
+            } else {
+              px = PaperPixel(buffer, alpha, p, t_stop);
+            }
+          }
+          const Float4 v = px.c + px.T * bg + Float4{0, 0, 0, 1};
+          std::memcpy(out, &v, sizeof v);
+        }
       }
     }
+    stats.tidied_pixels = tidied_pixels;
+  };
+  if (exact) {
+    rows.template operator()<true>();
+  } else {
+    rows.template operator()<false>();
   }
   return stats;
 }
