@@ -490,6 +490,7 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   // Lane 3 is −1 so that v = C + T·bg + (0, 0, 0, 1) puts A = 1 − T there (colours have 0).
   const Float4 bg = {settings.background.x(), settings.background.y(), settings.background.z(),
                      -1.0f};
+  const Float4 empty = bg + Float4{0, 0, 0, 1};  // a pixel without segments: (bg, 0)
   // Rounded down so that et > 0 never stops at T = 1 (nothing composited yet).
   const float t_stop = std::min(float(1.0 - et), et > 0.0 ? std::nextafter(1.0f, 0.0f) : 1.0f);
   // One loop per mode, each with its pixel function inlined.
@@ -512,15 +513,17 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
         float* out = image.pixel(x, y);
         for (int xi = x; xi < x_end; ++xi, out += 4) {
           const std::size_t p = row + xi;
+          if (offset[p] == offset[p + 1]) {
+            std::memcpy(out, &empty, sizeof empty);
+            continue;
+          }
           Pixel px;
-          if (offset[p] != offset[p + 1]) {
-            if constexpr (kExact) {
-              bool overlapped = false;
-              px = ExactPixel(*tidy, p, s0, t_stop, overlapped);
-              tidied_pixels += overlapped;
-            } else {
-              px = PaperPixel(buffer, alpha, p, t_stop);
-            }
+          if constexpr (kExact) {
+            bool overlapped = false;
+            px = ExactPixel(*tidy, p, s0, t_stop, overlapped);
+            tidied_pixels += overlapped;
+          } else {
+            px = PaperPixel(buffer, alpha, p, t_stop);
           }
           const Float4 v = px.c + px.T * bg + Float4{0, 0, 0, 1};
           std::memcpy(out, &v, sizeof v);
