@@ -160,58 +160,64 @@ TEST(TidyLists, AFailedTidyLeavesNoValidRevision) {
   EXPECT_EQ(t.revision, b.revision);
 }
 
+// Two balls cast for exact mode, with a sub-object update that moves the second one.
+struct ExactScene {
+  static RenderSettings ExactSettings() {
+    RenderSettings s;
+    s.mode = CompositeMode::kExact;
+    return s;
+  }
+  std::vector<RenderMaterial> materials = testing::TwoBalls();
+  RenderSettings settings = ExactSettings();
+  SuperZBuilder builder{testing::CubeCamera(24.0, 24), settings};
+  SuperZBuffer buffer = builder.Build(materials);
+  std::vector<MaterialLook> looks = LooksOf(materials);
+
+  void MoveSecondBall() {
+    materials[1].field = testing::Ball(24, 1.0, {16, 10, 9}, 5.0);
+    builder.Update(buffer, materials, 1);
+  }
+};
+
 TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
-  std::vector<RenderMaterial> mats = testing::TwoBalls();
-  const Camera camera = testing::CubeCamera(24.0, 24);
-  RenderSettings st;
-  st.mode = CompositeMode::kExact;
-  SuperZBuilder builder(camera, st);
-  SuperZBuffer buffer = builder.Build(mats);
-  const std::uint64_t first = buffer.revision;
+  ExactScene s;
+  const std::uint64_t first = s.buffer.revision;
   EXPECT_NE(first, 0u);
-  const std::vector<MaterialLook> looks = LooksOf(mats);
   Compositor c;
   Image before, after, fresh;
-  EXPECT_TRUE(c.Composite(buffer, looks, st, before).tidied_buffer);
-  EXPECT_FALSE(c.Composite(buffer, looks, st, PixelRect{2, 2, 9, 9}, before).tidied_buffer);
+  EXPECT_TRUE(c.Composite(s.buffer, s.looks, s.settings, before).tidied_buffer);
+  EXPECT_FALSE(
+      c.Composite(s.buffer, s.looks, s.settings, PixelRect{2, 2, 9, 9}, before).tidied_buffer);
   // A sub-object update gives a new revision, so the compositor re-tidies.
-  mats[1].field = testing::Ball(24, 1.0, {16, 10, 9}, 5.0);
-  builder.Update(buffer, mats, 1);
-  EXPECT_NE(buffer.revision, first);
-  EXPECT_TRUE(c.Composite(buffer, looks, st, after).tidied_buffer);
-  Compositor().Composite(buffer, looks, st, fresh);
+  s.MoveSecondBall();
+  EXPECT_NE(s.buffer.revision, first);
+  EXPECT_TRUE(c.Composite(s.buffer, s.looks, s.settings, after).tidied_buffer);
+  Compositor().Composite(s.buffer, s.looks, s.settings, fresh);
   EXPECT_EQ(after.rgba, fresh.rgba);
   EXPECT_NE(after.rgba, before.rgba);
   // Revision 0 (edited by hand) is tidied on every call.
-  buffer.revision = 0;
-  for (float& tau : buffer.tau) tau *= 0.5f;
+  s.buffer.revision = 0;
+  for (float& tau : s.buffer.tau) tau *= 0.5f;
   Image halved;
-  EXPECT_TRUE(c.Composite(buffer, looks, st, halved).tidied_buffer);
-  Compositor().Composite(buffer, looks, st, fresh);
+  EXPECT_TRUE(c.Composite(s.buffer, s.looks, s.settings, halved).tidied_buffer);
+  Compositor().Composite(s.buffer, s.looks, s.settings, fresh);
   EXPECT_EQ(halved.rgba, fresh.rgba);
   EXPECT_NE(halved.rgba, after.rgba);
 }
 
 TEST(Compositor, ParallelLanesShareAndRenewTheTidy) {
-  std::vector<RenderMaterial> mats = testing::TwoBalls();
-  const Camera camera = testing::CubeCamera(24.0, 24);
-  RenderSettings st;
-  st.mode = CompositeMode::kExact;
-  SuperZBuilder builder(camera, st);
-  SuperZBuffer buffer = builder.Build(mats);
-  const std::vector<MaterialLook> looks = LooksOf(mats);
+  ExactScene s;
   std::vector<Compositor> lanes(2);
   const PixelRect full = PixelRect::Full(24, 24);
   Image a, b;
-  EXPECT_TRUE(CompositeParallel(buffer, looks, st, full, a, lanes).tidied_buffer);
-  EXPECT_FALSE(CompositeParallel(buffer, looks, st, full, a, lanes).tidied_buffer);
-  mats[1].field = testing::Ball(24, 1.0, {16, 10, 9}, 5.0);
-  builder.Update(buffer, mats, 1);
-  EXPECT_TRUE(CompositeParallel(buffer, looks, st, full, a, lanes).tidied_buffer);
-  Compositor().Composite(buffer, looks, st, b);
+  EXPECT_TRUE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes).tidied_buffer);
+  EXPECT_FALSE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes).tidied_buffer);
+  s.MoveSecondBall();
+  EXPECT_TRUE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes).tidied_buffer);
+  Compositor().Composite(s.buffer, s.looks, s.settings, b);
   EXPECT_EQ(a.rgba, b.rgba);
   // A lane used alone afterwards sees the same buffer without re-tidying.
-  EXPECT_FALSE(lanes[1].Composite(buffer, looks, st, b).tidied_buffer);
+  EXPECT_FALSE(lanes[1].Composite(s.buffer, s.looks, s.settings, b).tidied_buffer);
   EXPECT_EQ(a.rgba, b.rgba);
 }
 
