@@ -392,6 +392,23 @@ void Compositor::PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::u
       // The group's opacity and transmittance from its pieces' (1 − Π(1 − a_j) accumulated
       // without cancellation, so no exp here); its colour weights need τ'_j = t·τ_j.
       grouped = true;
+      const std::uint16_t m1 = mat[i + 1];
+      if (!(m1 & TidyLists::kGroupContinues) && tau_of[i] >= 0.0f && tau_of[i + 1] >= 0.0f) {
+        // The usual group: two finite pieces (an overlap at a material boundary).
+        const std::uint16_t m0 = mi & TidyLists::kMaterialMask;
+        const float w0 = t_of[m0] * tau_of[i], w1 = t_of[m1] * tau_of[i + 1], sum = w0 + w1;
+        const float a0 = fa[i - s0];
+        const float ag = a0 + (1.0f - a0) * fa[i + 1 - s0];
+        const Float4 c = w0 * (pre[m0].color * diffuse[i] + pre[m0].specular * specular[i]) +
+                         w1 * (pre[m1].color * diffuse[i + 1] + pre[m1].specular * specular[i + 1]);
+        if (sum > 0.0f) {
+          px.c += (px.T * (ag / sum)) * c;
+          px.T *= tr[i - s0] * tr[i + 1 - s0];
+        }
+        i += 2;
+        if (px.T <= t_stop) break;
+        continue;
+      }
       float ag = 0, eg = 1, sum = 0, inf_w = 0;
       Float4 c = {0, 0, 0, 0}, inf_c = {0, 0, 0, 0};
       bool more = true;
