@@ -9,19 +9,9 @@
 #include <thread>
 
 #include "geometry/check.h"
-#include "render/opacity_math.h"
-
-// The 32-byte vectors of the AVX2 clone pass through inline helpers only (see opacity_math.h).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
 
 namespace superz {
 namespace {
-
-constexpr float kInfF = std::numeric_limits<float>::infinity();
-// Pieces prepared at a time: their opacity and transmittance (8 bytes each) stay in L1.
-constexpr std::uint32_t kPreparedRun = 2048;
 
 // Opacity of optical depth τ, stable for small τ and exact (1) for τ = +inf.
 inline double AlphaOf(double tau) { return -std::expm1(-tau); }
@@ -200,62 +190,20 @@ std::string CompositeStats::ToString() const {
          (tidied_buffer ? " (buffer tidied in this call)" : "");
 }
 
-void Compositor::Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks) {
-  ValidateLooks(looks);
-  if (looks.size() < buffer.material_rects.size())
-    throw InputError("compositor: got " + std::to_string(looks.size()) +
-                     " material looks, the buffer has " +
-                     std::to_string(buffer.material_rects.size()) + " materials");
-  Grow(pre_, looks.size());
-  Grow(t_, looks.size());
-  for (std::size_t i = 0; i < looks.size(); ++i) {
-    const MaterialLook& l = looks[i];
-    pre_[i].color = Float4{l.color.x(), l.color.y(), l.color.z(), 0};
-    pre_[i].specular = Float4{l.specular_color.x(), l.specular_color.y(), l.specular_color.z(), 0};
-    t_[i] = float(l.transparency);
-    pre_[i].t = t_[i];
-  }
-}
-
-const std::vector<float>& Compositor::Opacities(const SuperZBuffer& buffer) {
-  if (opacity_ && buffer.revision != 0 && opacity_->revision == buffer.revision &&
-      opacity_->alpha.size() == buffer.num_segments())
-    return opacity_->alpha;
-  if (!opacity_ || opacity_shared_) {  // never rebuild what other lanes may still read
-    opacity_ = std::make_shared<SegmentOpacity>();
-    opacity_shared_ = false;
-  }
-  opacity_->revision = 0;
-  const std::size_t n = buffer.num_segments();
-  const float* tau = buffer.tau.data();
-  std::vector<float>& alpha = opacity_->alpha;
-  alpha.resize(n);
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    Float4 x, a, e;
-    std::memcpy(&x, tau + i, sizeof x);
-    OpacityTransmittance(x, a, e);
-    std::memcpy(alpha.data() + i, &a, sizeof a);
-  }
-  for (; i < n; ++i) {
-    float e;
-    OpacityTransmittance(tau[i], alpha[i], e);
-  }
-  opacity_->revision = buffer.revision;
-  return alpha;
-}
-
-const TidyLists& Compositor::Tidied(const SuperZBuffer& buffer, bool* rebuilt) {
-  const bool valid = tidy_ && buffer.revision != 0 && tidy_->revision == buffer.revision &&
-                     tidy_->width == buffer.width && tidy_->height == buffer.height;
+const LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
+                                   bool* rebuilt) {
+  const int m = mode == CompositeMode::kExact ? 0 : 1;
+  std::shared_ptr<LaneLists>& lanes = lanes_[m];
+  const bool valid = lanes && buffer.revision != 0 && lanes->revision == buffer.revision &&
+                     lanes->width == buffer.width && lanes->height == buffer.height;
   if (rebuilt) *rebuilt = !valid;
-  if (valid) return *tidy_;
-  if (!tidy_ || tidy_shared_) {  // never rebuild what other lanes may still read
-    tidy_ = std::make_shared<TidyLists>();
-    tidy_shared_ = false;
+  if (valid) return *lanes;
+  if (!lanes || lanes_shared_[m]) {  // never rebuild what other workers may still read
+    lanes = std::make_shared<LaneLists>();
+    lanes_shared_[m] = false;
   }
-  TidyBuffer(buffer, *tidy_);
-  return *tidy_;
+  LayOutLanes(buffer, mode, *lanes);
+  return *lanes;
 }
 
 void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
@@ -290,192 +238,7 @@ void Compositor::Reserve(const SuperZBuffer& buffer, CompositeMode mode,
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
   if (looked_.capacity() < longest) looked_.reserve(longest);
   scratch_.Reserve(longest, max_fragments);
-  Grow(pre_, buffer.material_rects.size());
-  Grow(t_, buffer.material_rects.size());
-  if (mode == CompositeMode::kPaper) {
-    Opacities(buffer);
-    return;
-  }
-  const TidyLists& tidy = Tidied(buffer);
-  std::size_t run = 0;
-  for (int y = 0; y < buffer.height; ++y) {
-    const std::size_t p0 = std::size_t(y) * buffer.width, p1 = p0 + buffer.width;
-    run = std::max<std::size_t>(run, tidy.offset[p1] - tidy.offset[p0]);
-  }
-  Grow(factor_, run);
-  Grow(trans_, run);
-}
-
-namespace {
-
-// Per piece: transparency scales τ, so a' = 1 − e^(−tτ) and the colour factor is a' (the piece
-// stores colour per unit opacity); a piece of τ = +inf (stored as −x) stays opaque for any t > 0.
-// Eight lanes, branch-free; on x86-64 an AVX2 clone is picked at load time where the CPU has it
-// (same IEEE operations lane by lane, so the same bits as the SSE2 default).
-#if defined(__x86_64__) && defined(__GNUC__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void PrepareExactPieces(const float* tau, const std::uint16_t* mat, const float* t_of, std::size_t n,
-                        float* fa, float* tr) {
-  constexpr std::uint16_t kMask = TidyLists::kMaterialMask;
-  std::size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    Float8 t, x, a, e;
-    for (int k = 0; k < 8; ++k) t[k] = t_of[mat[i + k] & kMask];
-    std::memcpy(&x, tau + i, sizeof x);
-    const Float8 opaque = t > 0.0f ? Float8{} + kInfF : Float8{};
-    x = x < 0.0f ? opaque : t * x;
-    OpacityTransmittance(x, a, e);
-    std::memcpy(fa + i, &a, sizeof a);
-    std::memcpy(tr + i, &e, sizeof e);
-  }
-  for (; i < n; ++i) {
-    const float t = t_of[mat[i] & kMask];
-    const float x = tau[i] < 0.0f ? (t > 0.0f ? kInfF : 0.0f) : t * tau[i];
-    OpacityTransmittance(x, fa[i], tr[i]);
-  }
-}
-
-}  // namespace
-
-void Compositor::PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1) {
-  const std::size_t n = s1 - s0;
-  Grow(factor_, n);
-  Grow(trans_, n);
-  PrepareExactPieces(tidy.tau.data() + s0, tidy.material.data() + s0, t_.data(), n, factor_.data(),
-                     trans_.data());
-}
-
-// One pixel's tidied pieces front to back. A single piece uses the row's prepared a' and e'; a
-// group of coincident pieces is merged first (τ' adds, colour is the τ'-weighted mean of the
-// pieces' colours per unit opacity; pieces of infinite τ' make it opaque with their length-weighted
-// mean colour).
-// Inlined into the pixel loop: at about one segment a pixel the call itself would dominate.
-[[gnu::always_inline]] inline Compositor::Pixel Compositor::ExactPixel(
-    const TidyLists& tidy, std::size_t p, std::uint32_t s0, float t_stop, bool& overlapped) const {
-  // The arrays as local pointers: loads through the vectors would be repeated every piece.
-  const std::uint16_t* mat = tidy.material.data();
-  const float *diffuse = tidy.diffuse.data(), *specular = tidy.specular.data();
-  const float *tau_of = tidy.tau.data(), *t_of = t_.data();
-  const float *fa = factor_.data(), *tr = trans_.data();  // indexed by piece − s0
-  const LookPre* pre = pre_.data();
-  bool grouped = false;
-  Pixel px;
-  const std::uint32_t b1 = tidy.offset[p + 1];
-  for (std::uint32_t i = tidy.offset[p]; i < b1;) {
-    const std::uint16_t mi = mat[i];
-    if (!(mi & TidyLists::kGroupContinues)) {
-      const LookPre& L = pre[mi];
-      const Float4 c0 = (L.color * diffuse[i] + L.specular * specular[i]) * fa[i - s0];
-      const float e0 = tr[i - s0];
-      if (i + 1 < b1 && !(mat[i + 1] & TidyLists::kGroupContinues)) {
-        // Two single pieces: their own over (c0 + e0·c1, e0·e1) does not wait on T, which halves
-        // the chain through T. Stops after the first where one at a time would.
-        const LookPre& M = pre[mat[i + 1]];
-        const Float4 c1 =
-            (M.color * diffuse[i + 1] + M.specular * specular[i + 1]) * fa[i + 1 - s0];
-        const float T0 = px.T * e0;
-        if (T0 <= t_stop) {
-          px.c += px.T * c0;
-          px.T = T0;
-          break;
-        }
-        px.c += px.T * (c0 + e0 * c1);
-        px.T *= e0 * tr[i + 1 - s0];
-        i += 2;
-      } else {
-        px.c += px.T * c0;
-        px.T *= e0;
-        ++i;
-      }
-    } else {
-      // The group's opacity and transmittance from its pieces' (1 − Π(1 − a_j) accumulated
-      // without cancellation, so no exp here); its colour weights need τ'_j = t·τ_j.
-      grouped = true;
-      const std::uint16_t m1 = mat[i + 1];
-      if (!(m1 & TidyLists::kGroupContinues) && tau_of[i] >= 0.0f && tau_of[i + 1] >= 0.0f) {
-        // The usual group: two finite pieces (an overlap at a material boundary).
-        const std::uint16_t m0 = mi & TidyLists::kMaterialMask;
-        const float w0 = t_of[m0] * tau_of[i], w1 = t_of[m1] * tau_of[i + 1], sum = w0 + w1;
-        const float a0 = fa[i - s0];
-        const float ag = a0 + (1.0f - a0) * fa[i + 1 - s0];
-        const Float4 c = w0 * (pre[m0].color * diffuse[i] + pre[m0].specular * specular[i]) +
-                         w1 * (pre[m1].color * diffuse[i + 1] + pre[m1].specular * specular[i + 1]);
-        if (sum > 0.0f) {
-          px.c += (px.T * (ag / sum)) * c;
-          px.T *= tr[i - s0] * tr[i + 1 - s0];
-        }
-        i += 2;
-        if (px.T <= t_stop) break;
-        continue;
-      }
-      float ag = 0, eg = 1, sum = 0, inf_w = 0;
-      Float4 c = {0, 0, 0, 0}, inf_c = {0, 0, 0, 0};
-      bool more = true;
-      for (; more; ++i) {
-        const std::uint16_t m = mat[i];
-        more = m & TidyLists::kGroupContinues;
-        const std::uint16_t mm = m & TidyLists::kMaterialMask;
-        const Float4 k = pre[mm].color * diffuse[i] + pre[mm].specular * specular[i];
-        const float a = fa[i - s0], t = t_of[mm], tau = tau_of[i];
-        ag += (1.0f - ag) * a;
-        eg *= tr[i - s0];
-        if (tau >= 0.0f) {
-          sum += t * tau;
-          c += (t * tau) * k;
-        } else if (t > 0.0f) {
-          inf_w -= tau;
-          inf_c -= tau * k;
-        }
-      }
-      if (inf_w > 0.0f) {
-        px.c += (px.T / inf_w) * inf_c;
-        px.T = 0;
-      } else if (sum > 0.0f) {
-        px.c += (px.T * (ag / sum)) * c;
-        px.T *= eg;
-      }
-    }
-    if (px.T <= t_stop) break;
-  }
-  overlapped = grouped;
-  return px;
-}
-
-// One pixel's segments front to back with a → t·a (Eq. 11), in z_front order.
-[[gnu::always_inline]] inline Compositor::Pixel Compositor::PaperPixel(const SuperZBuffer& buf,
-                                                                       const float* alpha,
-                                                                       std::size_t p,
-                                                                       float t_stop) const {
-  const std::uint16_t* mat = buf.material.data();
-  const float *diffuse = buf.shade_diffuse.data(), *specular = buf.shade_specular.data();
-  const LookPre* pre = pre_.data();
-  Pixel px;
-  const std::uint32_t b1 = buf.offset[p + 1];
-  std::uint32_t i = buf.offset[p];
-  // Two segments at a time, as in ExactPixel.
-  for (; i + 1 < b1; i += 2) {
-    const LookPre& L = pre[mat[i]];
-    const LookPre& M = pre[mat[i + 1]];
-    const Float4 c0 = (L.color * diffuse[i] + L.specular * specular[i]) * L.t;
-    const Float4 c1 = (M.color * diffuse[i + 1] + M.specular * specular[i + 1]) * M.t;
-    const float e0 = 1.0f - L.t * alpha[i], e1 = 1.0f - M.t * alpha[i + 1];
-    const float T0 = px.T * e0;
-    if (T0 <= t_stop) {
-      px.c += px.T * c0;
-      px.T = T0;
-      return px;
-    }
-    px.c += px.T * (c0 + e0 * c1);
-    px.T *= e0 * e1;
-    if (px.T <= t_stop) return px;
-  }
-  if (i < b1) {
-    const LookPre& L = pre[mat[i]];
-    px.c += px.T * ((L.color * diffuse[i] + L.specular * specular[i]) * L.t);
-    px.T *= 1.0f - L.t * alpha[i];
-  }
-  return px;
+  looks_.Set({}, mode, Lanes(buffer, mode).num_materials);
 }
 
 CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
@@ -494,66 +257,30 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   const double et = settings.early_termination;
   if (!(et >= 0.0 && et <= 1.0))
     throw InputError("render.early_termination: expected a value in [0, 1]");
-  Prepare(buffer, looks);
-  const bool exact = settings.mode == CompositeMode::kExact;
-  bool tidied_buffer = false;
-  const TidyLists* tidy = exact ? &Tidied(buffer, &tidied_buffer) : nullptr;
-  const float* alpha = exact ? nullptr : Opacities(buffer).data();
+  ValidateLooks(looks);
+  bool rebuilt = false;
+  const LaneLists& lanes = Lanes(buffer, settings.mode, &rebuilt);
+  if (looks.size() < std::size_t(lanes.num_materials))
+    throw InputError("compositor: got " + std::to_string(looks.size()) +
+                     " material looks, the buffer has " + std::to_string(lanes.num_materials) +
+                     " materials");
+  looks_.Set(looks, settings.mode, lanes.num_materials);
 
   CompositeStats stats;
   stats.mode = settings.mode;
-  stats.tidied_buffer = tidied_buffer;
+  stats.tidied_buffer = rebuilt && settings.mode == CompositeMode::kExact;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
-  // Lane 3 is −1 so that v = C + T·bg + (0, 0, 0, 1) puts A = 1 − T there (colours have 0).
-  const Float4 bg = {settings.background.x(), settings.background.y(), settings.background.z(),
-                     -1.0f};
-  const Float4 empty = bg + Float4{0, 0, 0, 1};  // a pixel without segments: (bg, 0)
+  for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
+    const std::size_t row = std::size_t(y) * buffer.width;
+    const std::size_t p0 = row + stats.rect.x0, p1 = row + stats.rect.x1;
+    stats.segments += buffer.offset[p1] - buffer.offset[p0];
+    if (settings.mode == CompositeMode::kExact)
+      stats.pieces += lanes.pixel_offset[p1] - lanes.pixel_offset[p0];
+  }
   // Rounded down so that et > 0 never stops at T = 1 (nothing composited yet).
   const float t_stop = std::min(float(1.0 - et), et > 0.0 ? std::nextafter(1.0f, 0.0f) : 1.0f);
-  // One loop per mode, each with its pixel function inlined.
-  auto rows = [&]<bool kExact>() {
-    const std::vector<std::uint32_t>& offset = kExact ? tidy->offset : buffer.offset;
-    std::size_t tidied_pixels = 0;
-    for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
-      const std::size_t row = std::size_t(y) * buffer.width;
-      stats.segments += buffer.offset[row + stats.rect.x1] - buffer.offset[row + stats.rect.x0];
-      // Exact mode: runs of pixels whose pieces fit the prepared arrays in L1 (at least one
-      // pixel). Paper mode prepares nothing: one run a row.
-      for (int x = stats.rect.x0, x_end; x < stats.rect.x1; x = x_end) {
-        const std::uint32_t s0 = offset[row + x];
-        x_end = kExact ? x + 1 : stats.rect.x1;
-        if constexpr (kExact) {
-          while (x_end < stats.rect.x1 && offset[row + x_end + 1] - s0 <= kPreparedRun) ++x_end;
-          PrepareExactRun(*tidy, s0, offset[row + x_end]);
-          stats.pieces += offset[row + x_end] - s0;
-        }
-        float* out = image.pixel(x, y);
-        for (int xi = x; xi < x_end; ++xi, out += 4) {
-          const std::size_t p = row + xi;
-          if (offset[p] == offset[p + 1]) {
-            std::memcpy(out, &empty, sizeof empty);
-            continue;
-          }
-          Pixel px;
-          if constexpr (kExact) {
-            bool overlapped = false;
-            px = ExactPixel(*tidy, p, s0, t_stop, overlapped);
-            tidied_pixels += overlapped;
-          } else {
-            px = PaperPixel(buffer, alpha, p, t_stop);
-          }
-          const Float4 v = px.c + px.T * bg + Float4{0, 0, 0, 1};
-          std::memcpy(out, &v, sizeof v);
-        }
-      }
-    }
-    stats.tidied_pixels = tidied_pixels;
-  };
-  if (exact) {
-    rows.template operator()<true>();
-  } else {
-    rows.template operator()<false>();
-  }
+  stats.tidied_pixels =
+      CompositeLanes(lanes, looks_, stats.rect, settings.background, t_stop, image);
   return stats;
 }
 
@@ -578,26 +305,20 @@ PixelRgba Compositor::CompositePixelWithFragments(const SuperZBuffer& buffer,
 
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
-                                 std::span<Compositor> lanes) {
-  if (lanes.empty()) throw InputError("compositor: CompositeParallel needs at least one lane");
+                                 std::span<Compositor> workers) {
+  if (workers.empty()) throw InputError("compositor: CompositeParallel needs at least one worker");
   if (image.width == 0 && image.height == 0 && image.rgba.empty())
     image = Image(buffer.width, buffer.height);
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
-  const int n = std::max(1, std::min(int(lanes.size()), rect.height()));
+  const int n = std::max(1, std::min(int(workers.size()), rect.height()));
   bool tidied = false;
-  if (buffer.revision != 0) {  // made once, then shared: the lanes only read them
-    if (settings.mode == CompositeMode::kExact) {
-      lanes[0].Tidied(buffer, &tidied);
-      for (int i = 0; i < n; ++i) {
-        lanes[i].tidy_ = lanes[0].tidy_;
-        lanes[i].tidy_shared_ = n > 1;
-      }
-    } else {
-      lanes[0].Opacities(buffer);
-      for (int i = 0; i < n; ++i) {
-        lanes[i].opacity_ = lanes[0].opacity_;
-        lanes[i].opacity_shared_ = n > 1;
-      }
+  if (buffer.revision != 0) {  // laid out once, then shared: the workers only read it
+    const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
+    workers[0].Lanes(buffer, settings.mode, &tidied);
+    tidied &= settings.mode == CompositeMode::kExact;
+    for (int i = 0; i < n; ++i) {
+      workers[i].lanes_[m] = workers[0].lanes_[m];
+      workers[i].lanes_shared_[m] = n > 1;
     }
   }
   std::vector<CompositeStats> stats(n);
@@ -607,7 +328,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
       PixelRect r = rect;
       r.y0 = rect.y0 + int(long(rect.height()) * i / n);
       r.y1 = rect.y0 + int(long(rect.height()) * (i + 1) / n);
-      stats[i] = lanes[i].Composite(buffer, looks, settings, r, image);
+      stats[i] = workers[i].Composite(buffer, looks, settings, r, image);
     } catch (...) {
       errors[i] = std::current_exception();
     }

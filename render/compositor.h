@@ -29,11 +29,11 @@
 
 #include "render/image.h"
 #include "render/material.h"
-#include "render/opacity_math.h"
+#include "render/lane_composite.h"
+#include "render/lane_lists.h"
 #include "render/pixel_rect.h"
 #include "render/render_settings.h"
 #include "render/superz_buffer.h"
-#include "render/tidy_lists.h"
 
 namespace superz {
 
@@ -131,45 +131,23 @@ class Compositor {
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>);
-  struct LookPre {           // a look prepared for the inner loop
-    Float4 color, specular;  // (r, g, b, 0)
-    float t;                 // transparency
-  };
-  struct SegmentOpacity {  // paper mode: the buffer's per-segment opacity, 1 − e^(−τ)
-    std::uint64_t revision = 0;
-    std::vector<float> alpha;  // (segments)
-  };
-  struct Pixel {  // front-to-back state: C ← C + T·c, T ← T·(1 − a)
-    Float4 c = {0, 0, 0, 0};
-    float T = 1;
-  };
-  void Prepare(const SuperZBuffer& buffer, std::span<const MaterialLook> looks);
-  const TidyLists& Tidied(const SuperZBuffer& buffer, bool* rebuilt = nullptr);
-  const std::vector<float>& Opacities(const SuperZBuffer& buffer);
-  void PrepareExactRun(const TidyLists& tidy, std::uint32_t s0, std::uint32_t s1);
-  Pixel ExactPixel(const TidyLists& tidy, std::size_t p, std::uint32_t s0, float t_stop,
-                   bool& overlapped) const;
-  Pixel PaperPixel(const SuperZBuffer& buffer, const float* alpha, std::size_t p,
-                   float t_stop) const;
+  const LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode, bool* rebuilt = nullptr);
 
-  // Look-independent data of the last buffer, kept while its revision holds (shared by lanes).
-  std::shared_ptr<TidyLists> tidy_;                    // exact mode's pieces
-  std::shared_ptr<SegmentOpacity> opacity_;            // paper mode's segment opacities
-  bool tidy_shared_ = false, opacity_shared_ = false;  // handed to other lanes
+  // Look-independent layouts of the last buffer per mode, kept while its revision holds (shared
+  // by the lanes of CompositeParallel, so never rebuilt in place once shared).
+  std::shared_ptr<LaneLists> lanes_[2];  // [exact, paper]
+  bool lanes_shared_[2] = {false, false};
+  LaneLooks looks_;
   PixelScratch scratch_;
   std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
-  std::vector<LookPre> pre_;           // (num materials)
-  std::vector<float> t_;               // (num materials) transparency
-  // A run of exact-mode pieces: each one's opacity and transmittance after the look.
-  std::vector<float> factor_, trans_;
 };
 
-/** Composites `rect` with one thread per Compositor in `lanes` (rows split into bands; lanes[0]
- * runs on the calling thread). For whole-image re-composites; starting the threads allocates, so
+/** Composites `rect` with one thread per Compositor in `workers` (rows split into bands;
+ * workers[0] runs on the calling thread). For whole-image re-composites; starting the threads allocates, so
  * the per-frame path uses Compositor::Composite. Returns the summed statistics. */
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
-                                 std::span<Compositor> lanes);
+                                 std::span<Compositor> workers);
 
 /** The rectangle to re-composite after the looks change from `before` to `after`: the union of
  * the screen rectangles of the materials whose look differs. */

@@ -81,33 +81,36 @@ bool TidyCluster(Appender& app, std::uint32_t i0, std::uint32_t i1) {
 
 }  // namespace
 
-void TidyBuffer(const SuperZBuffer& b, TidyLists& out) {
-  const std::size_t pixels = b.num_pixels();
-  if (b.offset.size() != pixels + 1)
+void TidyRows(const SuperZBuffer& b, int y0, int y1, TidyLists& out) {
+  if (b.offset.size() != b.num_pixels() + 1)
     throw InputError("tidy: buffer offsets hold " + std::to_string(b.offset.size()) +
-                     " entries, expected " + std::to_string(pixels + 1));
-  for (std::uint16_t m : b.material)
-    if (m > TidyLists::kMaterialMask)
-      throw InputError("tidy: segment of material " + std::to_string(m) + ", at most " +
-                       std::to_string(TidyLists::kMaterialMask) + " are supported in exact mode");
+                     " entries, expected " + std::to_string(b.num_pixels() + 1));
+  y0 = std::clamp(y0, 0, b.height);
+  y1 = std::clamp(y1, y0, b.height);
+  const std::size_t p0 = std::size_t(y0) * b.width, p1 = std::size_t(y1) * b.width;
+  for (std::uint32_t i = b.offset[p0]; i < b.offset[p1]; ++i)
+    if (b.material[i] > TidyLists::kMaterialMask)
+      throw InputError("tidy: segment of material " + std::to_string(b.material[i]) +
+                       ", at most " + std::to_string(TidyLists::kMaterialMask) +
+                       " are supported in exact mode");
   out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
   out.width = b.width;
-  out.height = b.height;
+  out.height = y1 - y0;
   out.overlapping_pixels = 0;
-  out.offset.resize(pixels + 1);
+  out.offset.resize(p1 - p0 + 1);
   out.tau.clear();
   out.diffuse.clear();
   out.specular.clear();
   out.material.clear();
   // Pieces are about as many as segments; more where materials overlap.
-  const std::size_t guess = b.num_segments() + b.num_segments() / 4;
+  const std::size_t segments = b.offset[p1] - b.offset[p0], guess = segments + segments / 4;
   out.tau.reserve(guess);
   out.diffuse.reserve(guess);
   out.specular.reserve(guess);
   out.material.reserve(guess);
   Appender app{b, out};
   out.offset[0] = 0;
-  for (std::size_t p = 0; p < pixels; ++p) {
+  for (std::size_t p = p0; p < p1; ++p) {
     const std::uint32_t b1 = b.offset[p + 1];
     bool overlapped = false;
     for (std::uint32_t i = b.offset[p]; i < b1;) {
@@ -125,8 +128,12 @@ void TidyBuffer(const SuperZBuffer& b, TidyLists& out) {
     out.overlapping_pixels += overlapped;
     if (out.num_pieces() >= std::numeric_limits<std::uint32_t>::max())
       throw InputError("tidy: more than 2^32 pieces; raise delta or lower the image size");
-    out.offset[p + 1] = std::uint32_t(out.num_pieces());
+    out.offset[p - p0 + 1] = std::uint32_t(out.num_pieces());
   }
+}
+
+void TidyBuffer(const SuperZBuffer& b, TidyLists& out) {
+  TidyRows(b, 0, b.height, out);
   out.revision = b.revision;
 }
 

@@ -23,7 +23,7 @@ struct TidyLists {
   static constexpr std::uint16_t kMaterialMask = 0x7fff;
 
   int width = 0;
-  int height = 0;
+  int height = 0;              // rows tidied
   std::uint64_t revision = 0;  // SuperZBuffer::revision it was made from (0: none)
 
   // CSR: pixel p holds pieces [offset[p], offset[p + 1]).
@@ -49,5 +49,9 @@ struct TidyLists {
  * by at most 1 − early_termination. Throws InputError for a material index above kMaterialMask;
  * on a throw `out` has revision 0. */
 void TidyBuffer(const SuperZBuffer& buffer, TidyLists& out);
+
+/** As TidyBuffer for rows [y0, y1) only (clamped to the buffer): `out` holds their pixels from 0
+ * and keeps revision 0, since it is not a tidy of the whole buffer. */
+void TidyRows(const SuperZBuffer& buffer, int y0, int y1, TidyLists& out);
 
 }  // namespace superz

@@ -1,0 +1,312 @@
+#include "render/lane_composite.h"
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "render/compositor.h"
+
+// The 32-byte vectors pass through inline helpers only (see opacity_math.h).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+namespace superz {
+namespace {
+
+constexpr int kLanes = LaneLists::kLanes;
+constexpr float kInfF = std::numeric_limits<float>::infinity();
+using U16x8 = std::uint16_t __attribute__((vector_size(16)));
+using U64x4 = std::uint64_t __attribute__((vector_size(32)));
+
+// The state of eight pixels: colour and transmittance.
+struct Lanes {
+  Float8 r = {}, g = {}, b = {};
+  Float8 T = Float8{} + 1.0f;
+};
+
+inline bool Any(Int8 mask) {
+  const U64x4 v = std::bit_cast<U64x4>(mask);
+  return (v[0] | v[1] | v[2] | v[3]) != 0;
+}
+
+inline Float8 Select(Int8 mask, Float8 a, Float8 b) { return mask ? a : b; }
+inline Float8 Zero(Int8 keep, Float8 a) {  // a where keep, 0 elsewhere
+  return opacity_math::FromBits(opacity_math::Bits(a) & keep);
+}
+
+// Lane k gets entry idx[k] of the tables (a permute a table of eight).
+inline Float8 Table(const float* table, int k) {
+  Float8 v;
+  std::memcpy(&v, table + kLanes * k, sizeof v);
+  return v;
+}
+
+template <bool kOneTable>
+[[gnu::always_inline]] inline Float8 Lookup(const float* table, int tables, Int8 idx) {
+  Float8 v = __builtin_shuffle(Table(table, 0), idx);
+  if constexpr (!kOneTable)
+    for (int k = 1; k < tables; ++k)
+      v = Select(idx >= kLanes * k, __builtin_shuffle(Table(table, k), idx), v);
+  return v;
+}
+
+struct Step {  // one step's items, lane by lane
+  Float8 value, diffuse, specular;
+  Int8 material;
+};
+
+[[gnu::always_inline]] inline Step Load(const LaneLists& L, std::size_t item) {
+  Step s;
+  std::memcpy(&s.value, L.value.data() + item, sizeof s.value);
+  std::memcpy(&s.diffuse, L.diffuse.data() + item, sizeof s.diffuse);
+  std::memcpy(&s.specular, L.specular.data() + item, sizeof s.specular);
+  U16x8 m;
+  std::memcpy(&m, L.material.data() + item, sizeof m);
+  s.material = __builtin_convertvector(m, Int8);
+  return s;
+}
+
+// The colour of a step's items (exact: per unit opacity; paper: premultiplied, times t).
+template <bool kOneTable>
+[[gnu::always_inline]] inline void ColorOf(const LaneLooks& looks, const Step& s, Int8 idx,
+                                           Float8& r, Float8& g, Float8& b) {
+  const float *lr = looks.red.data(), *lg = looks.green.data(), *lb = looks.blue.data();
+  const float *sr = looks.spec_red.data(), *sg = looks.spec_green.data(),
+              *sb = looks.spec_blue.data();
+  const int n = looks.tables;
+  r = Lookup<kOneTable>(lr, n, idx) * s.diffuse + Lookup<kOneTable>(sr, n, idx) * s.specular;
+  g = Lookup<kOneTable>(lg, n, idx) * s.diffuse + Lookup<kOneTable>(sg, n, idx) * s.specular;
+  b = Lookup<kOneTable>(lb, n, idx) * s.diffuse + Lookup<kOneTable>(sb, n, idx) * s.specular;
+}
+
+// Exact mode (DESIGN.md §5 on tidied pieces): a piece's τ' = t·τ, a' = 1 − e^(−τ'), colour a'·k.
+// A group of coincident pieces composites as one: its transmittance is the product of the
+// pieces', its opacity 1 − Π(1 − a'_j) (no cancellation), its colour the τ'-weighted mean of the
+// k's; pieces of infinite τ' (stored as −x) make it opaque with their x-weighted mean colour.
+// kGroups and kInfinite say whether the block has such pieces, so that a block without them skips
+// that work. `grouped` gets the lanes that reached a group.
+template <bool kGroups, bool kInfinite, bool kOneTable>
+[[gnu::always_inline]] inline Lanes ExactBlock(const LaneLists& L, const LaneLooks& looks,
+                                               std::size_t s0, std::size_t s1, float t_stop,
+                                               Int8& grouped) {
+  Lanes px;
+  Int8 live = Int8{} - 1;
+  Float8 ag = {}, eg = Float8{} + 1.0f, sw = {}, wr = {}, wg = {}, wb = {};  // the open group
+  Float8 iw = {}, ir = {}, ig = {}, ib = {};  // its pieces of infinite τ'
+  for (std::size_t s = s0; s < s1; ++s) {
+    const Step st = Load(L, s * kLanes);
+    const Int8 idx = kGroups ? st.material & LaneLists::kMaterialMask : st.material;
+    const Float8 t = Lookup<kOneTable>(looks.t.data(), looks.tables, idx);
+    Float8 x = t * st.value;
+    Int8 infinite = {};
+    if constexpr (kInfinite) {
+      infinite = st.value < 0.0f;
+      x = Select(infinite, Zero(t > 0.0f, Float8{} + kInfF), x);
+    }
+    Float8 a, e;
+    OpacityTransmittance(x, a, e);
+    Float8 kr, kg, kb;
+    ColorOf<kOneTable>(looks, st, idx, kr, kg, kb);
+    if constexpr (!kGroups) {
+      a = Zero(live, a);
+      e = Select(live, e, Float8{} + 1.0f);
+      const Float8 f = px.T * a;
+      px.r += f * kr;
+      px.g += f * kg;
+      px.b += f * kb;
+      px.T *= e;
+    } else {
+      ag += (1.0f - ag) * a;
+      eg *= e;
+      Float8 w = x;
+      if constexpr (kInfinite) {
+        w = Zero(~infinite, x);
+        const Float8 wi = Zero(infinite & (t > 0.0f), -st.value);
+        iw += wi;
+        ir += wi * kr;
+        ig += wi * kg;
+        ib += wi * kb;
+      }
+      sw += w;
+      wr += w * kr;
+      wg += w * kg;
+      wb += w * kb;
+      const Int8 continues = (st.material & LaneLists::kGroupContinues) != 0;
+      grouped |= continues & live;
+      const Int8 ends = ~continues & live;
+      // Lanes whose group ends here add it; the others add zero and keep T.
+      const Float8 f = Zero(ends & (sw > 0.0f), px.T * (ag / sw));
+      Float8 T = Select(ends, px.T * eg, px.T);
+      if constexpr (kInfinite) {
+        const Int8 opaque = ends & (iw > 0.0f);
+        const Float8 fi = Zero(opaque, px.T / iw);
+        px.r += Select(opaque, fi * ir, f * wr);
+        px.g += Select(opaque, fi * ig, f * wg);
+        px.b += Select(opaque, fi * ib, f * wb);
+        T = Zero(~opaque, T);
+        iw = Zero(continues, iw);
+        ir = Zero(continues, ir);
+        ig = Zero(continues, ig);
+        ib = Zero(continues, ib);
+      } else {
+        px.r += f * wr;
+        px.g += f * wg;
+        px.b += f * wb;
+      }
+      px.T = T;
+      ag = Zero(continues, ag);
+      eg = Select(continues, eg, Float8{} + 1.0f);
+      sw = Zero(continues, sw);
+      wr = Zero(continues, wr);
+      wg = Zero(continues, wg);
+      wb = Zero(continues, wb);
+    }
+    live = px.T > t_stop;
+    if (!Any(live)) break;
+  }
+  return px;
+}
+
+// Paper mode (Eqs. 9-11): segments in z_front order, a → t·a and c → t·c (the tables hold t·c).
+template <bool kOneTable>
+[[gnu::always_inline]] inline Lanes PaperBlock(const LaneLists& L, const LaneLooks& looks,
+                                               std::size_t s0, std::size_t s1, float t_stop) {
+  Lanes px;
+  Int8 live = Int8{} - 1;
+  for (std::size_t s = s0; s < s1; ++s) {
+    const Step st = Load(L, s * kLanes);
+    const Float8 t = Lookup<kOneTable>(looks.t.data(), looks.tables, st.material);
+    Float8 cr, cg, cb;
+    ColorOf<kOneTable>(looks, st, st.material, cr, cg, cb);
+    const Float8 f = Zero(live, px.T);
+    px.r += f * cr;
+    px.g += f * cg;
+    px.b += f * cb;
+    px.T *= 1.0f - Zero(live, t * st.value);
+    live = px.T > t_stop;
+    if (!Any(live)) break;
+  }
+  return px;
+}
+
+// Lanes [lo, hi) of a block as RGBA pixels from `out` on: a 4 × 8 transpose, then whole stores.
+[[gnu::always_inline]] inline void StoreBlock(const Lanes& px, const Float8 bg[3], float* out,
+                                              int lo, int hi) {
+  const Float8 R = px.r + px.T * bg[0], G = px.g + px.T * bg[1], B = px.b + px.T * bg[2];
+  const Float8 A = 1.0f - px.T;
+  const Int8 lo_pairs = {0, 8, 1, 9, 4, 12, 5, 13}, hi_pairs = {2, 10, 3, 11, 6, 14, 7, 15};
+  const Float8 rg0 = __builtin_shuffle(R, G, lo_pairs), rg1 = __builtin_shuffle(R, G, hi_pairs);
+  const Float8 ba0 = __builtin_shuffle(B, A, lo_pairs), ba1 = __builtin_shuffle(B, A, hi_pairs);
+  const Int8 lo_quads = {0, 1, 8, 9, 4, 5, 12, 13}, hi_quads = {2, 3, 10, 11, 6, 7, 14, 15};
+  const Float8 p04 = __builtin_shuffle(rg0, ba0, lo_quads), p15 = __builtin_shuffle(rg0, ba0, hi_quads);
+  const Float8 p26 = __builtin_shuffle(rg1, ba1, lo_quads), p37 = __builtin_shuffle(rg1, ba1, hi_quads);
+  const Int8 low = {0, 1, 2, 3, 8, 9, 10, 11}, high = {4, 5, 6, 7, 12, 13, 14, 15};
+  const Float8 o[4] = {__builtin_shuffle(p04, p15, low), __builtin_shuffle(p26, p37, low),
+                       __builtin_shuffle(p04, p15, high), __builtin_shuffle(p26, p37, high)};
+  if (lo == 0 && hi == kLanes) {
+    std::memcpy(out, o, sizeof o);
+  } else {
+    std::memcpy(out + 4 * lo, reinterpret_cast<const float*>(o) + 4 * lo,
+                std::size_t(hi - lo) * 4 * sizeof(float));
+  }
+}
+
+template <bool kExact, bool kOneTable>
+[[gnu::always_inline]] inline std::size_t Rows(const LaneLists& L, const LaneLooks& looks,
+                                               PixelRect rect, const Float8 bg[3], float t_stop,
+                                               Image& image) {
+  std::size_t grouped_pixels = 0;
+  const Lanes empty;
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const std::size_t row = std::size_t(y) * L.blocks_per_row;
+    for (int bx = rect.x0 / kLanes; bx * kLanes < rect.x1; ++bx) {
+      const int x0 = bx * kLanes;
+      const int lo = std::max(rect.x0 - x0, 0), hi = std::min(rect.x1 - x0, kLanes);
+      float* out = image.pixel(x0, y);
+      const std::size_t b = row + bx, s0 = L.block_step[b], s1 = L.block_step[b + 1];
+      if (s0 == s1) {
+        StoreBlock(empty, bg, out, lo, hi);
+        continue;
+      }
+      if constexpr (kExact) {
+        Int8 grouped = {};
+        Lanes px;
+        switch (L.block_kind[b]) {
+          case 0:
+            px = ExactBlock<false, false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+            break;
+          case LaneLists::kHasGroups:
+            px = ExactBlock<true, false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+            break;
+          case LaneLists::kHasInfinite:
+            px = ExactBlock<false, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+            break;
+          default:
+            px = ExactBlock<true, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+            break;
+        }
+        StoreBlock(px, bg, out, lo, hi);
+        if (L.block_kind[b] & LaneLists::kHasGroups)
+          for (int k = lo; k < hi; ++k) grouped_pixels += grouped[k] != 0;
+      } else {
+        StoreBlock(PaperBlock<kOneTable>(L, looks, s0, s1, t_stop), bg, out, lo, hi);
+      }
+    }
+  }
+  return grouped_pixels;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SUPERZ_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define SUPERZ_AVX2_CLONE
+#endif
+
+SUPERZ_AVX2_CLONE std::size_t ExactRows(const LaneLists& L, const LaneLooks& looks,
+                                        PixelRect rect, const Float8* bg, float t_stop,
+                                        Image& image) {
+  return looks.tables == 1 ? Rows<true, true>(L, looks, rect, bg, t_stop, image)
+                           : Rows<true, false>(L, looks, rect, bg, t_stop, image);
+}
+
+SUPERZ_AVX2_CLONE std::size_t PaperRows(const LaneLists& L, const LaneLooks& looks,
+                                        PixelRect rect, const Float8* bg, float t_stop,
+                                        Image& image) {
+  return looks.tables == 1 ? Rows<false, true>(L, looks, rect, bg, t_stop, image)
+                           : Rows<false, false>(L, looks, rect, bg, t_stop, image);
+}
+
+}  // namespace
+
+void LaneLooks::Set(std::span<const MaterialLook> looks, CompositeMode m, int num_materials) {
+  mode = m;
+  tables = std::max(1, (num_materials + kLanes - 1) / kLanes);
+  for (std::vector<float>* v : {&t, &red, &green, &blue, &spec_red, &spec_green, &spec_blue})
+    v->assign(std::size_t(tables) * kLanes, 0.0f);
+  const bool paper = m == CompositeMode::kPaper;
+  for (int i = 0; i < num_materials && i < int(looks.size()); ++i) {
+    const MaterialLook& l = looks[i];
+    const float ti = float(l.transparency), scale = paper ? ti : 1.0f;
+    t[i] = ti;
+    red[i] = scale * l.color.x();
+    green[i] = scale * l.color.y();
+    blue[i] = scale * l.color.z();
+    spec_red[i] = scale * l.specular_color.x();
+    spec_green[i] = scale * l.specular_color.y();
+    spec_blue[i] = scale * l.specular_color.z();
+  }
+}
+
+std::size_t CompositeLanes(const LaneLists& lanes, const LaneLooks& looks, PixelRect rect,
+                           const Eigen::Vector3f& background, float t_stop, Image& image) {
+  rect = rect.Intersect(PixelRect::Full(lanes.width, lanes.height));
+  const Float8 bg[3] = {Float8{} + background.x(), Float8{} + background.y(),
+                        Float8{} + background.z()};
+  return lanes.mode == CompositeMode::kExact ? ExactRows(lanes, looks, rect, bg, t_stop, image)
+                                             : PaperRows(lanes, looks, rect, bg, t_stop, image);
+}
+
+}  // namespace superz

@@ -1,0 +1,138 @@
+#include "render/lane_lists.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "geometry/check.h"
+#include "render/opacity_math.h"
+
+namespace superz {
+namespace {
+
+constexpr int kLanes = LaneLists::kLanes;
+// Rows tidied at a time in exact mode: enough to amortise the call, few enough to stay small.
+constexpr int kTidyBand = 8;
+
+// One row's lists, as CSR ranges `offset[x]..offset[x + 1]` into the item arrays.
+struct RowLists {
+  const std::uint32_t* offset;  // (width + 1)
+  const float* value;
+  const float* diffuse;
+  const float* specular;
+  const std::uint16_t* material;
+};
+
+void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
+  for (int x0 = 0; x0 < out.width; x0 += kLanes) {
+    const int n = std::min(kLanes, out.width - x0);
+    std::uint32_t steps = 0;
+    for (int k = 0; k < n; ++k) {
+      const std::uint32_t count = row.offset[x0 + k + 1] - row.offset[x0 + k];
+      steps = std::max(steps, count);
+      if (count > std::numeric_limits<std::uint32_t>::max() - out.pixel_offset.back())
+        throw InputError("lane layout: more than 2^32 items; raise delta or lower the image size");
+      out.pixel_offset.push_back(out.pixel_offset.back() + count);
+    }
+    const std::uint32_t first = out.block_step.back();
+    if (steps > std::numeric_limits<std::uint32_t>::max() - first)
+      throw InputError("lane layout: more than 2^32 steps; raise delta or lower the image size");
+    // Padding items are all zero: no optical depth, no opacity, no colour.
+    const std::size_t base = std::size_t(first) * kLanes, items = base + std::size_t(steps) * kLanes;
+    out.value.resize(items, 0.0f);
+    out.diffuse.resize(items, 0.0f);
+    out.specular.resize(items, 0.0f);
+    out.material.resize(items, 0);
+    std::uint8_t kind = 0;
+    for (int k = 0; k < n; ++k) {
+      std::size_t dst = base + k;
+      for (std::uint32_t i = row.offset[x0 + k]; i < row.offset[x0 + k + 1]; ++i, dst += kLanes) {
+        out.value[dst] = row.value[i];
+        out.diffuse[dst] = row.diffuse[i];
+        out.specular[dst] = row.specular[i];
+        out.material[dst] = row.material[i];
+        if (exact && (row.material[i] & LaneLists::kGroupContinues)) kind |= LaneLists::kHasGroups;
+        if (exact && row.value[i] < 0.0f) kind |= LaneLists::kHasInfinite;
+      }
+    }
+    out.block_kind.push_back(kind);
+    out.block_step.push_back(first + steps);
+  }
+}
+
+// Paper mode composites opacities: 1 − e^(−τ) in place, four at a time.
+void TauToOpacity(std::vector<float>& value) {
+  const std::size_t n = value.size();
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Float4 x, a, e;
+    std::memcpy(&x, value.data() + i, sizeof x);
+    OpacityTransmittance(x, a, e);
+    std::memcpy(value.data() + i, &a, sizeof a);
+  }
+  for (; i < n; ++i) {
+    float e;
+    OpacityTransmittance(value[i], value[i], e);
+  }
+}
+
+}  // namespace
+
+std::size_t LaneLists::bytes() const {
+  return pixel_offset.size() * sizeof(std::uint32_t) + block_step.size() * sizeof(std::uint32_t) +
+         block_kind.size() + value.size() * (3 * sizeof(float) + sizeof(std::uint16_t));
+}
+
+void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out) {
+  if (buffer.offset.size() != buffer.num_pixels() + 1)
+    throw InputError("lane layout: buffer offsets hold " + std::to_string(buffer.offset.size()) +
+                     " entries, expected " + std::to_string(buffer.num_pixels() + 1));
+  const bool exact = mode == CompositeMode::kExact;
+  out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
+  out.mode = mode;
+  out.width = buffer.width;
+  out.height = buffer.height;
+  out.blocks_per_row = (buffer.width + kLanes - 1) / kLanes;
+  out.overlapping_pixels = 0;
+  int largest = int(buffer.material_rects.size()) - 1;
+  for (std::uint16_t m : buffer.material) largest = std::max(largest, int(m));
+  out.num_materials = largest + 1;
+  out.pixel_offset.assign(1, 0);
+  out.pixel_offset.reserve(buffer.num_pixels() + 1);
+  out.block_step.assign(1, 0);
+  out.block_step.reserve(std::size_t(out.blocks_per_row) * buffer.height + 1);
+  out.block_kind.clear();
+  out.block_kind.reserve(std::size_t(out.blocks_per_row) * buffer.height);
+  out.value.clear();
+  out.diffuse.clear();
+  out.specular.clear();
+  out.material.clear();
+  const std::size_t guess = buffer.num_segments() + buffer.num_segments() / 4;
+  out.value.reserve(guess);
+  out.diffuse.reserve(guess);
+  out.specular.reserve(guess);
+  out.material.reserve(guess);
+  if (exact) {
+    TidyLists tidy;
+    for (int y0 = 0; y0 < buffer.height; y0 += kTidyBand) {
+      const int y1 = std::min(buffer.height, y0 + kTidyBand);
+      TidyRows(buffer, y0, y1, tidy);
+      out.overlapping_pixels += tidy.overlapping_pixels;
+      for (int y = y0; y < y1; ++y)
+        AppendRow({tidy.offset.data() + std::size_t(y - y0) * buffer.width, tidy.tau.data(),
+                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data()},
+                  true, out);
+    }
+  } else {
+    for (int y = 0; y < buffer.height; ++y)
+      AppendRow({buffer.offset.data() + std::size_t(y) * buffer.width, buffer.tau.data(),
+                 buffer.shade_diffuse.data(), buffer.shade_specular.data(),
+                 buffer.material.data()},
+                false, out);
+    TauToOpacity(out.value);
+  }
+  out.revision = buffer.revision;
+}
+
+}  // namespace superz
