@@ -87,13 +87,15 @@ template <bool kOneTable>
 // pieces', its opacity 1 − Π(1 − a'_j) (no cancellation), its colour the τ'-weighted mean of the
 // k's; pieces of infinite τ' (stored as −x) make it opaque with their x-weighted mean colour.
 // kGroups and kInfinite say whether the block has such pieces, so that a block without them skips
-// that work. `grouped` gets the lanes that reached a group.
+// that work; in a block with groups, a step where no lane is in a group takes the single-piece
+// path too. `grouped` gets the lanes that reached a group.
 template <bool kGroups, bool kInfinite, bool kOneTable>
 [[gnu::always_inline]] inline Lanes ExactBlock(const LaneLists& L, const LaneLooks& looks,
                                                std::size_t s0, std::size_t s1, float t_stop,
                                                Int8& grouped) {
   Lanes px;
   Int8 live = Int8{} - 1;
+  Int8 open = {};  // lanes inside a group: their previous piece continues it
   Float8 ag = {}, eg = Float8{} + 1.0f, sw = {}, wr = {}, wg = {}, wb = {};  // the open group
   Float8 iw = {}, ir = {}, ig = {}, ib = {};  // its pieces of infinite τ'
   for (std::size_t s = s0; s < s1; ++s) {
@@ -110,7 +112,9 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
     OpacityTransmittance(x, a, e);
     Float8 kr, kg, kb;
     ColorOf<kOneTable>(looks, st, idx, kr, kg, kb);
-    if constexpr (!kGroups) {
+    const Int8 continues =
+        kGroups ? (st.material & LaneLists::kGroupContinues) != 0 : Int8{};
+    if (!kGroups || !Any(continues | open)) {  // every lane composites a single piece
       a = Zero(live, a);
       e = Select(live, e, Float8{} + 1.0f);
       const Float8 f = px.T * a;
@@ -119,6 +123,7 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
       px.b += f * kb;
       px.T *= e;
     } else {
+      open = continues;
       ag += (1.0f - ag) * a;
       eg *= e;
       Float8 w = x;
@@ -134,7 +139,6 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
       wr += w * kr;
       wg += w * kg;
       wb += w * kb;
-      const Int8 continues = (st.material & LaneLists::kGroupContinues) != 0;
       grouped |= continues & live;
       const Int8 ends = ~continues & live;
       // Lanes whose group ends here add it; the others add zero and keep T.

@@ -1,6 +1,7 @@
 #include "render/lane_lists.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -23,6 +24,12 @@ struct RowLists {
   const float* specular;
   const std::uint16_t* material;
 };
+
+// Subnormal inputs make every vector operation on them take a slow microcode path (steep specular
+// highlights give shades of 1e-40); what they would add is below float's smallest normal number.
+inline float FlushSubnormal(float v) {
+  return std::fabs(v) < std::numeric_limits<float>::min() ? 0.0f : v;
+}
 
 void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
   for (int x0 = 0; x0 < out.width; x0 += kLanes) {
@@ -48,9 +55,9 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
     for (int k = 0; k < n; ++k) {
       std::size_t dst = base + k;
       for (std::uint32_t i = row.offset[x0 + k]; i < row.offset[x0 + k + 1]; ++i, dst += kLanes) {
-        out.value[dst] = row.value[i];
-        out.diffuse[dst] = row.diffuse[i];
-        out.specular[dst] = row.specular[i];
+        out.value[dst] = FlushSubnormal(row.value[i]);
+        out.diffuse[dst] = FlushSubnormal(row.diffuse[i]);
+        out.specular[dst] = FlushSubnormal(row.specular[i]);
         out.material[dst] = row.material[i];
         if (exact && (row.material[i] & LaneLists::kGroupContinues)) kind |= LaneLists::kHasGroups;
         if (exact && row.value[i] < 0.0f) kind |= LaneLists::kHasInfinite;
@@ -75,6 +82,7 @@ void TauToOpacity(std::vector<float>& value) {
     float e;
     OpacityTransmittance(value[i], value[i], e);
   }
+  for (float& v : value) v = FlushSubnormal(v);
 }
 
 }  // namespace

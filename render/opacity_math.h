@@ -34,12 +34,13 @@ inline Int8 ToInt(Float8 x) { return __builtin_convertvector(x, Int8); }
 /** 1 − e^(−x) and e^(−x) for x >= 0 (F = float, Float4 or Float8), each to ~1.2e-7 relative:
  * e^(−x) = 2^n·e^f with a Cody-Waite reduction, and 1 − e^(−x) from e^f − 1 without
  * cancellation. Branch-free: the clamp is an integer min on the bits of a non-negative float.
- * x >= 87, +inf included, gives a = 1 and e = e^-87 ≈ 1.6e-38. */
+ * x >= 80, +inf included, gives a = 1 and e = e^-80 ≈ 1.8e-35: capped there so that no step
+ * underflows to a subnormal number, which vector units handle on a slow microcode path. */
 template <typename F>
 inline void OpacityTransmittance(F x, F& a, F& e) {
   using namespace opacity_math;
   auto xi = Bits(x);
-  const auto cap = decltype(xi){} + Bits(87.0f);
+  const auto cap = decltype(xi){} + Bits(80.0f);
   xi = xi < cap ? xi : cap;
   const F xc = FromBits(xi);
   const F n = (-xc * 1.44269504089f + 12582912.0f) - 12582912.0f;  // round(−x / ln 2)
