@@ -109,7 +109,15 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
       x = Select(infinite, Zero(t > 0.0f, Float8{} + kInfF), x);
     }
     Float8 a, e;
-    OpacityTransmittance(x, a, e);
+    const Int8 visible = t > 0.0f;
+    if (Any(visible & (t < 1.0f))) {  // some lane's material is partly transparent
+      OpacityTransmittance(x, a, e);
+    } else {
+      std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
+      std::memcpy(&e, L.transmittance.data() + s * kLanes, sizeof e);
+      a = Zero(visible, a);
+      e = Select(visible, e, Float8{} + 1.0f);
+    }
     Float8 kr, kg, kb;
     ColorOf<kOneTable>(looks, st, idx, kr, kg, kb);
     const Int8 continues =

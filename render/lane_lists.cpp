@@ -85,11 +85,33 @@ void TauToOpacity(std::vector<float>& value) {
   for (float& v : value) v = FlushSubnormal(v);
 }
 
+// Exact mode's pieces at transparency 1: opacity and transmittance of τ (+inf for −x).
+void PiecesAtFullOpacity(const std::vector<float>& tau, std::vector<float>& opacity,
+                         std::vector<float>& transmittance) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const std::size_t n = tau.size();
+  opacity.resize(n);
+  transmittance.resize(n);
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Float4 x, a, e;
+    std::memcpy(&x, tau.data() + i, sizeof x);
+    x = x < 0.0f ? Float4{} + kInf : x;
+    OpacityTransmittance(x, a, e);
+    std::memcpy(opacity.data() + i, &a, sizeof a);
+    std::memcpy(transmittance.data() + i, &e, sizeof e);
+  }
+  for (; i < n; ++i)
+    OpacityTransmittance(tau[i] < 0.0f ? kInf : tau[i], opacity[i], transmittance[i]);
+  for (float& v : opacity) v = FlushSubnormal(v);
+}
+
 }  // namespace
 
 std::size_t LaneLists::bytes() const {
   return pixel_offset.size() * sizeof(std::uint32_t) + block_step.size() * sizeof(std::uint32_t) +
-         block_kind.size() + value.size() * (3 * sizeof(float) + sizeof(std::uint16_t));
+         block_kind.size() + value.size() * (3 * sizeof(float) + sizeof(std::uint16_t)) +
+         (opacity.size() + transmittance.size()) * sizeof(float);
 }
 
 void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out) {
@@ -132,7 +154,10 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out)
                    tidy.diffuse.data(), tidy.specular.data(), tidy.material.data()},
                   true, out);
     }
+    PiecesAtFullOpacity(out.value, out.opacity, out.transmittance);
   } else {
+    out.opacity.clear();
+    out.transmittance.clear();
     for (int y = 0; y < buffer.height; ++y)
       AppendRow({buffer.offset.data() + std::size_t(y) * buffer.width, buffer.tau.data(),
                  buffer.shade_diffuse.data(), buffer.shade_specular.data(),

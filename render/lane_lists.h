@@ -7,7 +7,8 @@
 //
 // The layout does not depend on the looks and is made once per buffer revision, for one mode:
 //  - exact: the tidied pieces of TidyLists (DESIGN.md §5); `value` is x·τ, or −x for a piece of a
-//    fully opaque segment, and a piece's colour is per unit opacity;
+//    fully opaque segment, and a piece's colour is per unit opacity; its opacity and transmittance
+//    at t = 1 are kept too (8 bytes more an item);
 //  - paper: the segments in z_front order; `value` is the opacity 1 − e^(−τ) and the colour is the
 //    segment's premultiplied shade.
 
@@ -43,6 +44,9 @@ struct LaneLists {
   std::vector<std::uint8_t> block_kind;   // (blocks) kHasGroups | kHasInfinite
   // Item of lane k at step s: index s·kLanes + k.
   std::vector<float> value;             // exact: x·τ or −x; paper: opacity
+  // Exact mode: 1 − e^(−value) and e^(−value) (opaque for −x), the piece at transparency 1, so
+  // that a step whose materials are all at t = 1 or hidden needs no exp.
+  std::vector<float> opacity, transmittance;
   std::vector<float> diffuse;           // shade_diffuse (exact: per unit opacity)
   std::vector<float> specular;          // shade_specular (exact: per unit opacity)
   std::vector<std::uint16_t> material;  // material index | kGroupContinues (exact)
