@@ -2,9 +2,10 @@
 // and solids 256^3 phantoms at 256^2 and 512^2 it prints, measured in one run,
 //  - segments per pixel (mean over all pixels, mean over covered pixels, max) and bytes per pixel
 //    against δ (0 to 1 by 0.1) for both criteria, with build time;
-//  - full re-composite time (exact and paper, one and two threads), its throughput against this
-//    machine's sequential read bandwidth measured here with as many threads, exact mode's one-off
-//    tidy, and the render/composite ratio (build time / exact re-composite time);
+//  - full re-composite time (exact with the scene's looks and with every material at t = 0.5,
+//    paper; one and two threads), its throughput against this machine's sequential read bandwidth
+//    measured here with as many threads, exact mode's one-off layout (tidy into SIMD lanes) and
+//    its size, and the render/composite ratio (build time / exact re-composite time);
 //  - mean opacity error against the per-sample reference against δ and t, in both modes.
 // Then Google Benchmark timings. Flags: --superz_smoke (tiny sizes, one pass, for ctest),
 // --superz_quick (fewer δ and t values, 256^2 errors only), --superz_no_report (timings only).
@@ -27,7 +28,7 @@
 #include "render/compositor.h"
 #include "render/reference_renderer.h"
 #include "render/superz_builder.h"
-#include "render/tidy_lists.h"
+#include "render/lane_lists.h"
 
 namespace superz {
 namespace {
@@ -153,13 +154,18 @@ double CompositeTime2(std::span<Compositor> lanes, const SuperZBuffer& b,
   return best;
 }
 
-// Wall time of exact mode's one-off tidy of a buffer (TidyLists), seconds, and its pieces.
-std::pair<double, std::size_t> TidyTime(const SuperZBuffer& b) {
-  TidyLists t;
-  TidyBuffer(b, t);  // first touch of the memory
+// Exact mode's one-off layout of a buffer (its tidy into lanes, LaneLists): wall time in seconds,
+// pieces, and bytes.
+struct Layout {
+  double seconds = 0;
+  std::size_t pieces = 0, bytes = 0;
+};
+Layout LayoutTime(const SuperZBuffer& b) {
+  LaneLists lanes;
+  LayOutLanes(b, CompositeMode::kExact, lanes);  // first touch of the memory
   const auto t0 = Clock::now();
-  TidyBuffer(b, t);
-  return {Seconds(t0), t.num_pieces()};
+  LayOutLanes(b, CompositeMode::kExact, lanes);
+  return {Seconds(t0), lanes.pixel_offset.back(), lanes.bytes()};
 }
 
 double MeanOpacityError(const Image& a, const Image& ref) {
@@ -190,19 +196,23 @@ std::vector<double> ListDeltas() {
 void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   std::printf("\n== %s: lists against delta (step 0.5 mm, alpha_min 0.005) ==\n",
               scene.name.c_str());
-  std::printf("%-8s %5s %7s %7s %4s %7s %7s %7s %7s %8s %8s %8s %8s %6s %6s %6s %6s %7s\n", "crit",
-              "delta", "seg/px", "seg/cov", "max", "B/px", "pc/seg", "build_s", "tidy_ms",
-              "exact_ms", "paper_ms", "exact2ms", "paper2ms", "GB/s", "GB/s_p", "GB/s_2", "GBs_p2",
-              "ratio");
+  std::printf(
+      "%-8s %5s %7s %7s %4s %7s %6s %7s %7s %7s %8s %8s %8s %8s %8s %6s %6s %6s %6s %6s %7s\n",
+      "crit", "delta", "seg/px", "seg/cov", "max", "B/px", "pc/seg", "lay/buf", "build_s", "lay_ms",
+      "exact_ms", "ex.5_ms", "paper_ms", "exact2ms", "paper2ms", "GB/s", "GB/s.5", "GB/s_p",
+      "GB/s_2", "GBs_p2", "ratio");
   const std::vector<double> deltas =
       g_smoke ? std::vector<double>{0.0, 1.0}
               : (g_quick ? std::vector<double>{0.0, 0.02, 0.5, 1.0} : ListDeltas());
   const std::vector<MaterialLook> looks = LooksOf(scene.materials);
+  // Every material half transparent: exact mode then takes the exp for every piece.
+  std::vector<MaterialLook> half_looks = looks;
+  for (MaterialLook& l : half_looks) l.transparency = 0.5;
   Compositor c;
   std::vector<Compositor> lanes(2);
   Image im;
   // Rows whose re-composite reaches half the read bandwidth, per mode and thread count.
-  int rows = 0, met_exact1 = 0, met_paper1 = 0, met_exact2 = 0, met_paper2 = 0;
+  int rows = 0, met_exact1 = 0, met_half1 = 0, met_paper1 = 0, met_exact2 = 0, met_paper2 = 0;
   for (SegmentCriterion crit : {SegmentCriterion::kLinear, SegmentCriterion::kOptical}) {
     for (double delta : deltas) {
       RenderSettings st;
@@ -214,9 +224,10 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       const SuperZBuffer b = builder.Build(scene.materials);
       const double build = builder.last_stats().seconds;
       const ListStats ls = Lists(b);
-      const auto [tidy, pieces] = TidyTime(b);
+      const Layout lay = LayoutTime(b);
       st.mode = CompositeMode::kExact;
       const double te = CompositeTime(c, b, looks, st, im);
+      const double th = CompositeTime(c, b, half_looks, st, im);
       const double te2 = CompositeTime2(lanes, b, looks, st, im);
       st.mode = CompositeMode::kPaper;
       const double tp = CompositeTime(c, b, looks, st, im);
@@ -225,25 +236,30 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       const double half1 = 0.5 * bandwidth / 1e9, half2 = 0.5 * bandwidth2 / 1e9;
       ++rows;
       met_exact1 += gb / te >= half1;
+      met_half1 += gb / th >= half1;
       met_paper1 += gb / tp >= half1;
       met_exact2 += gb / te2 >= half2;
       met_paper2 += gb / tp2 >= half2;
       std::printf(
-          "%-8s %5.2f %7.2f %7.2f %4u %7.1f %7.2f %7.3f %7.2f %8.3f %8.3f %8.3f %8.3f %6.2f %6.2f "
-          "%6.2f %6.2f %7.1f\n",
+          "%-8s %5.2f %7.2f %7.2f %4u %7.1f %6.2f %7.2f %7.3f %7.2f %8.3f %8.3f %8.3f %8.3f %8.3f "
+          "%6.2f %6.2f %6.2f %6.2f %6.2f %7.1f\n",
           ToString(crit).c_str(), delta, ls.mean_all, ls.mean_covered, ls.max, ls.bytes_per_pixel,
-          b.num_segments() ? double(pieces) / double(b.num_segments()) : 0.0, build, tidy * 1e3,
-          te * 1e3, tp * 1e3, te2 * 1e3, tp2 * 1e3, gb / te, gb / tp, gb / te2, gb / tp2,
+          b.num_segments() ? double(lay.pieces) / double(b.num_segments()) : 0.0,
+          double(lay.bytes) / double(b.bytes()), build, lay.seconds * 1e3, te * 1e3, th * 1e3,
+          tp * 1e3, te2 * 1e3, tp2 * 1e3, gb / te, gb / th, gb / tp, gb / te2, gb / tp2,
           build / te);
     }
   }
   std::printf(
       "sequential read bandwidth: %.2f GB/s (1 thread), %.2f GB/s (2 threads). GB/s = buffer bytes "
-      "/ full re-composite time (exact; _p paper; _2 on 2 threads); pc/seg = exact mode's tidied "
-      "pieces per segment, tidy_ms their one-off cost per buffer; ratio = build / exact "
-      "re-composite.\ntarget re-composite >= half of the read bandwidth, rows that reach it of "
-      "%d: exact %d, paper %d (1 thread); exact %d, paper %d (2 threads)\n",
-      bandwidth / 1e9, bandwidth2 / 1e9, rows, met_exact1, met_paper1, met_exact2, met_paper2);
+      "/ full re-composite time (exact with the scene's looks; .5 exact with every material at "
+      "t = 0.5; _p paper; _2 on 2 threads); pc/seg = exact mode's tidied pieces per segment; "
+      "lay/buf = bytes of its lane layout over the buffer's, lay_ms its one-off cost per buffer; "
+      "ratio = build / exact re-composite.\ntarget re-composite >= half of the read bandwidth, "
+      "rows that reach it of %d: exact %d, exact at t = 0.5 %d, paper %d (1 thread); exact %d, "
+      "paper %d (2 threads)\n",
+      bandwidth / 1e9, bandwidth2 / 1e9, rows, met_exact1, met_half1, met_paper1, met_exact2,
+      met_paper2);
 }
 
 void ErrorReport(const Scene& scene) {
@@ -322,6 +338,9 @@ void BM_Composite(benchmark::State& state) {
   st.mode = state.range(1) ? CompositeMode::kExact : CompositeMode::kPaper;
   const SuperZBuffer b = SuperZBuilder(scene.camera, st).Build(scene.materials);
   const std::vector<MaterialLook> looks = LooksOf(scene.materials);
+  // Every material half transparent: exact mode then takes the exp for every piece.
+  std::vector<MaterialLook> half_looks = looks;
+  for (MaterialLook& l : half_looks) l.transparency = 0.5;
   Compositor c;
   Image im;
   for (auto _ : state) c.Composite(b, looks, st, im);
