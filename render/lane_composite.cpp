@@ -204,26 +204,46 @@ template <bool kOneTable>
   return px;
 }
 
-// Lanes [lo, hi) of a block as RGBA pixels from `out` on: a 4 × 8 transpose, then whole stores.
-[[gnu::always_inline]] inline void StoreBlock(const Lanes& px, const Float8 bg[3], float* out,
-                                              int lo, int hi) {
+// A block's eight RGBA pixels, in memory order, as four vectors of two pixels.
+struct BlockPixels {
+  Float8 v[4];
+};
+
+// The lanes' colour over the background: rgb = C + T·bg, alpha = 1 − T, transposed from one
+// channel a vector to one pixel each four lanes.
+[[gnu::always_inline]] inline BlockPixels Over(const Lanes& px, const Float8 bg[3]) {
   const Float8 R = px.r + px.T * bg[0], G = px.g + px.T * bg[1], B = px.b + px.T * bg[2];
   const Float8 A = 1.0f - px.T;
   const Int8 lo_pairs = {0, 8, 1, 9, 4, 12, 5, 13}, hi_pairs = {2, 10, 3, 11, 6, 14, 7, 15};
   const Float8 rg0 = __builtin_shuffle(R, G, lo_pairs), rg1 = __builtin_shuffle(R, G, hi_pairs);
   const Float8 ba0 = __builtin_shuffle(B, A, lo_pairs), ba1 = __builtin_shuffle(B, A, hi_pairs);
   const Int8 lo_quads = {0, 1, 8, 9, 4, 5, 12, 13}, hi_quads = {2, 3, 10, 11, 6, 7, 14, 15};
-  const Float8 p04 = __builtin_shuffle(rg0, ba0, lo_quads), p15 = __builtin_shuffle(rg0, ba0, hi_quads);
-  const Float8 p26 = __builtin_shuffle(rg1, ba1, lo_quads), p37 = __builtin_shuffle(rg1, ba1, hi_quads);
+  const Float8 p04 = __builtin_shuffle(rg0, ba0, lo_quads);
+  const Float8 p15 = __builtin_shuffle(rg0, ba0, hi_quads);
+  const Float8 p26 = __builtin_shuffle(rg1, ba1, lo_quads);
+  const Float8 p37 = __builtin_shuffle(rg1, ba1, hi_quads);
   const Int8 low = {0, 1, 2, 3, 8, 9, 10, 11}, high = {4, 5, 6, 7, 12, 13, 14, 15};
-  const Float8 o[4] = {__builtin_shuffle(p04, p15, low), __builtin_shuffle(p26, p37, low),
-                       __builtin_shuffle(p04, p15, high), __builtin_shuffle(p26, p37, high)};
+  return {{__builtin_shuffle(p04, p15, low), __builtin_shuffle(p26, p37, low),
+           __builtin_shuffle(p04, p15, high), __builtin_shuffle(p26, p37, high)}};
+}
+
+// Pixels [lo, hi) of a block from `out` on (out points at the block's first pixel).
+[[gnu::always_inline]] inline void Store(const BlockPixels& p, float* out, int lo, int hi) {
   if (lo == 0 && hi == kLanes) {
-    std::memcpy(out, o, sizeof o);
+    std::memcpy(out, p.v, sizeof p.v);
   } else {
-    std::memcpy(out + 4 * lo, reinterpret_cast<const float*>(o) + 4 * lo,
+    std::memcpy(out + 4 * lo, reinterpret_cast<const float*>(p.v) + 4 * lo,
                 std::size_t(hi - lo) * 4 * sizeof(float));
   }
+}
+
+// How many of lanes [lo, hi) are set in `mask`.
+inline int CountLanes(Int8 mask, int lo, int hi) {
+  const Int8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  const Int8 in = mask & (lane >= lo) & (lane < hi);
+  int n = 0;
+  for (int k = 0; k < kLanes; ++k) n -= in[k];
+  return n;
 }
 
 template <bool kExact, bool kOneTable>
@@ -231,7 +251,7 @@ template <bool kExact, bool kOneTable>
                                                PixelRect rect, const Float8 bg[3], float t_stop,
                                                Image& image) {
   std::size_t grouped_pixels = 0;
-  const Lanes empty;
+  const BlockPixels empty = Over(Lanes{}, bg);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const std::size_t row = std::size_t(y) * L.blocks_per_row;
     for (int bx = rect.x0 / kLanes; bx * kLanes < rect.x1; ++bx) {
@@ -240,7 +260,7 @@ template <bool kExact, bool kOneTable>
       float* out = image.pixel(x0, y);
       const std::size_t b = row + bx, s0 = L.block_step[b], s1 = L.block_step[b + 1];
       if (s0 == s1) {
-        StoreBlock(empty, bg, out, lo, hi);
+        Store(empty, out, lo, hi);
         continue;
       }
       if constexpr (kExact) {
@@ -260,11 +280,10 @@ template <bool kExact, bool kOneTable>
             px = ExactBlock<true, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
             break;
         }
-        StoreBlock(px, bg, out, lo, hi);
-        if (L.block_kind[b] & LaneLists::kHasGroups)
-          for (int k = lo; k < hi; ++k) grouped_pixels += grouped[k] != 0;
+        Store(Over(px, bg), out, lo, hi);
+        grouped_pixels += CountLanes(grouped, lo, hi);
       } else {
-        StoreBlock(PaperBlock<kOneTable>(L, looks, s0, s1, t_stop), bg, out, lo, hi);
+        Store(Over(PaperBlock<kOneTable>(L, looks, s0, s1, t_stop), bg), out, lo, hi);
       }
     }
   }
