@@ -115,11 +115,11 @@ std::size_t LaneLists::bytes() const {
 }
 
 void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out) {
+  out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
   if (buffer.offset.size() != buffer.num_pixels() + 1)
     throw InputError("lane layout: buffer offsets hold " + std::to_string(buffer.offset.size()) +
                      " entries, expected " + std::to_string(buffer.num_pixels() + 1));
   const bool exact = mode == CompositeMode::kExact;
-  out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
   out.mode = mode;
   out.width = buffer.width;
   out.height = buffer.height;

@@ -1,0 +1,246 @@
+#include "render/lane_lists.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "geometry/check.h"
+#include "render/compositor.h"
+
+namespace superz {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr int kLanes = LaneLists::kLanes;
+
+struct Seg {
+  float zf, zb, tau, diffuse, specular;
+  std::uint16_t material;
+};
+
+// A width × height buffer from row-major pixel lists (each sorted by z_front).
+SuperZBuffer Buffer(int width, int height, const std::vector<std::vector<Seg>>& lists,
+                    int materials) {
+  SuperZBuffer b;
+  b.width = width;
+  b.height = height;
+  b.revision = NewBufferRevision();
+  b.offset = {0};
+  for (const std::vector<Seg>& list : lists) {
+    for (const Seg& s : list) {
+      b.z_front.push_back(s.zf);
+      b.z_back.push_back(s.zb);
+      b.tau.push_back(s.tau);
+      b.shade_diffuse.push_back(s.diffuse);
+      b.shade_specular.push_back(s.specular);
+      b.material.push_back(s.material);
+      b.count.push_back(1);
+    }
+    b.offset.push_back(std::uint32_t(b.z_front.size()));
+  }
+  b.material_rects.assign(materials, PixelRect::Full(width, height));
+  return b;
+}
+
+// Random overlapping lists, with opaque segments and point samples among them.
+SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> z(0.0f, 20.0f), len(0.0f, 6.0f), tau(0.0f, 3.0f),
+      shade(0.0f, 1.0f);
+  std::vector<std::vector<Seg>> lists(std::size_t(width) * height);
+  for (std::vector<Seg>& list : lists) {
+    const int n = int(rng() % 9);
+    for (int i = 0; i < n; ++i) {
+      const float f = z(rng);
+      const float length = i == 2 ? 0.0f : len(rng);
+      const float t = i == 4 ? kInf : tau(rng);
+      const float a = std::isinf(t) ? 1.0f : float(-std::expm1(-double(t)));
+      list.push_back({f, f + length, t, a * shade(rng), a * 0.2f * shade(rng),
+                      std::uint16_t(rng() % materials)});
+    }
+    std::sort(list.begin(), list.end(), [](const Seg& a, const Seg& b) { return a.zf < b.zf; });
+  }
+  return Buffer(width, height, lists, materials);
+}
+
+std::vector<MaterialLook> Looks(int materials, bool partial) {
+  std::vector<MaterialLook> looks(materials);
+  for (int m = 0; m < materials; ++m) {
+    looks[m].color = {0.2f + 0.03f * m, 0.9f - 0.02f * m, 0.5f};
+    looks[m].specular_color = {1.0f, 0.8f, 0.1f * (m % 7)};
+    // t in {0, 1} only lets exact mode use the pieces' opacities at t = 1; `partial` mixes in
+    // materials that need the exp.
+    looks[m].transparency = m % 5 == 0 ? 0.0 : (partial && m % 2 ? 0.35 : 1.0);
+  }
+  return looks;
+}
+
+// Paper mode (Eqs. 9-11) in double: a → t·a, c → t·c, in z_front order.
+PixelRgba PaperPixel(const SuperZBuffer& b, std::span<const MaterialLook> looks, int x, int y) {
+  const std::size_t p = std::size_t(y) * b.width + x;
+  double T = 1, r = 0, g = 0, bl = 0;
+  for (std::uint32_t i = b.offset[p]; i < b.offset[p + 1]; ++i) {
+    const MaterialLook& l = looks[b.material[i]];
+    const double t = l.transparency, a = -std::expm1(-double(b.tau[i]));
+    const double d = b.shade_diffuse[i], s = b.shade_specular[i];
+    r += T * t * (l.color.x() * d + l.specular_color.x() * s);
+    g += T * t * (l.color.y() * d + l.specular_color.y() * s);
+    bl += T * t * (l.color.z() * d + l.specular_color.z() * s);
+    T *= 1.0 - t * a;
+  }
+  return {r, g, bl, 1.0 - T};
+}
+
+TEST(LaneLists, InterleavesEightPixelsWithPaddingThatIsZero) {
+  // Ten pixels in a row: a full block and a block of two; pixel 1 has three segments, the
+  // longest of block 0; pixel 9 one.
+  std::vector<std::vector<Seg>> lists(10);
+  lists[0] = {{0, 1, 0.5f, 0.1f, 0, 0}};
+  lists[1] = {{0, 1, 0.5f, 0.2f, 0, 1}, {2, 3, 1.0f, 0.3f, 0, 0}, {4, 5, 2.0f, 0.4f, 0, 1}};
+  lists[9] = {{1, 2, 0.25f, 0.5f, 0, 1}};
+  const SuperZBuffer b = Buffer(10, 1, lists, 2);
+  LaneLists l;
+  LayOutLanes(b, CompositeMode::kPaper, l);
+  EXPECT_EQ(l.revision, b.revision);
+  ASSERT_EQ(l.blocks_per_row, 2);
+  ASSERT_EQ(l.block_step.size(), 3u);
+  EXPECT_EQ(l.block_step[1], 3u);  // the longest list of block 0
+  EXPECT_EQ(l.block_step[2], 4u);
+  ASSERT_EQ(l.value.size(), 4u * kLanes);
+  // Step 1 of block 0: pixel 1's second segment in lane 1, padding elsewhere.
+  EXPECT_FLOAT_EQ(l.value[1 * kLanes + 1], float(-std::expm1(-1.0)));
+  EXPECT_FLOAT_EQ(l.diffuse[1 * kLanes + 1], 0.3f);
+  EXPECT_EQ(l.material[2 * kLanes + 1], 1);
+  for (int k = 0; k < kLanes; ++k) {
+    if (k == 1) continue;
+    EXPECT_EQ(l.value[1 * kLanes + k], 0.0f) << "lane " << k;
+    EXPECT_EQ(l.diffuse[1 * kLanes + k], 0.0f) << "lane " << k;
+  }
+  // Block 1: pixel 9 is lane 1; lanes past the image's edge are padding.
+  EXPECT_FLOAT_EQ(l.value[3 * kLanes + 1], float(-std::expm1(-0.25)));
+  EXPECT_EQ(l.value[3 * kLanes + 0], 0.0f);
+  EXPECT_EQ(l.pixel_offset.back(), 5u);
+  EXPECT_EQ(l.pixel_offset[2], 4u);
+  EXPECT_EQ(l.num_materials, 2);
+}
+
+TEST(LaneLists, ExactLayoutMarksGroupsAndOpaquePieces) {
+  // Block 0 (pixels 0-7): an overlap gives a group; block 1: an opaque segment alone.
+  std::vector<std::vector<Seg>> lists(16);
+  lists[3] = {{10, 12, 2.0f, 0.5f, 0, 0}, {11, 13, 4.0f, 0.9f, 0, 1}};
+  lists[12] = {{0, 1, kInf, 1.0f, 0, 1}};
+  const SuperZBuffer b = Buffer(16, 1, lists, 2);
+  LaneLists l;
+  LayOutLanes(b, CompositeMode::kExact, l);
+  ASSERT_EQ(l.block_kind.size(), 2u);
+  EXPECT_EQ(l.block_kind[0], LaneLists::kHasGroups);
+  EXPECT_EQ(l.block_kind[1], LaneLists::kHasInfinite);
+  EXPECT_EQ(l.block_step[1], 4u);  // the four tidied pieces of pixel 3
+  EXPECT_TRUE(l.material[1 * kLanes + 3] & LaneLists::kGroupContinues);
+  EXPECT_FALSE(l.material[2 * kLanes + 3] & LaneLists::kGroupContinues);
+  EXPECT_FLOAT_EQ(l.value[l.block_step[1] * kLanes + 4], -1.0f);  // −x for the opaque piece
+  // The pieces at t = 1: opacity and transmittance of their τ.
+  EXPECT_FLOAT_EQ(l.opacity[3], float(-std::expm1(-1.0)));
+  EXPECT_FLOAT_EQ(l.transmittance[3], float(std::exp(-1.0)));
+  EXPECT_EQ(l.opacity[l.block_step[1] * kLanes + 4], 1.0f);
+  EXPECT_EQ(l.overlapping_pixels, 1u);
+}
+
+TEST(LaneLists, SubnormalShadesAreFlushedToZero) {
+  const float tiny = 1e-40f;
+  ASSERT_LT(tiny, std::numeric_limits<float>::min());
+  const SuperZBuffer b = Buffer(1, 1, {{{0, 1, 1.0f, 0.5f, tiny, 0}}}, 1);
+  for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    LaneLists l;
+    LayOutLanes(b, mode, l);
+    EXPECT_EQ(l.specular[0], 0.0f) << ToString(mode);
+    EXPECT_GT(l.diffuse[0], 0.0f) << ToString(mode);
+  }
+}
+
+TEST(LaneLists, AFailedLayoutLeavesNoValidRevision) {
+  SuperZBuffer b = Buffer(2, 1, {{{0, 1, 1.0f, 0.5f, 0, 0}}, {}}, 1);
+  LaneLists l;
+  LayOutLanes(b, CompositeMode::kExact, l);
+  EXPECT_EQ(l.revision, b.revision);
+  b.material[0] = 0x8001;  // above the group bit: exact mode cannot hold it
+  b.material_rects.resize(0x8002);
+  b.revision = NewBufferRevision();
+  EXPECT_THROW(LayOutLanes(b, CompositeMode::kExact, l), InputError);
+  EXPECT_EQ(l.revision, 0u);
+  b.offset.pop_back();
+  EXPECT_THROW(LayOutLanes(b, CompositeMode::kPaper, l), InputError);
+  EXPECT_EQ(l.revision, 0u);
+}
+
+// Both modes against their double-precision definitions, with one lookup table (3 materials)
+// and several (20), with and without partly transparent materials, on an image whose width is
+// not a multiple of eight.
+TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
+  for (int materials : {3, 20}) {
+    const SuperZBuffer b = RandomBuffer(37, 3, materials, 11 + materials);
+    for (bool partial : {false, true}) {
+      const std::vector<MaterialLook> looks = Looks(materials, partial);
+      RenderSettings st;
+      st.early_termination = 1.0;
+      Compositor c;
+      std::vector<LookedSegment> looked;
+      PixelScratch scratch;
+      for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+        st.mode = mode;
+        Image im;
+        c.Composite(b, looks, st, im);
+        for (int y = 0; y < b.height; ++y) {
+          for (int x = 0; x < b.width; ++x) {
+            PixelRgba p;
+            if (mode == CompositeMode::kExact) {
+              Compositor::LookSegments(b, looks, x, y, looked);
+              p = CompositeExactPixel(looked, {}, 1.0, scratch);
+            } else {
+              p = PaperPixel(b, looks, x, y);
+            }
+            const float* q = im.pixel(x, y);
+            const std::string where = ToString(mode) + " materials " + std::to_string(materials) +
+                                      (partial ? " partial" : "") + " pixel (" +
+                                      std::to_string(x) + ", " + std::to_string(y) + ")";
+            EXPECT_NEAR(q[0], p.r, 2e-6) << where;
+            EXPECT_NEAR(q[1], p.g, 2e-6) << where;
+            EXPECT_NEAR(q[2], p.b, 2e-6) << where;
+            EXPECT_NEAR(q[3], p.a, 2e-6) << where;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(LaneLists, RectangleCutsBlocksAndLeavesTheRestUntouched) {
+  const SuperZBuffer b = RandomBuffer(29, 4, 4, 5);
+  const std::vector<MaterialLook> looks = Looks(4, true);
+  RenderSettings st;
+  const PixelRect rect{3, 1, 19, 3};  // starts and ends inside blocks
+  for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    st.mode = mode;
+    Compositor c;
+    Image full, part(b.width, b.height);
+    c.Composite(b, looks, st, full);
+    std::fill(part.rgba.begin(), part.rgba.end(), -7.0f);
+    const CompositeStats stats = c.Composite(b, looks, st, rect, part);
+    EXPECT_EQ(stats.rect, rect);
+    for (int y = 0; y < b.height; ++y) {
+      for (int x = 0; x < b.width; ++x) {
+        for (int ch = 0; ch < 4; ++ch) {
+          const float want = rect.Contains(x, y) ? full.pixel(x, y)[ch] : -7.0f;
+          EXPECT_EQ(part.pixel(x, y)[ch], want)
+              << ToString(mode) << " pixel (" << x << ", " << y << ") channel " << ch;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace superz
