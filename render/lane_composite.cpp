@@ -82,13 +82,42 @@ template <bool kOneTable>
   b = Lookup<kOneTable>(lb, n, idx) * s.diffuse + Lookup<kOneTable>(sb, n, idx) * s.specular;
 }
 
-// Exact mode (DESIGN.md §5 on tidied pieces): a piece's τ' = t·τ, a' = 1 − e^(−τ'), colour a'·k.
-// A group of coincident pieces composites as one: its transmittance is the product of the
-// pieces', its opacity 1 − Π(1 − a'_j) (no cancellation), its colour the τ'-weighted mean of the
-// k's; pieces of infinite τ' (stored as −x) make it opaque with their x-weighted mean colour.
-// kGroups and kInfinite say whether the block has such pieces, so that a block without them skips
-// that work; in a block with groups, a step where no lane is in a group takes the single-piece
-// path too. `grouped` gets the lanes that reached a group.
+// Exact mode where every material of the block is at t = 1: the pieces composed per group at
+// layout (LaneLists::opacity, transmittance) composite one at a time, C ← C + T·a·k, T ← T·e.
+// `grouped` gets the lanes that reached a group (kGroups: the block has some).
+template <bool kGroups, bool kOneTable>
+[[gnu::always_inline]] inline Lanes FullOpacityBlock(const LaneLists& L, const LaneLooks& looks,
+                                                     std::size_t s0, std::size_t s1, float t_stop,
+                                                     Int8& grouped) {
+  Lanes px;
+  Int8 live = Int8{} - 1;
+  for (std::size_t s = s0; s < s1; ++s) {
+    const Step st = Load(L, s * kLanes);
+    Float8 a, e, kr, kg, kb;
+    std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
+    std::memcpy(&e, L.transmittance.data() + s * kLanes, sizeof e);
+    ColorOf<kOneTable>(looks, st, st.material & LaneLists::kMaterialMask, kr, kg, kb);
+    if constexpr (kGroups) grouped |= ((st.material & LaneLists::kGroupContinues) != 0) & live;
+    const Float8 f = Zero(live, px.T * a);
+    px.r += f * kr;
+    px.g += f * kg;
+    px.b += f * kb;
+    px.T = Select(live, px.T * e, px.T);
+    live = px.T > t_stop;
+    if (!Any(live)) break;
+  }
+  return px;
+}
+
+// Exact mode with any looks (DESIGN.md §5 on tidied pieces): a piece's τ' = t·τ,
+// a' = 1 − e^(−τ'), colour a'·k. A group of coincident pieces composites as one: its
+// transmittance is the product of the pieces', its opacity 1 − Π(1 − a'_j) (no cancellation), its
+// colour the τ'-weighted mean of the k's; pieces of infinite τ' (stored as −x) make it opaque with
+// their x-weighted mean colour. kGroups and kInfinite say whether the block has such pieces, so
+// that a block without them skips that work; in a block with groups, a step where no lane is in a
+// group takes the single-piece path too, and a single-piece step whose materials are all at t = 1
+// or hidden takes the pieces' opacities at t = 1 instead of the exp. `grouped` gets the lanes that
+// reached a group.
 template <bool kGroups, bool kInfinite, bool kOneTable>
 [[gnu::always_inline]] inline Lanes ExactBlock(const LaneLists& L, const LaneLooks& looks,
                                                std::size_t s0, std::size_t s1, float t_stop,
@@ -108,29 +137,28 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
       infinite = st.value < 0.0f;
       x = Select(infinite, Zero(t > 0.0f, Float8{} + kInfF), x);
     }
-    Float8 a, e;
-    const Int8 visible = t > 0.0f;
-    if (Any(visible & (t < 1.0f))) {  // some lane's material is partly transparent
-      OpacityTransmittance(x, a, e);
-    } else {
-      std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
-      std::memcpy(&e, L.transmittance.data() + s * kLanes, sizeof e);
-      a = Zero(visible, a);
-      e = Select(visible, e, Float8{} + 1.0f);
-    }
     Float8 kr, kg, kb;
     ColorOf<kOneTable>(looks, st, idx, kr, kg, kb);
     const Int8 continues =
         kGroups ? (st.material & LaneLists::kGroupContinues) != 0 : Int8{};
+    Float8 a, e;
     if (!kGroups || !Any(continues | open)) {  // every lane composites a single piece
-      a = Zero(live, a);
-      e = Select(live, e, Float8{} + 1.0f);
+      const Int8 visible = t > 0.0f;
+      if (looks.any_partial && Any(visible & (t < 1.0f))) {
+        OpacityTransmittance(x, a, e);
+      } else {  // a single piece's opacity at t = 1 is its own
+        std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
+        std::memcpy(&e, L.transmittance.data() + s * kLanes, sizeof e);
+      }
+      a = Zero(live & visible, a);
+      e = Select(live & visible, e, Float8{} + 1.0f);
       const Float8 f = px.T * a;
       px.r += f * kr;
       px.g += f * kg;
       px.b += f * kb;
       px.T *= e;
     } else {
+      OpacityTransmittance(x, a, e);
       open = continues;
       ag += (1.0f - ag) * a;
       eg *= e;
@@ -266,19 +294,25 @@ template <bool kExact, bool kOneTable>
       if constexpr (kExact) {
         Int8 grouped = {};
         Lanes px;
-        switch (L.block_kind[b]) {
-          case 0:
-            px = ExactBlock<false, false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
-            break;
-          case LaneLists::kHasGroups:
-            px = ExactBlock<true, false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
-            break;
-          case LaneLists::kHasInfinite:
-            px = ExactBlock<false, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
-            break;
-          default:
-            px = ExactBlock<true, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
-            break;
+        if (!(L.block_materials[b] & looks.not_full)) {
+          px = L.block_kind[b] & LaneLists::kHasGroups
+                   ? FullOpacityBlock<true, kOneTable>(L, looks, s0, s1, t_stop, grouped)
+                   : FullOpacityBlock<false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+        } else {
+          switch (L.block_kind[b]) {
+            case 0:
+              px = ExactBlock<false, false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+              break;
+            case LaneLists::kHasGroups:
+              px = ExactBlock<true, false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+              break;
+            case LaneLists::kHasInfinite:
+              px = ExactBlock<false, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+              break;
+            default:
+              px = ExactBlock<true, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+              break;
+          }
         }
         Store(Over(px, bg), out, lo, hi);
         grouped_pixels += CountLanes(grouped, lo, hi);
@@ -318,10 +352,14 @@ void LaneLooks::Set(std::span<const MaterialLook> looks, CompositeMode m, int nu
   for (std::vector<float>* v : {&t, &red, &green, &blue, &spec_red, &spec_green, &spec_blue})
     v->assign(std::size_t(tables) * kLanes, 0.0f);
   const bool paper = m == CompositeMode::kPaper;
+  not_full = 0;
+  any_partial = false;
   for (int i = 0; i < num_materials && i < int(looks.size()); ++i) {
     const MaterialLook& l = looks[i];
     const float ti = float(l.transparency), scale = paper ? ti : 1.0f;
     t[i] = ti;
+    if (ti != 1.0f) not_full |= LaneLists::MaterialBit(i);
+    any_partial |= ti > 0.0f && ti < 1.0f;
     red[i] = scale * l.color.x();
     green[i] = scale * l.color.y();
     blue[i] = scale * l.color.z();
@@ -329,6 +367,7 @@ void LaneLooks::Set(std::span<const MaterialLook> looks, CompositeMode m, int nu
     spec_green[i] = scale * l.specular_color.y();
     spec_blue[i] = scale * l.specular_color.z();
   }
+  for (int i = int(looks.size()); i < num_materials; ++i) not_full |= LaneLists::MaterialBit(i);
 }
 
 std::size_t CompositeLanes(const LaneLists& lanes, const LaneLooks& looks, PixelRect rect,

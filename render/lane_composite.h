@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct MaterialLook;
 struct LaneLooks {
   CompositeMode mode = CompositeMode::kExact;
   int tables = 0;
+  std::uint64_t not_full = 0;  // LaneLists::MaterialBit of the materials at t != 1
+  bool any_partial = false;    // some material at 0 < t < 1
   // Each 8·tables floats; plain floats (vector loads from them need no alignment).
   std::vector<float> t;                                // transparency
   std::vector<float> red, green, blue;                 // colour (paper: times t)

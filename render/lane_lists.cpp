@@ -23,6 +23,8 @@ struct RowLists {
   const float* diffuse;
   const float* specular;
   const std::uint16_t* material;
+  const float* opacity = nullptr;  // exact mode: the pieces at t = 1, composed per group
+  const float* transmittance = nullptr;
 };
 
 // Subnormal inputs make every vector operation on them take a slow microcode path (steep specular
@@ -51,7 +53,12 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
     out.diffuse.resize(items, 0.0f);
     out.specular.resize(items, 0.0f);
     out.material.resize(items, 0);
+    if (exact) {
+      out.opacity.resize(items, 0.0f);
+      out.transmittance.resize(items, 1.0f);
+    }
     std::uint8_t kind = 0;
+    std::uint64_t materials = 0;
     for (int k = 0; k < n; ++k) {
       std::size_t dst = base + k;
       for (std::uint32_t i = row.offset[x0 + k]; i < row.offset[x0 + k + 1]; ++i, dst += kLanes) {
@@ -59,11 +66,17 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
         out.diffuse[dst] = FlushSubnormal(row.diffuse[i]);
         out.specular[dst] = FlushSubnormal(row.specular[i]);
         out.material[dst] = row.material[i];
+        materials |= LaneLists::MaterialBit(row.material[i] & LaneLists::kMaterialMask);
+        if (exact) {
+          out.opacity[dst] = FlushSubnormal(row.opacity[i]);
+          out.transmittance[dst] = FlushSubnormal(row.transmittance[i]);
+        }
         if (exact && (row.material[i] & LaneLists::kGroupContinues)) kind |= LaneLists::kHasGroups;
         if (exact && row.value[i] < 0.0f) kind |= LaneLists::kHasInfinite;
       }
     }
     out.block_kind.push_back(kind);
+    out.block_materials.push_back(materials);
     out.block_step.push_back(first + steps);
   }
 }
@@ -85,32 +98,45 @@ void TauToOpacity(std::vector<float>& value) {
   for (float& v : value) v = FlushSubnormal(v);
 }
 
-// Exact mode's pieces at transparency 1: opacity and transmittance of τ (+inf for −x).
-void PiecesAtFullOpacity(const std::vector<float>& tau, std::vector<float>& opacity,
-                         std::vector<float>& transmittance) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
-  const std::size_t n = tau.size();
+// Exact mode's pieces at transparency 1, composed per group of coincident pieces (in double): a
+// single piece keeps its opacity 1 − e^(−τ) and transmittance e^(−τ); piece j of a group gets
+// the group's opacity times its share of the group's colour weight, ω_j = τ_j / Στ (opaque
+// pieces: x_j / Σx over the opaque ones, the others 0), and transmittance 1, except the group's
+// last piece, which carries the group's transmittance e^(−Στ) (0 if opaque). Compositing these
+// one at a time gives the merge rule of DESIGN.md §5 with no group arithmetic.
+void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity,
+                          std::vector<float>& transmittance) {
+  const std::size_t n = tidy.num_pieces();
   opacity.resize(n);
   transmittance.resize(n);
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    Float4 x, a, e;
-    std::memcpy(&x, tau.data() + i, sizeof x);
-    x = x < 0.0f ? Float4{} + kInf : x;
-    OpacityTransmittance(x, a, e);
-    std::memcpy(opacity.data() + i, &a, sizeof a);
-    std::memcpy(transmittance.data() + i, &e, sizeof e);
+  for (std::size_t i0 = 0; i0 < n;) {
+    std::size_t i1 = i0 + 1;  // the group [i0, i1)
+    while (i1 < n && (tidy.material[i1 - 1] & TidyLists::kGroupContinues)) ++i1;
+    double sum_tau = 0, sum_x = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (tidy.tau[i] < 0.0f) {
+        sum_x -= tidy.tau[i];
+      } else {
+        sum_tau += tidy.tau[i];
+      }
+    }
+    const bool opaque = sum_x > 0;
+    const double a = opaque ? 1.0 : -std::expm1(-sum_tau), e = opaque ? 0.0 : std::exp(-sum_tau);
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double w = opaque ? std::max(0.0, -double(tidy.tau[i])) / sum_x
+                              : (sum_tau > 0 ? double(tidy.tau[i]) / sum_tau : 0.0);
+      opacity[i] = float(a * w);
+      transmittance[i] = i + 1 == i1 ? float(e) : 1.0f;
+    }
+    i0 = i1;
   }
-  for (; i < n; ++i)
-    OpacityTransmittance(tau[i] < 0.0f ? kInf : tau[i], opacity[i], transmittance[i]);
-  for (float& v : opacity) v = FlushSubnormal(v);
 }
 
 }  // namespace
 
 std::size_t LaneLists::bytes() const {
   return pixel_offset.size() * sizeof(std::uint32_t) + block_step.size() * sizeof(std::uint32_t) +
-         block_kind.size() + value.size() * (3 * sizeof(float) + sizeof(std::uint16_t)) +
+         block_kind.size() + block_materials.size() * sizeof(std::uint64_t) + value.size() * (3 * sizeof(float) + sizeof(std::uint16_t)) +
          (opacity.size() + transmittance.size()) * sizeof(float);
 }
 
@@ -134,7 +160,11 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out)
   out.block_step.reserve(std::size_t(out.blocks_per_row) * buffer.height + 1);
   out.block_kind.clear();
   out.block_kind.reserve(std::size_t(out.blocks_per_row) * buffer.height);
+  out.block_materials.clear();
+  out.block_materials.reserve(std::size_t(out.blocks_per_row) * buffer.height);
   out.value.clear();
+  out.opacity.clear();
+  out.transmittance.clear();
   out.diffuse.clear();
   out.specular.clear();
   out.material.clear();
@@ -145,16 +175,18 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out)
   out.material.reserve(guess);
   if (exact) {
     TidyLists tidy;
+    std::vector<float> opacity, transmittance;
     for (int y0 = 0; y0 < buffer.height; y0 += kTidyBand) {
       const int y1 = std::min(buffer.height, y0 + kTidyBand);
       TidyRows(buffer, y0, y1, tidy);
+      ComposeAtFullOpacity(tidy, opacity, transmittance);
       out.overlapping_pixels += tidy.overlapping_pixels;
       for (int y = y0; y < y1; ++y)
         AppendRow({tidy.offset.data() + std::size_t(y - y0) * buffer.width, tidy.tau.data(),
-                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data()},
+                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(),
+                   opacity.data(), transmittance.data()},
                   true, out);
     }
-    PiecesAtFullOpacity(out.value, out.opacity, out.transmittance);
   } else {
     out.opacity.clear();
     out.transmittance.clear();

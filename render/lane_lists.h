@@ -8,7 +8,7 @@
 // The layout does not depend on the looks and is made once per buffer revision, for one mode:
 //  - exact: the tidied pieces of TidyLists (DESIGN.md §5); `value` is x·τ, or −x for a piece of a
 //    fully opaque segment, and a piece's colour is per unit opacity; its opacity and transmittance
-//    at t = 1 are kept too (8 bytes more an item);
+//    at t = 1 are kept too, composed per group (8 bytes more an item);
 //  - paper: the segments in z_front order; `value` is the opacity 1 − e^(−τ) and the colour is the
 //    segment's premultiplied shade.
 
@@ -42,15 +42,21 @@ struct LaneLists {
   // Block b = y·blocks_per_row + x / kLanes holds steps [block_step[b], block_step[b + 1]).
   std::vector<std::uint32_t> block_step;  // (blocks + 1)
   std::vector<std::uint8_t> block_kind;   // (blocks) kHasGroups | kHasInfinite
+  std::vector<std::uint64_t> block_materials;  // (blocks) MaterialBit of each material in it
   // Item of lane k at step s: index s·kLanes + k.
   std::vector<float> value;             // exact: x·τ or −x; paper: opacity
-  // Exact mode: 1 − e^(−value) and e^(−value) (opaque for −x), the piece at transparency 1, so
-  // that a step whose materials are all at t = 1 or hidden needs no exp.
+  // Exact mode: the pieces at transparency 1 composed per group, so that a block whose materials
+  // are all at t = 1 composites them one at a time with no exp and no group arithmetic: a single
+  // piece has its own 1 − e^(−τ) and e^(−τ); a group's pieces share its opacity in proportion to
+  // their colour weights, and its last piece carries its transmittance (the others 1).
   std::vector<float> opacity, transmittance;
   std::vector<float> diffuse;           // shade_diffuse (exact: per unit opacity)
   std::vector<float> specular;          // shade_specular (exact: per unit opacity)
   std::vector<std::uint16_t> material;  // material index | kGroupContinues (exact)
   std::size_t overlapping_pixels = 0;   // pixels with a group of two or more pieces (exact)
+
+  /** Bit of material m in block_materials: m itself below 63; bit 63 stands for all others. */
+  static constexpr std::uint64_t MaterialBit(int m) { return std::uint64_t(1) << (m < 63 ? m : 63); }
 
   std::size_t num_steps() const { return block_step.empty() ? 0 : block_step.back(); }
   std::size_t bytes() const;

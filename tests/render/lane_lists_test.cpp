@@ -66,14 +66,18 @@ SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed) {
   return Buffer(width, height, lists, materials);
 }
 
-std::vector<MaterialLook> Looks(int materials, bool partial) {
+// Which transparencies: all 1 (exact mode composites the pieces composed at layout), some 0
+// (blocks with a hidden material take the general path, its steps the pieces' own opacities),
+// some in between as well (the exp).
+enum class Transparencies { kAllOne, kSomeHidden, kSomePartial };
+
+std::vector<MaterialLook> Looks(int materials, Transparencies kind) {
   std::vector<MaterialLook> looks(materials);
   for (int m = 0; m < materials; ++m) {
     looks[m].color = {0.2f + 0.03f * m, 0.9f - 0.02f * m, 0.5f};
     looks[m].specular_color = {1.0f, 0.8f, 0.1f * (m % 7)};
-    // t in {0, 1} only lets exact mode use the pieces' opacities at t = 1; `partial` mixes in
-    // materials that need the exp.
-    looks[m].transparency = m % 5 == 0 ? 0.0 : (partial && m % 2 ? 0.35 : 1.0);
+    if (kind != Transparencies::kAllOne && m % 5 == 0) looks[m].transparency = 0.0;
+    if (kind == Transparencies::kSomePartial && m % 2) looks[m].transparency = 0.35;
   }
   return looks;
 }
@@ -177,13 +181,14 @@ TEST(LaneLists, AFailedLayoutLeavesNoValidRevision) {
 }
 
 // Both modes against their double-precision definitions, with one lookup table (3 materials)
-// and several (20), with and without partly transparent materials, on an image whose width is
-// not a multiple of eight.
+// and several (20), for each kind of transparencies, on an image whose width is not a multiple
+// of eight.
 TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
   for (int materials : {3, 20}) {
     const SuperZBuffer b = RandomBuffer(37, 3, materials, 11 + materials);
-    for (bool partial : {false, true}) {
-      const std::vector<MaterialLook> looks = Looks(materials, partial);
+    for (Transparencies kind : {Transparencies::kAllOne, Transparencies::kSomeHidden,
+                                Transparencies::kSomePartial}) {
+      const std::vector<MaterialLook> looks = Looks(materials, kind);
       RenderSettings st;
       st.early_termination = 1.0;
       Compositor c;
@@ -204,7 +209,7 @@ TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
             }
             const float* q = im.pixel(x, y);
             const std::string where = ToString(mode) + " materials " + std::to_string(materials) +
-                                      (partial ? " partial" : "") + " pixel (" +
+                                      " looks " + std::to_string(int(kind)) + " pixel (" +
                                       std::to_string(x) + ", " + std::to_string(y) + ")";
             EXPECT_NEAR(q[0], p.r, 2e-6) << where;
             EXPECT_NEAR(q[1], p.g, 2e-6) << where;
@@ -219,7 +224,7 @@ TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
 
 TEST(LaneLists, RectangleCutsBlocksAndLeavesTheRestUntouched) {
   const SuperZBuffer b = RandomBuffer(29, 4, 4, 5);
-  const std::vector<MaterialLook> looks = Looks(4, true);
+  const std::vector<MaterialLook> looks = Looks(4, Transparencies::kSomePartial);
   RenderSettings st;
   const PixelRect rect{3, 1, 19, 3};  // starts and ends inside blocks
   for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
