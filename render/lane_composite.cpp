@@ -8,6 +8,10 @@
 
 #include "render/compositor.h"
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 // The 32-byte vectors pass through inline helpers only (see opacity_math.h).
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -27,18 +31,18 @@ struct Lanes {
   Float8 T = Float8{} + 1.0f;
 };
 
-inline bool Any(Int8 mask) {
+[[gnu::always_inline]] inline bool Any(Int8 mask) {
   const U64x4 v = std::bit_cast<U64x4>(mask);
   return (v[0] | v[1] | v[2] | v[3]) != 0;
 }
 
-inline Float8 Select(Int8 mask, Float8 a, Float8 b) { return mask ? a : b; }
-inline Float8 Zero(Int8 keep, Float8 a) {  // a where keep, 0 elsewhere
+[[gnu::always_inline]] inline Float8 Select(Int8 mask, Float8 a, Float8 b) { return mask ? a : b; }
+[[gnu::always_inline]] inline Float8 Zero(Int8 keep, Float8 a) {  // a where keep, 0 elsewhere
   return opacity_math::FromBits(opacity_math::Bits(a) & keep);
 }
 
 // Lane k gets entry idx[k] of the tables (a permute a table of eight).
-inline Float8 Table(const float* table, int k) {
+[[gnu::always_inline]] inline Float8 Table(const float* table, int k) {
   Float8 v;
   std::memcpy(&v, table + kLanes * k, sizeof v);
   return v;
@@ -255,9 +259,28 @@ struct BlockPixels {
            __builtin_shuffle(p04, p15, high), __builtin_shuffle(p26, p37, high)}};
 }
 
+// A whole block with stores that bypass the cache (where the target has them): for images larger
+// than the caches, which the store would otherwise first read in.
+[[gnu::always_inline]] inline void StoreStreaming(const BlockPixels& p, float* out) {
+#if defined(__SSE2__)
+  for (int k = 0; k < 4; ++k) {
+    Float4 lo, hi;
+    std::memcpy(&lo, reinterpret_cast<const float*>(&p.v[k]), sizeof lo);
+    std::memcpy(&hi, reinterpret_cast<const float*>(&p.v[k]) + 4, sizeof hi);
+    _mm_stream_ps(out + 8 * k, __m128(lo));
+    _mm_stream_ps(out + 8 * k + 4, __m128(hi));
+  }
+#else
+  std::memcpy(out, p.v, sizeof p.v);
+#endif
+}
+
 // Pixels [lo, hi) of a block from `out` on (out points at the block's first pixel).
+template <bool kStream>
 [[gnu::always_inline]] inline void Store(const BlockPixels& p, float* out, int lo, int hi) {
-  if (lo == 0 && hi == kLanes) {
+  if (kStream && lo == 0 && hi == kLanes) {
+    StoreStreaming(p, out);
+  } else if (lo == 0 && hi == kLanes) {
     std::memcpy(out, p.v, sizeof p.v);
   } else {
     std::memcpy(out + 4 * lo, reinterpret_cast<const float*>(p.v) + 4 * lo,
@@ -266,7 +289,7 @@ struct BlockPixels {
 }
 
 // How many of lanes [lo, hi) are set in `mask`.
-inline int CountLanes(Int8 mask, int lo, int hi) {
+[[gnu::always_inline]] inline int CountLanes(Int8 mask, int lo, int hi) {
   const Int8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   const Int8 in = mask & (lane >= lo) & (lane < hi);
   int n = 0;
@@ -274,7 +297,7 @@ inline int CountLanes(Int8 mask, int lo, int hi) {
   return n;
 }
 
-template <bool kExact, bool kOneTable>
+template <bool kExact, bool kOneTable, bool kStream>
 [[gnu::always_inline]] inline std::size_t Rows(const LaneLists& L, const LaneLooks& looks,
                                                PixelRect rect, const Float8 bg[3], float t_stop,
                                                Image& image) {
@@ -288,7 +311,7 @@ template <bool kExact, bool kOneTable>
       float* out = image.pixel(x0, y);
       const std::size_t b = row + bx, s0 = L.block_step[b], s1 = L.block_step[b + 1];
       if (s0 == s1) {
-        Store(empty, out, lo, hi);
+        Store<kStream>(empty, out, lo, hi);
         continue;
       }
       if constexpr (kExact) {
@@ -314,10 +337,10 @@ template <bool kExact, bool kOneTable>
               break;
           }
         }
-        Store(Over(px, bg), out, lo, hi);
+        Store<kStream>(Over(px, bg), out, lo, hi);
         grouped_pixels += CountLanes(grouped, lo, hi);
       } else {
-        Store(Over(PaperBlock<kOneTable>(L, looks, s0, s1, t_stop), bg), out, lo, hi);
+        Store<kStream>(Over(PaperBlock<kOneTable>(L, looks, s0, s1, t_stop), bg), out, lo, hi);
       }
     }
   }
@@ -330,18 +353,36 @@ template <bool kExact, bool kOneTable>
 #define SUPERZ_AVX2_CLONE
 #endif
 
+// Images beyond this many bytes are written with streaming stores (more than a core's L2 holds).
+constexpr std::size_t kStreamBytes = std::size_t(2) << 20;
+
+template <bool kExact>
+[[gnu::always_inline]] inline std::size_t AnyRows(const LaneLists& L, const LaneLooks& looks,
+                                                  PixelRect rect, const Float8* bg, float t_stop,
+                                                  Image& image) {
+  const bool one = looks.tables == 1;
+  if (std::size_t(rect.area()) * 4 * sizeof(float) > kStreamBytes) {
+    const std::size_t n = one ? Rows<kExact, true, true>(L, looks, rect, bg, t_stop, image)
+                              : Rows<kExact, false, true>(L, looks, rect, bg, t_stop, image);
+#if defined(__SSE2__)
+    _mm_sfence();  // streaming stores are weakly ordered: done before the caller reads the image
+#endif
+    return n;
+  }
+  return one ? Rows<kExact, true, false>(L, looks, rect, bg, t_stop, image)
+             : Rows<kExact, false, false>(L, looks, rect, bg, t_stop, image);
+}
+
 SUPERZ_AVX2_CLONE std::size_t ExactRows(const LaneLists& L, const LaneLooks& looks,
                                         PixelRect rect, const Float8* bg, float t_stop,
                                         Image& image) {
-  return looks.tables == 1 ? Rows<true, true>(L, looks, rect, bg, t_stop, image)
-                           : Rows<true, false>(L, looks, rect, bg, t_stop, image);
+  return AnyRows<true>(L, looks, rect, bg, t_stop, image);
 }
 
 SUPERZ_AVX2_CLONE std::size_t PaperRows(const LaneLists& L, const LaneLooks& looks,
                                         PixelRect rect, const Float8* bg, float t_stop,
                                         Image& image) {
-  return looks.tables == 1 ? Rows<false, true>(L, looks, rect, bg, t_stop, image)
-                           : Rows<false, false>(L, looks, rect, bg, t_stop, image);
+  return AnyRows<false>(L, looks, rect, bg, t_stop, image);
 }
 
 }  // namespace

@@ -247,5 +247,21 @@ TEST(LaneLists, RectangleCutsBlocksAndLeavesTheRestUntouched) {
   }
 }
 
+TEST(LaneLists, ImagesBeyondTheCachesAreWrittenTheSameWithStreamingStores) {
+  // 400 × 360 pixels (2.3 MB of RGBA floats) are written with streaming stores when composited
+  // whole, with ordinary ones in bands of 40 rows: the pixels must be the same.
+  const SuperZBuffer b = RandomBuffer(400, 360, 6, 3);
+  const std::vector<MaterialLook> looks = Looks(6, Transparencies::kSomeHidden);
+  RenderSettings st;
+  for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    st.mode = mode;
+    Compositor c;
+    Image whole, bands(b.width, b.height);
+    c.Composite(b, looks, st, whole);
+    for (int y = 0; y < b.height; y += 40) c.Composite(b, looks, st, {0, y, b.width, y + 40}, bands);
+    EXPECT_EQ(whole.rgba, bands.rgba) << ToString(mode);
+  }
+}
+
 }  // namespace
 }  // namespace superz
