@@ -353,8 +353,10 @@ template <bool kExact, bool kOneTable, bool kStream>
 #define SUPERZ_AVX2_CLONE
 #endif
 
-// Images beyond this many bytes are written with streaming stores (more than a core's L2 holds).
-constexpr std::size_t kStreamBytes = std::size_t(2) << 20;
+// Rectangles beyond this many bytes of pixels are written with streaming stores: more than half a
+// core's L2 (1 MiB on the machines measured), so a full re-composite of a 256² image or more, but
+// never the probe's rectangle of a frame.
+constexpr std::size_t kStreamBytes = std::size_t(512) << 10;
 
 template <bool kExact>
 [[gnu::always_inline]] inline std::size_t AnyRows(const LaneLists& L, const LaneLooks& looks,
