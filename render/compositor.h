@@ -8,10 +8,11 @@
 //    α_part = 1 − (1 − α)^x, colour ∝ α_part/α; coincident pieces merged by optical depth). The
 //    split does not depend on the looks, so it is done once per buffer (TidyLists).
 // Front to back in transmittance form: C ← C + T·c_k, T ← T·(1 − a_k), stopping at
-// 1 − T >= early_termination. Composite() works in float (T keeps its relative precision as it
-// falls, so the light left behind near-opaque segments is kept) with the opacity math vectorised
-// over runs of pieces; CompositeExactPixel() works in double. τ = +inf (fully opaque) is handled
-// exactly.
+// 1 − T >= early_termination. Composite() works in float on a look-independent layout of the
+// buffer made once per revision (LaneLists: eight pixels at once, one a SIMD lane); at t = 1 its
+// pieces carry their opacities composed per group, so exact mode then needs no exp, and early
+// termination may stop inside a group (within 1 − early_termination). CompositeExactPixel()
+// works in double. τ = +inf (fully opaque) is handled exactly.
 //
 // The output Image holds, per pixel, rgb = C + (1 − A)·background and alpha = A (linear; with the
 // default black background rgb is premultiplied by alpha).

@@ -87,7 +87,7 @@ template <bool kOneTable>
 }
 
 // Exact mode where every material of the block is at t = 1: the pieces composed per group at
-// layout (LaneLists::opacity, transmittance) composite one at a time, C ← C + T·a·k, T ← T·e.
+// layout (LaneLists::opacity) composite one at a time, C ← C + T·a·k, T ← T·(1 − a).
 // `grouped` gets the lanes that reached a group (kGroups: the block has some).
 template <bool kGroups, bool kOneTable>
 [[gnu::always_inline]] inline Lanes FullOpacityBlock(const LaneLists& L, const LaneLooks& looks,
@@ -97,16 +97,15 @@ template <bool kGroups, bool kOneTable>
   Int8 live = Int8{} - 1;
   for (std::size_t s = s0; s < s1; ++s) {
     const Step st = Load(L, s * kLanes);
-    Float8 a, e, kr, kg, kb;
+    Float8 a, kr, kg, kb;
     std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
-    std::memcpy(&e, L.transmittance.data() + s * kLanes, sizeof e);
     ColorOf<kOneTable>(looks, st, st.material & LaneLists::kMaterialMask, kr, kg, kb);
     if constexpr (kGroups) grouped |= ((st.material & LaneLists::kGroupContinues) != 0) & live;
     const Float8 f = Zero(live, px.T * a);
     px.r += f * kr;
     px.g += f * kg;
     px.b += f * kb;
-    px.T = Select(live, px.T * e, px.T);
+    px.T = Select(live, px.T * (1.0f - a), px.T);
     live = px.T > t_stop;
     if (!Any(live)) break;
   }
@@ -152,7 +151,7 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
         OpacityTransmittance(x, a, e);
       } else {  // a single piece's opacity at t = 1 is its own
         std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
-        std::memcpy(&e, L.transmittance.data() + s * kLanes, sizeof e);
+        e = 1.0f - a;
       }
       a = Zero(live & visible, a);
       e = Select(live & visible, e, Float8{} + 1.0f);

@@ -24,7 +24,6 @@ struct RowLists {
   const float* specular;
   const std::uint16_t* material;
   const float* opacity = nullptr;  // exact mode: the pieces at t = 1, composed per group
-  const float* transmittance = nullptr;
 };
 
 // Subnormal inputs make every vector operation on them take a slow microcode path (steep specular
@@ -53,10 +52,7 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
     out.diffuse.resize(items, 0.0f);
     out.specular.resize(items, 0.0f);
     out.material.resize(items, 0);
-    if (exact) {
-      out.opacity.resize(items, 0.0f);
-      out.transmittance.resize(items, 1.0f);
-    }
+    if (exact) out.opacity.resize(items, 0.0f);
     std::uint8_t kind = 0;
     std::uint64_t materials = 0;
     for (int k = 0; k < n; ++k) {
@@ -67,10 +63,7 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
         out.specular[dst] = FlushSubnormal(row.specular[i]);
         out.material[dst] = row.material[i];
         materials |= LaneLists::MaterialBit(row.material[i] & LaneLists::kMaterialMask);
-        if (exact) {
-          out.opacity[dst] = FlushSubnormal(row.opacity[i]);
-          out.transmittance[dst] = FlushSubnormal(row.transmittance[i]);
-        }
+        if (exact) out.opacity[dst] = FlushSubnormal(row.opacity[i]);
         if (exact && (row.material[i] & LaneLists::kGroupContinues)) kind |= LaneLists::kHasGroups;
         if (exact && row.value[i] < 0.0f) kind |= LaneLists::kHasInfinite;
       }
@@ -98,17 +91,15 @@ void TauToOpacity(std::vector<float>& value) {
   for (float& v : value) v = FlushSubnormal(v);
 }
 
-// Exact mode's pieces at transparency 1, composed per group of coincident pieces (in double): a
-// single piece keeps its opacity 1 − e^(−τ) and transmittance e^(−τ); piece j of a group gets
-// the group's opacity times its share of the group's colour weight, ω_j = τ_j / Στ (opaque
-// pieces: x_j / Σx over the opaque ones, the others 0), and transmittance 1, except the group's
-// last piece, which carries the group's transmittance e^(−Στ) (0 if opaque). Compositing these
-// one at a time gives the merge rule of DESIGN.md §5 with no group arithmetic.
-void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity,
-                          std::vector<float>& transmittance) {
+// Exact mode's pieces at transparency 1, composed per group of coincident pieces (in double) so
+// that compositing them one at a time, C ← C + T·a'_j·k_j, T ← T·(1 − a'_j), gives the merge rule
+// of DESIGN.md §5: the group's opacity a_g = 1 − e^(−Στ) split by the pieces' colour weights
+// ω_j = τ_j / Στ (opaque pieces: x_j / Σx over the opaque ones, the others 0). With
+// a'_j = a_g·ω_j / (1 − a_g·Σ_{i<j} ω_i), piece j adds T·a_g·ω_j·k_j and the factors 1 − a'_j
+// telescope to 1 − a_g. A single piece keeps its own 1 − e^(−τ).
+void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity) {
   const std::size_t n = tidy.num_pieces();
   opacity.resize(n);
-  transmittance.resize(n);
   for (std::size_t i0 = 0; i0 < n;) {
     std::size_t i1 = i0 + 1;  // the group [i0, i1)
     while (i1 < n && (tidy.material[i1 - 1] & TidyLists::kGroupContinues)) ++i1;
@@ -121,12 +112,14 @@ void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity,
       }
     }
     const bool opaque = sum_x > 0;
-    const double a = opaque ? 1.0 : -std::expm1(-sum_tau), e = opaque ? 0.0 : std::exp(-sum_tau);
+    const double ag = opaque ? 1.0 : -std::expm1(-sum_tau);
+    double before = 0;  // Σ_{i<j} ω_i
     for (std::size_t i = i0; i < i1; ++i) {
       const double w = opaque ? std::max(0.0, -double(tidy.tau[i])) / sum_x
                               : (sum_tau > 0 ? double(tidy.tau[i]) / sum_tau : 0.0);
-      opacity[i] = float(a * w);
-      transmittance[i] = i + 1 == i1 ? float(e) : 1.0f;
+      const double rest = 1.0 - ag * before;  // the group's transmittance so far, > 0 until done
+      opacity[i] = rest > 0 ? float(std::min(1.0, ag * w / rest)) : 1.0f;
+      before += w;
     }
     i0 = i1;
   }
@@ -137,7 +130,7 @@ void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity,
 std::size_t LaneLists::bytes() const {
   return pixel_offset.size() * sizeof(std::uint32_t) + block_step.size() * sizeof(std::uint32_t) +
          block_kind.size() + block_materials.size() * sizeof(std::uint64_t) + value.size() * (3 * sizeof(float) + sizeof(std::uint16_t)) +
-         (opacity.size() + transmittance.size()) * sizeof(float);
+         opacity.size() * sizeof(float);
 }
 
 void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out) {
@@ -164,7 +157,6 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out)
   out.block_materials.reserve(std::size_t(out.blocks_per_row) * buffer.height);
   out.value.clear();
   out.opacity.clear();
-  out.transmittance.clear();
   out.diffuse.clear();
   out.specular.clear();
   out.material.clear();
@@ -175,21 +167,19 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out)
   out.material.reserve(guess);
   if (exact) {
     TidyLists tidy;
-    std::vector<float> opacity, transmittance;
+    std::vector<float> opacity;
     for (int y0 = 0; y0 < buffer.height; y0 += kTidyBand) {
       const int y1 = std::min(buffer.height, y0 + kTidyBand);
       TidyRows(buffer, y0, y1, tidy);
-      ComposeAtFullOpacity(tidy, opacity, transmittance);
+      ComposeAtFullOpacity(tidy, opacity);
       out.overlapping_pixels += tidy.overlapping_pixels;
       for (int y = y0; y < y1; ++y)
         AppendRow({tidy.offset.data() + std::size_t(y - y0) * buffer.width, tidy.tau.data(),
                    tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(),
-                   opacity.data(), transmittance.data()},
+                   opacity.data()},
                   true, out);
     }
   } else {
-    out.opacity.clear();
-    out.transmittance.clear();
     for (int y = 0; y < buffer.height; ++y)
       AppendRow({buffer.offset.data() + std::size_t(y) * buffer.width, buffer.tau.data(),
                  buffer.shade_diffuse.data(), buffer.shade_specular.data(),

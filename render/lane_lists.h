@@ -7,8 +7,8 @@
 //
 // The layout does not depend on the looks and is made once per buffer revision, for one mode:
 //  - exact: the tidied pieces of TidyLists (DESIGN.md §5); `value` is x·τ, or −x for a piece of a
-//    fully opaque segment, and a piece's colour is per unit opacity; its opacity and transmittance
-//    at t = 1 are kept too, composed per group (8 bytes more an item);
+//    fully opaque segment, and a piece's colour is per unit opacity; its opacity at t = 1 is kept
+//    too, composed per group (4 bytes more an item);
 //  - paper: the segments in z_front order; `value` is the opacity 1 − e^(−τ) and the colour is the
 //    segment's premultiplied shade.
 
@@ -45,11 +45,12 @@ struct LaneLists {
   std::vector<std::uint64_t> block_materials;  // (blocks) MaterialBit of each material in it
   // Item of lane k at step s: index s·kLanes + k.
   std::vector<float> value;             // exact: x·τ or −x; paper: opacity
-  // Exact mode: the pieces at transparency 1 composed per group, so that a block whose materials
-  // are all at t = 1 composites them one at a time with no exp and no group arithmetic: a single
-  // piece has its own 1 − e^(−τ) and e^(−τ); a group's pieces share its opacity in proportion to
-  // their colour weights, and its last piece carries its transmittance (the others 1).
-  std::vector<float> opacity, transmittance;
+  // Exact mode: the pieces' opacities at transparency 1 composed per group, so that a block whose
+  // materials are all at t = 1 composites them one at a time (transmittance 1 − a) with no exp and
+  // no group arithmetic: a single piece has its own 1 − e^(−τ); a group's pieces split its opacity
+  // by their colour weights so that, one after the other, they add what the merged group would.
+  // Early termination may then stop inside a group, within 1 − early_termination of the merge.
+  std::vector<float> opacity;
   std::vector<float> diffuse;           // shade_diffuse (exact: per unit opacity)
   std::vector<float> specular;          // shade_specular (exact: per unit opacity)
   std::vector<std::uint16_t> material;  // material index | kGroupContinues (exact)

@@ -146,9 +146,14 @@ TEST(LaneLists, ExactLayoutMarksGroupsAndOpaquePieces) {
   EXPECT_TRUE(l.material[1 * kLanes + 3] & LaneLists::kGroupContinues);
   EXPECT_FALSE(l.material[2 * kLanes + 3] & LaneLists::kGroupContinues);
   EXPECT_FLOAT_EQ(l.value[l.block_step[1] * kLanes + 4], -1.0f);  // −x for the opaque piece
-  // The pieces at t = 1: opacity and transmittance of their τ.
+  // The pieces at t = 1: a single one has the opacity of its τ; the group's two, composited one
+  // after the other, have the group's transmittance e^−(1 + 2) and add its opacity in proportion
+  // to their τ (1 and 2).
   EXPECT_FLOAT_EQ(l.opacity[3], float(-std::expm1(-1.0)));
-  EXPECT_FLOAT_EQ(l.transmittance[3], float(std::exp(-1.0)));
+  const double a1 = l.opacity[1 * kLanes + 3], a2 = l.opacity[2 * kLanes + 3];
+  EXPECT_NEAR((1 - a1) * (1 - a2), std::exp(-3.0), 1e-7);
+  EXPECT_NEAR(a1, -std::expm1(-3.0) / 3, 1e-7);
+  EXPECT_NEAR((1 - a1) * a2, -std::expm1(-3.0) * 2 / 3, 1e-7);
   EXPECT_EQ(l.opacity[l.block_step[1] * kLanes + 4], 1.0f);
   EXPECT_EQ(l.overlapping_pixels, 1u);
 }
