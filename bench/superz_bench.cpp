@@ -26,9 +26,9 @@
 #include "bench/bench_flags.h"
 #include "geometry/phantom.h"
 #include "render/compositor.h"
+#include "render/lane_lists.h"
 #include "render/reference_renderer.h"
 #include "render/superz_builder.h"
-#include "render/lane_lists.h"
 
 namespace superz {
 namespace {

@@ -190,8 +190,7 @@ std::string CompositeStats::ToString() const {
          (tidied_buffer ? " (buffer tidied in this call)" : "");
 }
 
-const LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                                   bool* rebuilt) {
+const LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode, bool* rebuilt) {
   const int m = mode == CompositeMode::kExact ? 0 : 1;
   std::shared_ptr<LaneLists>& lanes = lanes_[m];
   const bool valid = lanes && buffer.revision != 0 && lanes->revision == buffer.revision &&

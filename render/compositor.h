@@ -29,9 +29,9 @@
 #include <vector>
 
 #include "render/image.h"
-#include "render/material.h"
 #include "render/lane_composite.h"
 #include "render/lane_lists.h"
+#include "render/material.h"
 #include "render/pixel_rect.h"
 #include "render/render_settings.h"
 #include "render/superz_buffer.h"
@@ -144,8 +144,8 @@ class Compositor {
 };
 
 /** Composites `rect` with one thread per Compositor in `workers` (rows split into bands;
- * workers[0] runs on the calling thread). For whole-image re-composites; starting the threads allocates, so
- * the per-frame path uses Compositor::Composite. Returns the summed statistics. */
+ * workers[0] runs on the calling thread). For whole-image re-composites; starting the threads
+ * allocates, so the per-frame path uses Compositor::Composite. Returns the summed statistics. */
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
                                  std::span<Compositor> workers);

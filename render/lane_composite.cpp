@@ -41,13 +41,13 @@ struct Lanes {
   return opacity_math::FromBits(opacity_math::Bits(a) & keep);
 }
 
-// Lane k gets entry idx[k] of the tables (a permute a table of eight).
 [[gnu::always_inline]] inline Float8 Table(const float* table, int k) {
   Float8 v;
   std::memcpy(&v, table + kLanes * k, sizeof v);
   return v;
 }
 
+// Lane k gets entry idx[k] of the tables (a permute a table of eight).
 template <bool kOneTable>
 [[gnu::always_inline]] inline Float8 Lookup(const float* table, int tables, Int8 idx) {
   Float8 v = __builtin_shuffle(Table(table, 0), idx);
@@ -101,11 +101,12 @@ template <bool kGroups, bool kOneTable>
     std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
     ColorOf<kOneTable>(looks, st, st.material & LaneLists::kMaterialMask, kr, kg, kb);
     if constexpr (kGroups) grouped |= ((st.material & LaneLists::kGroupContinues) != 0) & live;
-    const Float8 f = Zero(live, px.T * a);
+    a = Zero(live, a);
+    const Float8 f = px.T * a;
     px.r += f * kr;
     px.g += f * kg;
     px.b += f * kb;
-    px.T = Select(live, px.T * (1.0f - a), px.T);
+    px.T *= 1.0f - a;
     live = px.T > t_stop;
     if (!Any(live)) break;
   }
@@ -142,8 +143,7 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
     }
     Float8 kr, kg, kb;
     ColorOf<kOneTable>(looks, st, idx, kr, kg, kb);
-    const Int8 continues =
-        kGroups ? (st.material & LaneLists::kGroupContinues) != 0 : Int8{};
+    const Int8 continues = kGroups ? (st.material & LaneLists::kGroupContinues) != 0 : Int8{};
     Float8 a, e;
     if (!kGroups || !Any(continues | open)) {  // every lane composites a single piece
       const Int8 visible = t > 0.0f;
@@ -374,15 +374,13 @@ template <bool kExact>
              : Rows<kExact, false, false>(L, looks, rect, bg, t_stop, image);
 }
 
-SUPERZ_AVX2_CLONE std::size_t ExactRows(const LaneLists& L, const LaneLooks& looks,
-                                        PixelRect rect, const Float8* bg, float t_stop,
-                                        Image& image) {
+SUPERZ_AVX2_CLONE std::size_t ExactRows(const LaneLists& L, const LaneLooks& looks, PixelRect rect,
+                                        const Float8* bg, float t_stop, Image& image) {
   return AnyRows<true>(L, looks, rect, bg, t_stop, image);
 }
 
-SUPERZ_AVX2_CLONE std::size_t PaperRows(const LaneLists& L, const LaneLooks& looks,
-                                        PixelRect rect, const Float8* bg, float t_stop,
-                                        Image& image) {
+SUPERZ_AVX2_CLONE std::size_t PaperRows(const LaneLists& L, const LaneLooks& looks, PixelRect rect,
+                                        const Float8* bg, float t_stop, Image& image) {
   return AnyRows<false>(L, looks, rect, bg, t_stop, image);
 }
 

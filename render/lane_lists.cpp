@@ -47,7 +47,8 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
     if (steps > std::numeric_limits<std::uint32_t>::max() - first)
       throw InputError("lane layout: more than 2^32 steps; raise delta or lower the image size");
     // Padding items are all zero: no optical depth, no opacity, no colour.
-    const std::size_t base = std::size_t(first) * kLanes, items = base + std::size_t(steps) * kLanes;
+    const std::size_t base = std::size_t(first) * kLanes,
+                      items = base + std::size_t(steps) * kLanes;
     out.value.resize(items, 0.0f);
     out.diffuse.resize(items, 0.0f);
     out.specular.resize(items, 0.0f);
@@ -129,7 +130,8 @@ void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity) {
 
 std::size_t LaneLists::bytes() const {
   return pixel_offset.size() * sizeof(std::uint32_t) + block_step.size() * sizeof(std::uint32_t) +
-         block_kind.size() + block_materials.size() * sizeof(std::uint64_t) + value.size() * (3 * sizeof(float) + sizeof(std::uint16_t)) +
+         block_kind.size() + block_materials.size() * sizeof(std::uint64_t) +
+         value.size() * (3 * sizeof(float) + sizeof(std::uint16_t)) +
          opacity.size() * sizeof(float);
 }
 
@@ -175,15 +177,13 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out)
       out.overlapping_pixels += tidy.overlapping_pixels;
       for (int y = y0; y < y1; ++y)
         AppendRow({tidy.offset.data() + std::size_t(y - y0) * buffer.width, tidy.tau.data(),
-                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(),
-                   opacity.data()},
+                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(), opacity.data()},
                   true, out);
     }
   } else {
     for (int y = 0; y < buffer.height; ++y)
       AppendRow({buffer.offset.data() + std::size_t(y) * buffer.width, buffer.tau.data(),
-                 buffer.shade_diffuse.data(), buffer.shade_specular.data(),
-                 buffer.material.data()},
+                 buffer.shade_diffuse.data(), buffer.shade_specular.data(), buffer.material.data()},
                 false, out);
     TauToOpacity(out.value);
   }

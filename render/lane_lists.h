@@ -40,24 +40,26 @@ struct LaneLists {
   // CSR of the items per pixel (row-major): pixel p has pixel_offset[p + 1] − pixel_offset[p].
   std::vector<std::uint32_t> pixel_offset;  // (width·height + 1)
   // Block b = y·blocks_per_row + x / kLanes holds steps [block_step[b], block_step[b + 1]).
-  std::vector<std::uint32_t> block_step;  // (blocks + 1)
-  std::vector<std::uint8_t> block_kind;   // (blocks) kHasGroups | kHasInfinite
+  std::vector<std::uint32_t> block_step;       // (blocks + 1)
+  std::vector<std::uint8_t> block_kind;        // (blocks) kHasGroups | kHasInfinite
   std::vector<std::uint64_t> block_materials;  // (blocks) MaterialBit of each material in it
   // Item of lane k at step s: index s·kLanes + k.
   std::vector<float> value;             // exact: x·τ or −x; paper: opacity
+  std::vector<float> diffuse;           // shade_diffuse (exact: per unit opacity)
+  std::vector<float> specular;          // shade_specular (exact: per unit opacity)
+  std::vector<std::uint16_t> material;  // material index | kGroupContinues (exact)
   // Exact mode: the pieces' opacities at transparency 1 composed per group, so that a block whose
   // materials are all at t = 1 composites them one at a time (transmittance 1 − a) with no exp and
   // no group arithmetic: a single piece has its own 1 − e^(−τ); a group's pieces split its opacity
   // by their colour weights so that, one after the other, they add what the merged group would.
   // Early termination may then stop inside a group, within 1 − early_termination of the merge.
   std::vector<float> opacity;
-  std::vector<float> diffuse;           // shade_diffuse (exact: per unit opacity)
-  std::vector<float> specular;          // shade_specular (exact: per unit opacity)
-  std::vector<std::uint16_t> material;  // material index | kGroupContinues (exact)
-  std::size_t overlapping_pixels = 0;   // pixels with a group of two or more pieces (exact)
+  std::size_t overlapping_pixels = 0;  // pixels with a group of two or more pieces (exact)
 
   /** Bit of material m in block_materials: m itself below 63; bit 63 stands for all others. */
-  static constexpr std::uint64_t MaterialBit(int m) { return std::uint64_t(1) << (m < 63 ? m : 63); }
+  static constexpr std::uint64_t MaterialBit(int m) {
+    return std::uint64_t(1) << (m < 63 ? m : 63);
+  }
 
   std::size_t num_steps() const { return block_step.empty() ? 0 : block_step.back(); }
   std::size_t bytes() const;

@@ -90,9 +90,8 @@ void TidyRows(const SuperZBuffer& b, int y0, int y1, TidyLists& out) {
   const std::size_t p0 = std::size_t(y0) * b.width, p1 = std::size_t(y1) * b.width;
   for (std::uint32_t i = b.offset[p0]; i < b.offset[p1]; ++i)
     if (b.material[i] > TidyLists::kMaterialMask)
-      throw InputError("tidy: segment of material " + std::to_string(b.material[i]) +
-                       ", at most " + std::to_string(TidyLists::kMaterialMask) +
-                       " are supported in exact mode");
+      throw InputError("tidy: segment of material " + std::to_string(b.material[i]) + ", at most " +
+                       std::to_string(TidyLists::kMaterialMask) + " are supported in exact mode");
   out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
   out.width = b.width;
   out.height = y1 - y0;

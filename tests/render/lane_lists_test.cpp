@@ -191,8 +191,8 @@ TEST(LaneLists, AFailedLayoutLeavesNoValidRevision) {
 TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
   for (int materials : {3, 20}) {
     const SuperZBuffer b = RandomBuffer(37, 3, materials, 11 + materials);
-    for (Transparencies kind : {Transparencies::kAllOne, Transparencies::kSomeHidden,
-                                Transparencies::kSomePartial}) {
+    for (Transparencies kind :
+         {Transparencies::kAllOne, Transparencies::kSomeHidden, Transparencies::kSomePartial}) {
       const std::vector<MaterialLook> looks = Looks(materials, kind);
       RenderSettings st;
       st.early_termination = 1.0;
@@ -263,7 +263,8 @@ TEST(LaneLists, ImagesBeyondTheCachesAreWrittenTheSameWithStreamingStores) {
     Compositor c;
     Image whole, bands(b.width, b.height);
     c.Composite(b, looks, st, whole);
-    for (int y = 0; y < b.height; y += 40) c.Composite(b, looks, st, {0, y, b.width, y + 40}, bands);
+    for (int y = 0; y < b.height; y += 40)
+      c.Composite(b, looks, st, {0, y, b.width, y + 40}, bands);
     EXPECT_EQ(whole.rgba, bands.rgba) << ToString(mode);
   }
 }
