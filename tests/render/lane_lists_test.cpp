@@ -8,6 +8,7 @@
 #include <random>
 
 #include "geometry/check.h"
+#include "list_buffers.h"
 #include "render/compositor.h"
 
 namespace superz {
@@ -16,32 +17,13 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kLanes = LaneLists::kLanes;
 
-struct Seg {
-  float zf, zb, tau, diffuse, specular;
-  std::uint16_t material;
-};
+using Seg = testing::ListSegment;
 
-// A width × height buffer from row-major pixel lists (each sorted by z_front).
+// A width × height buffer from row-major pixel lists, with a revision of its own.
 SuperZBuffer Buffer(int width, int height, const std::vector<std::vector<Seg>>& lists,
                     int materials) {
-  SuperZBuffer b;
-  b.width = width;
-  b.height = height;
+  SuperZBuffer b = testing::BufferOfLists(width, height, lists, materials);
   b.revision = NewBufferRevision();
-  b.offset = {0};
-  for (const std::vector<Seg>& list : lists) {
-    for (const Seg& s : list) {
-      b.z_front.push_back(s.zf);
-      b.z_back.push_back(s.zb);
-      b.tau.push_back(s.tau);
-      b.shade_diffuse.push_back(s.diffuse);
-      b.shade_specular.push_back(s.specular);
-      b.material.push_back(s.material);
-      b.count.push_back(1);
-    }
-    b.offset.push_back(std::uint32_t(b.z_front.size()));
-  }
-  b.material_rects.assign(materials, PixelRect::Full(width, height));
   return b;
 }
 
@@ -58,10 +40,11 @@ SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed) {
       const float length = i == 2 ? 0.0f : len(rng);
       const float t = i == 4 ? kInf : tau(rng);
       const float a = std::isinf(t) ? 1.0f : float(-std::expm1(-double(t)));
-      list.push_back({f, f + length, t, a * shade(rng), a * 0.2f * shade(rng),
-                      std::uint16_t(rng() % materials)});
+      const float diffuse = a * shade(rng), specular = a * 0.2f * shade(rng);
+      list.push_back({f, f + length, t, diffuse, std::uint16_t(rng() % materials), specular});
     }
-    std::sort(list.begin(), list.end(), [](const Seg& a, const Seg& b) { return a.zf < b.zf; });
+    std::sort(list.begin(), list.end(),
+              [](const Seg& a, const Seg& b) { return a.z_front < b.z_front; });
   }
   return Buffer(width, height, lists, materials);
 }
@@ -102,9 +85,9 @@ TEST(LaneLists, InterleavesEightPixelsWithPaddingThatIsZero) {
   // Ten pixels in a row: a full block and a block of two; pixel 1 has three segments, the
   // longest of block 0; pixel 9 one.
   std::vector<std::vector<Seg>> lists(10);
-  lists[0] = {{0, 1, 0.5f, 0.1f, 0, 0}};
-  lists[1] = {{0, 1, 0.5f, 0.2f, 0, 1}, {2, 3, 1.0f, 0.3f, 0, 0}, {4, 5, 2.0f, 0.4f, 0, 1}};
-  lists[9] = {{1, 2, 0.25f, 0.5f, 0, 1}};
+  lists[0] = {{0, 1, 0.5f, 0.1f, 0}};
+  lists[1] = {{0, 1, 0.5f, 0.2f, 1}, {2, 3, 1.0f, 0.3f, 0}, {4, 5, 2.0f, 0.4f, 1}};
+  lists[9] = {{1, 2, 0.25f, 0.5f, 1}};
   const SuperZBuffer b = Buffer(10, 1, lists, 2);
   LaneLists l;
   LayOutLanes(b, CompositeMode::kPaper, l);
@@ -134,8 +117,8 @@ TEST(LaneLists, InterleavesEightPixelsWithPaddingThatIsZero) {
 TEST(LaneLists, ExactLayoutMarksGroupsAndOpaquePieces) {
   // Block 0 (pixels 0-7): an overlap gives a group; block 1: an opaque segment alone.
   std::vector<std::vector<Seg>> lists(16);
-  lists[3] = {{10, 12, 2.0f, 0.5f, 0, 0}, {11, 13, 4.0f, 0.9f, 0, 1}};
-  lists[12] = {{0, 1, kInf, 1.0f, 0, 1}};
+  lists[3] = {{10, 12, 2.0f, 0.5f, 0}, {11, 13, 4.0f, 0.9f, 1}};
+  lists[12] = {{0, 1, kInf, 1.0f, 1}};
   const SuperZBuffer b = Buffer(16, 1, lists, 2);
   LaneLists l;
   LayOutLanes(b, CompositeMode::kExact, l);
@@ -161,7 +144,7 @@ TEST(LaneLists, ExactLayoutMarksGroupsAndOpaquePieces) {
 TEST(LaneLists, SubnormalShadesAreFlushedToZero) {
   const float tiny = 1e-40f;
   ASSERT_LT(tiny, std::numeric_limits<float>::min());
-  const SuperZBuffer b = Buffer(1, 1, {{{0, 1, 1.0f, 0.5f, tiny, 0}}}, 1);
+  const SuperZBuffer b = Buffer(1, 1, {{{0, 1, 1.0f, 0.5f, 0, tiny}}}, 1);
   for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
     LaneLists l;
     LayOutLanes(b, mode, l);
@@ -171,7 +154,7 @@ TEST(LaneLists, SubnormalShadesAreFlushedToZero) {
 }
 
 TEST(LaneLists, AFailedLayoutLeavesNoValidRevision) {
-  SuperZBuffer b = Buffer(2, 1, {{{0, 1, 1.0f, 0.5f, 0, 0}}, {}}, 1);
+  SuperZBuffer b = Buffer(2, 1, {{{0, 1, 1.0f, 0.5f, 0}}, {}}, 1);
   LaneLists l;
   LayOutLanes(b, CompositeMode::kExact, l);
   EXPECT_EQ(l.revision, b.revision);

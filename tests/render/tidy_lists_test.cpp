@@ -7,6 +7,7 @@
 #include <random>
 
 #include "geometry/check.h"
+#include "list_buffers.h"
 #include "render/compositor.h"
 #include "render/superz_builder.h"
 #include "render_test_scenes.h"
@@ -14,31 +15,11 @@
 namespace superz {
 namespace {
 
-struct Seg {
-  float zf, zb, tau, diffuse;
-  std::uint16_t material;
-};
+using Seg = testing::ListSegment;
 
-// A buffer of `lists.size()` pixels in one row (each list sorted by z_front).
+// A buffer of `lists.size()` pixels in one row.
 SuperZBuffer Row(const std::vector<std::vector<Seg>>& lists, int materials) {
-  SuperZBuffer b;
-  b.width = int(lists.size());
-  b.height = 1;
-  b.offset = {0};
-  for (const std::vector<Seg>& list : lists) {
-    for (const Seg& s : list) {
-      b.z_front.push_back(s.zf);
-      b.z_back.push_back(s.zb);
-      b.tau.push_back(s.tau);
-      b.shade_diffuse.push_back(s.diffuse);
-      b.shade_specular.push_back(0.0f);
-      b.material.push_back(s.material);
-      b.count.push_back(1);
-    }
-    b.offset.push_back(std::uint32_t(b.z_front.size()));
-  }
-  b.material_rects.assign(materials, PixelRect{0, 0, b.width, 1});
-  return b;
+  return testing::BufferOfLists(int(lists.size()), 1, lists, materials);
 }
 
 bool Continues(const TidyLists& t, std::size_t i) {
@@ -108,7 +89,8 @@ TEST(TidyLists, CompositeMatchesTheDoublePrecisionPixelPrimitive) {
       list.push_back({f, f + length, i == 3 ? std::numeric_limits<float>::infinity() : tau(rng),
                       0.3f + 0.1f * i, std::uint16_t(rng() % 3)});
     }
-    std::sort(list.begin(), list.end(), [](const Seg& a, const Seg& b) { return a.zf < b.zf; });
+    std::sort(list.begin(), list.end(),
+              [](const Seg& a, const Seg& b) { return a.z_front < b.z_front; });
   }
   const SuperZBuffer b = Row(lists, 3);
   RenderSettings st;
