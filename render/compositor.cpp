@@ -304,17 +304,26 @@ PixelRgba Compositor::CompositePixelWithFragments(const SuperZBuffer& buffer,
 
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
-                                 std::span<Compositor> workers) {
+                                 std::span<Compositor> workers, std::size_t min_items_per_worker) {
   if (workers.empty()) throw InputError("compositor: CompositeParallel needs at least one worker");
   if (image.width == 0 && image.height == 0 && image.rgba.empty())
     image = Image(buffer.width, buffer.height);
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
-  const int n = std::max(1, std::min(int(workers.size()), rect.height()));
+  int n = std::max(1, std::min(int(workers.size()), rect.height()));
   bool tidied = false;
   if (buffer.revision != 0) {  // laid out once, then shared: the workers only read it
     const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
-    workers[0].Lanes(buffer, settings.mode, &tidied);
+    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, &tidied);
     tidied &= settings.mode == CompositeMode::kExact;
+    // A worker is worth its start only with enough items of the rectangle's block rows.
+    std::size_t items = 0;
+    for (int y = rect.y0; y < rect.y1; ++y) {
+      const std::size_t row = std::size_t(y) * lanes.blocks_per_row;
+      items += std::size_t(lanes.block_step[row + lanes.blocks_per_row] - lanes.block_step[row]) *
+               LaneLists::kLanes;
+    }
+    if (min_items_per_worker > 0)
+      n = int(std::clamp<std::size_t>(items / min_items_per_worker, 1, std::size_t(n)));
     for (int i = 0; i < n; ++i) {
       workers[i].lanes_[m] = workers[0].lanes_[m];
       workers[i].lanes_shared_[m] = n > 1;
@@ -342,6 +351,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   total.mode = settings.mode;
   total.rect = rect;
   total.tidied_buffer = tidied;
+  total.threads = n;
   for (const CompositeStats& s : stats) {
     total.segments += s.segments;
     total.pieces += s.pieces;

@@ -95,6 +95,7 @@ struct CompositeStats {
   std::size_t pieces = 0;                      // tidied pieces of those pixels (exact mode)
   std::size_t tidied_pixels = 0;  // pixels that reached a group of coincident pieces (exact mode)
   bool tidied_buffer = false;     // exact mode had to tidy the buffer (a new revision) in this call
+  int threads = 1;                // threads that composited it (CompositeParallel)
   std::string ToString() const;
 };
 
@@ -131,7 +132,7 @@ class Compositor {
  private:
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
-                                          std::span<Compositor>);
+                                          std::span<Compositor>, std::size_t);
   const LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode, bool* rebuilt = nullptr);
 
   // Look-independent layouts of the last buffer per mode, kept while its revision holds (shared
@@ -144,11 +145,15 @@ class Compositor {
 };
 
 /** Composites `rect` with one thread per Compositor in `workers` (rows split into bands;
- * workers[0] runs on the calling thread). For whole-image re-composites; starting the threads
- * allocates, so the per-frame path uses Compositor::Composite. Returns the summed statistics. */
+ * workers[0] runs on the calling thread), but no more threads than the rectangle has multiples of
+ * `min_items_per_worker` lane items (0: as many as workers): a thread costs tens of microseconds to
+ * start, as much as compositing some 10^5 items. For whole-image re-composites; starting the
+ * threads allocates, so the per-frame path uses Compositor::Composite. Returns the summed
+ * statistics. */
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
-                                 std::span<Compositor> workers);
+                                 std::span<Compositor> workers,
+                                 std::size_t min_items_per_worker = std::size_t(1) << 17);
 
 /** The rectangle to re-composite after the looks change from `before` to `after`: the union of
  * the screen rectangles of the materials whose look differs. */

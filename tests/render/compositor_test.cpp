@@ -257,10 +257,16 @@ TEST(Compositor, ParallelEqualsSerial) {
     Image a, b;
     const CompositeStats sa = c.Composite(buffer, looks, s.settings, a);
     const CompositeStats sb =
-        CompositeParallel(buffer, looks, s.settings, PixelRect::Full(24, 24), b, lanes);
+        CompositeParallel(buffer, looks, s.settings, PixelRect::Full(24, 24), b, lanes, 0);
+    EXPECT_EQ(sb.threads, 3);
     EXPECT_EQ(a.rgba, b.rgba);
     EXPECT_EQ(sa.segments, sb.segments);
     EXPECT_EQ(sa.tidied_pixels, sb.tidied_pixels);
+    // By default a rectangle this small is not worth a second thread.
+    Image d;
+    EXPECT_EQ(
+        CompositeParallel(buffer, looks, s.settings, PixelRect::Full(24, 24), d, lanes).threads, 1);
+    EXPECT_EQ(a.rgba, d.rgba);
   }
 }
 

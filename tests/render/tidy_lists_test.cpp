@@ -192,10 +192,10 @@ TEST(Compositor, ParallelLanesShareAndRenewTheTidy) {
   std::vector<Compositor> lanes(2);
   const PixelRect full = PixelRect::Full(24, 24);
   Image a, b;
-  EXPECT_TRUE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes).tidied_buffer);
-  EXPECT_FALSE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes).tidied_buffer);
+  EXPECT_TRUE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes, 0).tidied_buffer);
+  EXPECT_FALSE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes, 0).tidied_buffer);
   s.MoveSecondBall();
-  EXPECT_TRUE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes).tidied_buffer);
+  EXPECT_TRUE(CompositeParallel(s.buffer, s.looks, s.settings, full, a, lanes, 0).tidied_buffer);
   Compositor().Composite(s.buffer, s.looks, s.settings, b);
   EXPECT_EQ(a.rgba, b.rgba);
   // A lane used alone afterwards sees the same buffer without re-tidying.
