@@ -253,7 +253,8 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   std::printf(
       "sequential read bandwidth: %.2f GB/s (1 thread), %.2f GB/s (2 threads). GB/s = buffer bytes "
       "/ full re-composite time (exact with the scene's looks; .5 exact with every material at "
-      "t = 0.5; _p paper; _2 CompositeParallel with 2 workers, the second from 2^17 lane items); pc/seg = exact mode's tidied pieces per segment; "
+      "t = 0.5; _p paper; _2 CompositeParallel with 2 workers, the second from 2^17 lane items); "
+      "pc/seg = exact mode's tidied pieces per segment; "
       "lay/buf = bytes of its lane layout over the buffer's, lay_ms its one-off cost per buffer; "
       "ratio = build / exact re-composite.\ntarget re-composite >= half of the read bandwidth, "
       "rows that reach it of %d: exact %d, exact at t = 0.5 %d, paper %d (1 thread); exact %d, "
