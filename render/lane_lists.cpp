@@ -92,36 +92,54 @@ void TauToOpacity(std::vector<float>& value) {
   for (float& v : value) v = FlushSubnormal(v);
 }
 
+// The opacities of group [i0, i1) of `tidy` as ComposeAtFullOpacity below describes.
+void ComposeGroup(const TidyLists& tidy, std::size_t i0, std::size_t i1,
+                  std::vector<float>& opacity) {
+  double sum_tau = 0, sum_x = 0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    if (tidy.tau[i] < 0.0f) {
+      sum_x -= tidy.tau[i];
+    } else {
+      sum_tau += tidy.tau[i];
+    }
+  }
+  const bool opaque = sum_x > 0;
+  const double ag = opaque ? 1.0 : -std::expm1(-sum_tau);
+  double before = 0;  // Σ_{i<j} ω_i
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double w = opaque ? std::max(0.0, -double(tidy.tau[i])) / sum_x
+                            : (sum_tau > 0 ? double(tidy.tau[i]) / sum_tau : 0.0);
+    const double rest = 1.0 - ag * before;  // the group's transmittance so far, > 0 until done
+    opacity[i] = rest > 0 ? float(std::min(1.0, ag * w / rest)) : 1.0f;
+    before += w;
+  }
+}
+
 // Exact mode's pieces at transparency 1, composed per group of coincident pieces (in double) so
 // that compositing them one at a time, C ← C + T·a'_j·k_j, T ← T·(1 − a'_j), gives the merge rule
 // of DESIGN.md §5: the group's opacity a_g = 1 − e^(−Στ) split by the pieces' colour weights
 // ω_j = τ_j / Στ (opaque pieces: x_j / Σx over the opaque ones, the others 0). With
 // a'_j = a_g·ω_j / (1 − a_g·Σ_{i<j} ω_i), piece j adds T·a_g·ω_j·k_j and the factors 1 − a'_j
-// telescope to 1 − a_g. A single piece keeps its own 1 − e^(−τ).
+// telescope to 1 − a_g. A single piece keeps its own 1 − e^(−τ) (in float).
 void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   const std::size_t n = tidy.num_pieces();
   opacity.resize(n);
+  // Single pieces, the most, four at a time in float; then the groups in double.
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Float4 x, a, e;
+    std::memcpy(&x, tidy.tau.data() + i, sizeof x);
+    x = x < 0.0f ? Float4{} + kInf : x;
+    OpacityTransmittance(x, a, e);
+    std::memcpy(opacity.data() + i, &a, sizeof a);
+  }
+  for (float e; i < n; ++i)
+    OpacityTransmittance(tidy.tau[i] < 0.0f ? kInf : tidy.tau[i], opacity[i], e);
   for (std::size_t i0 = 0; i0 < n;) {
     std::size_t i1 = i0 + 1;  // the group [i0, i1)
     while (i1 < n && (tidy.material[i1 - 1] & TidyLists::kGroupContinues)) ++i1;
-    double sum_tau = 0, sum_x = 0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (tidy.tau[i] < 0.0f) {
-        sum_x -= tidy.tau[i];
-      } else {
-        sum_tau += tidy.tau[i];
-      }
-    }
-    const bool opaque = sum_x > 0;
-    const double ag = opaque ? 1.0 : -std::expm1(-sum_tau);
-    double before = 0;  // Σ_{i<j} ω_i
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double w = opaque ? std::max(0.0, -double(tidy.tau[i])) / sum_x
-                              : (sum_tau > 0 ? double(tidy.tau[i]) / sum_tau : 0.0);
-      const double rest = 1.0 - ag * before;  // the group's transmittance so far, > 0 until done
-      opacity[i] = rest > 0 ? float(std::min(1.0, ag * w / rest)) : 1.0f;
-      before += w;
-    }
+    if (i1 - i0 > 1) ComposeGroup(tidy, i0, i1, opacity);
     i0 = i1;
   }
 }

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
 #include "geometry/check.h"
+#include "render/opacity_math.h"
 
 namespace superz {
 namespace {
@@ -16,11 +18,14 @@ constexpr double kMaxPieceTau = 1e30;
 struct Appender {
   const SuperZBuffer& b;
   TidyLists& out;
+  const float* opacity;  // of the segments, from the first of the rows: opacity[i − first]
+  std::uint32_t first;
 
   // One piece: the fraction x of segment i.
   void Piece(std::uint32_t i, double x, bool continues) {
     const double tau = b.tau[i];
-    const double a = std::isinf(tau) ? 1.0 : -std::expm1(-tau);
+    double a = opacity[i - first];
+    if (!(a > 0.0)) a = -std::expm1(-tau);  // below float's range
     out.tau.push_back(std::isinf(tau) ? float(-x) : float(std::min(x * tau, kMaxPieceTau)));
     out.diffuse.push_back(float(b.shade_diffuse[i] / a));
     out.specular.push_back(float(b.shade_specular[i] / a));
@@ -107,7 +112,20 @@ void TidyRows(const SuperZBuffer& b, int y0, int y1, TidyLists& out) {
   out.diffuse.reserve(guess);
   out.specular.reserve(guess);
   out.material.reserve(guess);
-  Appender app{b, out};
+  // The segments' opacities 1 − e^(−τ) (1 for +inf), four at a time: each piece's colour per unit
+  // opacity divides by its segment's.
+  const std::uint32_t first = b.offset[p0], last = b.offset[p1];
+  std::vector<float>& opacity = out.scratch.opacity;
+  opacity.resize(last - first);
+  std::uint32_t s = first;
+  for (; s + 4 <= last; s += 4) {
+    Float4 x, a, e;
+    std::memcpy(&x, b.tau.data() + s, sizeof x);
+    OpacityTransmittance(x, a, e);
+    std::memcpy(opacity.data() + (s - first), &a, sizeof a);
+  }
+  for (float e; s < last; ++s) OpacityTransmittance(b.tau[s], opacity[s - first], e);
+  Appender app{b, out, opacity.data(), first};
   out.offset[0] = 0;
   for (std::size_t p = p0; p < p1; ++p) {
     const std::uint32_t b1 = b.offset[p + 1];

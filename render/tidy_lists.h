@@ -34,9 +34,10 @@ struct TidyLists {
   std::vector<std::uint16_t> material;  // (pieces) material index | kGroupContinues
   std::size_t overlapping_pixels = 0;   // pixels with at least one group of two or more
 
-  struct Scratch {  // of one cluster, kept so that re-tidying allocates only to grow
-    std::vector<float> bounds;
-    std::vector<std::uint32_t> active;
+  struct Scratch {                      // kept so that re-tidying allocates only to grow
+    std::vector<float> bounds;          // of one cluster
+    std::vector<std::uint32_t> active;  // of one cluster
+    std::vector<float> opacity;         // of the segments tidied
   } scratch;
 
   std::size_t num_pieces() const { return tau.size(); }
