@@ -6,9 +6,9 @@
 #include <cstring>
 #include <exception>
 #include <limits>
-#include <thread>
 
 #include "geometry/check.h"
+#include "render/worker_pool.h"
 
 namespace superz {
 namespace {
@@ -309,7 +309,8 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   if (image.width == 0 && image.height == 0 && image.rgba.empty())
     image = Image(buffer.width, buffer.height);
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
-  int n = std::max(1, std::min(int(workers.size()), rect.height()));
+  WorkerPool& pool = WorkerPool::Shared();
+  int n = std::max(1, std::min({int(workers.size()), rect.height(), pool.size()}));
   bool tidied = false;
   if (buffer.revision != 0) {  // laid out once, then shared: the workers only read it
     const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
@@ -341,10 +342,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
       errors[i] = std::current_exception();
     }
   };
-  std::vector<std::thread> threads;
-  for (int i = 1; i < n; ++i) threads.emplace_back(band, i);
-  band(0);
-  for (auto& t : threads) t.join();
+  pool.Run(n, band);
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
   CompositeStats total;

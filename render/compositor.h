@@ -145,11 +145,11 @@ class Compositor {
 };
 
 /** Composites `rect` with one thread per Compositor in `workers` (rows split into bands;
- * workers[0] runs on the calling thread), but no more threads than the rectangle has multiples of
- * `min_items_per_worker` lane items (0: as many as workers): a thread costs tens of microseconds to
- * start, as much as compositing some 10^5 items. For whole-image re-composites; starting the
- * threads allocates, so the per-frame path uses Compositor::Composite. Returns the summed
- * statistics. */
+ * workers[0] runs on the calling thread, the others are WorkerPool::Shared()'s), but no more
+ * threads than the rectangle has multiples of `min_items_per_worker` lane items (0: as many as
+ * workers): waking a waiting thread costs some 10 to 20 µs on a loaded machine, as much as
+ * compositing 10^4 to 10^5 items. For whole-image re-composites (the call allocates); the
+ * per-frame path uses Compositor::Composite. Returns the summed statistics. */
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
                                  std::span<Compositor> workers,
