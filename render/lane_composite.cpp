@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "render/compositor.h"
+#include "render/opacity_math.h"
 
 #if defined(__SSE2__)
 #include <immintrin.h>

@@ -14,14 +14,8 @@
 
 #include "render/image.h"
 #include "render/lane_lists.h"
-#include "render/opacity_math.h"
 #include "render/pixel_rect.h"
 #include "render/render_settings.h"
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
 
 namespace superz {
 
@@ -51,7 +45,3 @@ std::size_t CompositeLanes(const LaneLists& lanes, const LaneLooks& looks, Pixel
                            const Eigen::Vector3f& background, float t_stop, Image& image);
 
 }  // namespace superz
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif

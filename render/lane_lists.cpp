@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 
@@ -75,20 +74,9 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
   }
 }
 
-// Paper mode composites opacities: 1 − e^(−τ) in place, four at a time.
+// Paper mode composites opacities: 1 − e^(−τ) in place.
 void TauToOpacity(std::vector<float>& value) {
-  const std::size_t n = value.size();
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    Float4 x, a, e;
-    std::memcpy(&x, value.data() + i, sizeof x);
-    OpacityTransmittance(x, a, e);
-    std::memcpy(value.data() + i, &a, sizeof a);
-  }
-  for (; i < n; ++i) {
-    float e;
-    OpacityTransmittance(value[i], value[i], e);
-  }
+  Opacities(value.data(), value.size(), value.data());
   for (float& v : value) v = FlushSubnormal(v);
 }
 
@@ -122,20 +110,12 @@ void ComposeGroup(const TidyLists& tidy, std::size_t i0, std::size_t i1,
 // a'_j = a_g·ω_j / (1 − a_g·Σ_{i<j} ω_i), piece j adds T·a_g·ω_j·k_j and the factors 1 − a'_j
 // telescope to 1 − a_g. A single piece keeps its own 1 − e^(−τ) (in float).
 void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity) {
-  constexpr float kInf = std::numeric_limits<float>::infinity();
   const std::size_t n = tidy.num_pieces();
   opacity.resize(n);
-  // Single pieces, the most, four at a time in float; then the groups in double.
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    Float4 x, a, e;
-    std::memcpy(&x, tidy.tau.data() + i, sizeof x);
-    x = x < 0.0f ? Float4{} + kInf : x;
-    OpacityTransmittance(x, a, e);
-    std::memcpy(opacity.data() + i, &a, sizeof a);
-  }
-  for (float e; i < n; ++i)
-    OpacityTransmittance(tidy.tau[i] < 0.0f ? kInf : tidy.tau[i], opacity[i], e);
+  // Single pieces, the most, four at a time in float (−x: opaque); then the groups in double.
+  Opacities(tidy.tau.data(), n, opacity.data());
+  for (std::size_t i = 0; i < n; ++i)
+    if (tidy.tau[i] < 0.0f) opacity[i] = 1.0f;
   for (std::size_t i0 = 0; i0 < n;) {
     std::size_t i1 = i0 + 1;  // the group [i0, i1)
     while (i1 < n && (tidy.material[i1 - 1] & TidyLists::kGroupContinues)) ++i1;

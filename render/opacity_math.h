@@ -4,7 +4,9 @@
 // are two registers there, one in an AVX2 clone).
 
 #include <bit>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 // 32-byte vectors pass through inline helpers only, so the AVX calling convention never matters.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -56,6 +58,18 @@ inline void OpacityTransmittance(F x, F& a, F& e) {
   const F scale = FromBits((ToInt(n) + 127) << 23);
   e = scale + scale * em1;
   a = -(scale * em1 + (scale - 1.0f));
+}
+
+/** a[i] = 1 − e^(−x[i]) for n values x >= 0 (+inf gives 1), four at a time; `a` may be `x`. */
+inline void Opacities(const float* x, std::size_t n, float* a) {
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Float4 xi, ai, ei;
+    std::memcpy(&xi, x + i, sizeof xi);
+    OpacityTransmittance(xi, ai, ei);
+    std::memcpy(a + i, &ai, sizeof ai);
+  }
+  for (float e; i < n; ++i) OpacityTransmittance(x[i], a[i], e);
 }
 
 }  // namespace superz

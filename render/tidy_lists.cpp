@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 
@@ -117,14 +116,7 @@ void TidyRows(const SuperZBuffer& b, int y0, int y1, TidyLists& out) {
   const std::uint32_t first = b.offset[p0], last = b.offset[p1];
   std::vector<float>& opacity = out.scratch.opacity;
   opacity.resize(last - first);
-  std::uint32_t s = first;
-  for (; s + 4 <= last; s += 4) {
-    Float4 x, a, e;
-    std::memcpy(&x, b.tau.data() + s, sizeof x);
-    OpacityTransmittance(x, a, e);
-    std::memcpy(opacity.data() + (s - first), &a, sizeof a);
-  }
-  for (float e; s < last; ++s) OpacityTransmittance(b.tau[s], opacity[s - first], e);
+  Opacities(b.tau.data() + first, last - first, opacity.data());
   Appender app{b, out, opacity.data(), first};
   out.offset[0] = 0;
   for (std::size_t p = p0; p < p1; ++p) {
