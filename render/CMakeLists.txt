@@ -7,3 +7,7 @@ if(SUPERZ_WITH_OSMESA)
   target_link_libraries(superz_render PRIVATE PkgConfig::OSMESA)
   target_compile_definitions(superz_render PUBLIC SUPERZ_HAS_OSMESA=1)
 endif()
+# The compositor's kernels fuse multiply-adds where the target has them (their x86-64-v3 clone).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(lane_composite.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
+endif()

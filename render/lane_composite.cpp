@@ -33,8 +33,15 @@ struct Lanes {
 };
 
 [[gnu::always_inline]] inline bool Any(Int8 mask) {
+#if defined(__SSE2__)  // one movemask instead of a chain of scalar moves
+  Int4 lo, hi;
+  std::memcpy(&lo, &mask, sizeof lo);
+  std::memcpy(&hi, reinterpret_cast<const char*>(&mask) + sizeof lo, sizeof hi);
+  return _mm_movemask_ps(__m128(lo | hi)) != 0;
+#else
   const U64x4 v = std::bit_cast<U64x4>(mask);
   return (v[0] | v[1] | v[2] | v[3]) != 0;
+#endif
 }
 
 [[gnu::always_inline]] inline Float8 Select(Int8 mask, Float8 a, Float8 b) { return mask ? a : b; }
@@ -70,7 +77,11 @@ struct Step {  // one step's items, lane by lane
   std::memcpy(&s.specular, L.specular.data() + item, sizeof s.specular);
   U16x8 m;
   std::memcpy(&m, L.material.data() + item, sizeof m);
-  s.material = __builtin_convertvector(m, Int8);
+  // Zero extension as an interleave with zeros, which GCC makes one vpmovzxwd (a convertvector
+  // becomes four instructions).
+  static_assert(std::endian::native == std::endian::little);
+  s.material = std::bit_cast<Int8>(
+      __builtin_shufflevector(m, U16x8{}, 0, 8, 1, 8, 2, 8, 3, 8, 4, 8, 5, 8, 6, 8, 7, 8));
   return s;
 }
 
@@ -115,9 +126,9 @@ template <bool kGroups, bool kOneTable>
 }
 
 // Exact mode with any looks (DESIGN.md §5 on tidied pieces): a piece's τ' = t·τ,
-// a' = 1 − e^(−τ'), colour a'·k. A group of coincident pieces composites as one: its
-// transmittance is the product of the pieces', its opacity 1 − Π(1 − a'_j) (no cancellation), its
-// colour the τ'-weighted mean of the k's; pieces of infinite τ' (stored as −x) make it opaque with
+// a' = 1 − e^(−τ'), colour a'·k. A group of coincident pieces composites as one piece of
+// τ'_g = Σ τ'_j, so one exp a step serves every lane whether its group ends there or not; its
+// colour is the τ'-weighted mean of the k's; pieces of infinite τ' (stored as −x) make it opaque with
 // their x-weighted mean colour. kGroups and kInfinite say whether the block has such pieces, so
 // that a block without them skips that work; in a block with groups, a step where no lane is in a
 // group takes the single-piece path too, and a single-piece step whose materials are all at t = 1
@@ -130,7 +141,7 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
   Lanes px;
   Int8 live = Int8{} - 1;
   Int8 open = {};  // lanes inside a group: their previous piece continues it
-  Float8 ag = {}, eg = Float8{} + 1.0f, sw = {}, wr = {}, wg = {}, wb = {};  // the open group
+  Float8 sw = {}, wr = {}, wg = {}, wb = {};  // the open group: Σ τ' and Σ τ'·k
   Float8 iw = {}, ir = {}, ig = {}, ib = {};  // its pieces of infinite τ'
   for (std::size_t s = s0; s < s1; ++s) {
     const Step st = Load(L, s * kLanes);
@@ -161,11 +172,8 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
       px.g += f * kg;
       px.b += f * kb;
       px.T *= e;
-    } else {
-      OpacityTransmittance(x, a, e);
+    } else {  // the open groups gather their pieces' τ' and τ'-weighted colours
       open = continues;
-      ag += (1.0f - ag) * a;
-      eg *= e;
       Float8 w = x;
       if constexpr (kInfinite) {
         w = Zero(~infinite, x);
@@ -180,10 +188,12 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
       wg += w * kg;
       wb += w * kb;
       grouped |= continues & live;
+      // Lanes whose group ends here (a single piece is a group of one) add it; the others add
+      // zero and keep T.
       const Int8 ends = ~continues & live;
-      // Lanes whose group ends here add it; the others add zero and keep T.
-      const Float8 f = Zero(ends & (sw > 0.0f), px.T * (ag / sw));
-      Float8 T = Select(ends, px.T * eg, px.T);
+      OpacityTransmittance(sw, a, e);
+      const Float8 f = Zero(ends & (sw > 0.0f), px.T * (a / sw));
+      Float8 T = Select(ends, px.T * e, px.T);
       if constexpr (kInfinite) {
         const Int8 opaque = ends & (iw > 0.0f);
         const Float8 fi = Zero(opaque, px.T / iw);
@@ -201,8 +211,6 @@ template <bool kGroups, bool kInfinite, bool kOneTable>
         px.b += f * wb;
       }
       px.T = T;
-      ag = Zero(continues, ag);
-      eg = Select(continues, eg, Float8{} + 1.0f);
       sw = Zero(continues, sw);
       wr = Zero(continues, wr);
       wg = Zero(continues, wg);
@@ -347,7 +355,11 @@ template <bool kExact, bool kOneTable, bool kStream>
   return grouped_pixels;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
+// x86-64-v3 is AVX2 with FMA; this file is compiled with -ffp-contract=fast, so that clone fuses
+// its multiply-adds (a fifth fewer instructions in the exact kernel at partial t).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SUPERZ_AVX2_CLONE __attribute__((target_clones("arch=x86-64-v3", "default")))
+#elif defined(__x86_64__) && defined(__clang__)
 #define SUPERZ_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
 #else
 #define SUPERZ_AVX2_CLONE
