@@ -6,6 +6,7 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include "geometry/check.h"
 #include "render/worker_pool.h"
@@ -187,21 +188,38 @@ std::string CompositeStats::ToString() const {
   return superz::ToString(mode) + " composite of " + rect.ToString() + ": " +
          std::to_string(segments) + " segments, " + std::to_string(pieces) + " pieces, " +
          std::to_string(tidied_pixels) + " pixels tidied" +
-         (tidied_buffer ? " (buffer tidied in this call)" : "");
+         (laid_out_rows > 0 ? " (" + std::to_string(laid_out_rows) + " rows laid out in this call)"
+                            : "");
 }
 
-const LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode, bool* rebuilt) {
+const LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
+                                   int* laid_out_rows) {
   const int m = mode == CompositeMode::kExact ? 0 : 1;
   std::shared_ptr<LaneLists>& lanes = lanes_[m];
-  const bool valid = lanes && buffer.revision != 0 && lanes->revision == buffer.revision &&
-                     lanes->width == buffer.width && lanes->height == buffer.height;
-  if (rebuilt) *rebuilt = !valid;
-  if (valid) return *lanes;
-  if (!lanes || lanes_shared_[m]) {  // never rebuild what other workers may still read
-    lanes = std::make_shared<LaneLists>();
-    lanes_shared_[m] = false;
+  std::optional<PixelRect> changed;
+  if (lanes && lanes->revision != 0 && lanes->width == buffer.width &&
+      lanes->height == buffer.height)
+    changed = buffer.ChangedSince(lanes->revision);
+  int rows = 0;
+  if (changed && lanes->revision == buffer.revision) {
+    // laid out already
+  } else if (changed) {      // sub-object updates since: only their rows
+    if (lanes_shared_[m]) {  // other workers may still read it
+      lanes = std::make_shared<LaneLists>(*lanes);
+      lanes_shared_[m] = false;
+    }
+    const int y0 = changed->empty() ? 0 : changed->y0, y1 = changed->empty() ? 0 : changed->y1;
+    RelayOutRows(buffer, y0, y1, *lanes);
+    rows = y1 - y0;
+  } else {
+    if (!lanes || lanes_shared_[m]) {  // never rebuild what other workers may still read
+      lanes = std::make_shared<LaneLists>();
+      lanes_shared_[m] = false;
+    }
+    LayOutLanes(buffer, mode, *lanes);
+    rows = buffer.height;
   }
-  LayOutLanes(buffer, mode, *lanes);
+  if (laid_out_rows) *laid_out_rows = rows;
   return *lanes;
 }
 
@@ -257,8 +275,8 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   if (!(et >= 0.0 && et <= 1.0))
     throw InputError("render.early_termination: expected a value in [0, 1]");
   ValidateLooks(looks);
-  bool rebuilt = false;
-  const LaneLists& lanes = Lanes(buffer, settings.mode, &rebuilt);
+  int laid_out_rows = 0;
+  const LaneLists& lanes = Lanes(buffer, settings.mode, &laid_out_rows);
   if (looks.size() < std::size_t(lanes.num_materials))
     throw InputError("compositor: got " + std::to_string(looks.size()) +
                      " material looks, the buffer has " + std::to_string(lanes.num_materials) +
@@ -267,7 +285,8 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
 
   CompositeStats stats;
   stats.mode = settings.mode;
-  stats.tidied_buffer = rebuilt && settings.mode == CompositeMode::kExact;
+  stats.laid_out_rows = laid_out_rows;
+  stats.tidied_buffer = laid_out_rows > 0 && settings.mode == CompositeMode::kExact;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
     const std::size_t row = std::size_t(y) * buffer.width;
@@ -311,11 +330,10 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   WorkerPool& pool = WorkerPool::Shared();
   int n = std::max(1, std::min({int(workers.size()), rect.height(), pool.size()}));
-  bool tidied = false;
+  int laid_out_rows = 0;
   if (buffer.revision != 0) {  // laid out once, then shared: the workers only read it
     const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
-    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, &tidied);
-    tidied &= settings.mode == CompositeMode::kExact;
+    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, &laid_out_rows);
     // A worker is worth its start only with enough items of the rectangle's block rows.
     std::size_t items = 0;
     for (int y = rect.y0; y < rect.y1; ++y) {
@@ -348,14 +366,15 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   CompositeStats total;
   total.mode = settings.mode;
   total.rect = rect;
-  total.tidied_buffer = tidied;
+  total.laid_out_rows = laid_out_rows;
   total.threads = n;
   for (const CompositeStats& s : stats) {
     total.segments += s.segments;
     total.pieces += s.pieces;
     total.tidied_pixels += s.tidied_pixels;
-    total.tidied_buffer |= s.tidied_buffer;
+    total.laid_out_rows = std::max(total.laid_out_rows, s.laid_out_rows);
   }
+  total.tidied_buffer = total.laid_out_rows > 0 && settings.mode == CompositeMode::kExact;
   return total;
 }
 

@@ -95,7 +95,10 @@ struct CompositeStats {
   std::size_t pieces = 0;                      // tidied pieces of those pixels (exact mode)
   std::size_t tidied_pixels = 0;  // pixels that reached a group of coincident pieces (exact mode)
   bool tidied_buffer = false;     // exact mode had to tidy the buffer (a new revision) in this call
-  int threads = 1;                // threads that composited it (CompositeParallel)
+  // Rows of the mode's lane layout made in this call: the height for a new buffer, the rows of
+  // its sub-object updates (SuperZBuffer::edits) since the last call, 0 when it was kept.
+  int laid_out_rows = 0;
+  int threads = 1;  // threads that composited it (CompositeParallel)
   std::string ToString() const;
 };
 
@@ -105,8 +108,9 @@ class Compositor {
    * (one per material index of the buffer) in settings.mode, with settings.background and
    * settings.early_termination. Pixels outside `rect` are left untouched. `image` must be
    * buffer-sized or empty (then it is allocated). Throws InputError for a look whose transparency
-   * is outside [0, 1] or NaN, too few looks, or an image of another size. Exact mode tidies the
-   * buffer once (TidyLists) and keeps it while buffer.revision stays the same. */
+   * is outside [0, 1] or NaN, too few looks, or an image of another size. Each mode lays the
+   * buffer out once (LaneLists; exact mode tidies it) and keeps that while buffer.revision stays
+   * the same; after sub-object updates it lays out again only their rows. */
   CompositeStats Composite(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                            const RenderSettings& settings, PixelRect rect, Image& image);
   /** The whole image. */
@@ -133,10 +137,12 @@ class Compositor {
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>, std::size_t);
-  const LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode, bool* rebuilt = nullptr);
+  const LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode,
+                         int* laid_out_rows = nullptr);
 
-  // Look-independent layouts of the last buffer per mode, kept while its revision holds (shared
-  // by the lanes of CompositeParallel, so never rebuilt in place once shared).
+  // Look-independent layouts of the last buffer per mode, kept while its revision holds and
+  // redone only in the rows of its sub-object updates (shared by the lanes of CompositeParallel,
+  // so never rebuilt in place once shared).
   std::shared_ptr<LaneLists> lanes_[2];  // [exact, paper]
   bool lanes_shared_[2] = {false, false};
   LaneLooks looks_;

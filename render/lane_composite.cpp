@@ -128,10 +128,10 @@ template <bool kGroups, bool kOneTable>
 // Exact mode with any looks (DESIGN.md §5 on tidied pieces): a piece's τ' = t·τ,
 // a' = 1 − e^(−τ'), colour a'·k. A group of coincident pieces composites as one piece of
 // τ'_g = Σ τ'_j, so one exp a step serves every lane whether its group ends there or not; its
-// colour is the τ'-weighted mean of the k's; pieces of infinite τ' (stored as −x) make it opaque with
-// their x-weighted mean colour. kGroups and kInfinite say whether the block has such pieces, so
-// that a block without them skips that work; in a block with groups, a step where no lane is in a
-// group takes the single-piece path too, and a single-piece step whose materials are all at t = 1
+// colour is the τ'-weighted mean of the k's; pieces of infinite τ' (stored as −x) make it opaque
+// with their x-weighted mean colour. kGroups and kInfinite say whether the block has such pieces,
+// so that a block without them skips that work; in a block with groups, a step where no lane is in
+// a group takes the single-piece path too, and a single-piece step whose materials are all at t = 1
 // or hidden takes the pieces' opacities at t = 1 instead of the exp. `grouped` gets the lanes that
 // reached a group.
 template <bool kGroups, bool kInfinite, bool kOneTable>

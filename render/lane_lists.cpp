@@ -74,10 +74,10 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
   }
 }
 
-// Paper mode composites opacities: 1 − e^(−τ) in place.
-void TauToOpacity(std::vector<float>& value) {
-  Opacities(value.data(), value.size(), value.data());
-  for (float& v : value) v = FlushSubnormal(v);
+// Paper mode composites opacities: 1 − e^(−τ) in place, for the items from `first` on.
+void TauToOpacity(std::vector<float>& value, std::size_t first) {
+  Opacities(value.data() + first, value.size() - first, value.data() + first);
+  for (std::size_t i = first; i < value.size(); ++i) value[i] = FlushSubnormal(value[i]);
 }
 
 // The opacities of group [i0, i1) of `tidy` as ComposeAtFullOpacity below describes.
@@ -124,6 +124,100 @@ void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity) {
   }
 }
 
+// `out`'s header for `buffer` and `mode`, its arrays emptied (their capacity kept) for `rows` rows.
+void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows, LaneLists& out) {
+  out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
+  if (buffer.offset.size() != buffer.num_pixels() + 1)
+    throw InputError("lane layout: buffer offsets hold " + std::to_string(buffer.offset.size()) +
+                     " entries, expected " + std::to_string(buffer.num_pixels() + 1));
+  out.mode = mode;
+  out.width = buffer.width;
+  out.height = buffer.height;
+  out.blocks_per_row = (buffer.width + kLanes - 1) / kLanes;
+  out.overlapping_pixels = 0;
+  int largest = int(buffer.material_rects.size()) - 1;
+  for (std::uint16_t m : buffer.material) largest = std::max(largest, int(m));
+  out.num_materials = largest + 1;
+  const std::size_t blocks = std::size_t(out.blocks_per_row) * rows;
+  out.pixel_offset.assign(1, 0);
+  out.pixel_offset.reserve(std::size_t(buffer.width) * rows + 1);
+  out.block_step.assign(1, 0);
+  out.block_step.reserve(blocks + 1);
+  out.block_kind.clear();
+  out.block_kind.reserve(blocks);
+  out.block_materials.clear();
+  out.block_materials.reserve(blocks);
+  for (auto* v : {&out.value, &out.opacity, &out.diffuse, &out.specular}) v->clear();
+  out.material.clear();
+}
+
+// Appends rows [y0, y1) of `buffer` (exact mode tidies them a band at a time).
+void AppendRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& out) {
+  if (out.mode == CompositeMode::kExact) {
+    TidyLists tidy;
+    std::vector<float> opacity;
+    for (int b0 = y0; b0 < y1; b0 += kTidyBand) {
+      const int b1 = std::min(y1, b0 + kTidyBand);
+      TidyRows(buffer, b0, b1, tidy);
+      ComposeAtFullOpacity(tidy, opacity);
+      out.overlapping_pixels += tidy.overlapping_pixels;
+      for (int y = b0; y < b1; ++y)
+        AppendRow({tidy.offset.data() + std::size_t(y - b0) * buffer.width, tidy.tau.data(),
+                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(), opacity.data()},
+                  true, out);
+    }
+  } else {
+    const std::size_t first = out.value.size();
+    for (int y = y0; y < y1; ++y)
+      AppendRow({buffer.offset.data() + std::size_t(y) * buffer.width, buffer.tau.data(),
+                 buffer.shade_diffuse.data(), buffer.shade_specular.data(), buffer.material.data()},
+                false, out);
+    TauToOpacity(out.value, first);
+  }
+}
+
+// Replaces v[first, last) by `with`, moving the tail once.
+template <typename T>
+void Splice(std::vector<T>& v, std::size_t first, std::size_t last, const std::vector<T>& with) {
+  const std::size_t old_n = last - first, n = with.size(), common = std::min(old_n, n);
+  std::copy(with.begin(), with.begin() + common, v.begin() + first);
+  if (n > old_n) {
+    v.insert(v.begin() + last, with.begin() + common, with.end());
+  } else {
+    v.erase(v.begin() + first + n, v.begin() + last);
+  }
+}
+
+// Replaces the CSR ends offsets[first + 1 .. last] (the entries of [first, last)) by `ends`
+// (those of a layout of their own, from 0) shifted to start where offsets[first] is, and shifts
+// the entries after them by the change in size.
+void SpliceOffsets(std::vector<std::uint32_t>& offsets, std::size_t first, std::size_t last,
+                   const std::vector<std::uint32_t>& ends) {
+  const std::uint32_t base = offsets[first], old_end = offsets[last], new_end = base + ends.back();
+  std::vector<std::uint32_t> shifted(ends.begin() + 1, ends.end());
+  for (std::uint32_t& e : shifted) e += base;
+  Splice(offsets, first + 1, last + 1, shifted);
+  for (std::size_t k = first + 1 + shifted.size(); k < offsets.size(); ++k)
+    offsets[k] = offsets[k] - old_end + new_end;  // modulo 2^32: exact, the totals fit
+}
+
+// Pixels of rows [y0, y1) of `lanes` that hold a group of two or more pieces.
+std::size_t OverlappingPixels(const LaneLists& lanes, int y0, int y1) {
+  std::size_t n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < lanes.width; ++x) {
+      const std::size_t p = std::size_t(y) * lanes.width + x,
+                        b = std::size_t(y) * lanes.blocks_per_row + x / kLanes;
+      const std::size_t count = lanes.pixel_offset[p + 1] - lanes.pixel_offset[p];
+      std::size_t item = std::size_t(lanes.block_step[b]) * kLanes + x % kLanes;
+      bool group = false;
+      for (std::size_t i = 0; i < count && !group; ++i, item += kLanes)
+        group = lanes.material[item] & LaneLists::kGroupContinues;
+      n += group;
+    }
+  return n;
+}
+
 }  // namespace
 
 std::size_t LaneLists::bytes() const {
@@ -134,58 +228,58 @@ std::size_t LaneLists::bytes() const {
 }
 
 void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out) {
-  out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
-  if (buffer.offset.size() != buffer.num_pixels() + 1)
-    throw InputError("lane layout: buffer offsets hold " + std::to_string(buffer.offset.size()) +
-                     " entries, expected " + std::to_string(buffer.num_pixels() + 1));
-  const bool exact = mode == CompositeMode::kExact;
-  out.mode = mode;
-  out.width = buffer.width;
-  out.height = buffer.height;
-  out.blocks_per_row = (buffer.width + kLanes - 1) / kLanes;
-  out.overlapping_pixels = 0;
-  int largest = int(buffer.material_rects.size()) - 1;
-  for (std::uint16_t m : buffer.material) largest = std::max(largest, int(m));
-  out.num_materials = largest + 1;
-  out.pixel_offset.assign(1, 0);
-  out.pixel_offset.reserve(buffer.num_pixels() + 1);
-  out.block_step.assign(1, 0);
-  out.block_step.reserve(std::size_t(out.blocks_per_row) * buffer.height + 1);
-  out.block_kind.clear();
-  out.block_kind.reserve(std::size_t(out.blocks_per_row) * buffer.height);
-  out.block_materials.clear();
-  out.block_materials.reserve(std::size_t(out.blocks_per_row) * buffer.height);
-  out.value.clear();
-  out.opacity.clear();
-  out.diffuse.clear();
-  out.specular.clear();
-  out.material.clear();
+  Begin(buffer, mode, buffer.height, out);
   const std::size_t guess = buffer.num_segments() + buffer.num_segments() / 4;
-  out.value.reserve(guess);
-  out.diffuse.reserve(guess);
-  out.specular.reserve(guess);
+  for (auto* v : {&out.value, &out.diffuse, &out.specular}) v->reserve(guess);
   out.material.reserve(guess);
-  if (exact) {
-    TidyLists tidy;
-    std::vector<float> opacity;
-    for (int y0 = 0; y0 < buffer.height; y0 += kTidyBand) {
-      const int y1 = std::min(buffer.height, y0 + kTidyBand);
-      TidyRows(buffer, y0, y1, tidy);
-      ComposeAtFullOpacity(tidy, opacity);
-      out.overlapping_pixels += tidy.overlapping_pixels;
-      for (int y = y0; y < y1; ++y)
-        AppendRow({tidy.offset.data() + std::size_t(y - y0) * buffer.width, tidy.tau.data(),
-                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(), opacity.data()},
-                  true, out);
-    }
-  } else {
-    for (int y = 0; y < buffer.height; ++y)
-      AppendRow({buffer.offset.data() + std::size_t(y) * buffer.width, buffer.tau.data(),
-                 buffer.shade_diffuse.data(), buffer.shade_specular.data(), buffer.material.data()},
-                false, out);
-    TauToOpacity(out.value);
-  }
+  AppendRows(buffer, 0, buffer.height, out);
   out.revision = buffer.revision;
+}
+
+void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) {
+  if (lanes.revision == 0 || lanes.width != buffer.width || lanes.height != buffer.height)
+    throw InputError("lane layout: can only redo rows of a complete layout of a " +
+                     std::to_string(buffer.width) + "x" + std::to_string(buffer.height) +
+                     " buffer, got one of " + std::to_string(lanes.width) + "x" +
+                     std::to_string(lanes.height) + (lanes.revision == 0 ? " (incomplete)" : ""));
+  if (!(0 <= y0 && y0 <= y1 && y1 <= buffer.height))
+    throw InputError("lane layout: rows [" + std::to_string(y0) + ", " + std::to_string(y1) +
+                     ") are outside [0, " + std::to_string(buffer.height) + "]");
+  // The rows on their own first: a throw there leaves `lanes` as it was.
+  LaneLists rows;
+  Begin(buffer, lanes.mode, y1 - y0, rows);
+  AppendRows(buffer, y0, y1, rows);
+  const std::size_t b0 = std::size_t(lanes.blocks_per_row) * y0,
+                    b1 = std::size_t(lanes.blocks_per_row) * y1;
+  const std::size_t p0 = std::size_t(lanes.width) * y0, p1 = std::size_t(lanes.width) * y1;
+  const std::uint64_t steps = std::uint64_t(lanes.num_steps()) -
+                              (lanes.block_step[b1] - lanes.block_step[b0]) + rows.num_steps();
+  const std::uint64_t items = std::uint64_t(lanes.pixel_offset.back()) -
+                              (lanes.pixel_offset[p1] - lanes.pixel_offset[p0]) +
+                              rows.pixel_offset.back();
+  if (steps > std::numeric_limits<std::uint32_t>::max() ||
+      items > std::numeric_limits<std::uint32_t>::max())
+    throw InputError("lane layout: more than 2^32 steps; raise delta or lower the image size");
+  const std::size_t overlapping =  // exact mode only: paper mode's materials carry no group flag
+      lanes.mode == CompositeMode::kExact
+          ? lanes.overlapping_pixels - OverlappingPixels(lanes, y0, y1)
+          : 0;
+
+  lanes.revision = 0;  // until the splice is complete
+  const std::size_t i0 = std::size_t(lanes.block_step[b0]) * kLanes,
+                    i1 = std::size_t(lanes.block_step[b1]) * kLanes;
+  Splice(lanes.value, i0, i1, rows.value);
+  Splice(lanes.diffuse, i0, i1, rows.diffuse);
+  Splice(lanes.specular, i0, i1, rows.specular);
+  Splice(lanes.material, i0, i1, rows.material);
+  if (lanes.mode == CompositeMode::kExact) Splice(lanes.opacity, i0, i1, rows.opacity);
+  SpliceOffsets(lanes.block_step, b0, b1, rows.block_step);
+  SpliceOffsets(lanes.pixel_offset, p0, p1, rows.pixel_offset);
+  Splice(lanes.block_kind, b0, b1, rows.block_kind);
+  Splice(lanes.block_materials, b0, b1, rows.block_materials);
+  lanes.num_materials = rows.num_materials;
+  lanes.overlapping_pixels = overlapping + rows.overlapping_pixels;
+  lanes.revision = buffer.revision;
 }
 
 }  // namespace superz

@@ -47,11 +47,12 @@ inline void OpacityTransmittance(F x, F& a, F& e) {
   const F xc = FromBits(xi);
   const F n = (-xc * 1.44269504089f + 12582912.0f) - 12582912.0f;  // round(−x / ln 2)
   const F f = (-xc - n * 0.693359375f) - n * -2.12194440e-4f;      // in [−0.35, 0.35]
-  F p = F{} + 1.0f / 5040;
-  p = p * f + 1.0f / 720;
-  p = p * f + 1.0f / 120;
-  p = p * f + 1.0f / 24;
-  p = p * f + 1.0f / 6;
+  // (e^f − 1)/f on [−ln 2/2, ln 2/2], Chebyshev fit of degree 5 (1.2e-8 relative, below float's
+  // rounding; the Taylor series needs degree 6 for the same).
+  F p = F{} + 1.3933770e-3f;
+  p = p * f + 8.3692521e-3f;
+  p = p * f + 4.1666464e-2f;
+  p = p * f + 1.6666504e-1f;
   p = p * f + 0.5f;
   p = p * f + 1.0f;
   const F em1 = p * f;  // e^f − 1

@@ -10,6 +10,20 @@ std::size_t SuperZBuffer::bytes() const {
          material_rects.size() * sizeof(PixelRect);
 }
 
+std::optional<PixelRect> SuperZBuffer::ChangedSince(std::uint64_t from) const {
+  if (from == 0 || revision == 0) return std::nullopt;
+  if (from == revision) return PixelRect{};
+  // Walk back from the current revision; revisions are unique, so the chain is unambiguous.
+  PixelRect changed;
+  std::uint64_t at = revision;
+  for (auto e = edits.rbegin(); e != edits.rend() && e->to == at; ++e) {
+    changed = changed.Union(e->rect);
+    at = e->from;
+    if (at == from) return changed;
+  }
+  return std::nullopt;
+}
+
 std::uint64_t NewBufferRevision() {
   static std::atomic<std::uint64_t> last{0};
   return ++last;

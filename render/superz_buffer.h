@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "render/pixel_rect.h"
@@ -32,6 +33,20 @@ struct SuperZBuffer {
 
   // Per material: the screen rectangle its segments cover (empty when it has none).
   std::vector<PixelRect> material_rects;  // (num_materials)
+
+  // The last sub-object updates (SuperZBuilder::Update), oldest first: each turned revision `from`
+  // into `to` and changed no pixel outside `rect`. Caches of an earlier revision use them to redo
+  // only those pixels. A chain that does not end at `revision` (an edit by hand) is ignored.
+  struct Edit {
+    std::uint64_t from = 0, to = 0;
+    PixelRect rect;
+  };
+  static constexpr std::size_t kMaxEdits = 16;
+  std::vector<Edit> edits;
+
+  /** The pixels that may differ from revision `from`: the union of the edits from it to
+   * `revision` (empty when `from` is `revision`), or nullopt when the edits do not lead there. */
+  std::optional<PixelRect> ChangedSince(std::uint64_t from) const;
 
   std::size_t num_pixels() const { return std::size_t(width) * std::size_t(height); }
   std::size_t num_segments() const { return z_front.size(); }

@@ -353,6 +353,11 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
     stats_.rays += r.rays;
   }
   out.revision = NewBufferRevision();
+  if (buffer.revision != 0) {  // an unknown revision starts no chain
+    out.edits = std::move(buffer.edits);
+    if (out.edits.size() >= SuperZBuffer::kMaxEdits) out.edits.erase(out.edits.begin());
+    out.edits.push_back({buffer.revision, out.revision, rect});
+  }
   buffer = std::move(out);
   stats_.recast_rect = rect;
   stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -28,7 +28,7 @@ SuperZBuffer Buffer(int width, int height, const std::vector<std::vector<Seg>>& 
 }
 
 // Random overlapping lists, with opaque segments and point samples among them.
-SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed) {
+std::vector<std::vector<Seg>> RandomLists(int width, int height, int materials, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> z(0.0f, 20.0f), len(0.0f, 6.0f), tau(0.0f, 3.0f),
       shade(0.0f, 1.0f);
@@ -46,7 +46,11 @@ SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed) {
     std::sort(list.begin(), list.end(),
               [](const Seg& a, const Seg& b) { return a.z_front < b.z_front; });
   }
-  return Buffer(width, height, lists, materials);
+  return lists;
+}
+
+SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed) {
+  return Buffer(width, height, RandomLists(width, height, materials, seed), materials);
 }
 
 // Which transparencies: all 1 (exact mode composites the pieces composed at layout), some 0
@@ -250,6 +254,75 @@ TEST(LaneLists, ImagesBeyondTheCachesAreWrittenTheSameWithStreamingStores) {
       c.Composite(b, looks, st, {0, y, b.width, y + 40}, bands);
     EXPECT_EQ(whole.rgba, bands.rgba) << ToString(mode);
   }
+}
+
+void ExpectSameLayout(const LaneLists& a, const LaneLists& b, const std::string& where) {
+  EXPECT_EQ(a.mode, b.mode) << where;
+  EXPECT_EQ(a.width, b.width) << where;
+  EXPECT_EQ(a.height, b.height) << where;
+  EXPECT_EQ(a.blocks_per_row, b.blocks_per_row) << where;
+  EXPECT_EQ(a.revision, b.revision) << where;
+  EXPECT_EQ(a.num_materials, b.num_materials) << where;
+  EXPECT_EQ(a.overlapping_pixels, b.overlapping_pixels) << where;
+  EXPECT_EQ(a.pixel_offset, b.pixel_offset) << where;
+  EXPECT_EQ(a.block_step, b.block_step) << where;
+  EXPECT_EQ(a.block_kind, b.block_kind) << where;
+  EXPECT_EQ(a.block_materials, b.block_materials) << where;
+  EXPECT_EQ(a.value, b.value) << where;
+  EXPECT_EQ(a.diffuse, b.diffuse) << where;
+  EXPECT_EQ(a.specular, b.specular) << where;
+  EXPECT_EQ(a.material, b.material) << where;
+  EXPECT_EQ(a.opacity, b.opacity) << where;
+}
+
+// A buffer edited in rows [y0, y1) (new lists there, with one material more) laid out again in
+// those rows from the old layout equals its own full layout, in both modes.
+TEST(LaneLists, RelayingOutEditedRowsEqualsAFullLayout) {
+  const int width = 37, height = 11, materials = 4;
+  const std::vector<std::vector<Seg>> before = RandomLists(width, height, materials, 21),
+                                      other = RandomLists(width, height, materials + 1, 22);
+  const SuperZBuffer old_buffer = Buffer(width, height, before, materials);
+  for (auto [y0, y1] : {std::pair{0, 0}, {0, 3}, {4, 7}, {9, 11}, {0, 11}, {5, 6}}) {
+    std::vector<std::vector<Seg>> after = before;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < width; ++x)
+        after[std::size_t(y) * width + x] = other[std::size_t(y) * width + x];
+    const SuperZBuffer edited = Buffer(width, height, after, materials + 1);
+    for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+      const std::string where =
+          ToString(mode) + " rows [" + std::to_string(y0) + ", " + std::to_string(y1) + ")";
+      LaneLists relaid, full;
+      LayOutLanes(old_buffer, mode, relaid);
+      RelayOutRows(edited, y0, y1, relaid);
+      LayOutLanes(edited, mode, full);
+      ExpectSameLayout(relaid, full, where);
+    }
+  }
+}
+
+TEST(LaneLists, RelayOutRowsRejectsWhatItCannotPatch) {
+  const SuperZBuffer b = RandomBuffer(20, 6, 3, 8);
+  LaneLists lanes;
+  LayOutLanes(b, CompositeMode::kExact, lanes);
+  auto expect_error = [&](LaneLists from, int y0, int y1, const std::string& what) {
+    const LaneLists before = from;
+    try {
+      RelayOutRows(b, y0, y1, from);
+      ADD_FAILURE() << "no error for " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+    ExpectSameLayout(from, before, what);  // left as it was
+  };
+  expect_error(lanes, -1, 2, "rows [-1, 2) are outside [0, 6]");
+  expect_error(lanes, 3, 7, "rows [3, 7) are outside [0, 6]");
+  expect_error(lanes, 4, 3, "rows [4, 3)");
+  LaneLists smaller;
+  LayOutLanes(RandomBuffer(20, 5, 3, 8), CompositeMode::kExact, smaller);
+  expect_error(smaller, 0, 1, "of a 20x6 buffer, got one of 20x5");
+  LaneLists incomplete = lanes;
+  incomplete.revision = 0;
+  expect_error(incomplete, 0, 1, "(incomplete)");
 }
 
 }  // namespace

@@ -194,6 +194,43 @@ TEST(SuperZBuilder, SculptInBoxUpdateEqualsRebuild) {
   ExpectSameBuffer(buffer, rebuilt);
 }
 
+// Each update records the pixels it may have changed, so that caches can follow a chain of them.
+TEST(SuperZBuilder, UpdatesRecordTheirEdits) {
+  std::vector<RenderMaterial> mats = testing::TwoBalls();
+  SuperZBuilder builder(testing::CubeCamera(24.0, 24), RenderSettings{});
+  SuperZBuffer buffer = builder.Build(mats);
+  const std::uint64_t built = buffer.revision;
+  EXPECT_TRUE(buffer.edits.empty());
+  EXPECT_EQ(buffer.ChangedSince(built), PixelRect{});
+  EXPECT_FALSE(buffer.ChangedSince(0));
+  EXPECT_FALSE(buffer.ChangedSince(NewBufferRevision()));
+  const Eigen::AlignedBox3d left(Eigen::Vector3d(2, -1, 2), Eigen::Vector3d(6, 24, 5)),
+      right(Eigen::Vector3d(16, -1, 15), Eigen::Vector3d(20, 24, 19));
+  builder.Update(buffer, mats, 0, left);
+  const PixelRect a = builder.last_stats().recast_rect;
+  const std::uint64_t once = buffer.revision;
+  ASSERT_EQ(buffer.edits.size(), 1u);
+  EXPECT_EQ(buffer.edits[0].from, built);
+  EXPECT_EQ(buffer.edits[0].to, once);
+  EXPECT_EQ(buffer.edits[0].rect, a);
+  builder.Update(buffer, mats, 1, right);
+  const PixelRect b = builder.last_stats().recast_rect;
+  ASSERT_NE(a, b);
+  EXPECT_EQ(buffer.ChangedSince(built), a.Union(b));
+  EXPECT_EQ(buffer.ChangedSince(once), b);
+  // Only the last kMaxEdits are kept.
+  for (std::size_t i = 1; i < SuperZBuffer::kMaxEdits; ++i) builder.Update(buffer, mats, 1, right);
+  EXPECT_EQ(buffer.edits.size(), SuperZBuffer::kMaxEdits);
+  EXPECT_FALSE(buffer.ChangedSince(built));
+  EXPECT_EQ(buffer.ChangedSince(once), b);
+  // A revision set by hand breaks the chain; so does an update of a buffer of unknown revision.
+  buffer.revision = NewBufferRevision();
+  EXPECT_FALSE(buffer.ChangedSince(once));
+  buffer.revision = 0;
+  builder.Update(buffer, mats, 1, right);
+  EXPECT_TRUE(buffer.edits.empty());
+}
+
 TEST(SuperZBuilder, RejectsBadSettings) {
   const Camera camera = testing::CubeCamera(24.0, 8);
   auto expect_error = [&](RenderSettings st, const std::string& what) {

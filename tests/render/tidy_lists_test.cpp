@@ -159,6 +159,21 @@ struct ExactScene {
     materials[1].field = testing::Ball(24, 1.0, {16, 10, 9}, 5.0);
     builder.Update(buffer, materials, 1);
   }
+  // Carves voxels [5, 8] × all × [k0, k1] out of the first ball and updates inside their box;
+  // returns the pixels re-cast.
+  PixelRect Carve(int k0, int k1) {
+    auto carved = std::make_shared<ScalarVolume>(*materials[0].field);
+    for (int k = k0; k <= k1; ++k)
+      for (int j = 0; j < 24; ++j)
+        for (int i = 5; i <= 8; ++i)
+          carved->mutable_values()[carved->geometry().Index(i, j, k)] = 0;
+    materials[0].field = carved;
+    // Trilinear sampling reaches one voxel beyond the changed voxels.
+    builder.Update(
+        buffer, materials, 0,
+        Eigen::AlignedBox3d(Eigen::Vector3d(4, -1, k0 - 1), Eigen::Vector3d(9, 24, k1 + 1)));
+    return builder.last_stats().recast_rect;
+  }
 };
 
 TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
@@ -185,6 +200,46 @@ TEST(Compositor, TidyCacheFollowsTheBufferRevision) {
   Compositor().Composite(s.buffer, s.looks, s.settings, fresh);
   EXPECT_EQ(halved.rgba, fresh.rgba);
   EXPECT_NE(halved.rgba, after.rgba);
+}
+
+// A sub-object update lays out again only the rows it changed, a chain of them the rows of all,
+// and an edit by hand (a new revision outside the chain) every row; the image is the same as a
+// fresh compositor's, in both modes.
+TEST(Compositor, SubObjectUpdatesLayOutOnlyTheirRows) {
+  for (CompositeMode mode : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    ExactScene s;
+    s.settings.mode = mode;
+    Compositor c;
+    Image im, fresh;
+    auto composite = [&] {
+      const CompositeStats stats = c.Composite(s.buffer, s.looks, s.settings, im);
+      Compositor().Composite(s.buffer, s.looks, s.settings, fresh);
+      EXPECT_EQ(im.rgba, fresh.rgba) << ToString(mode);
+      return stats.laid_out_rows;
+    };
+    EXPECT_EQ(composite(), 24);
+    EXPECT_EQ(composite(), 0);
+    const Image before = im;
+    const PixelRect carved = s.Carve(10, 13);
+    ASSERT_GT(carved.height(), 0);
+    ASSERT_LT(carved.height(), 24);
+    EXPECT_EQ(composite(), carved.height()) << ToString(mode);
+    EXPECT_NE(im.rgba, before.rgba);
+    const PixelRect a = s.Carve(3, 4), b = s.Carve(17, 18);
+    ASSERT_LT(a.Union(b).height(), 24);
+    EXPECT_EQ(composite(), a.Union(b).height()) << ToString(mode);
+    // An edit recorded by hand: every pixel of rows [8, 12) changes, so each must be laid out.
+    const std::uint64_t from = s.buffer.revision;
+    for (std::uint32_t i = s.buffer.offset[8 * 24]; i < s.buffer.offset[12 * 24]; ++i)
+      s.buffer.tau[i] *= 0.5f;
+    s.buffer.revision = NewBufferRevision();
+    s.buffer.edits.push_back({from, s.buffer.revision, PixelRect{0, 8, 24, 12}});
+    EXPECT_EQ(composite(), 4) << ToString(mode);
+    // A new revision outside the chain: every row.
+    for (float& tau : s.buffer.tau) tau *= 0.5f;
+    s.buffer.revision = NewBufferRevision();
+    EXPECT_EQ(composite(), 24) << ToString(mode);
+  }
 }
 
 TEST(Compositor, ParallelLanesShareAndRenewTheTidy) {

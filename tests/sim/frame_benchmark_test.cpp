@@ -71,7 +71,8 @@ class FrameBenchmarkTest : public ::testing::Test {
   static BenchOptions Options() {
     BenchOptions o;
     o.frames = 24;
-    o.composite_repeats = 3;
+    o.composite_repeats =
+        9;  // medians of a few tens of µs: enough repeats to be steady on a busy host
     return o;
   }
   static fs::path* dir_;
