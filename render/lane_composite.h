@@ -2,9 +2,9 @@
 // The compositing kernels over LaneLists: eight pixels at once, one a lane, front to back in
 // transmittance form (C ← C + T·c, T ← T·(1 − a)), each lane stopping where its own T falls to
 // t_stop. The per-material looks are lookup tables of eight entries held in vectors, so a step
-// looks its materials up with a permute instead of a gather. On x86-64 an AVX2 clone is picked at
-// load time; the default clone does the same IEEE operations lane by lane (no FMA contraction in
-// ISO C++), so both give the same bits.
+// looks its materials up with a permute instead of a gather. On x86-64 an x86-64-v3 clone (AVX2
+// and FMA) is picked at load time; it fuses multiply-adds, so its pixels may differ from the
+// default clone's in the last bits (within the tests' tolerances of the reference).
 
 #include <Eigen/Core>
 #include <cstddef>
