@@ -6,6 +6,7 @@
 #include <string>
 
 #include "geometry/check.h"
+#include "render/csr_splice.h"
 #include "render/opacity_math.h"
 
 namespace superz {
@@ -176,31 +177,6 @@ void AppendRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& out) {
   }
 }
 
-// Replaces v[first, last) by `with`, moving the tail once.
-template <typename T>
-void Splice(std::vector<T>& v, std::size_t first, std::size_t last, const std::vector<T>& with) {
-  const std::size_t old_n = last - first, n = with.size(), common = std::min(old_n, n);
-  std::copy(with.begin(), with.begin() + common, v.begin() + first);
-  if (n > old_n) {
-    v.insert(v.begin() + last, with.begin() + common, with.end());
-  } else {
-    v.erase(v.begin() + first + n, v.begin() + last);
-  }
-}
-
-// Replaces the CSR ends offsets[first + 1 .. last] (the entries of [first, last)) by `ends`
-// (those of a layout of their own, from 0) shifted to start where offsets[first] is, and shifts
-// the entries after them by the change in size.
-void SpliceOffsets(std::vector<std::uint32_t>& offsets, std::size_t first, std::size_t last,
-                   const std::vector<std::uint32_t>& ends) {
-  const std::uint32_t base = offsets[first], old_end = offsets[last], new_end = base + ends.back();
-  std::vector<std::uint32_t> shifted(ends.begin() + 1, ends.end());
-  for (std::uint32_t& e : shifted) e += base;
-  Splice(offsets, first + 1, last + 1, shifted);
-  for (std::size_t k = first + 1 + shifted.size(); k < offsets.size(); ++k)
-    offsets[k] = offsets[k] - old_end + new_end;  // modulo 2^32: exact, the totals fit
-}
-
 // Pixels of rows [y0, y1) of `lanes` that hold a group of two or more pieces.
 std::size_t OverlappingPixels(const LaneLists& lanes, int y0, int y1) {
   std::size_t n = 0;
@@ -265,9 +241,19 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
           ? lanes.overlapping_pixels - OverlappingPixels(lanes, y0, y1)
           : 0;
 
-  lanes.revision = 0;  // until the splice is complete
   const std::size_t i0 = std::size_t(lanes.block_step[b0]) * kLanes,
                     i1 = std::size_t(lanes.block_step[b1]) * kLanes;
+  // Room first, so that the splices cannot fail half-way.
+  ReserveSplice(lanes.value, i0, i1, rows.value.size());
+  ReserveSplice(lanes.diffuse, i0, i1, rows.diffuse.size());
+  ReserveSplice(lanes.specular, i0, i1, rows.specular.size());
+  ReserveSplice(lanes.material, i0, i1, rows.material.size());
+  if (lanes.mode == CompositeMode::kExact)
+    ReserveSplice(lanes.opacity, i0, i1, rows.opacity.size());
+  ReserveSplice(lanes.block_step, b0 + 1, b1 + 1, rows.block_step.size() - 1);
+  ReserveSplice(lanes.pixel_offset, p0 + 1, p1 + 1, rows.pixel_offset.size() - 1);
+  ReserveSplice(lanes.block_kind, b0, b1, rows.block_kind.size());
+  ReserveSplice(lanes.block_materials, b0, b1, rows.block_materials.size());
   Splice(lanes.value, i0, i1, rows.value);
   Splice(lanes.diffuse, i0, i1, rows.diffuse);
   Splice(lanes.specular, i0, i1, rows.specular);

@@ -75,7 +75,7 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out)
  * in rows [y0, y1), the layout of `buffer` (as LayOutLanes would make it): lays out those rows
  * again and splices them in, so that the other rows are moved, not laid out. Throws InputError
  * for a layout of another size or incomplete, rows outside the image, or too many steps; on a
- * throw `lanes` is as it was, or has revision 0 when memory ran out while splicing. */
+ * throw `lanes` is as it was. */
 void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes);
 
 }  // namespace superz

@@ -12,6 +12,7 @@
 
 #include "geometry/check.h"
 #include "render/classification.h"
+#include "render/csr_splice.h"
 #include "render/parallel_rows.h"
 #include "render/ray_samples.h"
 
@@ -301,24 +302,24 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
         options_.progress);
   }
 
-  // Splice: outside the rectangle copy; inside drop the old segments of m and merge in the new.
-  std::size_t total = buffer.num_segments();
-  for (const RowOut& r : rows) total += r.segs.size();
-  CheckSegmentTotal(total);
-  SuperZBuffer out;
-  out.width = W;
-  out.height = H;
-  out.step = buffer.step;
-  out.material_rects.assign(buffer.material_rects.size(), PixelRect{});
-  Reserve(out, total);
-  out.offset.resize(buffer.num_pixels() + 1);
-  out.offset[0] = 0;
+  // The rectangle's rows on their own: outside it their segments as they were, inside without
+  // the old segments of m and with the new ones merged in. They then replace their old entries in
+  // place, so that the other rows are moved, not copied into a new buffer.
+  const int y0 = rect.empty() ? 0 : rect.y0, y1 = rect.empty() ? 0 : rect.y1;
+  const std::size_t p0 = std::size_t(y0) * W, p1 = std::size_t(y1) * W;
+  const std::size_t first = buffer.offset[p0], last = buffer.offset[p1];
+  std::size_t recast = 0;
+  for (const RowOut& r : rows) recast += r.segs.size();
+  SuperZBuffer band;
+  Reserve(band, last - first + recast);
+  band.offset.reserve(p1 - p0 + 1);
+  band.offset.assign(1, 0);
+  PixelRect m_rect;  // where m's segments are afterwards
   auto add = [&](const SegRec& s, int x, int y) {
-    Append(out, s);
-    PixelRect& r = out.material_rects[s.material];
-    r = r.Union({x, y, x + 1, y + 1});
+    Append(band, s);
+    if (s.material == m) m_rect = m_rect.Union({x, y, x + 1, y + 1});
   };
-  for (int y = 0; y < H; ++y) {
+  for (int y = y0; y < y1; ++y) {
     std::size_t j = 0;
     for (int x = 0; x < W; ++x) {
       const std::size_t p = std::size_t(y) * W + x;
@@ -345,20 +346,53 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
         j += n_new;
         stats_.segments += n_new;
       }
-      out.offset[p + 1] = std::uint32_t(out.num_segments());
+      band.offset.push_back(std::uint32_t(band.num_segments()));
     }
   }
+  CheckSegmentTotal(buffer.num_segments() - (last - first) + band.num_segments());
+  // m's pixels in the other rows are as they were; only the old rectangle can hold them.
+  const PixelRect old_m = buffer.material_rects[index];
+  for (int y = old_m.y0; y < old_m.y1; ++y) {
+    if (y >= y0 && y < y1) continue;
+    for (int x = old_m.x0; x < old_m.x1; ++x) {
+      const std::size_t p = std::size_t(y) * W + x;
+      for (std::size_t i = buffer.offset[p]; i < buffer.offset[p + 1]; ++i)
+        if (buffer.material[i] == m) {
+          m_rect = m_rect.Union({x, y, x + 1, y + 1});
+          break;
+        }
+    }
+  }
+  // Room first, so that the splices cannot fail half-way and leave the buffer broken.
+  const std::size_t n = band.num_segments();
+  ReserveSplice(buffer.z_front, first, last, n);
+  ReserveSplice(buffer.z_back, first, last, n);
+  ReserveSplice(buffer.tau, first, last, n);
+  ReserveSplice(buffer.shade_diffuse, first, last, n);
+  ReserveSplice(buffer.shade_specular, first, last, n);
+  ReserveSplice(buffer.material, first, last, n);
+  ReserveSplice(buffer.count, first, last, n);
+  Splice(buffer.z_front, first, last, band.z_front);
+  Splice(buffer.z_back, first, last, band.z_back);
+  Splice(buffer.tau, first, last, band.tau);
+  Splice(buffer.shade_diffuse, first, last, band.shade_diffuse);
+  Splice(buffer.shade_specular, first, last, band.shade_specular);
+  Splice(buffer.material, first, last, band.material);
+  Splice(buffer.count, first, last, band.count);
+  SpliceOffsets(buffer.offset, p0, p1, band.offset);
+  buffer.material_rects[index] = m_rect;
   for (const RowOut& r : rows) {
     stats_.samples += r.samples;
     stats_.rays += r.rays;
   }
-  out.revision = NewBufferRevision();
-  if (buffer.revision != 0) {  // an unknown revision starts no chain
-    out.edits = std::move(buffer.edits);
-    if (out.edits.size() >= SuperZBuffer::kMaxEdits) out.edits.erase(out.edits.begin());
-    out.edits.push_back({buffer.revision, out.revision, rect});
+  const std::uint64_t from = buffer.revision;
+  buffer.revision = NewBufferRevision();
+  if (from == 0) {  // an unknown revision starts no chain
+    buffer.edits.clear();
+  } else {
+    if (buffer.edits.size() >= SuperZBuffer::kMaxEdits) buffer.edits.erase(buffer.edits.begin());
+    buffer.edits.push_back({from, buffer.revision, rect});
   }
-  buffer = std::move(out);
   stats_.recast_rect = rect;
   stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
 }

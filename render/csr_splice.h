@@ -1,0 +1,50 @@
+#pragma once
+// In-place splices of CSR arrays: a band of rows laid out again on its own replaces the band's
+// old entries, and the entries after it are moved once, so that an edit of a few rows of a large
+// buffer neither copies it into new memory nor redoes the other rows.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace superz {
+
+/** The capacity `v` needs to have [first, last) replaced by n entries. */
+template <typename T>
+void ReserveSplice(std::vector<T>& v, std::size_t first, std::size_t last, std::size_t n) {
+  v.reserve(v.size() - (last - first) + n);
+}
+
+/** Replaces v[first, last) by `with`. Allocates only beyond the capacity (ReserveSplice). */
+template <typename T>
+void Splice(std::vector<T>& v, std::size_t first, std::size_t last, const std::vector<T>& with) {
+  const std::size_t n_old = last - first, n = with.size(), common = std::min(n_old, n);
+  std::copy(with.begin(), with.begin() + common, v.begin() + first);
+  if (n > n_old) {
+    v.insert(v.begin() + last, with.begin() + common, with.end());
+  } else {
+    v.erase(v.begin() + first + n, v.begin() + last);
+  }
+}
+
+/** Replaces the ends offsets[first + 1 .. last] of CSR entries [first, last) by `ends`, the
+ * offsets of a band of its own (ends[0] = 0), shifted to start at offsets[first], and shifts the
+ * offsets after them by the band's change in size. The totals must fit in 32 bits. */
+inline void SpliceOffsets(std::vector<std::uint32_t>& offsets, std::size_t first, std::size_t last,
+                          const std::vector<std::uint32_t>& ends) {
+  const std::uint32_t base = offsets[first], old_end = offsets[last], new_end = base + ends.back();
+  ReserveSplice(offsets, first + 1, last + 1, ends.size() - 1);
+  const std::size_t n_old = last - first, n = ends.size() - 1, common = std::min(n_old, n);
+  for (std::size_t k = 0; k < common; ++k) offsets[first + 1 + k] = base + ends[k + 1];
+  if (n > n_old) {
+    offsets.insert(offsets.begin() + last + 1, n - n_old, 0);
+    for (std::size_t k = common; k < n; ++k) offsets[first + 1 + k] = base + ends[k + 1];
+  } else {
+    offsets.erase(offsets.begin() + first + 1 + n, offsets.begin() + last + 1);
+  }
+  for (std::size_t k = first + 1 + n; k < offsets.size(); ++k)
+    offsets[k] = offsets[k] - old_end + new_end;  // modulo 2^32: exact, since the totals fit
+}
+
+}  // namespace superz
