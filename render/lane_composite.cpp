@@ -100,20 +100,28 @@ template <bool kOneTable>
 
 // Exact mode where every material of the block is at t = 1: the pieces composed per group at
 // layout (LaneLists::opacity) composite one at a time, C ← C + T·a·k, T ← T·(1 − a).
+// kHidden: some materials of the block are at t = 0 and the others at 1, in a block without
+// groups (whose composed opacities would count the hidden pieces): those pieces are skipped.
 // `grouped` gets the lanes that reached a group (kGroups: the block has some).
-template <bool kGroups, bool kOneTable>
+template <bool kGroups, bool kHidden, bool kOneTable>
 [[gnu::always_inline]] inline Lanes FullOpacityBlock(const LaneLists& L, const LaneLooks& looks,
                                                      std::size_t s0, std::size_t s1, float t_stop,
                                                      Int8& grouped) {
+  static_assert(!(kGroups && kHidden));
   Lanes px;
   Int8 live = Int8{} - 1;
   for (std::size_t s = s0; s < s1; ++s) {
     const Step st = Load(L, s * kLanes);
+    const Int8 idx = st.material & LaneLists::kMaterialMask;
     Float8 a, kr, kg, kb;
     std::memcpy(&a, L.opacity.data() + s * kLanes, sizeof a);
-    ColorOf<kOneTable>(looks, st, st.material & LaneLists::kMaterialMask, kr, kg, kb);
+    ColorOf<kOneTable>(looks, st, idx, kr, kg, kb);
     if constexpr (kGroups) grouped |= ((st.material & LaneLists::kGroupContinues) != 0) & live;
-    a = Zero(live, a);
+    if constexpr (kHidden) {
+      a = Zero(live & (Lookup<kOneTable>(looks.t.data(), looks.tables, idx) > 0.0f), a);
+    } else {
+      a = Zero(live, a);
+    }
     const Float8 f = px.T * a;
     px.r += f * kr;
     px.g += f * kg;
@@ -325,10 +333,14 @@ template <bool kExact, bool kOneTable, bool kStream>
       if constexpr (kExact) {
         Int8 grouped = {};
         Lanes px;
-        if (!(L.block_materials[b] & looks.not_full)) {
-          px = L.block_kind[b] & LaneLists::kHasGroups
-                   ? FullOpacityBlock<true, kOneTable>(L, looks, s0, s1, t_stop, grouped)
-                   : FullOpacityBlock<false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+        const std::uint64_t materials = L.block_materials[b];
+        const bool groups = L.block_kind[b] & LaneLists::kHasGroups;
+        if (!(materials & looks.not_full)) {
+          px = groups
+                   ? FullOpacityBlock<true, false, kOneTable>(L, looks, s0, s1, t_stop, grouped)
+                   : FullOpacityBlock<false, false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+        } else if (!groups && !(materials & looks.partial)) {
+          px = FullOpacityBlock<false, true, kOneTable>(L, looks, s0, s1, t_stop, grouped);
         } else {
           switch (L.block_kind[b]) {
             case 0:
@@ -406,13 +418,14 @@ void LaneLooks::Set(std::span<const MaterialLook> looks, CompositeMode m, int nu
     v->assign(std::size_t(tables) * kLanes, 0.0f);
   const bool paper = m == CompositeMode::kPaper;
   not_full = 0;
+  partial = 0;
   any_partial = false;
   for (int i = 0; i < num_materials && i < int(looks.size()); ++i) {
     const MaterialLook& l = looks[i];
     const float ti = float(l.transparency), scale = paper ? ti : 1.0f;
     t[i] = ti;
     if (ti != 1.0f) not_full |= LaneLists::MaterialBit(i);
-    any_partial |= ti > 0.0f && ti < 1.0f;
+    if (ti > 0.0f && ti < 1.0f) partial |= LaneLists::MaterialBit(i);
     red[i] = scale * l.color.x();
     green[i] = scale * l.color.y();
     blue[i] = scale * l.color.z();
@@ -421,6 +434,7 @@ void LaneLooks::Set(std::span<const MaterialLook> looks, CompositeMode m, int nu
     spec_blue[i] = scale * l.specular_color.z();
   }
   for (int i = int(looks.size()); i < num_materials; ++i) not_full |= LaneLists::MaterialBit(i);
+  any_partial = partial != 0;
 }
 
 std::size_t CompositeLanes(const LaneLists& lanes, const LaneLooks& looks, PixelRect rect,

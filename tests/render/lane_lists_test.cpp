@@ -27,21 +27,27 @@ SuperZBuffer Buffer(int width, int height, const std::vector<std::vector<Seg>>& 
   return b;
 }
 
-// Random overlapping lists, with opaque segments and point samples among them.
-std::vector<std::vector<Seg>> RandomLists(int width, int height, int materials, unsigned seed) {
+enum class Overlap { kSome, kNone };
+
+// Random lists, with opaque segments and point samples among them; overlapping (so exact mode
+// has groups of coincident pieces) or one after the other (so it has none).
+std::vector<std::vector<Seg>> RandomLists(int width, int height, int materials, unsigned seed,
+                                          Overlap overlap = Overlap::kSome) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> z(0.0f, 20.0f), len(0.0f, 6.0f), tau(0.0f, 3.0f),
       shade(0.0f, 1.0f);
   std::vector<std::vector<Seg>> lists(std::size_t(width) * height);
   for (std::vector<Seg>& list : lists) {
     const int n = int(rng() % 9);
+    float end = 0;
     for (int i = 0; i < n; ++i) {
-      const float f = z(rng);
+      const float f = overlap == Overlap::kSome ? z(rng) : end + 0.5f + 0.1f * z(rng);
       const float length = i == 2 ? 0.0f : len(rng);
       const float t = i == 4 ? kInf : tau(rng);
       const float a = std::isinf(t) ? 1.0f : float(-std::expm1(-double(t)));
       const float diffuse = a * shade(rng), specular = a * 0.2f * shade(rng);
       list.push_back({f, f + length, t, diffuse, std::uint16_t(rng() % materials), specular});
+      end = f + length;
     }
     std::sort(list.begin(), list.end(),
               [](const Seg& a, const Seg& b) { return a.z_front < b.z_front; });
@@ -49,8 +55,9 @@ std::vector<std::vector<Seg>> RandomLists(int width, int height, int materials, 
   return lists;
 }
 
-SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed) {
-  return Buffer(width, height, RandomLists(width, height, materials, seed), materials);
+SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed,
+                          Overlap overlap = Overlap::kSome) {
+  return Buffer(width, height, RandomLists(width, height, materials, seed, overlap), materials);
 }
 
 // Which transparencies: all 1 (exact mode composites the pieces composed at layout), some 0
@@ -173,11 +180,19 @@ TEST(LaneLists, AFailedLayoutLeavesNoValidRevision) {
 }
 
 // Both modes against their double-precision definitions, with one lookup table (3 materials)
-// and several (20), for each kind of transparencies, on an image whose width is not a multiple
-// of eight.
+// and several (20), for each kind of transparencies, with and without groups of coincident
+// pieces, on an image whose width is not a multiple of eight.
 TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
-  for (int materials : {3, 20}) {
-    const SuperZBuffer b = RandomBuffer(37, 3, materials, 11 + materials);
+  for (auto [materials, overlap] : {std::pair{3, Overlap::kSome},
+                                    {20, Overlap::kSome},
+                                    {3, Overlap::kNone},
+                                    {20, Overlap::kNone}}) {
+    const SuperZBuffer b = RandomBuffer(37, 3, materials, 11 + materials, overlap);
+    if (overlap == Overlap::kNone) {
+      LaneLists lanes;
+      LayOutLanes(b, CompositeMode::kExact, lanes);
+      ASSERT_EQ(lanes.overlapping_pixels, 0u);
+    }
     for (Transparencies kind :
          {Transparencies::kAllOne, Transparencies::kSomeHidden, Transparencies::kSomePartial}) {
       const std::vector<MaterialLook> looks = Looks(materials, kind);
@@ -201,8 +216,9 @@ TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
             }
             const float* q = im.pixel(x, y);
             const std::string where = ToString(mode) + " materials " + std::to_string(materials) +
-                                      " looks " + std::to_string(int(kind)) + " pixel (" +
-                                      std::to_string(x) + ", " + std::to_string(y) + ")";
+                                      (overlap == Overlap::kNone ? " disjoint" : "") + " looks " +
+                                      std::to_string(int(kind)) + " pixel (" + std::to_string(x) +
+                                      ", " + std::to_string(y) + ")";
             EXPECT_NEAR(q[0], p.r, 2e-6) << where;
             EXPECT_NEAR(q[1], p.g, 2e-6) << where;
             EXPECT_NEAR(q[2], p.b, 2e-6) << where;
