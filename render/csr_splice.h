@@ -10,10 +10,12 @@
 
 namespace superz {
 
-/** The capacity `v` needs to have [first, last) replaced by n entries. */
+/** Makes room in `v` to have [first, last) replaced by n entries, growing by half at least, so
+ * that a series of growing edits reallocates now and then, not every time. */
 template <typename T>
 void ReserveSplice(std::vector<T>& v, std::size_t first, std::size_t last, std::size_t n) {
-  v.reserve(v.size() - (last - first) + n);
+  const std::size_t need = v.size() - (last - first) + n;
+  if (need > v.capacity()) v.reserve(std::max(need, v.capacity() + v.capacity() / 2));
 }
 
 /** Replaces v[first, last) by `with`. Allocates only beyond the capacity (ReserveSplice). */

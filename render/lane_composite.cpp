@@ -13,11 +13,6 @@
 #include <immintrin.h>
 #endif
 
-// The 32-byte vectors pass through inline helpers only (see opacity_math.h).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
-
 namespace superz {
 namespace {
 
