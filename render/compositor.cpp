@@ -201,23 +201,21 @@ const LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mod
       lanes->height == buffer.height)
     changed = buffer.ChangedSince(lanes->revision);
   int rows = 0;
-  if (changed && lanes->revision == buffer.revision) {
-    // laid out already
-  } else if (changed) {      // sub-object updates since: only their rows
-    if (lanes_shared_[m]) {  // other workers may still read it
-      lanes = std::make_shared<LaneLists>(*lanes);
-      lanes_shared_[m] = false;
-    }
-    const int y0 = changed->empty() ? 0 : changed->y0, y1 = changed->empty() ? 0 : changed->y1;
-    RelayOutRows(buffer, y0, y1, *lanes);
-    rows = y1 - y0;
-  } else {
+  if (!changed) {
     if (!lanes || lanes_shared_[m]) {  // never rebuild what other workers may still read
       lanes = std::make_shared<LaneLists>();
       lanes_shared_[m] = false;
     }
     LayOutLanes(buffer, mode, *lanes);
     rows = buffer.height;
+  } else if (lanes->revision != buffer.revision) {  // sub-object updates since: only their rows
+    if (lanes_shared_[m]) {
+      lanes = std::make_shared<LaneLists>(*lanes);
+      lanes_shared_[m] = false;
+    }
+    const int y0 = changed->empty() ? 0 : changed->y0, y1 = changed->empty() ? 0 : changed->y1;
+    RelayOutRows(buffer, y0, y1, *lanes);
+    rows = y1 - y0;
   }
   if (laid_out_rows) *laid_out_rows = rows;
   return *lanes;
