@@ -278,6 +278,7 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
     rect = buffer.material_rects[index];
     if (cls) rect = rect.Union(ProjectBox(cls->bounds()));
   }
+  rect = rect.Intersect(PixelRect::Full(W, H));  // hand-written rectangles may reach outside
   const std::uint16_t m = std::uint16_t(index);
 
   // Re-cast the material inside the rectangle, row by row.
@@ -351,7 +352,7 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   }
   CheckSegmentTotal(buffer.num_segments() - (last - first) + band.num_segments());
   // m's pixels in the other rows are as they were; only the old rectangle can hold them.
-  const PixelRect old_m = buffer.material_rects[index];
+  const PixelRect old_m = buffer.material_rects[index].Intersect(PixelRect::Full(W, H));
   for (int y = old_m.y0; y < old_m.y1; ++y) {
     if (y >= y0 && y < y1) continue;
     for (int x = old_m.x0; x < old_m.x1; ++x) {
