@@ -107,9 +107,11 @@ TEST_F(FrameBenchmarkTest, BaselineRoundTripPasses) {
   EXPECT_EQ(back.counters, first_->counters);
   EXPECT_EQ(back.ratios.size(), 2u);
   EXPECT_EQ(back.times_ms.count("full_recast"), 1u);
-  // The second run against the first's baseline: counters equal, ratios within the (noisy)
-  // default tolerance.
-  const std::vector<BenchRegression> regressions = CompareToBaseline(*second_, back);
+  // The second run against the first's baseline: counters equal, ratios within a tolerance wide
+  // enough for two runs of a few tens of µs on a busy host (tests run beside each other).
+  BenchTolerances tolerances;
+  tolerances.ratios = 0.9;
+  const std::vector<BenchRegression> regressions = CompareToBaseline(*second_, back, tolerances);
   for (const BenchRegression& r : regressions) ADD_FAILURE() << r.ToString();
 }
 
@@ -138,7 +140,8 @@ TEST_F(FrameBenchmarkTest, RatiosMayRiseButNotFallFar) {
   for (auto& [name, value] : b.ratios) value *= 0.2;  // the run is much faster: fine
   EXPECT_TRUE(CompareToBaseline(*second_, b).empty());
   b = BaselineOf(*first_, "");
-  b.ratios["full_recast_over_frame"] *= 100;  // the run is 100x slower than the baseline
+  for (auto& [name, value] : b.ratios) value = 0;  // only the one below can fall, noise aside
+  b.ratios["full_recast_over_frame"] = 100 * first_->ratios.at("full_recast_over_frame");
   const std::vector<BenchRegression> r = CompareToBaseline(*second_, b);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].metric, "ratios.full_recast_over_frame");
