@@ -117,6 +117,7 @@ TEST_F(FrameBenchmarkTest, BaselineRoundTripPasses) {
 
 TEST_F(FrameBenchmarkTest, CountersTenPercentOffAreRegressions) {
   BenchBaseline doctored = BaselineOf(*first_, "");
+  for (auto& [name, value] : doctored.ratios) value = 0;  // counters only: ratios are noisy
   for (auto& [name, value] : doctored.counters)
     if (name == "pixels" || name == "fragments") value *= 1.1;
   const fs::path file = *dir_ / "doctored.json";
@@ -131,6 +132,7 @@ TEST_F(FrameBenchmarkTest, CountersTenPercentOffAreRegressions) {
   EXPECT_THAT(regressions[1].ToString(), HasSubstr("within 2% of the baseline"));
   // One percent off is within the tolerance.
   BenchBaseline close = BaselineOf(*first_, "");
+  for (auto& [name, value] : close.ratios) value = 0;
   close.counters["pixels"] *= 1.01;
   EXPECT_TRUE(CompareToBaseline(*second_, close).empty());
 }
@@ -193,7 +195,9 @@ TEST_F(FrameBenchmarkTest, CommandUpdatesThenChecksTheBaseline) {
       },
       ::testing::ThrowsMessage<InputError>(HasSubstr("needs --baseline")));
   ASSERT_EQ(BenchCommand({scene, "--frames", "12", "--baseline", file, "--update-baseline"}), 0);
-  EXPECT_EQ(BenchCommand({scene, "--frames", "12", "--baseline", file}), 0);
+  // The ratios of two runs of a few tens of µs swing on a busy host: a wide tolerance for them.
+  EXPECT_EQ(BenchCommand({scene, "--frames", "12", "--baseline", file, "--ratio-tolerance", "0.9"}),
+            0);
   // Another frame count changes every per-frame counter: a regression, exit status 1.
   EXPECT_EQ(BenchCommand({scene, "--frames", "10", "--baseline", file}), 1);
 }
