@@ -133,6 +133,7 @@ void ExactCore(std::span<const LookedSegment> segs, std::span<const Fragment> fr
         double a, e;
         OpacityTransmittanceD(segs[s].tau, a, e);
         acc.Add(e, a * segs[s].r, a * segs[s].g, a * segs[s].b);
+        if (acc.T <= t_stop) return;
       }
     }
     int keep = 0;

@@ -230,6 +230,42 @@ TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
   }
 }
 
+// Exact mode with any looks stops where its definition does: after the piece or group of
+// coincident pieces that brings T to 1 − early_termination or below. Where every material is at
+// t = 1 the pieces composite one at a time with the opacities composed at layout, and a lane may
+// stop inside a group: within 1 − early_termination of the definition. (No material is hidden
+// here: the definition drops hidden segments, and with them the boundaries at which it stops.)
+TEST(LaneLists, ExactEarlyTerminationStopsWhereTheDefinitionDoes) {
+  const SuperZBuffer b = RandomBuffer(37, 3, 3, 14);
+  const double et = 0.7;
+  for (double odd_t : {1.0, 0.35}) {
+    std::vector<MaterialLook> looks = Looks(3, Transparencies::kAllOne);
+    for (int m = 1; m < 3; m += 2) looks[m].transparency = odd_t;
+    RenderSettings st;
+    st.mode = CompositeMode::kExact;
+    st.early_termination = et;
+    Compositor c;
+    Image im;
+    c.Composite(b, looks, st, im);
+    std::vector<LookedSegment> looked;
+    PixelScratch scratch;
+    for (int y = 0; y < b.height; ++y) {
+      for (int x = 0; x < b.width; ++x) {
+        Compositor::LookSegments(b, looks, x, y, looked);
+        const PixelRgba p = CompositeExactPixel(looked, {}, et, scratch);
+        const float* q = im.pixel(x, y);
+        const std::string where = "odd materials at t = " + std::to_string(odd_t) + ", pixel (" +
+                                  std::to_string(x) + ", " + std::to_string(y) + ")";
+        const double tolerance = odd_t == 1.0 ? 1.0 - et : 2e-6;
+        EXPECT_NEAR(q[0], p.r, tolerance) << where;
+        EXPECT_NEAR(q[1], p.g, tolerance) << where;
+        EXPECT_NEAR(q[2], p.b, tolerance) << where;
+        EXPECT_NEAR(q[3], p.a, tolerance) << where;
+      }
+    }
+  }
+}
+
 TEST(LaneLists, RectangleCutsBlocksAndLeavesTheRestUntouched) {
   const SuperZBuffer b = RandomBuffer(29, 4, 4, 5);
   const std::vector<MaterialLook> looks = Looks(4, Transparencies::kSomePartial);
