@@ -31,21 +31,14 @@ void Splice(std::vector<T>& v, std::size_t first, std::size_t last, const std::v
 }
 
 /** Replaces the ends offsets[first + 1 .. last] of CSR entries [first, last) by `ends`, the
- * offsets of a band of its own (ends[0] = 0), shifted to start at offsets[first], and shifts the
- * offsets after them by the band's change in size. The totals must fit in 32 bits. */
+ * offsets of the same entries laid out on their own (ends[0] = 0, last − first + 1 of them),
+ * shifted to start at offsets[first], and shifts the ends after them by the change in size. The
+ * totals must fit in 32 bits. The entries are the same pixels or blocks, so nothing moves. */
 inline void SpliceOffsets(std::vector<std::uint32_t>& offsets, std::size_t first, std::size_t last,
                           const std::vector<std::uint32_t>& ends) {
   const std::uint32_t base = offsets[first], old_end = offsets[last], new_end = base + ends.back();
-  ReserveSplice(offsets, first + 1, last + 1, ends.size() - 1);
-  const std::size_t n_old = last - first, n = ends.size() - 1, common = std::min(n_old, n);
-  for (std::size_t k = 0; k < common; ++k) offsets[first + 1 + k] = base + ends[k + 1];
-  if (n > n_old) {
-    offsets.insert(offsets.begin() + last + 1, n - n_old, 0);
-    for (std::size_t k = common; k < n; ++k) offsets[first + 1 + k] = base + ends[k + 1];
-  } else {
-    offsets.erase(offsets.begin() + first + 1 + n, offsets.begin() + last + 1);
-  }
-  for (std::size_t k = first + 1 + n; k < offsets.size(); ++k)
+  for (std::size_t k = 1; k < ends.size(); ++k) offsets[first + k] = base + ends[k];
+  for (std::size_t k = last + 1; k < offsets.size(); ++k)
     offsets[k] = offsets[k] - old_end + new_end;  // modulo 2^32: exact, since the totals fit
 }
 

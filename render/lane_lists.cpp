@@ -250,10 +250,6 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
   ReserveSplice(lanes.material, i0, i1, rows.material.size());
   if (lanes.mode == CompositeMode::kExact)
     ReserveSplice(lanes.opacity, i0, i1, rows.opacity.size());
-  ReserveSplice(lanes.block_step, b0 + 1, b1 + 1, rows.block_step.size() - 1);
-  ReserveSplice(lanes.pixel_offset, p0 + 1, p1 + 1, rows.pixel_offset.size() - 1);
-  ReserveSplice(lanes.block_kind, b0, b1, rows.block_kind.size());
-  ReserveSplice(lanes.block_materials, b0, b1, rows.block_materials.size());
   Splice(lanes.value, i0, i1, rows.value);
   Splice(lanes.diffuse, i0, i1, rows.diffuse);
   Splice(lanes.specular, i0, i1, rows.specular);
@@ -261,8 +257,10 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
   if (lanes.mode == CompositeMode::kExact) Splice(lanes.opacity, i0, i1, rows.opacity);
   SpliceOffsets(lanes.block_step, b0, b1, rows.block_step);
   SpliceOffsets(lanes.pixel_offset, p0, p1, rows.pixel_offset);
-  Splice(lanes.block_kind, b0, b1, rows.block_kind);
-  Splice(lanes.block_materials, b0, b1, rows.block_materials);
+  // The same blocks: their per-block entries are overwritten.
+  std::copy(rows.block_kind.begin(), rows.block_kind.end(), lanes.block_kind.begin() + b0);
+  std::copy(rows.block_materials.begin(), rows.block_materials.end(),
+            lanes.block_materials.begin() + b0);
   lanes.num_materials = rows.num_materials;
   lanes.overlapping_pixels = overlapping + rows.overlapping_pixels;
   lanes.revision = buffer.revision;
