@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "geometry/check.h"
+#include "render/lane_opacities.h"
 #include "render/worker_pool.h"
 
 namespace superz {
@@ -189,36 +190,52 @@ std::string CompositeStats::ToString() const {
   return superz::ToString(mode) + " composite of " + rect.ToString() + ": " +
          std::to_string(segments) + " segments, " + std::to_string(pieces) + " pieces, " +
          std::to_string(tidied_pixels) + " pixels tidied" +
-         (laid_out_rows > 0 ? " (" + std::to_string(laid_out_rows) + " rows laid out in this call)"
-                            : "");
+         (laid_out_rows > 0 ? ", " + std::to_string(laid_out_rows) + " rows laid out" : "") +
+         (composed_blocks > 0 ? ", " + std::to_string(composed_blocks) + " blocks composed" : "");
 }
 
-const LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                                   int* laid_out_rows) {
-  const int m = mode == CompositeMode::kExact ? 0 : 1;
-  std::shared_ptr<LaneLists>& lanes = lanes_[m];
+LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
+                             std::span<const MaterialLook> looks, CompositeStats* stats) {
+  const bool exact = mode == CompositeMode::kExact;
+  std::shared_ptr<LaneLists>& lanes = lanes_[exact ? 0 : 1];
+  // Other workers may still read a shared layout (CompositeParallel): it is copied before it
+  // changes, never changed in place.
+  auto own = [&lanes]() -> LaneLists& {
+    if (lanes.use_count() > 1) lanes = std::make_shared<LaneLists>(*lanes);
+    return *lanes;
+  };
+  // The transparencies of the materials known so far (no more, so that Reserve can make room).
+  auto take = [&](std::size_t n) {
+    for (std::size_t m = transparency_.size(); m < std::min(n, looks.size()); ++m)
+      transparency_.push_back(float(looks[m].transparency));
+  };
+  transparency_.clear();
+  take(std::max<std::size_t>(buffer.material_rects.size(), lanes ? lanes->num_materials : 0));
   std::optional<PixelRect> changed;
   if (lanes && lanes->revision != 0 && lanes->width == buffer.width &&
       lanes->height == buffer.height)
     changed = buffer.ChangedSince(lanes->revision);
   int rows = 0;
+  std::size_t composed = 0;
   if (!changed) {
-    if (!lanes || lanes_shared_[m]) {  // never rebuild what other workers may still read
-      lanes = std::make_shared<LaneLists>();
-      lanes_shared_[m] = false;
-    }
-    LayOutLanes(buffer, mode, *lanes);
+    if (!lanes || lanes.use_count() > 1) lanes = std::make_shared<LaneLists>();
+    LayOutLanes(buffer, mode, *lanes, transparency_);
     rows = buffer.height;
   } else if (lanes->revision != buffer.revision) {  // sub-object updates since: only their rows
-    if (lanes_shared_[m]) {
-      lanes = std::make_shared<LaneLists>(*lanes);
-      lanes_shared_[m] = false;
-    }
     const int y0 = changed->empty() ? 0 : changed->y0, y1 = changed->empty() ? 0 : changed->y1;
-    RelayOutRows(buffer, y0, y1, *lanes);
+    RelayOutRows(buffer, y0, y1, own());
     rows = y1 - y0;
   }
-  if (laid_out_rows) *laid_out_rows = rows;
+  if (exact) {
+    composed = std::size_t(rows) * lanes->blocks_per_row;
+    take(std::size_t(lanes->num_materials));  // materials beyond the buffer's rectangles
+    if (!looks.empty() && TransparenciesDiffer(*lanes, transparency_))
+      composed += SetTransparencies(own(), transparency_);
+  }
+  if (stats) {
+    stats->laid_out_rows = rows;
+    stats->composed_blocks = composed;
+  }
   return *lanes;
 }
 
@@ -254,7 +271,9 @@ void Compositor::Reserve(const SuperZBuffer& buffer, CompositeMode mode,
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
   if (looked_.capacity() < longest) looked_.reserve(longest);
   scratch_.Reserve(longest, max_fragments);
-  looks_.Set({}, mode, Lanes(buffer, mode).num_materials);
+  const int materials = Lanes(buffer, mode, {}).num_materials;
+  transparency_.reserve(std::max<std::size_t>(buffer.material_rects.size(), materials));
+  looks_.Set({}, mode, materials);
 }
 
 CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
@@ -274,18 +293,16 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   if (!(et >= 0.0 && et <= 1.0))
     throw InputError("render.early_termination: expected a value in [0, 1]");
   ValidateLooks(looks);
-  int laid_out_rows = 0;
-  const LaneLists& lanes = Lanes(buffer, settings.mode, &laid_out_rows);
+  CompositeStats stats;
+  const LaneLists& lanes = Lanes(buffer, settings.mode, looks, &stats);
   if (looks.size() < std::size_t(lanes.num_materials))
     throw InputError("compositor: got " + std::to_string(looks.size()) +
                      " material looks, the buffer has " + std::to_string(lanes.num_materials) +
                      " materials");
   looks_.Set(looks, settings.mode, lanes.num_materials);
 
-  CompositeStats stats;
   stats.mode = settings.mode;
-  stats.laid_out_rows = laid_out_rows;
-  stats.tidied_buffer = laid_out_rows > 0 && settings.mode == CompositeMode::kExact;
+  stats.tidied_buffer = stats.laid_out_rows > 0 && settings.mode == CompositeMode::kExact;
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
     const std::size_t row = std::size_t(y) * buffer.width;
@@ -329,10 +346,14 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   WorkerPool& pool = WorkerPool::Shared();
   int n = std::max(1, std::min({int(workers.size()), rect.height(), pool.size()}));
-  int laid_out_rows = 0;
-  if (buffer.revision != 0) {  // laid out once, then shared: the workers only read it
+  CompositeStats first;        // what the first worker made for all of them
+  if (buffer.revision != 0) {  // laid out and composed once, then shared: the workers only read it
+    ValidateLooks(looks);
     const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
-    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, &laid_out_rows);
+    // The others let go of the first one's layout, so that it changes in place.
+    for (std::size_t i = 1; i < workers.size(); ++i)
+      if (workers[i].lanes_[m] == workers[0].lanes_[m]) workers[i].lanes_[m].reset();
+    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, looks, &first);
     // A worker is worth its start only with enough items of the rectangle's block rows.
     std::size_t items = 0;
     for (int y = rect.y0; y < rect.y1; ++y) {
@@ -342,10 +363,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     }
     if (min_items_per_worker > 0)
       n = int(std::clamp<std::size_t>(items / min_items_per_worker, 1, std::size_t(n)));
-    for (int i = 0; i < n; ++i) {
-      workers[i].lanes_[m] = workers[0].lanes_[m];
-      workers[i].lanes_shared_[m] = n > 1;
-    }
+    for (int i = 1; i < n; ++i) workers[i].lanes_[m] = workers[0].lanes_[m];
   }
   std::vector<CompositeStats> stats(n);
   std::vector<std::exception_ptr> errors(n);
@@ -365,13 +383,15 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   CompositeStats total;
   total.mode = settings.mode;
   total.rect = rect;
-  total.laid_out_rows = laid_out_rows;
+  total.laid_out_rows = first.laid_out_rows;
+  total.composed_blocks = first.composed_blocks;
   total.threads = n;
   for (const CompositeStats& s : stats) {
     total.segments += s.segments;
     total.pieces += s.pieces;
     total.tidied_pixels += s.tidied_pixels;
     total.laid_out_rows = std::max(total.laid_out_rows, s.laid_out_rows);
+    total.composed_blocks += s.composed_blocks;
   }
   total.tidied_buffer = total.laid_out_rows > 0 && settings.mode == CompositeMode::kExact;
   return total;

@@ -8,10 +8,11 @@
 //    α_part = 1 − (1 − α)^x, colour ∝ α_part/α; coincident pieces merged by optical depth). The
 //    split does not depend on the looks, so it is done once per buffer (TidyLists).
 // Front to back in transmittance form: C ← C + T·c_k, T ← T·(1 − a_k), stopping at
-// 1 − T >= early_termination. Composite() works in float on a look-independent layout of the
-// buffer made once per revision (LaneLists: eight pixels at once, one a SIMD lane); at t = 1 its
-// pieces carry their opacities composed per group, so exact mode then needs no exp, and early
-// termination may stop inside a group (within 1 − early_termination). CompositeExactPixel()
+// 1 − T >= early_termination. Composite() works in float on a layout of the buffer made once per
+// revision (LaneLists: eight pixels at once, one a SIMD lane). In exact mode its pieces carry
+// their opacities at the looks' transparencies composed per group (lane_opacities.h), composed
+// again only in the blocks of a material whose transparency changes, so compositing needs no exp;
+// early termination may stop inside a group (within 1 − early_termination). CompositeExactPixel()
 // works in double. τ = +inf (fully opaque) is handled exactly.
 //
 // The output Image holds, per pixel, rgb = C + (1 − A)·background and alpha = A (linear; with the
@@ -98,6 +99,9 @@ struct CompositeStats {
   // Rows of the mode's lane layout made in this call: the height for a new buffer, the rows of
   // its sub-object updates (SuperZBuffer::edits) since the last call, 0 when it was kept.
   int laid_out_rows = 0;
+  // Blocks of eight pixels whose piece opacities were composed in this call (exact mode): those
+  // laid out, and those holding a material whose transparency changed since the last call.
+  std::size_t composed_blocks = 0;
   int threads = 1;  // threads that composited it (CompositeParallel)
   std::string ToString() const;
 };
@@ -110,7 +114,8 @@ class Compositor {
    * buffer-sized or empty (then it is allocated). Throws InputError for a look whose transparency
    * is outside [0, 1] or NaN, too few looks, or an image of another size. Each mode lays the
    * buffer out once (LaneLists; exact mode tidies it) and keeps that while buffer.revision stays
-   * the same; after sub-object updates it lays out again only their rows. */
+   * the same; after sub-object updates it lays out again only their rows, and after a change of
+   * transparency exact mode composes again only the opacities of the blocks it touches. */
   CompositeStats Composite(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                            const RenderSettings& settings, PixelRect rect, Image& image);
   /** The whole image. */
@@ -137,14 +142,16 @@ class Compositor {
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>, std::size_t);
-  const LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                         int* laid_out_rows = nullptr);
+  // The mode's layout of `buffer`, its exact-mode opacities at the transparencies of `looks` (none:
+  // as they are); says in `stats` what it made (laid_out_rows, composed_blocks).
+  LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode,
+                   std::span<const MaterialLook> looks, CompositeStats* stats = nullptr);
 
-  // Look-independent layouts of the last buffer per mode, kept while its revision holds and
-  // redone only in the rows of its sub-object updates (shared by the lanes of CompositeParallel,
-  // so never rebuilt in place once shared).
+  // Layouts of the last buffer per mode, kept while its revision holds, redone only in the rows of
+  // its sub-object updates and, in exact mode, recomposed only where a transparency changes.
+  // CompositeParallel shares one among its workers; one that is shared is never changed in place.
   std::shared_ptr<LaneLists> lanes_[2];  // [exact, paper]
-  bool lanes_shared_[2] = {false, false};
+  std::vector<float> transparency_;      // the looks' transparencies, per material
   LaneLooks looks_;
   PixelScratch scratch_;
   std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied

@@ -26,9 +26,6 @@ struct MaterialLook;
 struct LaneLooks {
   CompositeMode mode = CompositeMode::kExact;
   int tables = 0;
-  std::uint64_t not_full = 0;  // LaneLists::MaterialBit of the materials at t != 1
-  std::uint64_t partial = 0;   // ... of those at 0 < t < 1 (the others of not_full are hidden)
-  bool any_partial = false;    // some material at 0 < t < 1
   // Each 8·tables floats; plain floats (vector loads from them need no alignment).
   std::vector<float> t;                                // transparency
   std::vector<float> red, green, blue;                 // colour (paper: times t)

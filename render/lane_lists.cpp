@@ -7,6 +7,7 @@
 
 #include "geometry/check.h"
 #include "render/csr_splice.h"
+#include "render/lane_opacities.h"
 #include "render/opacity_math.h"
 
 namespace superz {
@@ -23,7 +24,6 @@ struct RowLists {
   const float* diffuse;
   const float* specular;
   const std::uint16_t* material;
-  const float* opacity = nullptr;  // exact mode: the pieces at t = 1, composed per group
 };
 
 // Subnormal inputs make every vector operation on them take a slow microcode path (steep specular
@@ -64,7 +64,6 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
         out.specular[dst] = FlushSubnormal(row.specular[i]);
         out.material[dst] = row.material[i];
         materials |= LaneLists::MaterialBit(row.material[i] & LaneLists::kMaterialMask);
-        if (exact) out.opacity[dst] = FlushSubnormal(row.opacity[i]);
         if (exact && (row.material[i] & LaneLists::kGroupContinues)) kind |= LaneLists::kHasGroups;
         if (exact && row.value[i] < 0.0f) kind |= LaneLists::kHasInfinite;
       }
@@ -81,52 +80,10 @@ void TauToOpacity(std::vector<float>& value, std::size_t first) {
   for (std::size_t i = first; i < value.size(); ++i) value[i] = FlushSubnormal(value[i]);
 }
 
-// The opacities of group [i0, i1) of `tidy` as ComposeAtFullOpacity below describes.
-void ComposeGroup(const TidyLists& tidy, std::size_t i0, std::size_t i1,
-                  std::vector<float>& opacity) {
-  double sum_tau = 0, sum_x = 0;
-  for (std::size_t i = i0; i < i1; ++i) {
-    if (tidy.tau[i] < 0.0f) {
-      sum_x -= tidy.tau[i];
-    } else {
-      sum_tau += tidy.tau[i];
-    }
-  }
-  const bool opaque = sum_x > 0;
-  const double ag = opaque ? 1.0 : -std::expm1(-sum_tau);
-  double before = 0;  // Σ_{i<j} ω_i
-  for (std::size_t i = i0; i < i1; ++i) {
-    const double w = opaque ? std::max(0.0, -double(tidy.tau[i])) / sum_x
-                            : (sum_tau > 0 ? double(tidy.tau[i]) / sum_tau : 0.0);
-    const double rest = 1.0 - ag * before;  // the group's transmittance so far, > 0 until done
-    opacity[i] = rest > 0 ? float(std::min(1.0, ag * w / rest)) : 1.0f;
-    before += w;
-  }
-}
-
-// Exact mode's pieces at transparency 1, composed per group of coincident pieces (in double) so
-// that compositing them one at a time, C ← C + T·a'_j·k_j, T ← T·(1 − a'_j), gives the merge rule
-// of DESIGN.md §5: the group's opacity a_g = 1 − e^(−Στ) split by the pieces' colour weights
-// ω_j = τ_j / Στ (opaque pieces: x_j / Σx over the opaque ones, the others 0). With
-// a'_j = a_g·ω_j / (1 − a_g·Σ_{i<j} ω_i), piece j adds T·a_g·ω_j·k_j and the factors 1 − a'_j
-// telescope to 1 − a_g. A single piece keeps its own 1 − e^(−τ) (in float).
-void ComposeAtFullOpacity(const TidyLists& tidy, std::vector<float>& opacity) {
-  const std::size_t n = tidy.num_pieces();
-  opacity.resize(n);
-  // Single pieces, the most, four at a time in float (−x: opaque); then the groups in double.
-  Opacities(tidy.tau.data(), n, opacity.data());
-  for (std::size_t i = 0; i < n; ++i)
-    if (tidy.tau[i] < 0.0f) opacity[i] = 1.0f;
-  for (std::size_t i0 = 0; i0 < n;) {
-    std::size_t i1 = i0 + 1;  // the group [i0, i1)
-    while (i1 < n && (tidy.material[i1 - 1] & TidyLists::kGroupContinues)) ++i1;
-    if (i1 - i0 > 1) ComposeGroup(tidy, i0, i1, opacity);
-    i0 = i1;
-  }
-}
-
-// `out`'s header for `buffer` and `mode`, its arrays emptied (their capacity kept) for `rows` rows.
-void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows, LaneLists& out) {
+// `out`'s header for `buffer` and `mode` (exact: opacities at `transparency`), its arrays emptied
+// (their capacity kept) for `rows` rows.
+void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows,
+           std::span<const float> transparency, LaneLists& out) {
   out.revision = 0;  // until complete: a throw below must not leave a valid-looking cache
   if (buffer.offset.size() != buffer.num_pixels() + 1)
     throw InputError("lane layout: buffer offsets hold " + std::to_string(buffer.offset.size()) +
@@ -139,6 +96,10 @@ void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows, LaneLists& 
   int largest = int(buffer.material_rects.size()) - 1;
   for (std::uint16_t m : buffer.material) largest = std::max(largest, int(m));
   out.num_materials = largest + 1;
+  out.opacity_t.clear();
+  if (mode == CompositeMode::kExact)
+    for (int m = 0; m < out.num_materials; ++m)
+      out.opacity_t.push_back(m < int(transparency.size()) ? transparency[m] : 1.0f);
   const std::size_t blocks = std::size_t(out.blocks_per_row) * rows;
   out.pixel_offset.assign(1, 0);
   out.pixel_offset.reserve(std::size_t(buffer.width) * rows + 1);
@@ -156,16 +117,16 @@ void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows, LaneLists& 
 void AppendRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& out) {
   if (out.mode == CompositeMode::kExact) {
     TidyLists tidy;
-    std::vector<float> opacity;
     for (int b0 = y0; b0 < y1; b0 += kTidyBand) {
       const int b1 = std::min(y1, b0 + kTidyBand);
       TidyRows(buffer, b0, b1, tidy);
-      ComposeAtFullOpacity(tidy, opacity);
       out.overlapping_pixels += tidy.overlapping_pixels;
+      const std::size_t first_block = out.block_kind.size();
       for (int y = b0; y < b1; ++y)
         AppendRow({tidy.offset.data() + std::size_t(y - b0) * buffer.width, tidy.tau.data(),
-                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(), opacity.data()},
+                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data()},
                   true, out);
+      ComposeOpacities(out, first_block, out.block_kind.size());  // while the band is in cache
     }
   } else {
     const std::size_t first = out.value.size();
@@ -203,8 +164,9 @@ std::size_t LaneLists::bytes() const {
          opacity.size() * sizeof(float);
 }
 
-void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out) {
-  Begin(buffer, mode, buffer.height, out);
+void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out,
+                 std::span<const float> transparency) {
+  Begin(buffer, mode, buffer.height, transparency, out);
   const std::size_t guess = buffer.num_segments() + buffer.num_segments() / 4;
   for (auto* v : {&out.value, &out.diffuse, &out.specular}) v->reserve(guess);
   out.material.reserve(guess);
@@ -223,7 +185,7 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
                      ") are outside [0, " + std::to_string(buffer.height) + "]");
   // The rows on their own first: a throw there leaves `lanes` as it was.
   LaneLists rows;
-  Begin(buffer, lanes.mode, y1 - y0, rows);
+  Begin(buffer, lanes.mode, y1 - y0, lanes.opacity_t, rows);
   AppendRows(buffer, y0, y1, rows);
   const std::size_t b0 = std::size_t(lanes.blocks_per_row) * y0,
                     b1 = std::size_t(lanes.blocks_per_row) * y1;
@@ -262,6 +224,7 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
   std::copy(rows.block_materials.begin(), rows.block_materials.end(),
             lanes.block_materials.begin() + b0);
   lanes.num_materials = rows.num_materials;
+  lanes.opacity_t = rows.opacity_t;
   lanes.overlapping_pixels = overlapping + rows.overlapping_pixels;
   lanes.revision = buffer.revision;
 }

@@ -5,15 +5,17 @@
 // holds padding items that composite to nothing. Every field of a step is then one vector load,
 // with no gather. Neighbouring pixels have lists of about the same length, so padding is small.
 //
-// The layout does not depend on the looks and is made once per buffer revision, for one mode:
+// The layout is made once per buffer revision, for one mode:
 //  - exact: the tidied pieces of TidyLists (DESIGN.md §5); `value` is x·τ, or −x for a piece of a
-//    fully opaque segment, and a piece's colour is per unit opacity; its opacity at t = 1 is kept
-//    too, composed per group (4 bytes more an item);
+//    fully opaque segment, and a piece's colour is per unit opacity. Its opacity at the materials'
+//    transparencies is kept too, composed per group (4 bytes more an item, lane_opacities.h): the
+//    one part that depends on the looks, composed again only where a transparency changes;
 //  - paper: the segments in z_front order; `value` is the opacity 1 − e^(−τ) and the colour is the
 //    segment's premultiplied shade.
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "render/render_settings.h"
@@ -48,12 +50,12 @@ struct LaneLists {
   std::vector<float> diffuse;           // shade_diffuse (exact: per unit opacity)
   std::vector<float> specular;          // shade_specular (exact: per unit opacity)
   std::vector<std::uint16_t> material;  // material index | kGroupContinues (exact)
-  // Exact mode: the pieces' opacities at transparency 1 composed per group, so that a block whose
-  // materials are all at t = 1 composites them one at a time (transmittance 1 − a) with no exp and
-  // no group arithmetic: a single piece has its own 1 − e^(−τ); a group's pieces split its opacity
-  // by their colour weights so that, one after the other, they add what the merged group would.
-  // Early termination may then stop inside a group, within 1 − early_termination of the merge.
+  // Exact mode: the pieces' opacities at the transparencies opacity_t, composed per group so that
+  // they composite one at a time (transmittance 1 − a) with no exp and no group arithmetic: a
+  // single piece has its own 1 − e^(−t·τ); a group's pieces split its opacity by their colour
+  // weights so that, one after the other, they add what the merged group would (lane_opacities.h).
   std::vector<float> opacity;
+  std::vector<float> opacity_t;  // (num_materials) exact: the transparency `opacity` is composed at
   std::size_t overlapping_pixels = 0;  // pixels with a group of two or more pieces (exact)
 
   /** Bit of material m in block_materials: m itself below 63; bit 63 stands for all others. */
@@ -66,16 +68,18 @@ struct LaneLists {
 };
 
 /** Lays out `buffer` for `mode` into `out`, reusing its capacity. Exact mode tidies it (TidyRows,
- * a few rows at a time so that the pieces are never all held twice). Throws InputError as
+ * a few rows at a time so that the pieces are never all held twice) and composes the pieces'
+ * opacities at `transparency` (one per material; missing ones are 1). Throws InputError as
  * TidyBuffer, or when the steps would overflow their 32-bit index; on a throw `out` has revision
  * 0. */
-void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out);
+void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out,
+                 std::span<const float> transparency = {});
 
 /** Makes `lanes`, a complete layout of an earlier revision of `buffer` that differs from it only
- * in rows [y0, y1), the layout of `buffer` (as LayOutLanes would make it): lays out those rows
- * again and splices them in, so that the other rows are moved, not laid out. Throws InputError
- * for a layout of another size or incomplete, rows outside the image, or too many steps; on a
- * throw `lanes` is as it was. */
+ * in rows [y0, y1), the layout of `buffer` (as LayOutLanes would make it at lanes.opacity_t): lays
+ * out those rows again and splices them in, so that the other rows are moved, not laid out. Throws
+ * InputError for a layout of another size or incomplete, rows outside the image, or too many steps;
+ * on a throw `lanes` is as it was. */
 void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes);
 
 }  // namespace superz

@@ -3,9 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/check.h"
+#include "render/lane_lists.h"
 #include "render/reference_renderer.h"
 #include "render/superz_builder.h"
 #include "render_test_scenes.h"
@@ -268,6 +270,69 @@ TEST(Compositor, ParallelEqualsSerial) {
         CompositeParallel(buffer, looks, s.settings, PixelRect::Full(24, 24), d, lanes).threads, 1);
     EXPECT_EQ(a.rgba, d.rgba);
   }
+}
+
+// Blocks of eight pixels (LaneLists) that hold a segment of material m.
+std::size_t BlocksWithMaterial(const SuperZBuffer& b, int m) {
+  const int per_row = (b.width + LaneLists::kLanes - 1) / LaneLists::kLanes;
+  std::vector<bool> with(std::size_t(per_row) * b.height, false);
+  for (int y = 0; y < b.height; ++y)
+    for (int x = 0; x < b.width; ++x) {
+      const std::size_t p = std::size_t(y) * b.width + x;
+      for (std::uint32_t i = b.offset[p]; i < b.offset[p + 1]; ++i)
+        if (b.material[i] == m) with[std::size_t(y) * per_row + x / LaneLists::kLanes] = true;
+    }
+  return std::size_t(std::count(with.begin(), with.end(), true));
+}
+
+// Exact mode composes its pieces' opacities when it lays a buffer out, and again only in the
+// blocks of a material whose transparency changed; a colour change composes nothing. Each image
+// equals a fresh compositor's, on one thread and on several sharing one layout.
+TEST(Compositor, TransparencyChangesComposeOnlyTheirBlocks) {
+  Scene s;
+  s.settings.mode = CompositeMode::kExact;
+  const SuperZBuffer buffer = SuperZBuilder(s.camera, s.settings).Build(s.materials);
+  const std::size_t all = 3 * 24, with_blue = BlocksWithMaterial(buffer, 1);
+  ASSERT_GT(with_blue, 0u);
+  ASSERT_LT(with_blue, all);
+  std::vector<MaterialLook> looks = LooksOf(s.materials);
+  const auto fresh = [&](const std::vector<MaterialLook>& l) {
+    Compositor c;
+    Image im;
+    c.Composite(buffer, l, s.settings, im);
+    return im;
+  };
+  Compositor c;
+  Image im;
+  EXPECT_EQ(c.Composite(buffer, looks, s.settings, im).composed_blocks, all);
+  EXPECT_EQ(c.Composite(buffer, looks, s.settings, im).composed_blocks, 0u);
+  looks[0].color = {0.1f, 0.7f, 0.2f};
+  EXPECT_EQ(c.Composite(buffer, looks, s.settings, im).composed_blocks, 0u);
+  EXPECT_EQ(im.rgba, fresh(looks).rgba);
+  looks[1].transparency = 0.4;
+  const CompositeStats changed = c.Composite(buffer, looks, s.settings, im);
+  EXPECT_EQ(changed.composed_blocks, with_blue);
+  EXPECT_THAT(changed.ToString(), HasSubstr(std::to_string(with_blue) + " blocks composed"));
+  EXPECT_EQ(im.rgba, fresh(looks).rgba);
+
+  std::vector<Compositor> workers(2);
+  const PixelRect full = PixelRect::Full(24, 24);
+  Image par;
+  EXPECT_EQ(CompositeParallel(buffer, looks, s.settings, full, par, workers, 0).composed_blocks,
+            all);
+  looks[1].transparency = 0.7;
+  const CompositeStats p = CompositeParallel(buffer, looks, s.settings, full, par, workers, 0);
+  EXPECT_EQ(p.threads, 2);
+  EXPECT_EQ(p.composed_blocks, with_blue);
+  EXPECT_EQ(par.rgba, fresh(looks).rgba);
+  // A worker on its own changes a copy of the layout the other one still holds.
+  looks[1].transparency = 0.2;
+  Image one, two;
+  EXPECT_EQ(workers[0].Composite(buffer, looks, s.settings, one).composed_blocks, with_blue);
+  EXPECT_EQ(one.rgba, fresh(looks).rgba);
+  looks[1].transparency = 0.7;
+  EXPECT_EQ(workers[1].Composite(buffer, looks, s.settings, two).composed_blocks, 0u);
+  EXPECT_EQ(two.rgba, par.rgba);
 }
 
 TEST(Compositor, ZeroTransparencyEqualsCastWithoutMaterial) {

@@ -18,6 +18,8 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kLanes = LaneLists::kLanes;
 
 using Seg = testing::ListSegment;
+using testing::Overlap;
+using testing::RandomLists;
 
 // A width × height buffer from row-major pixel lists, with a revision of its own.
 SuperZBuffer Buffer(int width, int height, const std::vector<std::vector<Seg>>& lists,
@@ -25,34 +27,6 @@ SuperZBuffer Buffer(int width, int height, const std::vector<std::vector<Seg>>& 
   SuperZBuffer b = testing::BufferOfLists(width, height, lists, materials);
   b.revision = NewBufferRevision();
   return b;
-}
-
-enum class Overlap { kSome, kNone };
-
-// Random lists, with opaque segments and point samples among them; overlapping (so exact mode
-// has groups of coincident pieces) or one after the other (so it has none).
-std::vector<std::vector<Seg>> RandomLists(int width, int height, int materials, unsigned seed,
-                                          Overlap overlap = Overlap::kSome) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> z(0.0f, 20.0f), len(0.0f, 6.0f), tau(0.0f, 3.0f),
-      shade(0.0f, 1.0f);
-  std::vector<std::vector<Seg>> lists(std::size_t(width) * height);
-  for (std::vector<Seg>& list : lists) {
-    const int n = int(rng() % 9);
-    float end = 0;
-    for (int i = 0; i < n; ++i) {
-      const float f = overlap == Overlap::kSome ? z(rng) : end + 0.5f + 0.1f * z(rng);
-      const float length = i == 2 ? 0.0f : len(rng);
-      const float t = i == 4 ? kInf : tau(rng);
-      const float a = std::isinf(t) ? 1.0f : float(-std::expm1(-double(t)));
-      const float diffuse = a * shade(rng), specular = a * 0.2f * shade(rng);
-      list.push_back({f, f + length, t, diffuse, std::uint16_t(rng() % materials), specular});
-      end = f + length;
-    }
-    std::sort(list.begin(), list.end(),
-              [](const Seg& a, const Seg& b) { return a.z_front < b.z_front; });
-  }
-  return lists;
 }
 
 SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed,
@@ -230,12 +204,13 @@ TEST(LaneLists, CompositeMatchesTheDoublePrecisionDefinitions) {
   }
 }
 
-// Exact mode with any looks stops where its definition does: after the piece or group of
-// coincident pieces that brings T to 1 − early_termination or below. Where every material is at
-// t = 1 the pieces composite one at a time with the opacities composed at layout, and a lane may
-// stop inside a group: within 1 − early_termination of the definition. (No material is hidden
-// here: the definition drops hidden segments, and with them the boundaries at which it stops.)
-TEST(LaneLists, ExactEarlyTerminationStopsWhereTheDefinitionDoes) {
+// Exact mode's early termination: the definition stops after the piece or group of coincident
+// pieces that brings T to 1 − early_termination or below; the pieces composite one at a time with
+// their opacities composed per group, so a lane may stop inside a group: within
+// 1 − early_termination of the definition, at any looks. A pixel that the definition does not
+// stop is not stopped either. (No material is hidden here: the definition drops hidden segments,
+// and with them the boundaries at which it stops.)
+TEST(LaneLists, ExactEarlyTerminationStopsWithinItsBound) {
   const SuperZBuffer b = RandomBuffer(37, 3, 3, 14);
   const double et = 0.7;
   for (double odd_t : {1.0, 0.35}) {
@@ -256,7 +231,7 @@ TEST(LaneLists, ExactEarlyTerminationStopsWhereTheDefinitionDoes) {
         const float* q = im.pixel(x, y);
         const std::string where = "odd materials at t = " + std::to_string(odd_t) + ", pixel (" +
                                   std::to_string(x) + ", " + std::to_string(y) + ")";
-        const double tolerance = odd_t == 1.0 ? 1.0 - et : 2e-6;
+        const double tolerance = p.a < et - 1e-4 ? 2e-6 : 1.0 - et;
         EXPECT_NEAR(q[0], p.r, tolerance) << where;
         EXPECT_NEAR(q[1], p.g, tolerance) << where;
         EXPECT_NEAR(q[2], p.b, tolerance) << where;

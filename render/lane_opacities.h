@@ -1,0 +1,37 @@
+#pragma once
+// Exact mode's piece opacities at the materials' transparencies, composed per group of coincident
+// pieces (LaneLists::opacity), so that compositing takes the pieces one at a time, C ← C + T·a'·k,
+// T ← T·(1 − a'), with no exp and no group arithmetic at any looks. They are composed when a layout
+// is made, and again only in the blocks that hold a material whose transparency changed; a colour
+// change or a moving probe recomposes nothing.
+//
+// Per piece τ' = t·τ (the tidied x·τ times its material's t). A group of coincident pieces merges
+// to a_g = 1 − e^(−Στ') with colour weights ω_j = τ'_j / Στ' (if some piece is of a fully opaque
+// segment and visible: a_g = 1 and ω_j = x_j / Σx over those pieces, the others 0), DESIGN.md §5.
+// Piece j gets a'_j = a_g·ω_j / (1 − a_g·Σ_{i<j} ω_i), so that the factors 1 − a'_j telescope to
+// 1 − a_g and piece j adds T·a_g·ω_j·k_j. In the form computed, with the suffix sum
+// R_j = Σ_{i>=j} u_i of the weights u (τ' or x) and their total U,
+//   a'_j = a_g·u_j / (R_j + (1 − a_g)·(U − R_j)),
+// the denominator has no cancellation even where a_g rounds to 1, and a single piece gets a_g
+// itself. Early termination may stop a lane inside a group: within 1 − early_termination of the
+// merge, the bound of early termination itself.
+
+#include <cstddef>
+#include <span>
+
+#include "render/lane_lists.h"
+
+namespace superz {
+
+/** Composes the opacities of blocks [b0, b1) of exact-mode `lanes` at lanes.opacity_t. */
+void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1);
+
+/** Whether some material's transparency in `transparency` (one per material of `lanes`; missing
+ * ones count as 1) differs from the one its opacities were composed at. */
+bool TransparenciesDiffer(const LaneLists& lanes, std::span<const float> transparency);
+
+/** Makes lanes.opacity_t `transparency` (as above) and composes again the blocks that hold a
+ * material whose transparency changed; returns how many. Exact-mode layouts only. */
+std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency);
+
+}  // namespace superz
