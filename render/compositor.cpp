@@ -195,7 +195,8 @@ std::string CompositeStats::ToString() const {
 }
 
 LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                             std::span<const MaterialLook> looks, CompositeStats* stats) {
+                             std::span<const MaterialLook> looks, CompositeStats* stats,
+                             int threads) {
   const bool exact = mode == CompositeMode::kExact;
   std::shared_ptr<LaneLists>& lanes = lanes_[exact ? 0 : 1];
   // Other workers may still read a shared layout (CompositeParallel): it is copied before it
@@ -229,8 +230,8 @@ LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
   if (exact) {
     composed = std::size_t(rows) * lanes->blocks_per_row;
     take(std::size_t(lanes->num_materials));  // materials beyond the buffer's rectangles
-    if (!looks.empty() && TransparenciesDiffer(*lanes, transparency_))
-      composed += SetTransparencies(own(), transparency_);
+    if (!looks.empty() && ChangedTransparencies(*lanes, transparency_))
+      composed += SetTransparencies(own(), transparency_, threads);
   }
   if (stats) {
     stats->laid_out_rows = rows;
@@ -353,7 +354,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     // The others let go of the first one's layout, so that it changes in place.
     for (std::size_t i = 1; i < workers.size(); ++i)
       if (workers[i].lanes_[m] == workers[0].lanes_[m]) workers[i].lanes_[m].reset();
-    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, looks, &first);
+    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, looks, &first, n);
     // A worker is worth its start only with enough items of the rectangle's block rows.
     std::size_t items = 0;
     for (int y = rect.y0; y < rect.y1; ++y) {

@@ -143,9 +143,11 @@ class Compositor {
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>, std::size_t);
   // The mode's layout of `buffer`, its exact-mode opacities at the transparencies of `looks` (none:
-  // as they are); says in `stats` what it made (laid_out_rows, composed_blocks).
+  // as they are, composed again on up to `threads` threads); says in `stats` what it made
+  // (laid_out_rows, composed_blocks).
   LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                   std::span<const MaterialLook> looks, CompositeStats* stats = nullptr);
+                   std::span<const MaterialLook> looks, CompositeStats* stats = nullptr,
+                   int threads = 1);
 
   // Layouts of the last buffer per mode, kept while its revision holds, redone only in the rows of
   // its sub-object updates and, in exact mode, recomposed only where a transparency changes.

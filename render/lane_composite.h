@@ -27,7 +27,7 @@ struct LaneLooks {
   CompositeMode mode = CompositeMode::kExact;
   int tables = 0;
   // Each 8·tables floats; plain floats (vector loads from them need no alignment).
-  std::vector<float> t;                                // transparency
+  std::vector<float> t;                                // transparency (paper mode)
   std::vector<float> red, green, blue;                 // colour (paper: times t)
   std::vector<float> spec_red, spec_green, spec_blue;  // specular colour (paper: times t)
 
@@ -37,8 +37,10 @@ struct LaneLooks {
 
 /** Composites the pixels of `rect` (within the lanes' image) into `image` (lanes-sized): rgb = C +
  * T·background, alpha = 1 − T. A lane stops after the item that brings T to t_stop or below.
- * `looks` must have been Set for lanes.mode and lanes.num_materials. Returns the pixels of `rect`
- * that reached a group of two or more pieces (exact mode). */
+ * `looks` must have been Set for lanes.mode and lanes.num_materials. Exact mode takes the pieces'
+ * opacities as composed at lanes.opacity_t (SetTransparencies makes them the looks'), and only the
+ * colours from `looks`. Returns the pixels of `rect` that reached a group of two or more pieces
+ * (exact mode). */
 std::size_t CompositeLanes(const LaneLists& lanes, const LaneLooks& looks, PixelRect rect,
                            const Eigen::Vector3f& background, float t_stop, Image& image);
 

@@ -1,6 +1,7 @@
 #include "render/lane_opacities.h"
 
 #include <algorithm>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -8,6 +9,7 @@
 #include "geometry/check.h"
 #include "render/lane_vector.h"
 #include "render/opacity_math.h"
+#include "render/worker_pool.h"
 
 namespace superz {
 namespace {
@@ -17,18 +19,27 @@ using namespace lane_vector;
 // The transparencies as lookup tables of eight, and each group's total weight (a block's steps),
 // per thread: they only grow, so composing allocates only for a longer block than before.
 struct Scratch {
-  std::vector<float> t;
+  std::vector<float> t, changed;
   std::vector<float> totals;
   std::unique_ptr<bool[]> single;
   std::size_t single_size = 0;
 };
 thread_local Scratch scratch;
 
+constexpr std::size_t kItemsPerThread = std::size_t(1) << 17;
+
 // Opacities below float's smallest normal number add nothing visible, and would make every
 // vector operation on them take a slow microcode path when compositing.
 [[gnu::always_inline]] inline Float8 FlushSubnormal(Float8 a) {
   return Zero(a >= std::numeric_limits<float>::min(), a);
 }
+
+// The transparencies, and 1 for each changed material, as lookup tables of eight.
+struct Tables {
+  const float* t;
+  const float* changed;
+  int count;
+};
 
 // A step's weights u: τ' = t·τ for the pieces of finite τ, or (`opaque_u`) x for the visible pieces
 // of fully opaque segments (stored as −x), the others 0.
@@ -44,12 +55,15 @@ template <bool kInfinite>
 }
 
 // A block without groups: each piece is a group of one, a' = 1 − e^(−τ') (1 if opaque and shown).
-template <bool kInfinite, bool kOneTable>
-[[gnu::always_inline]] inline void SinglePieces(LaneLists& L, const float* t_table, int tables,
-                                                std::size_t s0, std::size_t s1) {
+// Unless kAll, steps with no piece of a changed material (`changed`: 1 in their tables) are kept.
+template <bool kAll, bool kInfinite, bool kOneTable>
+[[gnu::always_inline]] inline void SinglePieces(LaneLists& L, const Tables& tables, std::size_t s0,
+                                                std::size_t s1) {
   for (std::size_t s = s0; s < s1; ++s) {
     const std::size_t i = s * kLanes;
-    const Float8 t = Lookup<kOneTable>(t_table, tables, LoadMaterials(L.material.data() + i));
+    const Int8 m = LoadMaterials(L.material.data() + i);
+    if (!kAll && !Any(Lookup<kOneTable>(tables.changed, tables.count, m) > 0.0f)) continue;
+    const Float8 t = Lookup<kOneTable>(tables.t, tables.count, m);
     const Weights u = WeightsOf<kInfinite>(LoadFloats(L.value.data() + i), t);
     Float8 a, e;
     OpacityTransmittance(u.finite, a, e);
@@ -61,19 +75,25 @@ template <bool kInfinite, bool kOneTable>
 
 // A block with groups, in two passes over its steps. Forward: each group's totals, kept at its last
 // piece (a_g in `opacity`, U in `totals`, negative for an opaque group); a step where no lane is in
-// a group has only single pieces, done there (`single`). Backward, over the other steps: the suffix
-// sums R_j and each piece's a'_j (lane_opacities.h).
-template <bool kInfinite, bool kOneTable>
-[[gnu::always_inline]] inline void GroupedPieces(LaneLists& L, const float* t_table, int tables,
-                                                 std::size_t s0, std::size_t s1, float* totals,
-                                                 bool* single) {
-  Float8 sum_finite = {}, sum_opaque = {};
-  Int8 open = {};  // lanes whose previous piece continues a group
+// a group has only single pieces, done there (`single`; unless kAll, kept where none is of a
+// changed material). Backward, over the other steps: the suffix sums R_j and each piece's a'_j
+// (lane_opacities.h).
+template <bool kAll, bool kInfinite, bool kOneTable>
+[[gnu::always_inline]] inline void GroupedPieces(LaneLists& L, const Tables& tables, std::size_t s0,
+                                                 std::size_t s1, float* totals, bool* single) {
+  Float8 sum_finite = {}, sum_opaque = {};  // of the open groups (0 where none is)
+  Int8 open = {};                           // lanes whose previous piece continues a group
   for (std::size_t s = s0; s < s1; ++s) {
     const std::size_t i = s * kLanes;
     const Int8 m = LoadMaterials(L.material.data() + i);
     const Int8 continues = (m & LaneLists::kGroupContinues) != 0;
-    const Float8 t = Lookup<kOneTable>(t_table, tables, m & LaneLists::kMaterialMask);
+    const Int8 idx = m & LaneLists::kMaterialMask;
+    single[s - s0] = !Any(continues | open);
+    open = continues;
+    if (!kAll && single[s - s0] &&
+        !Any(Lookup<kOneTable>(tables.changed, tables.count, idx) > 0.0f))
+      continue;
+    const Float8 t = Lookup<kOneTable>(tables.t, tables.count, idx);
     const Weights u = WeightsOf<kInfinite>(LoadFloats(L.value.data() + i), t);
     sum_finite += u.finite;
     Float8 a, e, total = sum_finite;
@@ -85,12 +105,10 @@ template <bool kInfinite, bool kOneTable>
       total = Select(opaque, -sum_opaque, total);
       sum_opaque = Zero(continues, sum_opaque);
     }
-    single[s - s0] = !Any(continues | open);
     if (single[s - s0]) a = FlushSubnormal(a);
     std::memcpy(L.opacity.data() + i, &a, sizeof a);
     std::memcpy(totals + (s - s0) * kLanes, &total, sizeof total);
     sum_finite = Zero(continues, sum_finite);
-    open = continues;
   }
   // A single-piece step has every lane at the end of a group, so it carries nothing backwards.
   Float8 ag = {}, U = {}, R = {};
@@ -100,7 +118,7 @@ template <bool kInfinite, bool kOneTable>
     const std::size_t i = s * kLanes;
     const Int8 m = LoadMaterials(L.material.data() + i);
     const Int8 ends = (m & LaneLists::kGroupContinues) == 0;
-    const Float8 t = Lookup<kOneTable>(t_table, tables, m & LaneLists::kMaterialMask);
+    const Float8 t = Lookup<kOneTable>(tables.t, tables.count, m & LaneLists::kMaterialMask);
     const Weights w = WeightsOf<kInfinite>(LoadFloats(L.value.data() + i), t);
     ag = Select(ends, LoadFloats(L.opacity.data() + i), ag);
     const Float8 total = LoadFloats(totals + (s - s0) * kLanes);
@@ -115,53 +133,65 @@ template <bool kInfinite, bool kOneTable>
   }
 }
 
-template <bool kOneTable>
-[[gnu::always_inline]] inline void ComposeBlocks(LaneLists& L, const float* t_table, int tables,
-                                                 std::size_t b0, std::size_t b1, float* totals,
-                                                 bool* single) {
+template <bool kAll, bool kOneTable>
+[[gnu::always_inline]] inline std::size_t ComposeBlocks(LaneLists& L, const Tables& tables,
+                                                        std::uint64_t changed, std::size_t b0,
+                                                        std::size_t b1, float* totals,
+                                                        bool* single) {
+  std::size_t composed = 0;
   for (std::size_t b = b0; b < b1; ++b) {
+    if (!kAll && !(L.block_materials[b] & changed)) continue;
+    ++composed;
     const std::size_t s0 = L.block_step[b], s1 = L.block_step[b + 1];
     switch (L.block_kind[b]) {
       case 0:
-        SinglePieces<false, kOneTable>(L, t_table, tables, s0, s1);
+        SinglePieces<kAll, false, kOneTable>(L, tables, s0, s1);
         break;
       case LaneLists::kHasInfinite:
-        SinglePieces<true, kOneTable>(L, t_table, tables, s0, s1);
+        SinglePieces<kAll, true, kOneTable>(L, tables, s0, s1);
         break;
       case LaneLists::kHasGroups:
-        GroupedPieces<false, kOneTable>(L, t_table, tables, s0, s1, totals, single);
+        GroupedPieces<kAll, false, kOneTable>(L, tables, s0, s1, totals, single);
         break;
       default:
-        GroupedPieces<true, kOneTable>(L, t_table, tables, s0, s1, totals, single);
+        GroupedPieces<kAll, true, kOneTable>(L, tables, s0, s1, totals, single);
         break;
     }
   }
+  return composed;
 }
 
-SUPERZ_AVX2_CLONE void ComposeBlockRange(LaneLists& L, const float* t_table, int tables,
-                                         std::size_t b0, std::size_t b1, float* totals,
-                                         bool* single) {
-  if (tables == 1) {
-    ComposeBlocks<true>(L, t_table, tables, b0, b1, totals, single);
-  } else {
-    ComposeBlocks<false>(L, t_table, tables, b0, b1, totals, single);
-  }
+// changed == ~0: every block and piece.
+SUPERZ_AVX2_CLONE std::size_t ComposeBlockRange(LaneLists& L, const Tables& tables,
+                                                std::uint64_t changed, std::size_t b0,
+                                                std::size_t b1, float* totals, bool* single) {
+  const bool all = changed == ~std::uint64_t(0);
+  if (tables.count == 1)
+    return all ? ComposeBlocks<true, true>(L, tables, changed, b0, b1, totals, single)
+               : ComposeBlocks<false, true>(L, tables, changed, b0, b1, totals, single);
+  return all ? ComposeBlocks<true, false>(L, tables, changed, b0, b1, totals, single)
+             : ComposeBlocks<false, false>(L, tables, changed, b0, b1, totals, single);
 }
 
 float TransparencyOf(std::span<const float> transparency, int m) {
   return m < int(transparency.size()) ? transparency[m] : 1.0f;
 }
 
-}  // namespace
-
-void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1) {
+void CheckComposable(const LaneLists& lanes, std::size_t b0, std::size_t b1) {
   SUPERZ_CHECK(lanes.mode == CompositeMode::kExact && b0 <= b1 &&
                b1 + 1 <= lanes.block_step.size() && lanes.opacity.size() == lanes.value.size() &&
                lanes.opacity_t.size() >= std::size_t(lanes.num_materials));
-  const int tables = std::max(1, (lanes.num_materials + kLanes - 1) / kLanes);
-  scratch.t.assign(std::size_t(tables) * kLanes, 0.0f);
-  std::copy(lanes.opacity_t.begin(), lanes.opacity_t.begin() + lanes.num_materials,
-            scratch.t.begin());
+}
+
+// Composes the blocks of [b0, b1) that hold a material of `changed` (~0: all) at lanes.opacity_t.
+std::size_t Compose(LaneLists& lanes, std::uint64_t changed, std::size_t b0, std::size_t b1) {
+  const int count = std::max(1, (lanes.num_materials + kLanes - 1) / kLanes);
+  scratch.t.assign(std::size_t(count) * kLanes, 0.0f);
+  scratch.changed.assign(std::size_t(count) * kLanes, 0.0f);
+  for (int m = 0; m < lanes.num_materials; ++m) {
+    scratch.t[m] = lanes.opacity_t[m];
+    scratch.changed[m] = (changed & LaneLists::MaterialBit(m)) ? 1.0f : 0.0f;
+  }
   std::size_t longest = 0;
   for (std::size_t b = b0; b < b1; ++b)
     longest = std::max<std::size_t>(longest, lanes.block_step[b + 1] - lanes.block_step[b]);
@@ -170,39 +200,58 @@ void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1) {
     scratch.single = std::make_unique<bool[]>(longest);
     scratch.single_size = longest;
   }
-  ComposeBlockRange(lanes, scratch.t.data(), tables, b0, b1, scratch.totals.data(),
-                    scratch.single.get());
+  return ComposeBlockRange(lanes, {scratch.t.data(), scratch.changed.data(), count}, changed, b0,
+                           b1, scratch.totals.data(), scratch.single.get());
 }
 
-bool TransparenciesDiffer(const LaneLists& lanes, std::span<const float> transparency) {
-  for (int m = 0; m < lanes.num_materials; ++m)
-    if (lanes.opacity_t[m] != TransparencyOf(transparency, m)) return true;
-  return false;
+}  // namespace
+
+void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1) {
+  CheckComposable(lanes, b0, b1);
+  Compose(lanes, ~std::uint64_t(0), b0, b1);
 }
 
-std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency) {
+std::uint64_t ChangedTransparencies(const LaneLists& lanes, std::span<const float> transparency) {
   std::uint64_t changed = 0;
-  for (int m = 0; m < lanes.num_materials; ++m) {
-    const float t = TransparencyOf(transparency, m);
-    if (lanes.opacity_t[m] != t) changed |= LaneLists::MaterialBit(m);
-    lanes.opacity_t[m] = t;
-  }
+  for (int m = 0; m < lanes.num_materials; ++m)
+    if (lanes.opacity_t[m] != TransparencyOf(transparency, m)) changed |= LaneLists::MaterialBit(m);
+  return changed;
+}
+
+std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency, int threads) {
+  const std::uint64_t changed = ChangedTransparencies(lanes, transparency);
   if (!changed) return 0;
-  // Runs of blocks to compose again, each in one call.
-  std::size_t composed = 0;
+  for (int m = 0; m < lanes.num_materials; ++m)
+    lanes.opacity_t[m] = TransparencyOf(transparency, m);
   const std::size_t blocks = lanes.block_kind.size();
-  for (std::size_t b = 0; b < blocks;) {
-    if (!(lanes.block_materials[b] & changed)) {
-      ++b;
-      continue;
+  CheckComposable(lanes, 0, blocks);
+  // A thread is worth waking (10 to 20 µs on a loaded machine) only for enough items.
+  const std::size_t items = std::size_t(lanes.num_steps()) * kLanes;
+  threads = int(std::clamp<std::size_t>(
+      items / kItemsPerThread, 1, std::size_t(std::min(threads, WorkerPool::Shared().size()))));
+  if (threads == 1) return Compose(lanes, changed, 0, blocks);
+  // Bands of about equal steps, one a thread; each thread has its own scratch.
+  const auto band_start = [&](int k) {
+    const std::uint64_t target = std::uint64_t(lanes.num_steps()) * k / threads;
+    return std::size_t(
+        std::lower_bound(lanes.block_step.begin(), lanes.block_step.end() - 1, target) -
+        lanes.block_step.begin());
+  };
+  std::vector<std::size_t> composed(threads, 0);
+  std::vector<std::exception_ptr> errors(threads);
+  WorkerPool::Shared().Run(threads, [&](int i) {
+    try {
+      composed[i] =
+          Compose(lanes, changed, band_start(i), i + 1 == threads ? blocks : band_start(i + 1));
+    } catch (...) {
+      errors[i] = std::current_exception();
     }
-    std::size_t end = b + 1;
-    while (end < blocks && (lanes.block_materials[end] & changed)) ++end;
-    ComposeOpacities(lanes, b, end);
-    composed += end - b;
-    b = end;
-  }
-  return composed;
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  std::size_t total = 0;
+  for (std::size_t n : composed) total += n;
+  return total;
 }
 
 }  // namespace superz

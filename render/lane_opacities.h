@@ -17,6 +17,7 @@
 // merge, the bound of early termination itself.
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "render/lane_lists.h"
@@ -26,12 +27,16 @@ namespace superz {
 /** Composes the opacities of blocks [b0, b1) of exact-mode `lanes` at lanes.opacity_t. */
 void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1);
 
-/** Whether some material's transparency in `transparency` (one per material of `lanes`; missing
- * ones count as 1) differs from the one its opacities were composed at. */
-bool TransparenciesDiffer(const LaneLists& lanes, std::span<const float> transparency);
+/** LaneLists::MaterialBit of each material whose transparency in `transparency` (one per material
+ * of `lanes`; missing ones count as 1) differs from the one its opacities were composed at; 0 when
+ * none does. */
+std::uint64_t ChangedTransparencies(const LaneLists& lanes, std::span<const float> transparency);
 
 /** Makes lanes.opacity_t `transparency` (as above) and composes again the blocks that hold a
- * material whose transparency changed; returns how many. Exact-mode layouts only. */
-std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency);
+ * material whose transparency changed (in them, the changed materials' single pieces and every
+ * group), on up to `threads` threads (WorkerPool::Shared()); returns how many blocks. Exact-mode
+ * layouts only. */
+std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency,
+                              int threads = 1);
 
 }  // namespace superz

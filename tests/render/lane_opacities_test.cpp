@@ -61,7 +61,7 @@ TEST(LaneOpacities, ChangedTransparenciesEqualALayoutMadeAtThem) {
     for (int m = 0; m < materials; ++m)
       if (t[m] != before[m]) changed.push_back(m);
     const std::string where = "materials changed: " + std::to_string(changed.size());
-    EXPECT_EQ(TransparenciesDiffer(l, t), !changed.empty()) << where;
+    EXPECT_EQ(ChangedTransparencies(l, t) != 0, !changed.empty()) << where;
     const std::size_t composed = SetTransparencies(l, t);
     EXPECT_EQ(composed, BlocksWith(l, changed)) << where;
     EXPECT_EQ(l.opacity_t, t) << where;
@@ -73,6 +73,22 @@ TEST(LaneOpacities, ChangedTransparenciesEqualALayoutMadeAtThem) {
   // Missing transparencies are 1.
   SetTransparencies(l, std::vector<float>{0.5f});
   EXPECT_EQ(l.opacity_t, (std::vector<float>{0.5f, 1, 1, 1, 1}));
+}
+
+// On two threads (a layout big enough for a second one), the same opacities and counts as on one.
+TEST(LaneOpacities, TwoThreadsComposeWhatOneDoes) {
+  const int materials = 4;
+  const SuperZBuffer b = Buffer(400, 120, testing::RandomLists(400, 120, materials, 5), materials);
+  LaneLists one, two;
+  LayOutLanes(b, CompositeMode::kExact, one);
+  ASSERT_GE(one.num_steps() * kLanes, std::size_t(2) << 17);
+  two = one;
+  const std::vector<float> t = {0.3f, 1.0f, 0.0f, 0.8f};
+  const std::size_t n1 = SetTransparencies(one, t, 1), n2 = SetTransparencies(two, t, 2);
+  EXPECT_EQ(n1, n2);
+  EXPECT_EQ(n1, BlocksWith(one, {0, 2, 3}));
+  EXPECT_EQ(one.opacity, two.opacity);
+  EXPECT_EQ(one.opacity_t, two.opacity_t);
 }
 
 // One group of coincident pieces at mixed transparencies: the pieces, composited one after the
