@@ -282,7 +282,7 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       "/ full re-composite time (exact with the scene's looks; .5 exact with every material at "
       "t = 0.5, kept from the last call; .5c1 and .5cA the same right after one material or all "
       "were at t = 0.45, which composes their opacities again; _p paper; _2 CompositeParallel "
-      "with 2 workers, the second from 2^17 lane items); "
+      "with 2 workers, the second from 2^16 lane items); "
       "pc/seg = exact mode's tidied pieces per segment; "
       "lay/buf = bytes of its lane layout over the buffer's, lay_ms its one-off cost per buffer; "
       "ratio = build / exact re-composite.\ntarget re-composite >= half of the read bandwidth, "

@@ -162,13 +162,13 @@ class Compositor {
 /** Composites `rect` with one thread per Compositor in `workers` (rows split into bands;
  * workers[0] runs on the calling thread, the others are WorkerPool::Shared()'s), but no more
  * threads than the rectangle has multiples of `min_items_per_worker` lane items (0: as many as
- * workers): waking a waiting thread costs some 10 to 20 µs on a loaded machine, as much as
- * compositing 10^4 to 10^5 items. For whole-image re-composites (the call allocates); the
+ * workers): waking a sleeping thread costs some 10 µs on a loaded machine, as much as
+ * compositing some 4·10^4 items. For whole-image re-composites (the call allocates); the
  * per-frame path uses Compositor::Composite. Returns the summed statistics. */
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
                                  std::span<Compositor> workers,
-                                 std::size_t min_items_per_worker = std::size_t(1) << 17);
+                                 std::size_t min_items_per_worker = std::size_t(1) << 16);
 
 /** The rectangle to re-composite after the looks change from `before` to `after`: the union of
  * the screen rectangles of the materials whose look differs. */

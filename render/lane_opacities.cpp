@@ -26,7 +26,7 @@ struct Scratch {
 };
 thread_local Scratch scratch;
 
-constexpr std::size_t kItemsPerThread = std::size_t(1) << 17;
+constexpr std::size_t kItemsPerThread = std::size_t(1) << 16;
 
 // Opacities below float's smallest normal number add nothing visible, and would make every
 // vector operation on them take a slow microcode path when compositing.
@@ -225,11 +225,13 @@ std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transpare
     lanes.opacity_t[m] = TransparencyOf(transparency, m);
   const std::size_t blocks = lanes.block_kind.size();
   CheckComposable(lanes, 0, blocks);
-  // A thread is worth waking (10 to 20 µs on a loaded machine) only for enough items.
+  // A thread is worth waking (some 10 µs on a loaded machine) only for enough items; one thread
+  // needs no pool (made on first use).
   const std::size_t items = std::size_t(lanes.num_steps()) * kLanes;
-  threads = int(std::clamp<std::size_t>(
-      items / kItemsPerThread, 1, std::size_t(std::min(threads, WorkerPool::Shared().size()))));
-  if (threads == 1) return Compose(lanes, changed, 0, blocks);
+  if (threads > 1)
+    threads = int(std::clamp<std::size_t>(
+        items / kItemsPerThread, 1, std::size_t(std::min(threads, WorkerPool::Shared().size()))));
+  if (threads <= 1) return Compose(lanes, changed, 0, blocks);
   // Bands of about equal steps, one a thread; each thread has its own scratch.
   const auto band_start = [&](int k) {
     const std::uint64_t target = std::uint64_t(lanes.num_steps()) * k / threads;

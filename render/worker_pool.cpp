@@ -1,57 +1,62 @@
 #include "render/worker_pool.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace superz {
+namespace {
+
+// How long the caller spins for the other workers of a round before it sleeps: about the length
+// of a short round, far less than a frame.
+constexpr auto kCallerSpin = std::chrono::microseconds(100);
+
+}  // namespace
 
 WorkerPool::WorkerPool(int threads) {
+  for (int i = 1; i < std::max(1, threads); ++i)
+    start_.push_back(std::make_unique<std::binary_semaphore>(0));
   for (int i = 1; i < std::max(1, threads); ++i) threads_.emplace_back([this, i] { Work(i); });
 }
 
 WorkerPool::~WorkerPool() {
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  start_.notify_all();
+  stop_ = true;  // published to each worker by the release of its semaphore
+  for (auto& s : start_) s->release();
   for (std::thread& t : threads_) t.join();
 }
 
 void WorkerPool::Work(int index) {
-  std::uint64_t seen = 0;
   for (;;) {
-    const std::function<void(int)>* job;
-    {
-      std::unique_lock lock(mutex_);
-      start_.wait(lock, [&] { return stop_ || round_ != seen; });
-      if (stop_) return;
-      seen = round_;
-      if (index >= workers_) continue;
-      job = job_;
-    }
-    (*job)(index);
-    std::lock_guard lock(mutex_);
-    if (--pending_ == 0) done_.notify_one();
+    start_[index - 1]->acquire();
+    if (stop_) return;
+    (*job_)(index);
+    // The last one out wakes the caller if it went to sleep; otherwise it sees pending_ reach 0.
+    // (Sequentially consistent, as the caller's flag and check: neither may pass the other.)
+    if (pending_.fetch_sub(1) == 1 && caller_asleep_.exchange(false)) done_.release();
   }
 }
 
 void WorkerPool::Run(int n, const std::function<void(int)>& job) {
   n = std::clamp(n, 1, size());
   std::lock_guard turn(run_mutex_);
-  if (n > 1) {
-    {
-      std::lock_guard lock(mutex_);
-      job_ = &job;
-      workers_ = n;
-      pending_ = n - 1;
-      ++round_;
-    }
-    start_.notify_all();
+  if (n == 1) {
+    job(0);
+    return;
   }
+  job_ = &job;
+  pending_.store(n - 1, std::memory_order_relaxed);
+  for (int i = 1; i < n; ++i) start_[i - 1]->release();
   job(0);
-  if (n > 1) {
-    std::unique_lock lock(mutex_);
-    done_.wait(lock, [&] { return pending_ == 0; });
+  const auto until = std::chrono::steady_clock::now() + kCallerSpin;
+  while (pending_.load(std::memory_order_acquire) != 0) {
+    if (std::chrono::steady_clock::now() < until) {
+      std::this_thread::yield();  // to a woken worker the scheduler put on this core
+      continue;
+    }
+    // Sleep, unless the last worker finished after the check above: then whichever of the two
+    // takes the flag back decides, and the worker that takes it wakes the caller.
+    caller_asleep_.store(true);
+    if (pending_.load() != 0 || !caller_asleep_.exchange(false)) done_.acquire();
+    break;
   }
 }
 

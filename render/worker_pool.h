@@ -1,11 +1,15 @@
 #pragma once
 // Threads kept waiting for work, so that a parallel re-composite of a fraction of a millisecond
-// does not pay for starting threads (tens of microseconds each on a loaded machine).
+// does not pay for starting threads (tens of microseconds each on a loaded machine). Each worker
+// waits on its own semaphore, so a round wakes only the workers it uses (waking all of them to let
+// most go back to sleep cost a round of two threads some 20 to 40 µs on a 2-core machine), and the
+// caller, which has its own share to do, spins briefly for the others before it sleeps.
 
-#include <condition_variable>
-#include <cstdint>
+#include <atomic>
 #include <functional>
+#include <memory>
 #include <mutex>
+#include <semaphore>
 #include <thread>
 #include <vector>
 
@@ -34,12 +38,12 @@ class WorkerPool {
   void Work(int index);
 
   std::mutex run_mutex_;  // one Run at a time
-  std::mutex mutex_;
-  std::condition_variable start_, done_;
+  // start_[i - 1] lets worker i run job_ once (or return, once stop_ is set).
+  std::vector<std::unique_ptr<std::binary_semaphore>> start_;
+  std::binary_semaphore done_{0};  // the last worker of a round to finish, to a sleeping caller
+  std::atomic<int> pending_{0};    // workers of this round still running
+  std::atomic<bool> caller_asleep_{false};
   const std::function<void(int)>* job_ = nullptr;
-  int workers_ = 0;          // of this round, the caller included
-  int pending_ = 0;          // workers of this round still running
-  std::uint64_t round_ = 0;  // counts Runs, so that a worker runs each round once
   bool stop_ = false;
   std::vector<std::thread> threads_;
 };

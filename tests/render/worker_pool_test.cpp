@@ -4,6 +4,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 namespace superz {
@@ -23,6 +24,20 @@ TEST(WorkerPool, EveryIndexRunsOnceARound) {
     });
     ASSERT_TRUE(first_on_caller) << "round " << round;
     for (int i = 0; i < 3; ++i) ASSERT_EQ(runs[i].load(), i < n ? 1 : 0) << "round " << round;
+  }
+}
+
+// Rounds longer than the caller spins for: it sleeps, and the last worker wakes it, never before
+// every job has returned.
+TEST(WorkerPool, CallerSleepsThroughLongRounds) {
+  WorkerPool pool(3);
+  for (int round = 0; round < 200; ++round) {
+    std::array<std::atomic<bool>, 3> done{};
+    pool.Run(3, [&](int i) {
+      if (i > 0) std::this_thread::sleep_for(std::chrono::microseconds((round * 37 * i) % 300));
+      done[i] = true;
+    });
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(done[i].load()) << "round " << round << " job " << i;
   }
 }
 
