@@ -73,8 +73,12 @@ template <bool kOneTable>
 }  // namespace superz::lane_vector
 
 // x86-64-v3 is AVX2 with FMA; the kernels' files are compiled with -ffp-contract=fast, so that
-// clone fuses their multiply-adds (a fifth fewer instructions in the exp).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// clone fuses their multiply-adds (a fifth fewer instructions in the exp). Not under
+// ThreadSanitizer, which instruments the clones' resolver, run by the loader before the
+// sanitizer's runtime is up.
+#if defined(__SANITIZE_THREAD__)
+#define SUPERZ_AVX2_CLONE
+#elif defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SUPERZ_AVX2_CLONE __attribute__((target_clones("arch=x86-64-v3", "default")))
 #elif defined(__x86_64__) && defined(__clang__)
 #define SUPERZ_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
