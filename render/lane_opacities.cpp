@@ -41,8 +41,8 @@ struct Tables {
   int count;
 };
 
-// A step's weights u: τ' = t·τ for the pieces of finite τ, or (`opaque_u`) x for the visible pieces
-// of fully opaque segments (stored as −x), the others 0.
+// A step's weights u: τ' = t·τ for the pieces of finite τ (`finite`), or x for the visible pieces
+// of fully opaque segments, stored as −x (`opaque`); the others 0.
 struct Weights {
   Float8 finite, opaque;
 };
