@@ -96,6 +96,7 @@ void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows,
   int largest = int(buffer.material_rects.size()) - 1;
   for (std::uint16_t m : buffer.material) largest = std::max(largest, int(m));
   out.num_materials = largest + 1;
+  CheckTransparencies(transparency);
   out.opacity_t.clear();
   if (mode == CompositeMode::kExact)
     for (int m = 0; m < out.num_materials; ++m)

@@ -70,8 +70,8 @@ struct LaneLists {
 /** Lays out `buffer` for `mode` into `out`, reusing its capacity. Exact mode tidies it (TidyRows,
  * a few rows at a time so that the pieces are never all held twice) and composes the pieces'
  * opacities at `transparency` (one per material; missing ones are 1). Throws InputError as
- * TidyBuffer, or when the steps would overflow their 32-bit index; on a throw `out` has revision
- * 0. */
+ * TidyBuffer, for a transparency outside [0, 1], or when the steps would overflow their 32-bit
+ * index; on a throw `out` has revision 0. */
 void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out,
                  std::span<const float> transparency = {});
 

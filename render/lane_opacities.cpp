@@ -1,6 +1,7 @@
 #include "render/lane_opacities.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -218,7 +219,19 @@ std::uint64_t ChangedTransparencies(const LaneLists& lanes, std::span<const floa
   return changed;
 }
 
+void CheckTransparencies(std::span<const float> transparency) {
+  for (std::size_t m = 0; m < transparency.size(); ++m)
+    if (!(transparency[m] >= 0.0f && transparency[m] <= 1.0f)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "lane layout: material %zu has transparency %g, expected a value in [0, 1]", m,
+                    double(transparency[m]));
+      throw InputError(buf);
+    }
+}
+
 std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency, int threads) {
+  CheckTransparencies(transparency);
   const std::uint64_t changed = ChangedTransparencies(lanes, transparency);
   if (!changed) return 0;
   for (int m = 0; m < lanes.num_materials; ++m)

@@ -32,10 +32,13 @@ void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1);
  * none does. */
 std::uint64_t ChangedTransparencies(const LaneLists& lanes, std::span<const float> transparency);
 
-/** Makes lanes.opacity_t `transparency` (as above) and composes again the blocks that hold a
- * material whose transparency changed (in them, the changed materials' single pieces and every
- * group), on up to `threads` threads (WorkerPool::Shared()); returns how many blocks. Exact-mode
- * layouts only. */
+/** Throws InputError naming the first material whose transparency is outside [0, 1] or NaN. */
+void CheckTransparencies(std::span<const float> transparency);
+
+/** Makes lanes.opacity_t `transparency` (as above; CheckTransparencies first) and composes again
+ * the blocks that hold a material whose transparency changed (in them, the changed materials'
+ * single pieces and every group), on up to `threads` threads (WorkerPool::Shared()); returns how
+ * many blocks. Exact-mode layouts only. */
 std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency,
                               int threads = 1);
 

@@ -1,5 +1,6 @@
 #include "render/lane_opacities.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/check.h"
 #include "list_buffers.h"
 #include "render/compositor.h"
 
@@ -73,6 +75,24 @@ TEST(LaneOpacities, ChangedTransparenciesEqualALayoutMadeAtThem) {
   // Missing transparencies are 1.
   SetTransparencies(l, std::vector<float>{0.5f});
   EXPECT_EQ(l.opacity_t, (std::vector<float>{0.5f, 1, 1, 1, 1}));
+}
+
+TEST(LaneOpacities, TransparenciesOutsideZeroToOneAreRejected) {
+  const SuperZBuffer b = Buffer(9, 2, testing::RandomLists(9, 2, 3, 4), 3);
+  LaneLists l;
+  LayOutLanes(b, CompositeMode::kExact, l);
+  const std::vector<float> before = l.opacity;
+  for (float bad : {-0.1f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
+    const std::vector<float> t = {1.0f, bad, 0.5f};
+    EXPECT_THAT([&] { SetTransparencies(l, t); },
+                ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+                    "material 1 has transparency " + std::string(std::isnan(bad) ? "nan" : ""))));
+    EXPECT_EQ(l.opacity, before);
+    EXPECT_EQ(l.opacity_t, std::vector<float>(3, 1.0f));
+    LaneLists fresh;
+    EXPECT_THROW(LayOutLanes(b, CompositeMode::kExact, fresh, t), InputError);
+    EXPECT_EQ(fresh.revision, 0u);
+  }
 }
 
 // On two threads (a layout big enough for a second one), the same opacities and counts as on one.
