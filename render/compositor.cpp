@@ -347,13 +347,15 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   WorkerPool& pool = WorkerPool::Shared();
   int n = std::max(1, std::min({int(workers.size()), rect.height(), pool.size()}));
+  // The others let go of the first one's layout, so that it changes in place; for a buffer of
+  // revision 0, which each worker lays out for itself, of every layout they may share.
+  const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
+  for (std::size_t i = 1; i < workers.size(); ++i)
+    if (buffer.revision == 0 || workers[i].lanes_[m] == workers[0].lanes_[m])
+      workers[i].lanes_[m].reset();
   CompositeStats first;        // what the first worker made for all of them
   if (buffer.revision != 0) {  // laid out and composed once, then shared: the workers only read it
     ValidateLooks(looks);
-    const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
-    // The others let go of the first one's layout, so that it changes in place.
-    for (std::size_t i = 1; i < workers.size(); ++i)
-      if (workers[i].lanes_[m] == workers[0].lanes_[m]) workers[i].lanes_[m].reset();
     const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, looks, &first, n);
     // A worker is worth its start only with enough items of the rectangle's block rows.
     std::size_t items = 0;

@@ -100,7 +100,9 @@ struct CompositeStats {
   // its sub-object updates (SuperZBuffer::edits) since the last call, 0 when it was kept.
   int laid_out_rows = 0;
   // Blocks of eight pixels whose piece opacities were composed in this call (exact mode): those
-  // laid out, and those holding a material whose transparency changed since the last call.
+  // laid out, and those holding a material whose transparency changed since the last call (a
+  // block laid out again by a sub-object update and then composed at new transparencies counts
+  // twice, as it is composed twice).
   std::size_t composed_blocks = 0;
   int threads = 1;  // threads that composited it (CompositeParallel)
   std::string ToString() const;

@@ -230,14 +230,11 @@ void CheckTransparencies(std::span<const float> transparency) {
     }
 }
 
-std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency, int threads) {
-  CheckTransparencies(transparency);
-  const std::uint64_t changed = ChangedTransparencies(lanes, transparency);
-  if (!changed) return 0;
-  for (int m = 0; m < lanes.num_materials; ++m)
-    lanes.opacity_t[m] = TransparencyOf(transparency, m);
+namespace {
+
+// Composes the blocks of `lanes` that hold a material of `changed` on up to `threads` threads.
+std::size_t ComposeChanged(LaneLists& lanes, std::uint64_t changed, int threads) {
   const std::size_t blocks = lanes.block_kind.size();
-  CheckComposable(lanes, 0, blocks);
   // A thread is worth waking (some 10 µs on a loaded machine) only for enough items; one thread
   // needs no pool (made on first use).
   const std::size_t items = std::size_t(lanes.num_steps()) * kLanes;
@@ -267,6 +264,24 @@ std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transpare
   std::size_t total = 0;
   for (std::size_t n : composed) total += n;
   return total;
+}
+
+}  // namespace
+
+std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency, int threads) {
+  CheckTransparencies(transparency);
+  const std::uint64_t changed = ChangedTransparencies(lanes, transparency);
+  if (!changed) return 0;
+  CheckComposable(lanes, 0, lanes.block_kind.size());
+  for (int m = 0; m < lanes.num_materials; ++m)
+    lanes.opacity_t[m] = TransparencyOf(transparency, m);
+  try {
+    return ComposeChanged(lanes, changed, threads);
+  } catch (...) {
+    // Some blocks may hold the new opacities and some the old: the layout is no longer complete.
+    lanes.revision = 0;
+    throw;
+  }
 }
 
 }  // namespace superz

@@ -29,9 +29,9 @@ void WorkerPool::Work(int index) {
     start_[index - 1]->acquire();
     if (stop_) return;
     (*job_)(index);
-    // The last one out wakes the caller if it went to sleep; otherwise it sees pending_ reach 0.
-    // (Sequentially consistent, as the caller's flag and check: neither may pass the other.)
-    if (pending_.fetch_sub(1) == 1 && caller_asleep_.exchange(false)) done_.release();
+    // The last one out wakes the caller if it sleeps. The notify holds no state, so one that comes
+    // late, after the caller saw 0 and went on to another round, only wakes it to check again.
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
   }
 }
 
@@ -47,17 +47,10 @@ void WorkerPool::Run(int n, const std::function<void(int)>& job) {
   for (int i = 1; i < n; ++i) start_[i - 1]->release();
   job(0);
   const auto until = std::chrono::steady_clock::now() + kCallerSpin;
-  while (pending_.load(std::memory_order_acquire) != 0) {
-    if (std::chrono::steady_clock::now() < until) {
-      std::this_thread::yield();  // to a woken worker the scheduler put on this core
-      continue;
-    }
-    // Sleep, unless the last worker finished after the check above: then whichever of the two
-    // takes the flag back decides, and the worker that takes it wakes the caller.
-    caller_asleep_.store(true);
-    if (pending_.load() != 0 || !caller_asleep_.exchange(false)) done_.acquire();
-    break;
-  }
+  while (pending_.load(std::memory_order_acquire) != 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::yield();  // to a woken worker the scheduler put on this core
+  // Then sleep until the count is 0 (a wait on a value that has already changed returns at once).
+  for (int left; (left = pending_.load(std::memory_order_acquire)) != 0;) pending_.wait(left);
 }
 
 WorkerPool& WorkerPool::Shared() {

@@ -40,9 +40,8 @@ class WorkerPool {
   std::mutex run_mutex_;  // one Run at a time
   // start_[i - 1] lets worker i run job_ once (or return, once stop_ is set).
   std::vector<std::unique_ptr<std::binary_semaphore>> start_;
-  std::binary_semaphore done_{0};  // the last worker of a round to finish, to a sleeping caller
-  std::atomic<int> pending_{0};    // workers of this round still running
-  std::atomic<bool> caller_asleep_{false};
+  // Workers of this round still running; a sleeping caller waits on it.
+  std::atomic<int> pending_{0};
   const std::function<void(int)>* job_ = nullptr;
   bool stop_ = false;
   std::vector<std::thread> threads_;

@@ -269,6 +269,17 @@ TEST(Compositor, ParallelEqualsSerial) {
     EXPECT_EQ(
         CompositeParallel(buffer, looks, s.settings, PixelRect::Full(24, 24), d, lanes).threads, 1);
     EXPECT_EQ(a.rgba, d.rgba);
+    // A buffer without a revision is laid out by each worker for itself, also by workers that
+    // shared a layout just before.
+    CompositeParallel(buffer, looks, s.settings, PixelRect::Full(24, 24), d, lanes, 0);
+    SuperZBuffer unversioned = buffer;
+    unversioned.revision = 0;
+    Image e;
+    EXPECT_EQ(
+        CompositeParallel(unversioned, looks, s.settings, PixelRect::Full(24, 24), e, lanes, 0)
+            .threads,
+        3);
+    EXPECT_EQ(a.rgba, e.rgba);
   }
 }
 

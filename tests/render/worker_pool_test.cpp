@@ -41,6 +41,22 @@ TEST(WorkerPool, CallerSleepsThroughLongRounds) {
   }
 }
 
+// Rounds back to back, the caller's share now longer than its spin and now shorter than the
+// others': Run returns only after every job of its round, never on a wake-up left from the last.
+TEST(WorkerPool, RunReturnsOnlyAfterEveryJobOfItsRound) {
+  WorkerPool pool(3);
+  for (int round = 0; round < 400; ++round) {
+    std::atomic<int> finished{0};
+    const bool slow_caller = round % 2 == 0;
+    pool.Run(3, [&](int i) {
+      const bool slow = (i == 0) == slow_caller;
+      if (slow) std::this_thread::sleep_for(std::chrono::microseconds(150 + 10 * i));
+      finished.fetch_add(1);
+    });
+    ASSERT_EQ(finished.load(), 3) << "round " << round;
+  }
+}
+
 TEST(WorkerPool, CountIsClampedToThePool) {
   WorkerPool pool(2);
   std::atomic<int> calls{0};
