@@ -34,9 +34,8 @@ SuperZBuffer RandomBuffer(int width, int height, int materials, unsigned seed,
   return Buffer(width, height, RandomLists(width, height, materials, seed, overlap), materials);
 }
 
-// Which transparencies: all 1 (exact mode composites the pieces composed at layout), some 0
-// (blocks with a hidden material take the general path, its steps the pieces' own opacities),
-// some in between as well (the exp).
+// Which transparencies: all 1 (exact mode's pieces keep the opacities composed at layout), some 0
+// (hidden pieces, composed to opacity 0), some in between as well (composed again at them).
 enum class Transparencies { kAllOne, kSomeHidden, kSomePartial };
 
 std::vector<MaterialLook> Looks(int materials, Transparencies kind) {
