@@ -4,10 +4,10 @@
 //    against δ (0 to 1 by 0.1) for both criteria, with build time;
 //  - full re-composite time (exact with the scene's looks; with every material at t = 0.5, its
 //    transparencies kept as after a colour change or in a frame, and just changed to it from
-//    t = 0.45 for one material and for all; paper; one and two threads), its throughput against
-//    this machine's sequential read bandwidth
-//    measured here with as many threads, exact mode's one-off layout (tidy into SIMD lanes) and
-//    its size, and the render/composite ratio (build time / exact re-composite time);
+//    t = 0.45 for one material and for all, with that composing alone and the least it can do;
+//    paper; one and two threads), its throughput against this machine's sequential read
+//    bandwidth measured here with as many threads, exact mode's one-off layout (tidy into SIMD
+//    lanes) and its size, and the render/composite ratio (build time / exact re-composite time);
 //  - mean opacity error against the per-sample reference against δ and t, in both modes.
 // Then Google Benchmark timings. Flags: --superz_smoke (tiny sizes, one pass, for ctest),
 // --superz_quick (fewer δ and t values, 256^2 errors only), --superz_no_report (timings only).
@@ -29,6 +29,7 @@
 #include "geometry/phantom.h"
 #include "render/compositor.h"
 #include "render/lane_lists.h"
+#include "render/lane_opacities.h"
 #include "render/reference_renderer.h"
 #include "render/superz_builder.h"
 
@@ -158,6 +159,31 @@ double CompositeTimeAfter(Compositor& c, const SuperZBuffer& b,
   return best;
 }
 
+// Exact mode's composing of its opacities alone (SetTransparencies, one thread), right after every
+// material went from t = 0.45 to 0.5, and the least work it does, one exp a piece with no group
+// weights (SinglePieceOpacities): best-of-n wall times in seconds.
+struct ComposeTimes {
+  double compose = 1e300, one_exp = 1e300;
+};
+ComposeTimes ComposeTime(const SuperZBuffer& b, int materials) {
+  const std::vector<float> before(std::size_t(materials), 0.45f),
+      after(std::size_t(materials), 0.5f);
+  LaneLists lanes;
+  LayOutLanes(b, CompositeMode::kExact, lanes, after);
+  std::vector<float> out(lanes.value.size());
+  ComposeTimes best;
+  for (int i = 0; i < (g_smoke ? 1 : 5); ++i) {
+    SetTransparencies(lanes, before);
+    auto t0 = Clock::now();
+    SetTransparencies(lanes, after);
+    best.compose = std::min(best.compose, Seconds(t0));
+    t0 = Clock::now();
+    SinglePieceOpacities(lanes, out);
+    best.one_exp = std::min(best.one_exp, Seconds(t0));
+  }
+  return best;
+}
+
 // Best-of-n wall time of a full re-composite on two threads, seconds.
 double CompositeTime2(std::span<Compositor> lanes, const SuperZBuffer& b,
                       std::span<const MaterialLook> looks, const RenderSettings& st, Image& im) {
@@ -214,11 +240,11 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   std::printf("\n== %s: lists against delta (step 0.5 mm, alpha_min 0.005) ==\n",
               scene.name.c_str());
   std::printf(
-      "%-8s %5s %7s %7s %4s %7s %6s %7s %7s %7s %8s %8s %8s %8s %8s %8s %8s %6s %6s %6s %6s %6s "
-      "%6s %6s %7s\n",
+      "%-8s %5s %7s %7s %4s %7s %6s %7s %7s %7s %8s %8s %8s %8s %7s %7s %8s %8s %8s %6s %6s %6s "
+      "%6s %6s %6s %6s %7s\n",
       "crit", "delta", "seg/px", "seg/cov", "max", "B/px", "pc/seg", "lay/buf", "build_s", "lay_ms",
-      "exact_ms", "ex.5_ms", "ex.5c1ms", "ex.5cAms", "paper_ms", "exact2ms", "paper2ms", "GB/s",
-      "GB/s.5", "GBs5c1", "GBs5cA", "GB/s_p", "GB/s_2", "GBs_p2", "ratio");
+      "exact_ms", "ex.5_ms", "ex.5c1ms", "ex.5cAms", "cmpA_ms", "1exp_ms", "paper_ms", "exact2ms",
+      "paper2ms", "GB/s", "GB/s.5", "GBs5c1", "GBs5cA", "GB/s_p", "GB/s_2", "GBs_p2", "ratio");
   const std::vector<double> deltas =
       g_smoke ? std::vector<double>{0.0, 1.0}
               : (g_quick ? std::vector<double>{0.0, 0.02, 0.5, 1.0} : ListDeltas());
@@ -235,7 +261,7 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
   Image im;
   // Rows whose re-composite reaches half the read bandwidth, per mode and thread count.
   int rows = 0, met_exact1 = 0, met_half1 = 0, met_one1 = 0, met_all1 = 0, met_paper1 = 0,
-      met_exact2 = 0, met_paper2 = 0;
+      met_exact2 = 0, met_paper2 = 0, met_floor1 = 0;
   for (SegmentCriterion crit : {SegmentCriterion::kLinear, SegmentCriterion::kOptical}) {
     for (double delta : deltas) {
       RenderSettings st;
@@ -253,6 +279,7 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       const double th = CompositeTime(c, b, half_looks, st, im);
       const double t_one = CompositeTimeAfter(c, b, one_changed, half_looks, st, im);
       const double t_all = CompositeTimeAfter(c, b, all_changed, half_looks, st, im);
+      const ComposeTimes tc = ComposeTime(b, int(looks.size()));
       const double te2 = CompositeTime2(lanes, b, looks, st, im);
       st.mode = CompositeMode::kPaper;
       const double tp = CompositeTime(c, b, looks, st, im);
@@ -264,32 +291,37 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       met_half1 += gb / th >= half1;
       met_one1 += gb / t_one >= half1;
       met_all1 += gb / t_all >= half1;
+      met_floor1 += gb / (th + tc.one_exp) >= half1;
       met_paper1 += gb / tp >= half1;
       met_exact2 += gb / te2 >= half2;
       met_paper2 += gb / tp2 >= half2;
       std::printf(
-          "%-8s %5.2f %7.2f %7.2f %4u %7.1f %6.2f %7.2f %7.3f %7.2f %8.3f %8.3f %8.3f %8.3f %8.3f "
-          "%8.3f %8.3f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.1f\n",
+          "%-8s %5.2f %7.2f %7.2f %4u %7.1f %6.2f %7.2f %7.3f %7.2f %8.3f %8.3f %8.3f %8.3f %7.3f "
+          "%7.3f %8.3f %8.3f %8.3f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.1f\n",
           ToString(crit).c_str(), delta, ls.mean_all, ls.mean_covered, ls.max, ls.bytes_per_pixel,
           b.num_segments() ? double(lay.pieces) / double(b.num_segments()) : 0.0,
           double(lay.bytes) / double(b.bytes()), build, lay.seconds * 1e3, te * 1e3, th * 1e3,
-          t_one * 1e3, t_all * 1e3, tp * 1e3, te2 * 1e3, tp2 * 1e3, gb / te, gb / th, gb / t_one,
-          gb / t_all, gb / tp, gb / te2, gb / tp2, build / te);
+          t_one * 1e3, t_all * 1e3, tc.compose * 1e3, tc.one_exp * 1e3, tp * 1e3, te2 * 1e3,
+          tp2 * 1e3, gb / te, gb / th, gb / t_one, gb / t_all, gb / tp, gb / te2, gb / tp2,
+          build / te);
     }
   }
   std::printf(
       "sequential read bandwidth: %.2f GB/s (1 thread), %.2f GB/s (2 threads). GB/s = buffer bytes "
       "/ full re-composite time (exact with the scene's looks; .5 exact with every material at "
       "t = 0.5, kept from the last call; .5c1 and .5cA the same right after one material or all "
-      "were at t = 0.45, which composes their opacities again; _p paper; _2 CompositeParallel "
+      "were at t = 0.45, which composes their opacities again; cmpA that composing alone and 1exp "
+      "the least it does, one exp a piece with no group weights; _p paper; _2 CompositeParallel "
       "with 2 workers, the second from 2^16 lane items); "
       "pc/seg = exact mode's tidied pieces per segment; "
       "lay/buf = bytes of its lane layout over the buffer's, lay_ms its one-off cost per buffer; "
       "ratio = build / exact re-composite.\ntarget re-composite >= half of the read bandwidth, "
       "rows that reach it of %d: exact %d, exact at t = 0.5 %d (after a change of one material %d, "
-      "of all %d), paper %d (1 thread); exact %d, paper %d (2 threads)\n",
+      "of all %d; %d with ex.5 + 1exp in place of the latter), paper %d (1 thread); exact %d, "
+      "paper "
+      "%d (2 threads)\n",
       bandwidth / 1e9, bandwidth2 / 1e9, rows, met_exact1, met_half1, met_one1, met_all1,
-      met_paper1, met_exact2, met_paper2);
+      met_floor1, met_paper1, met_exact2, met_paper2);
 }
 
 void ErrorReport(const Scene& scene) {

@@ -58,8 +58,8 @@ template <bool kInfinite>
 // A block without groups: each piece is a group of one, a' = 1 − e^(−τ') (1 if opaque and shown).
 // Unless kAll, steps with no piece of a changed material (`changed`: 1 in their tables) are kept.
 template <bool kAll, bool kInfinite, bool kOneTable>
-[[gnu::always_inline]] inline void SinglePieces(LaneLists& L, const Tables& tables, std::size_t s0,
-                                                std::size_t s1) {
+[[gnu::always_inline]] inline void SinglePieces(const LaneLists& L, const Tables& tables,
+                                                std::size_t s0, std::size_t s1, float* out) {
   for (std::size_t s = s0; s < s1; ++s) {
     const std::size_t i = s * kLanes;
     const Int8 m = LoadMaterials(L.material.data() + i);
@@ -70,7 +70,7 @@ template <bool kAll, bool kInfinite, bool kOneTable>
     OpacityTransmittance(u.finite, a, e);
     if constexpr (kInfinite) a = Select(u.opaque > 0.0f, Float8{} + 1.0f, a);
     a = FlushSubnormal(a);
-    std::memcpy(L.opacity.data() + i, &a, sizeof a);
+    std::memcpy(out + i, &a, sizeof a);
   }
 }
 
@@ -146,10 +146,10 @@ template <bool kAll, bool kOneTable>
     const std::size_t s0 = L.block_step[b], s1 = L.block_step[b + 1];
     switch (L.block_kind[b]) {
       case 0:
-        SinglePieces<kAll, false, kOneTable>(L, tables, s0, s1);
+        SinglePieces<kAll, false, kOneTable>(L, tables, s0, s1, L.opacity.data());
         break;
       case LaneLists::kHasInfinite:
-        SinglePieces<kAll, true, kOneTable>(L, tables, s0, s1);
+        SinglePieces<kAll, true, kOneTable>(L, tables, s0, s1, L.opacity.data());
         break;
       case LaneLists::kHasGroups:
         GroupedPieces<kAll, false, kOneTable>(L, tables, s0, s1, totals, single);
@@ -174,6 +174,18 @@ SUPERZ_AVX2_CLONE std::size_t ComposeBlockRange(LaneLists& L, const Tables& tabl
              : ComposeBlocks<false, false>(L, tables, changed, b0, b1, totals, single);
 }
 
+// Every step's pieces as groups of one, into `out`.
+SUPERZ_AVX2_CLONE void SinglePieceRange(const LaneLists& L, const Tables& tables, bool infinite,
+                                        float* out) {
+  const std::size_t steps = L.num_steps();
+  if (tables.count == 1)
+    infinite ? SinglePieces<true, true, true>(L, tables, 0, steps, out)
+             : SinglePieces<true, false, true>(L, tables, 0, steps, out);
+  else
+    infinite ? SinglePieces<true, true, false>(L, tables, 0, steps, out)
+             : SinglePieces<true, false, false>(L, tables, 0, steps, out);
+}
+
 float TransparencyOf(std::span<const float> transparency, int m) {
   return m < int(transparency.size()) ? transparency[m] : 1.0f;
 }
@@ -184,8 +196,8 @@ void CheckComposable(const LaneLists& lanes, std::size_t b0, std::size_t b1) {
                lanes.opacity_t.size() >= std::size_t(lanes.num_materials));
 }
 
-// Composes the blocks of [b0, b1) that hold a material of `changed` (~0: all) at lanes.opacity_t.
-std::size_t Compose(LaneLists& lanes, std::uint64_t changed, std::size_t b0, std::size_t b1) {
+// lanes.opacity_t and `changed` (~0: all) as lookup tables, in this thread's scratch.
+Tables MakeTables(const LaneLists& lanes, std::uint64_t changed) {
   const int count = std::max(1, (lanes.num_materials + kLanes - 1) / kLanes);
   scratch.t.assign(std::size_t(count) * kLanes, 0.0f);
   scratch.changed.assign(std::size_t(count) * kLanes, 0.0f);
@@ -193,6 +205,12 @@ std::size_t Compose(LaneLists& lanes, std::uint64_t changed, std::size_t b0, std
     scratch.t[m] = lanes.opacity_t[m];
     scratch.changed[m] = (changed & LaneLists::MaterialBit(m)) ? 1.0f : 0.0f;
   }
+  return {scratch.t.data(), scratch.changed.data(), count};
+}
+
+// Composes the blocks of [b0, b1) that hold a material of `changed` (~0: all) at lanes.opacity_t.
+std::size_t Compose(LaneLists& lanes, std::uint64_t changed, std::size_t b0, std::size_t b1) {
+  const Tables tables = MakeTables(lanes, changed);
   std::size_t longest = 0;
   for (std::size_t b = b0; b < b1; ++b)
     longest = std::max<std::size_t>(longest, lanes.block_step[b + 1] - lanes.block_step[b]);
@@ -201,8 +219,8 @@ std::size_t Compose(LaneLists& lanes, std::uint64_t changed, std::size_t b0, std
     scratch.single = std::make_unique<bool[]>(longest);
     scratch.single_size = longest;
   }
-  return ComposeBlockRange(lanes, {scratch.t.data(), scratch.changed.data(), count}, changed, b0,
-                           b1, scratch.totals.data(), scratch.single.get());
+  return ComposeBlockRange(lanes, tables, changed, b0, b1, scratch.totals.data(),
+                           scratch.single.get());
 }
 
 }  // namespace
@@ -210,6 +228,14 @@ std::size_t Compose(LaneLists& lanes, std::uint64_t changed, std::size_t b0, std
 void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1) {
   CheckComposable(lanes, b0, b1);
   Compose(lanes, ~std::uint64_t(0), b0, b1);
+}
+
+void SinglePieceOpacities(const LaneLists& lanes, std::span<float> out) {
+  CheckComposable(lanes, 0, lanes.block_kind.size());
+  SUPERZ_CHECK(out.size() == lanes.value.size());
+  bool infinite = false;
+  for (std::uint8_t kind : lanes.block_kind) infinite |= (kind & LaneLists::kHasInfinite) != 0;
+  SinglePieceRange(lanes, MakeTables(lanes, ~std::uint64_t(0)), infinite, out.data());
 }
 
 std::uint64_t ChangedTransparencies(const LaneLists& lanes, std::span<const float> transparency) {

@@ -27,6 +27,13 @@ namespace superz {
 /** Composes the opacities of blocks [b0, b1) of exact-mode `lanes` at lanes.opacity_t. */
 void ComposeOpacities(LaneLists& lanes, std::size_t b0, std::size_t b1);
 
+/** Writes into `out` (lanes.value.size()) each piece's opacity at lanes.opacity_t as if it were a
+ * group of one, 1 − e^(−t·τ) (1 for a shown piece of a fully opaque segment), in one pass over all
+ * steps: one exp a piece and no group weights, the least that composing exact-mode opacities does.
+ * For measuring how close ComposeOpacities comes to it (superz_bench); equal to `opacity` for a
+ * layout without groups. */
+void SinglePieceOpacities(const LaneLists& lanes, std::span<float> out);
+
 /** LaneLists::MaterialBit of each material whose transparency in `transparency` (one per material
  * of `lanes`; missing ones count as 1) differs from the one its opacities were composed at; 0 when
  * none does. */

@@ -111,6 +111,41 @@ TEST(LaneOpacities, TwoThreadsComposeWhatOneDoes) {
   EXPECT_EQ(one.opacity_t, two.opacity_t);
 }
 
+// The single-piece pass (the least work of a compose, measured by superz_bench) gives every piece
+// that is a group of one what composing gives it, bit for bit, and differs in groups of two or
+// more, where it leaves out the group weights.
+TEST(LaneOpacities, SinglePiecesAreComposedAsGroupsOfOne) {
+  const int materials = 3;
+  const std::vector<float> t = {0.4f, 1.0f, 0.0f};
+  for (const testing::Overlap overlap : {testing::Overlap::kNone, testing::Overlap::kSome}) {
+    const SuperZBuffer b =
+        Buffer(37, 5, testing::RandomLists(37, 5, materials, 11, overlap), materials);
+    LaneLists l;
+    LayOutLanes(b, CompositeMode::kExact, l, t);
+    std::vector<float> single(l.value.size(), -1.0f);
+    SinglePieceOpacities(l, single);
+    std::size_t grouped = 0, differ = 0;
+    for (std::size_t s = 0; s < l.num_steps(); ++s)
+      for (int k = 0; k < kLanes; ++k) {
+        const std::size_t i = s * kLanes + k;
+        // In a group: continued by the next piece of its lane, or continuing the previous one.
+        const bool in_group = (l.material[i] & LaneLists::kGroupContinues) ||
+                              (s > 0 && (l.material[i - kLanes] & LaneLists::kGroupContinues));
+        grouped += in_group;
+        if (in_group)
+          differ += single[i] != l.opacity[i];
+        else
+          ASSERT_EQ(single[i], l.opacity[i]) << "step " << s << " lane " << k;
+      }
+    if (overlap == testing::Overlap::kNone) {
+      EXPECT_EQ(grouped, 0u);
+    } else {
+      EXPECT_GT(grouped, 100u);
+      EXPECT_GT(differ, grouped / 4);
+    }
+  }
+}
+
 // One group of coincident pieces at mixed transparencies: the pieces, composited one after the
 // other, have the transmittance of the merged group e^−Στ' and add its opacity in proportion to
 // their τ'; a hidden piece adds nothing. An opaque group goes to T = 0 over its visible opaque
