@@ -57,6 +57,17 @@ PaddedField Pad(const ScalarVolume& field, int smoothing_passes) {
   return p;
 }
 
+// `field` smoothed as Pad smooths it, on its own grid.
+ScalarVolume Smoothed(const ScalarVolume& field, int smoothing_passes) {
+  const PaddedField p = Pad(field, smoothing_passes);
+  const GridGeometry& g = field.geometry();
+  std::vector<float> values(g.num_voxels());
+  for (int k = 0; k < g.dims.z(); ++k)
+    for (int j = 0; j < g.dims.y(); ++j)
+      for (int i = 0; i < g.dims.x(); ++i) values[g.Index(i, j, k)] = p.at(i + 1, j + 1, k + 1);
+  return ScalarVolume(g, std::move(values), field.outside());
+}
+
 struct EdgeKey {
   std::size_t operator()(std::uint64_t k) const { return std::hash<std::uint64_t>()(k); }
 };
@@ -71,8 +82,21 @@ Mesh ExtractSurface(const ScalarVolume& field, const SurfaceOptions& options) {
         "surface extraction: smoothing_passes and target_triangles must be >= 0; got " +
         std::to_string(options.smoothing_passes) + " and " +
         std::to_string(options.target_triangles));
+  if (options.downsample < 1)
+    throw InputError("surface extraction: downsample must be >= 1; got " +
+                     std::to_string(options.downsample));
   const GridGeometry& g = field.geometry();
   if (g.num_voxels() == 0) return Mesh();
+  if (options.downsample > 1) {
+    // Smoothed on the fine grid, then averaged: smoothing the coarse grid would blur over
+    // blocks, and a wall little thicker than a block (the knee's 4 mm skin in 3 mm blocks) would
+    // fall below the iso-value wherever it lies across two of them, leaving a hole.
+    SurfaceOptions coarse = options;
+    coarse.smoothing_passes = 0;
+    coarse.downsample = 1;
+    return ExtractSurface(Downsample(Smoothed(field, options.smoothing_passes), options.downsample),
+                          coarse);
+  }
   const PaddedField p = Pad(field, options.smoothing_passes);
   const double iso = options.iso;
   const Eigen::Vector3i n = p.dims;

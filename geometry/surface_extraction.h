@@ -15,11 +15,13 @@ struct SurfaceOptions {
   double iso = 0.5;          // iso-value of the field (a label's indicator: 1/2)
   int smoothing_passes = 1;  // binomial [1 2 1]/4 filters along x, y, z before extraction
   int target_triangles = 0;  // > 0: decimate to at most this many triangles (OpenMesh quadric)
+  int downsample = 1;        // > 1: extract from the smoothed field averaged over n³ blocks
 };
 
 /** The surface {field = iso} in W (mm), triangles counter-clockwise seen from outside (where
  * the field is below iso). Values beyond the grid count as field.outside(). Throws InputError
- * for a non-finite iso or a negative smoothing or target. An empty field gives an empty mesh. */
+ * for a non-finite iso, a negative smoothing or target, or a downsample below 1. An empty field
+ * gives an empty mesh. */
 Mesh ExtractSurface(const ScalarVolume& field, const SurfaceOptions& options = {});
 
 /** The surface of one label (its indicator's 1/2 iso-surface). Throws InputError naming the

@@ -57,7 +57,7 @@ struct SurfaceSpec {
   std::filesystem::path mesh_file;  // absolute
   int target_triangles = 4000;      // decimate an extracted surface to at most this many
   int smoothing_passes = 1;         // of the label's indicator before extraction
-  int downsample = 1;               // extract from the indicator averaged over n³ voxel blocks
+  int downsample = 1;               // extract from the smoothed indicator averaged over n³ blocks
   Eigen::Vector3f color{0.9f, 0.7f, 0.6f};
   double opacity = 1.0;
   bool wireframe = false;

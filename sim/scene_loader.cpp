@@ -112,10 +112,9 @@ SceneModel LoadScene(const SceneDescription& description) {
     SurfaceOptions options;
     options.smoothing_passes = surface.smoothing_passes;
     options.target_triangles = surface.target_triangles;
+    options.downsample = surface.downsample;
     const ScalarVolume indicator = LabelIndicator(*model.labels, std::uint16_t(surface.label));
-    Mesh mesh = indicator.values().empty()
-                    ? Mesh()
-                    : ExtractSurface(Downsample(indicator, surface.downsample), options);
+    Mesh mesh = indicator.values().empty() ? Mesh() : ExtractSurface(indicator, options);
     if (mesh.num_triangles() == 0)
       throw InputError(description.file.string() + ": surface '" + surface.name + "': label " +
                        std::to_string(surface.label) + " is not in the volume");

@@ -99,6 +99,51 @@ TEST(SurfaceExtraction, ScalarFieldTouchingTheBorderStillCloses) {
             0u);
 }
 
+// Surface crossings of the ray along +y through (x, z): triangles whose projection on the x-z
+// plane holds the point.
+int CrossingsAlongY(const Mesh& mesh, double x, double z) {
+  int n = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles()) {
+    double side[3];
+    for (int e = 0; e < 3; ++e) {
+      const Eigen::Vector3f& a = mesh.positions()[t[e]];
+      const Eigen::Vector3f& b = mesh.positions()[t[(e + 1) % 3]];
+      side[e] = (b.x() - a.x()) * (z - a.z()) - (b.z() - a.z()) * (x - a.x());
+    }
+    n += (side[0] >= 0 && side[1] >= 0 && side[2] >= 0) ||
+         (side[0] <= 0 && side[1] <= 0 && side[2] <= 0);
+  }
+  return n;
+}
+
+// A cylindrical shell 4 voxels thick (the knee's skin), extracted in blocks of 3 voxels: it must
+// keep its walls wherever they lie across the blocks. Smoothing the averaged grid instead of the
+// fine one left holes through the wall where it was thinnest against the blocks.
+TEST(SurfaceExtraction, DownsampledThinShellKeepsItsWalls) {
+  SurfaceOptions options;
+  options.downsample = 3;
+  for (int shift = 0; shift < 3; ++shift) {
+    GridGeometry g;
+    g.dims = {100, 100, 10};
+    std::vector<std::uint16_t> labels(g.num_voxels(), 0);
+    const double cx = 49.5 + shift, cy = 49.5 + shift;
+    for (int k = 0; k < g.dims.z(); ++k)
+      for (int j = 0; j < g.dims.y(); ++j)
+        for (int i = 0; i < g.dims.x(); ++i) {
+          const double r = std::hypot(i - cx, j - cy);
+          if (r > 40 && r <= 44) labels[g.Index(i, j, k)] = 6;
+        }
+    const Mesh mesh = ExtractLabelSurface(LabelVolume(g, std::move(labels), 8), 6, options);
+    EXPECT_TRUE(ClosedAndOriented(mesh));
+    // Four crossings (both walls) at least, more where the coarse wall is terraced.
+    for (double dx = -20.37; dx < 20; dx += 1.3) {
+      const int crossings = CrossingsAlongY(mesh, cx + dx, 4.71);
+      EXPECT_GE(crossings, 4) << "shift " << shift << ", x " << cx + dx;
+      EXPECT_EQ(crossings % 2, 0) << "shift " << shift << ", x " << cx + dx;
+    }
+  }
+}
+
 TEST(SurfaceExtraction, RejectsBadInput) {
   const LabelVolume volume = Ball(10, 3, {5, 5, 5});
   EXPECT_THAT([&] { ExtractLabelSurface(volume, 9); },
@@ -110,6 +155,10 @@ TEST(SurfaceExtraction, RejectsBadInput) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("iso must be in (0, 1); got 1.5")));
   EXPECT_THAT([&] { DecimateMesh(ExtractLabelSurface(volume, 3), 2); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("at least 4; got 2")));
+  SurfaceOptions no_blocks;
+  no_blocks.downsample = 0;
+  EXPECT_THAT([&] { ExtractLabelSurface(volume, 3, no_blocks); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("downsample must be >= 1; got 0")));
 }
 
 }  // namespace
