@@ -124,7 +124,7 @@ HapticRecord HapticStepper::Step(HapticDevice& device, double t, double T, doubl
   const double elapsed = options_.wall_clock_deadlines
                              ? std::chrono::duration<double>(Clock::now() - start).count()
                              : 0.0;
-  if (elapsed + stall > T) {
+  if (elapsed + stall >= T) {  // a step held up for all of T has no time left to compute
     device.MissedDeadline();
     r.missed_deadline = true;
   }

@@ -262,6 +262,11 @@ SimSettings ParseSim(TomlReader& root) {
     s.haptic_rate = t->NumberIn("haptic_rate", s.haptic_rate, 1, 1e5);
     s.frame_rate = t->NumberIn("frame_rate", s.frame_rate, 1e-3, 1e4);
     if (t->Has("duration")) s.duration = t->NumberIn("duration", 0, 0, 1e6);
+    if (auto stall = t->Table("stall")) {
+      s.stall_at = stall->NumberIn("at", 0, 0, 1e6);
+      s.stall_duration = stall->NumberIn("duration", 0, 0, 1);
+      stall->RejectUnknownKeys();
+    }
     t->RejectUnknownKeys();
   }
   return s;

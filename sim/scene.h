@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -38,6 +39,9 @@ struct SceneMaterial {
   int label = -1;       // label material: its label; -1 for a transfer-function material
   std::string scalar;   // transfer-function material: the [volume.scalar] it reads
   MaterialHaptics haptics;
+  /** A phantom's material: its exact signed distance (mm, < 0 inside), the contact ground truth.
+   * Empty for file volumes. Set by LoadScene. */
+  std::function<double(const Eigen::Vector3d& p_W)> signed_distance;
 };
 
 struct VolumeSource {
@@ -82,6 +86,10 @@ struct SimSettings {
   double haptic_rate = 1000.0;     // Hz
   double frame_rate = 60.0;        // Hz
   std::optional<double> duration;  // s; default: the trajectory's length
+  /** An injected stall: the haptic step at stall_at (s) is held up stall_duration (s), so a
+   * replay can test missed deadlines reproducibly. 0: none. */
+  double stall_at = 0;
+  double stall_duration = 0;
 };
 
 struct SceneDescription {

@@ -64,6 +64,7 @@ SceneModel LoadScene(const SceneDescription& description) {
         throw InputError(description.file.string() + ": material '" + m.look.name + "' has label " +
                          std::to_string(m.label) + ", which the " + ToString(source.phantom->kind) +
                          " phantom does not have");
+      m.signed_distance = found->signed_distance;
       // Hidden materials are not classified at all: no work for what is not shown.
       if (m.look.shown()) m.look.field = std::make_shared<ScalarVolume>(found->occupancy);
     }

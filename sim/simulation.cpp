@@ -1,5 +1,6 @@
 #include "sim/simulation.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include "geometry/check.h"
 #include "render/image.h"
 #include "render/superz_builder.h"
+#include "sim/contact_ground_truth.h"
 #include "sim/list_statistics.h"
 #include "sim/output_image.h"
 #include "sim/scene_objects.h"
@@ -18,6 +20,29 @@ namespace {
 nlohmann::json ToJson(const Percentiles& p) {
   return {
       {"count", p.count}, {"mean", p.mean}, {"median", p.median}, {"p99", p.p99}, {"max", p.max}};
+}
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// The list query at the tip against the ground truth: errors overall and per surface kind, and
+// the cost of each side.
+nlohmann::json GroundTruthJson(const ContactGroundTruth& truth, const ContactErrorLog& errors,
+                               std::size_t num_materials) {
+  nlohmann::json j;
+  nlohmann::json sources;
+  for (std::size_t m = 0; m < num_materials; ++m) sources.push_back(truth.source(int(m)));
+  j["sources"] = sources;
+  j["queries"] = errors.count();
+  j["depth_error_mm"] = ToJson(errors.DepthError());
+  j["normal_error_deg"] = ToJson(errors.NormalError());
+  for (SurfaceKind kind : {SurfaceKind::kFront, SurfaceKind::kBack, SurfaceKind::kSide})
+    j["by_kind"][ToString(kind)] = {{"depth_error_mm", ToJson(errors.DepthError(kind))},
+                                    {"normal_error_deg", ToJson(errors.NormalError(kind))}};
+  j["list_query_us"] = ToJson(errors.ListMicroseconds());
+  j["truth_us"] = ToJson(errors.TruthMicroseconds());
+  return j;
 }
 
 }  // namespace
@@ -49,8 +74,9 @@ RunSummary Simulation::Run(const RunOptions& options) {
                 "rasterize_ms,merge_ms,total_ms\n";
   haptics_csv << "t,x,y,z,proxy_x,proxy_y,proxy_z,contact,material,penetration,nx,ny,nz,planes,"
                  "sticking,spheres_in_contact,yields,list_material,list_distance,list_kind,"
+                 "true_distance,depth_error,normal_error_deg,"
                  "fx,fy,fz,tx,ty,tz,fx_out,fy_out,fz_out,passivity_damping,missed_deadline,"
-                 "queries,runs_visited,query_us,step_us\n";
+                 "queries,runs_visited,list_us,truth_us,query_us,step_us\n";
 
   RunSummary summary;
   summary.build_seconds = build_seconds_;
@@ -69,9 +95,14 @@ RunSummary Simulation::Run(const RunOptions& options) {
       std::fprintf(stderr, "superz run: warning: %s\n", w.c_str());
     stepper->Reset(*device_);
   }
-  // The lists' own answer at the tip, for the log: every material, 5 mm around.
+  // The lists' own answer at the tip, for the log: every material, 5 mm around, against the
+  // ground truth, both off the haptic clock.
   const std::vector<std::uint8_t> every_material(materials_.size(), 1);
   constexpr double kTipReach = 5.0;  // mm
+  const ContactGroundTruth truth(scene_);
+  ContactErrorLog errors;
+  const long stall_step = sim.stall_duration > 0 ? long(std::llround(sim.stall_at / T)) : -1;
+  const long stall_ticks = long(std::ceil(sim.stall_duration / T - 1e-9));
 
   char line[1024];
   long step = 0;
@@ -79,20 +110,37 @@ RunSummary Simulation::Run(const RunOptions& options) {
     const double t_frame = frame * frame_period;
     // Haptic steps up to this frame's time, on the simulated clock.
     for (; device_ && step < steps && step * T < t_frame + 1e-12; ++step) {
-      const HapticRecord r = stepper->Step(*device_, step * T, T);
+      // A stall holds up every step until it is over (a 3 ms stall misses three 1 ms ticks).
+      const long held = step - stall_step;
+      const double stall = stall_step >= 0 && held >= 0 && held < stall_ticks
+                               ? double(stall_ticks - held) * T
+                               : 0.0;
+      const HapticRecord r = stepper->Step(*device_, step * T, T, stall);
       const ProxyContact& c = r.tip_contact;
+      const auto list_start = Clock::now();
       const ListSurface tip = stepper->contact().Nearest(r.p_WT, kTipReach, every_material);
+      const auto truth_start = Clock::now();
+      const ContactError e = truth.Compare(tip, r.p_WT, kTipReach);
+      const auto truth_end = Clock::now();
+      const double list_seconds = Seconds(truth_start - list_start);
+      const double truth_seconds = Seconds(truth_end - truth_start);
+      errors.Add(tip, e, list_seconds, truth_seconds);
+      char error_fields[96] = ",,";  // empty where there is no truth to compare with
+      if (e.valid)
+        std::snprintf(error_fields, sizeof error_fields, "%.6f,%.6f,%.4f", e.true_distance,
+                      e.depth_error, e.normal_error_deg);
       std::snprintf(
           line, sizeof line,
           "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
-          "%.6f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6g,%d,%ld,%ld,%.3f,%.3f\n",
+          "%.6f,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6g,%d,%ld,%ld,%.3f,%.3f,"
+          "%.3f,%.3f\n",
           r.t, r.p_WT.x(), r.p_WT.y(), r.p_WT.z(), r.proxy_WT.x(), r.proxy_WT.y(), r.proxy_WT.z(),
           int(c.in_contact), c.material, c.penetration, c.normal_W.x(), c.normal_W.y(),
           c.normal_W.z(), c.planes, int(c.sticking), r.spheres_in_contact, r.yields, tip.material,
-          tip.found() ? tip.distance : 0.0, ToString(tip.kind), r.f_W.x(), r.f_W.y(), r.f_W.z(),
-          r.tau_W.x(), r.tau_W.y(), r.tau_W.z(), r.f_out_W.x(), r.f_out_W.y(), r.f_out_W.z(),
-          r.passivity_damping, int(r.missed_deadline), r.queries, r.runs_visited,
-          r.query_seconds * 1e6, r.step_seconds * 1e6);
+          tip.found() ? tip.distance : 0.0, ToString(tip.kind), error_fields, r.f_W.x(), r.f_W.y(),
+          r.f_W.z(), r.tau_W.x(), r.tau_W.y(), r.tau_W.z(), r.f_out_W.x(), r.f_out_W.y(),
+          r.f_out_W.z(), r.passivity_damping, int(r.missed_deadline), r.queries, r.runs_visited,
+          list_seconds * 1e6, truth_seconds * 1e6, r.query_seconds * 1e6, r.step_seconds * 1e6);
       haptics_csv << line;
       step_us.push_back(r.step_seconds * 1e6);
       query_us.push_back(r.query_seconds * 1e6);
@@ -166,6 +214,7 @@ RunSummary Simulation::Run(const RunOptions& options) {
                     {"controller_acted_steps", summary.passivity_acted_steps}};
   j["haptic_timing"] = {{"steps_over_period", summary.haptics.steps_over_period},
                         {"steps_over_half_period", summary.haptics.steps_over_half_period}};
+  j["ground_truth"] = GroundTruthJson(truth, errors, materials_.size());
   nlohmann::json counters;
   summary.device_counters.ForEach(
       [&](const char* name, std::uint64_t value) { counters[name] = value; });

@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "geometry/phantom.h"
+#include "geometry/volume_io.h"
 #include "render/gl_context.h"
 #include "sim/scene.h"
 
@@ -46,6 +49,32 @@ class SimulationTest : public ::testing::Test {
   }
   fs::path dir_;
 };
+
+// haptics.csv as rows of named fields.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t Column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return std::size_t(it - header.begin());
+  }
+};
+
+Csv ParseCsv(const std::string& text) {
+  Csv csv;
+  std::stringstream in(text);
+  std::string line;
+  for (bool header = true; std::getline(in, line); header = false) {
+    std::vector<std::string> fields;
+    std::stringstream f(line);
+    std::string field;
+    while (std::getline(f, field, ',')) fields.push_back(field);
+    if (line.ends_with(",")) fields.emplace_back();
+    (header ? csv.header : csv.rows.emplace_back()) = fields;
+  }
+  return csv;
+}
 
 constexpr const char* kProbeAndDevice = R"(
 [probe]
@@ -96,13 +125,20 @@ TEST_F(SimulationTest, ReplayIsBitReproducible) {
   first.Run({dir_ / "a", false, std::nullopt});
   Simulation second(scene);
   second.Run({dir_ / "b", false, std::nullopt});
-  // Timings (the last two columns) differ run to run; the poses, contacts and forces must not.
+  // Timings (the columns named *_us) differ run to run; the poses, contacts, forces and errors
+  // must not.
   auto strip_times = [](const std::string& csv) {
     std::stringstream in(csv), out;
     std::string line;
-    while (std::getline(in, line)) {
-      line = line.substr(0, line.rfind(','));
-      out << line.substr(0, line.rfind(',')) << "\n";
+    std::vector<bool> timing;
+    for (bool header = true; std::getline(in, line); header = false) {
+      std::stringstream fields(line);
+      std::string field;
+      for (std::size_t i = 0; std::getline(fields, field, ','); ++i) {
+        if (header) timing.push_back(field.size() > 3 && field.ends_with("_us"));
+        if (i >= timing.size() || !timing[i]) out << field << ",";
+      }
+      out << "\n";
     }
     return out.str();
   };
@@ -110,6 +146,92 @@ TEST_F(SimulationTest, ReplayIsBitReproducible) {
   ASSERT_GT(a.size(), 100u);
   EXPECT_EQ(a, strip_times(Read(dir_ / "b" / "haptics.csv")));
   EXPECT_EQ(Read(dir_ / "a" / "last_frame.png"), Read(dir_ / "b" / "last_frame.png"));
+}
+
+TEST_F(SimulationTest, TheTipQueryIsComparedWithThePhantomsTrueSurface) {
+  const SceneModel scene = Load(kProbeAndDevice);
+  Simulation sim(scene);
+  sim.Run({dir_ / "out", false, std::nullopt});
+  const Csv csv = ParseCsv(Read(dir_ / "out" / "haptics.csv"));
+  // The truth, made here from the phantom itself, not from the run's own code path.
+  PhantomSpec spec;
+  spec.kind = PhantomKind::kKnee;
+  spec.size = Eigen::Vector3i::Constant(48);
+  const Phantom phantom = MakePhantom(spec);
+  const std::size_t x = csv.Column("x"), material = csv.Column("list_material"),
+                    distance = csv.Column("list_distance"), truth = csv.Column("true_distance"),
+                    error = csv.Column("depth_error"), angle = csv.Column("normal_error_deg");
+  int compared = 0;
+  std::vector<double> depth_errors, normal_errors;
+  for (const auto& row : csv.rows) {
+    if (row[truth].empty()) continue;
+    ++compared;
+    const Eigen::Vector3d p(std::stod(row[x]), std::stod(row[x + 1]), std::stod(row[x + 2]));
+    const int m = std::stoi(row[material]);
+    ASSERT_GE(m, 0);
+    const double sdf = phantom.materials[std::size_t(m)].signed_distance(p);
+    EXPECT_NEAR(std::stod(row[truth]), sdf, 2e-6) << "t = " << row[0];
+    EXPECT_NEAR(std::stod(row[error]), std::stod(row[distance]) - sdf, 1e-5);
+    depth_errors.push_back(std::abs(std::stod(row[error])));
+    normal_errors.push_back(std::stod(row[angle]));
+  }
+  ASSERT_GT(compared, 20);
+  const auto summary = nlohmann::json::parse(Read(dir_ / "out" / "summary.json"));
+  const auto& g = summary["ground_truth"];
+  EXPECT_EQ(g["queries"], compared);
+  EXPECT_EQ(g["sources"][0], "analytic");
+  EXPECT_NEAR(g["depth_error_mm"]["max"].get<double>(),
+              *std::max_element(depth_errors.begin(), depth_errors.end()), 1e-5);
+  EXPECT_GT(g["truth_us"]["count"].get<int>(), 0);
+  // 1.25 mm pixels, 1 mm voxels and steps: most answers are well within a voxel and 10°. The
+  // worst are near the rims of the small patella and the thin cartilage, where a pixel spans
+  // much of the curvature (the issue note gives them).
+  std::nth_element(depth_errors.begin(), depth_errors.begin() + compared / 2, depth_errors.end());
+  EXPECT_LT(depth_errors[std::size_t(compared / 2)], 0.5);
+  std::nth_element(normal_errors.begin(), normal_errors.begin() + compared / 2,
+                   normal_errors.end());
+  EXPECT_LT(normal_errors[std::size_t(compared / 2)], 10.0);
+}
+
+TEST_F(SimulationTest, AFileVolumeIsComparedWithItsLabelsIsosurface) {
+  PhantomSpec spec;
+  spec.kind = PhantomKind::kKnee;
+  spec.size = Eigen::Vector3i::Constant(48);
+  SaveNifti(dir_ / "knee.nii.gz", MakePhantom(spec).labels);
+  std::string text = testing::SmallKneeScene(48);
+  text.replace(text.find("phantom = \"knee\""), 16, "file = \"knee.nii.gz\"");
+  text.replace(text.find("size = [48, 48, 48]"), 19, "");
+  const SceneModel scene = LoadScene(ParseSceneText(text + kProbeAndDevice, "test.toml", dir_));
+  Simulation sim(scene);
+  sim.Run({dir_ / "out", false, std::nullopt});
+  const auto summary = nlohmann::json::parse(Read(dir_ / "out" / "summary.json"));
+  const auto& g = summary["ground_truth"];
+  EXPECT_EQ(g["sources"][0], "isosurface");
+  EXPECT_GT(g["queries"].get<int>(), 20);
+  // Binary labels: a terraced isosurface, and lists classified from the same indicator; as on
+  // the phantom, the worst answers are at the small patella's rim.
+  EXPECT_LT(g["depth_error_mm"]["median"].get<double>(), 0.5);
+  EXPECT_LT(g["depth_error_mm"]["p99"].get<double>(), 2.0);
+  EXPECT_LT(g["normal_error_deg"]["median"].get<double>(), 15.0);
+}
+
+TEST_F(SimulationTest, AnInjectedStallMissesADeadlineEachTickItHoldsUp) {
+  // 200 Hz: a 15 ms stall holds up three 5 ms steps.
+  const SceneModel scene =
+      Load(std::string(kProbeAndDevice) + "stall = { at = 0.4, duration = 0.015 }\n");
+  Simulation sim(scene);
+  const RunSummary s = sim.Run({dir_ / "out", false, std::nullopt});
+  EXPECT_EQ(s.device_counters.missed_deadlines, 3u);
+  const Csv csv = ParseCsv(Read(dir_ / "out" / "haptics.csv"));
+  const std::size_t missed = csv.Column("missed_deadline"), fx = csv.Column("fx_out");
+  for (const auto& row : csv.rows) {
+    const double t = std::stod(row[0]);
+    const bool held_up = t > 0.4 - 1e-9 && t < 0.415 - 1e-9;
+    EXPECT_EQ(row[missed], held_up ? "1" : "0") << "t = " << t;
+    if (held_up) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(std::stod(row[fx + std::size_t(k)]), 0.0);
+    }
+  }
 }
 
 TEST_F(SimulationTest, DurationOverridesTheTrajectoryLength) {
