@@ -14,12 +14,14 @@ constexpr double kSamePlane = 0.995;  // cos of the angle under which two planes
 }  // namespace
 
 GodObject::GodObject(const ListContact& contact, const std::vector<ProxyMaterial>& materials,
-                     double radius, double substep)
+                     double radius, double substep, PunctureHoles* holes)
     : contact_(contact),
       materials_(materials),
       radius_(std::max(0.0, radius)),
       substep_(substep > 0 ? substep : 0.5),
-      blocking_(materials.size(), 1) {}
+      blocking_(materials.size(), 1),
+      holes_(holes),
+      open_hole_(materials.size(), -1) {}
 
 ListSurface GodObject::Query(const Eigen::Vector3d& p, ProxyContact* out) const {
   ++out->queries;
@@ -32,6 +34,7 @@ void GodObject::Reset(const Eigen::Vector3d& p_W) {
   proxy_ = p_W.allFinite() ? p_W : Eigen::Vector3d::Zero();
   num_planes_ = 0;
   std::fill(blocking_.begin(), blocking_.end(), std::uint8_t(1));
+  std::fill(open_hole_.begin(), open_hole_.end(), -1);
   ProxyContact ignored;
   PushOut(&ignored);
 }
@@ -89,6 +92,11 @@ void GodObject::SlideTowards(const Eigen::Vector3d& goal, ProxyContact* out) {
   for (int hits = 0; hits < kMaxHits; ++hits) {
     Plane plane;
     if (!Sweep(Constrain(goal), &plane, out)) return;
+    const std::size_t m = std::size_t(plane.material);
+    if (holes_ && !materials_[m].rigid && holes_->Covers(plane.material, proxy_)) {
+      blocking_[m] = 0;  // through an open tunnel: no new puncture
+      continue;
+    }
     // A plane like one already held replaces it (a curved surface under a sliding proxy); a new
     // one takes a free slot or the oldest's.
     int slot = -1;
@@ -116,6 +124,9 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
     const ListSurface s = Query(proxy_, &out);
     blocking_[m] = 0;
     if (!s.found() || s.material != int(m) || s.distance >= radius_ - kTouch) blocking_[m] = 1;
+    // The tunnel this proxy made runs on to where it is, and ends once it has left.
+    if (holes_ && open_hole_[m] >= 0) holes_->Extend(open_hole_[m], proxy_);
+    if (blocking_[m]) open_hole_[m] = -1;
   }
   PushOut(&out);
 
@@ -171,6 +182,8 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
   if (!material.rigid && material.stiffness * out.penetration > material.yield_force) {
     blocking_[std::size_t(contact.material)] = 0;
     out.yielded_material = contact.material;
+    if (holes_) open_hole_[std::size_t(contact.material)] =
+        holes_->Open(contact.material, proxy_, radius_);
     int kept_planes = 0;
     for (int i = 0; i < num_planes_; ++i)
       if (planes_[std::size_t(i)].material != contact.material)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim/list_contact.h"
+#include "sim/puncture_holes.h"
 
 namespace superz {
 
@@ -41,9 +42,10 @@ class GodObject {
   static constexpr int kMaxPlanes = 3;
 
   /** `materials` has one entry per material id of the lists; `substep` (mm, > 0) is the longest
-   * move between two surface queries (half a voxel). */
+   * move between two surface queries (half a voxel). `holes`, shared by a probe's proxies (may
+   * be null), gets the tunnel of each puncture and lets the proxy through the tunnels of others. */
   GodObject(const ListContact& contact, const std::vector<ProxyMaterial>& materials, double radius,
-            double substep);
+            double substep, PunctureHoles* holes = nullptr);
 
   /** Puts the proxy at p_W with no contact history, pushed out of any material it overlaps. */
   void Reset(const Eigen::Vector3d& p_W);
@@ -82,6 +84,8 @@ class GodObject {
   std::array<Plane, kMaxPlanes> planes_{};
   int num_planes_ = 0;
   std::vector<std::uint8_t> blocking_;  // (num_materials) 1: may not enter
+  PunctureHoles* holes_;
+  std::vector<int> open_hole_;  // (num_materials) the tunnel this proxy is making, else -1
 };
 
 }  // namespace superz

@@ -56,12 +56,13 @@ HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMa
     spheres_ = {ContactSphere{}};
   const double substep = HalfVoxel(materials, 0.5 * buffer.step);
   for (const ContactSphere& s : spheres_)
-    proxies_.emplace_back(contact_, proxy_materials_, s.radius, substep);
+    proxies_.emplace_back(contact_, proxy_materials_, s.radius, substep, &holes_);
   previous_proxy_.assign(spheres_.size(), Eigen::Vector3d::Zero());
 }
 
 void HapticStepper::Reset(const HapticDevice& device) {
   const Eigen::Quaterniond R = device.rotation().normalized();
+  holes_.Clear();
   for (std::size_t i = 0; i < spheres_.size(); ++i) {
     proxies_[i].Reset(device.position() + R * spheres_[i].centre_P);
     previous_proxy_[i] = proxies_[i].position();

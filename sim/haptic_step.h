@@ -78,6 +78,7 @@ class HapticStepper {
   const PassivityController& passivity() const { return passivity_; }
   const HapticTotals& totals() const { return totals_; }
   const std::vector<ContactSphere>& spheres() const { return spheres_; }
+  const PunctureHoles& holes() const { return holes_; }
   /** Materials whose stiffness is above the device's max stiffness (each warned about once). */
   const std::vector<std::string>& stiffness_warnings() const { return stiffness_warnings_; }
 
@@ -88,6 +89,7 @@ class HapticStepper {
   std::vector<ProxyMaterial> proxy_materials_;  // (num_materials) rendered stiffness
   std::vector<double> damping_;                 // (num_materials) N·s/mm, capped
   std::vector<ContactSphere> spheres_;
+  PunctureHoles holes_;                          // shared by the proxies
   std::vector<GodObject> proxies_;               // (num spheres)
   std::vector<Eigen::Vector3d> previous_proxy_;  // (num spheres) mm, last step's
   PassivityController passivity_;

@@ -117,6 +117,77 @@ TEST(GodObject, YieldsAtTheYieldForceAndNotBelow) {
   EXPECT_NEAR(c.penetration, 15, 0.5);
 }
 
+// A puncture leaves a tunnel: a sphere that follows the first through it, as the shaft follows
+// the tip, passes without puncturing again; one beside the tunnel punctures for itself, and so
+// does a follower when the proxies keep no holes.
+TEST(GodObject, AFollowerPassesThroughTheTunnelOfAPuncture) {
+  ProxyMaterial skin;
+  skin.stiffness = 0.1;
+  skin.yield_force = 0.8;
+  skin.rigid = false;
+  const std::vector<ProxyMaterial> materials = {skin};
+  const Eigen::Vector3d n(0.34, -0.94, 0.0);
+  const Eigen::Vector3d beside = Eigen::Vector3d(0.94, 0.34, 0.0) * (3 * kProbe);
+  auto press = [&](GodObject* proxy, const Eigen::Vector3d& offset) {
+    const Eigen::Vector3d outside = kCentre + (kRadius + kProbe + 2) * n + offset;
+    proxy->Reset(outside);
+    int yields = 0;
+    double largest = 0;
+    for (int i = 1; i <= 140; ++i) {  // 0.1 mm a step, 12 mm below the surface at the end
+      const ProxyContact c = proxy->Update(outside - 0.1 * i * n);
+      yields += c.yielded_material == 0;
+      if (c.in_contact) largest = std::max(largest, skin.stiffness * c.penetration);
+    }
+    return std::pair(yields, largest);
+  };
+  PunctureHoles holes;
+  GodObject tip(*Sphere().contact, materials, kProbe, 0.5, &holes);
+  EXPECT_EQ(press(&tip, Eigen::Vector3d::Zero()).first, 1);
+  EXPECT_EQ(holes.size(), 1);
+  GodObject shaft(*Sphere().contact, materials, kProbe, 0.5, &holes);
+  const auto [shaft_yields, shaft_force] = press(&shaft, Eigen::Vector3d::Zero());
+  EXPECT_EQ(shaft_yields, 0);
+  EXPECT_EQ(shaft_force, 0.0) << "the tunnel offers no resistance";
+  GodObject aside(*Sphere().contact, materials, kProbe, 0.5, &holes);
+  EXPECT_EQ(press(&aside, beside).first, 1) << "outside the tunnel the skin is whole";
+  GodObject alone(*Sphere().contact, materials, kProbe, 0.5);
+  EXPECT_EQ(press(&alone, Eigen::Vector3d::Zero()).first, 1) << "no holes kept, no tunnel";
+}
+
+// Through a shell and back by the same way: the tunnel reaches through the shell, so the way out
+// is open; without it the shell's inner surface would have to be punctured again from inside.
+TEST(GodObject, LeavesByTheTunnelItMade) {
+  static const PhantomLists shells(
+      "spheres",
+      "[[material]]\nname = \"inner\"\nlabel = 1\n[[material]]\nname = \"middle\"\nlabel = 2\n"
+      "[[material]]\nname = \"outer\"\nlabel = 3\nopacity = 0.04\n");
+  ProxyMaterial open, skin;
+  open.rigid = false;
+  open.yield_force = 0;
+  skin.stiffness = 0.1;
+  skin.yield_force = 0.8;
+  skin.rigid = false;
+  const std::vector<ProxyMaterial> materials = {open, open, skin};
+  const Eigen::Vector3d n(0.6, -0.8, 0);
+  const Eigen::Vector3d outside = kCentre + (25.6 + kProbe + 2) * n;
+  const Eigen::Vector3d deep = kCentre + 12.0 * n;  // in the middle shell, past the outer one
+  for (const bool keep_holes : {true, false}) {
+    SCOPED_TRACE(keep_holes ? "with holes" : "without holes");
+    PunctureHoles holes;
+    GodObject proxy(*shells.contact, materials, kProbe, 0.5, keep_holes ? &holes : nullptr);
+    proxy.Reset(outside);
+    int outer_yields = 0;
+    const int steps = 200;
+    for (int i = 1; i <= 2 * steps; ++i) {  // in, then out along the same line
+      const double s = i <= steps ? double(i) / steps : double(2 * steps - i) / steps;
+      const ProxyContact c = proxy.Update(outside + s * (deep - outside));
+      outer_yields += c.yielded_material == 2;
+    }
+    EXPECT_EQ(outer_yields, keep_holes ? 1 : 2);
+    EXPECT_NEAR((proxy.position() - outside).norm(), 0.0, 1e-9) << "back where it started";
+  }
+}
+
 // Dragged sideways while pressed 2 mm in, the proxy sticks while the pull is inside μ·depth and
 // then slips with a tangential lag of μ·depth.
 TEST(GodObject, CoulombFrictionSticksThenSlips) {
