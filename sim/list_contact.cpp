@@ -15,8 +15,12 @@ constexpr double kMinFitCosine = 0.26;  // cos 75°: a flatter fit is left to th
 // past the curvature of small features; 5 × 5 is the better compromise on the phantoms.
 constexpr int kFitRadius = 2;
 
-double L1Width(const Eigen::Vector3d& n, const Eigen::Vector3d& spacing) {
-  return n.cwiseAbs().dot(spacing);
+// The label materials' occupancies, on whose 0.5-isosurfaces the runs end.
+std::vector<const ScalarVolume*> Occupancies(const std::vector<RenderMaterial>& materials) {
+  std::vector<const ScalarVolume*> fields;
+  for (const RenderMaterial& m : materials)
+    fields.push_back(m.field && !m.is_transfer() ? m.field.get() : nullptr);
+  return fields;
 }
 
 /** From image point (u, v) to the nearest point of pixel (x, y)'s square, in pixels (zero
@@ -46,27 +50,10 @@ const char* ToString(SurfaceKind kind) {
 
 ListContact::ListContact(const SuperZBuffer& buffer, const Camera& camera,
                          const std::vector<RenderMaterial>& materials)
-    : camera_(&camera), runs_(buffer) {
-  Calibrate(materials);
-}
+    : camera_(&camera), runs_(buffer, &camera, Occupancies(materials)) {}
 
 double ListContact::PixelSize(double u, double v, double z) const {
   return (camera_->Unproject(u + 1, v, z) - camera_->Unproject(u, v, z)).norm();
-}
-
-double ListContact::Offset(int m, const Eigen::Vector3d& normal, bool front) const {
-  const OffsetCurve& curve = (front ? front_offset_ : back_offset_)[std::size_t(m)];
-  const Eigen::Vector3d& spacing = spacing_[std::size_t(m)];
-  if (curve.width.empty()) return 0.0;
-  // The ramp's width in units of the mean spacing: 1 along an axis, up to √3 on a diagonal.
-  const double w = L1Width(normal, spacing) / (spacing.sum() / 3);
-  if (w <= curve.width.front()) return curve.offset.front();
-  for (std::size_t i = 1; i < curve.width.size(); ++i)
-    if (w <= curve.width[i]) {
-      const double a = (w - curve.width[i - 1]) / (curve.width[i] - curve.width[i - 1]);
-      return (1 - a) * curve.offset[i - 1] + a * curve.offset[i];
-    }
-  return curve.offset.back();
 }
 
 int ListContact::MaterialAt(const Eigen::Vector3d& p_W, long* work) const {
@@ -130,7 +117,7 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
   if (!c.allFinite()) return fit;
   // Samples sit a whole step apart: the surface crossing lies on average half a step before the
   // first sample (front) and half a step after the last (back = last sample + one step).
-  fit.depth = c[0] - 0.5 * runs_.step();
+  fit.depth = c[0] + EndShift(m);
   const Camera& cam = *camera_;
   const Eigen::Vector3d tx = cam.Unproject(u + 0.5, v, fit.depth + 0.5 * c[1]) -
                              cam.Unproject(u - 0.5, v, fit.depth - 0.5 * c[1]);
@@ -177,15 +164,15 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
       for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
         ++out.work;
         const int m = runs_.material(r);
-        const ColumnOffsets& offsets = column_[std::size_t(m)];
-        const double fs = runs_.front(r) - half_step + offsets.front;
-        if (z < fs - reach) break;  // fronts are sorted: the rest lie further still
+        // Fronts are sorted: the rest lie further still (whatever their material's shift).
+        if (z < runs_.front(r) - half_step - reach) break;
+        const double shift = EndShift(m);
+        const double fs = runs_.front(r) + shift;
         if (!blocking[std::size_t(m)]) continue;
-        const double bs = runs_.back(r) - half_step - offsets.back;
+        const double bs = runs_.back(r) + shift;
         if (z > bs + reach) continue;
         const double dz = std::max({0.0, fs - z, z - bs});
-        // Beside a column, its 0.5-isosurface lies the calibrated offset inside the pixel's edge.
-        const double side = lateral > 0 ? lateral + offsets.side : 0.0;
+        const double side = lateral > 0 ? lateral : 0.0;
         const double d =
             (lateral == 0 && dz == 0) ? -std::min(z - fs, bs - z) : std::hypot(side, dz);
         if (d < best) {
@@ -199,9 +186,8 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
     }
   if (best_material < 0 || best > reach) return out;
   const int m = best_material;
-  const ColumnOffsets& offsets = column_[std::size_t(m)];
-  const double fs = best_front - half_step + offsets.front;
-  const double bs = best_back - half_step - offsets.back;
+  const double fs = best_front + EndShift(m);
+  const double bs = best_back + EndShift(m);
 
   // The columns' answer: which part of the boundary is nearest (in front of, behind or beside
   // the column; inside, the nearest exit among the front, the back and the nearest pixel whose
@@ -220,12 +206,11 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
       for (int x = std::max(0, i0 - rp); x <= std::min(runs_.width() - 1, i0 + rp); ++x) {
         const Eigen::Vector2d to_square = ToPixelSquare(x, y, u, v);
         const double edge = pixel * to_square.norm();
-        // The 0.5-isosurface lies the calibrated offset inside the pixel's edge: an exit
-        // `lateral` away (negative: the point is already outside).
-        const double lateral = edge - offsets.side;
-        if (edge == 0 || -lateral <= distance) continue;
-        if (!IsSilhouette(m, x, y, z + half_step, kMaxSlope * edge, &out.work)) continue;
-        distance = -lateral;
+        // The silhouette lies between the centres of a pixel with a run and one without, on
+        // average at the pixel's edge: an exit `edge` away.
+        if (edge == 0 || edge >= -distance) continue;
+        if (!IsSilhouette(m, x, y, z - EndShift(m), kMaxSlope * edge, &out.work)) continue;
+        distance = -edge;
         kind = SurfaceKind::kSide;
         normal = image_to_world(Eigen::Vector3d(to_square.x(), to_square.y(), 0));
       }
@@ -246,8 +231,7 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
       best < 0 ? kind != SurfaceKind::kBack || z - fs <= bs - z : z <= 0.5 * (fs + bs);
   Fit fit = FitRunField(m, u, v, front ? best_front : best_back, front, &out.work);
   if (!fit.ok) return out;
-  Eigen::Vector3d surface = fit.point - Offset(m, fit.normal, front) * fit.normal;
-  double d = fit.normal.dot(p_W - surface);
+  double d = fit.normal.dot(p_W - fit.point);
   if (std::abs(d) > 0.5 * pixel) {
     // On a curved surface the plane under the point is not the nearest one: fit again under the
     // foot of the point on the first plane.
@@ -255,94 +239,18 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
     const Fit again = FitRunField(m, foot.x(), foot.y(), foot.z(), front, &out.work);
     if (again.ok) {
       fit = again;
-      surface = fit.point - Offset(m, fit.normal, front) * fit.normal;
-      d = fit.normal.dot(p_W - surface);
+      d = fit.normal.dot(p_W - fit.point);
     }
   }
   if (best < 0 && kind == SurfaceKind::kSide && distance > d) return out;
+  // Outside, beside a column: the point is outside every run, so a plane that puts it inside (a
+  // steep front fitted near a silhouette) or much farther than the column is the wrong surface.
+  if (best >= 0 && kind == SurfaceKind::kSide && !(d > -0.5 * pixel && d <= best + pixel))
+    return out;
   out.distance = d;
   out.normal_W = fit.normal;
   out.kind = front ? SurfaceKind::kFront : SurfaceKind::kBack;
   return out;
-}
-
-void ListContact::Calibrate(const std::vector<RenderMaterial>& materials) {
-  const std::size_t n = std::max<std::size_t>(materials.size(), std::size_t(runs_.num_materials()));
-  front_offset_.assign(n, OffsetCurve{});
-  back_offset_.assign(n, OffsetCurve{});
-  spacing_.assign(n, Eigen::Vector3d::Zero());
-  const int stride = std::max(1, int(std::sqrt(double(runs_.width()) * runs_.height() / 4000.0)));
-  for (std::size_t m = 0; m < materials.size(); ++m) {
-    const RenderMaterial& material = materials[m];
-    if (!material.field || material.is_transfer()) continue;
-    const ScalarVolume& field = *material.field;
-    spacing_[m] = field.geometry().spacing;
-    std::vector<std::pair<double, double>> fronts, backs;  // (ramp width, offset mm)
-    long work = 0;
-    for (int y = stride / 2; y < runs_.height(); y += stride)
-      for (int x = stride / 2; x < runs_.width(); x += stride) {
-        const std::size_t p = std::size_t(y) * runs_.width() + x;
-        for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
-          if (runs_.material(r) != int(m)) continue;
-          for (const bool front : {true, false}) {
-            const Fit fit = FitRunField(int(m), x + 0.5, y + 0.5,
-                                        front ? runs_.front(r) : runs_.back(r), front, &work);
-            const Eigen::Vector3d ray = camera_->PixelRay(x + 0.5, y + 0.5).direction;
-            const double cosine = std::abs(fit.normal.dot(ray));
-            if (!fit.ok || cosine < 0.6) continue;
-            // March along the ray through the surface the lists see, ±4 mm, to the 0.5 crossing.
-            constexpr double kSpan = 4.0, kStep = 0.1;
-            const double sign = front ? 1.0 : -1.0;  // +: from outside to inside
-            double outside = -kSpan;
-            bool crossed = false;
-            for (double t = -kSpan; t <= kSpan; t += kStep) {
-              if (field.Sample(fit.point + sign * t * ray) >= 0.5) {
-                crossed = t > -kSpan;
-                break;
-              }
-              outside = t;
-            }
-            if (!crossed) continue;
-            double lo = outside, hi = outside + kStep;
-            for (int i = 0; i < 16; ++i) {
-              const double mid = 0.5 * (lo + hi);
-              (field.Sample(fit.point + sign * mid * ray) >= 0.5 ? hi : lo) = mid;
-            }
-            const double width = L1Width(fit.normal, spacing_[m]) / (spacing_[m].sum() / 3);
-            (front ? fronts : backs).push_back({width, 0.5 * (lo + hi) * cosine});
-          }
-        }
-      }
-    front_offset_[m] = OffsetCurve::FromSamples(fronts);
-    back_offset_[m] = OffsetCurve::FromSamples(backs);
-  }
-  // The columns are boxes in the camera's axes: their offsets are fixed per material.
-  column_.assign(n, ColumnOffsets{});
-  for (std::size_t m = 0; m < n; ++m) {
-    column_[m].front = Offset(int(m), camera_->forward(), true);
-    column_[m].back = Offset(int(m), camera_->forward(), false);
-    column_[m].side = Offset(int(m), camera_->right(), true);
-  }
-}
-
-ListContact::OffsetCurve ListContact::OffsetCurve::FromSamples(
-    std::vector<std::pair<double, double>> samples) {
-  // Medians of the offset in bins of the ramp width (1 .. √3), each bin with enough samples.
-  constexpr int kBins = 4;
-  constexpr std::size_t kMinSamples = 8;
-  OffsetCurve curve;
-  std::vector<double> bin[kBins];
-  for (const auto& [width, offset] : samples) {
-    const int b = std::clamp(int((width - 1.0) / (0.7321 / kBins)), 0, kBins - 1);
-    bin[b].push_back(offset);
-  }
-  for (int b = 0; b < kBins; ++b) {
-    if (bin[b].size() < kMinSamples) continue;
-    std::nth_element(bin[b].begin(), bin[b].begin() + long(bin[b].size() / 2), bin[b].end());
-    curve.width.push_back(1.0 + (b + 0.5) * 0.7321 / kBins);
-    curve.offset.push_back(bin[b][bin[b].size() / 2]);
-  }
-  return curve;
 }
 
 }  // namespace superz

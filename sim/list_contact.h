@@ -34,15 +34,14 @@ class ListContact {
   /** Farthest a surface query looks sideways, in pixels. */
   static constexpr int kMaxReachPixels = 8;
 
-  /** Merges the buffer's runs and calibrates, per label material, how far inside the surface the
-   * lists see lies the 0.5-isosurface of its occupancy (the lists start where α ≥ α_min). The
-   * buffer and materials are read here only; the camera must outlive this object. */
+  /** Merges the buffer's runs and moves a label material's run ends to the 0.5-isosurface of its
+   * occupancy (MaterialRuns). The buffer and materials are read here only; the camera must
+   * outlive this object. */
   ListContact(const SuperZBuffer& buffer, const Camera& camera,
               const std::vector<RenderMaterial>& materials);
 
-  /** The innermost material whose run holds p_W (-1: none): the paper's inside test. Runs end
-   * where α falls below α_min, up to a voxel outside the 0.5-isosurface; Nearest corrects for
-   * that. */
+  /** The innermost material whose run holds p_W (-1: none): the paper's inside test, along the
+   * pixel's centre ray. */
   int MaterialAt(const Eigen::Vector3d& p_W, long* work) const;
 
   /** The nearest surface within `reach` mm of p_W, over the materials m with blocking[m] != 0
@@ -56,10 +55,6 @@ class ListContact {
 
   const MaterialRuns& runs() const { return runs_; }
   const Camera& camera() const { return *camera_; }
-  /** mm along the normal n from the front (back) surface the lists see to the 0.5-isosurface of
-   * material m's occupancy: calibrated once, it grows with the occupancy ramp's width across a
-   * plane of normal n, Σ|n_i|·spacing_i. */
-  double Offset(int m, const Eigen::Vector3d& normal, bool front) const;
 
  private:
   struct Fit {
@@ -75,23 +70,13 @@ class ListContact {
   // sloped front or back would still have a run near z.
   bool IsSilhouette(int m, int x, int y, double z, double slack, long* work) const;
   double PixelSize(double u, double v, double z) const;  // mm across one pixel at depth z
-  void Calibrate(const std::vector<RenderMaterial>& materials);
+  // mm added to material m's run ends for its surface: none on the isosurface; for sample
+  // depths, half a step back (the crossing lies on average half a step before the first sample
+  // of a front and half a step before a back, which is the last sample plus one step).
+  double EndShift(int m) const { return runs_.on_isosurface(m) ? 0.0 : -0.5 * runs_.step(); }
 
   const Camera* camera_;
   MaterialRuns runs_;
-  // Offset against the ramp's width in mean spacings, piecewise linear between bin centres.
-  struct OffsetCurve {
-    std::vector<double> width, offset;
-    static OffsetCurve FromSamples(std::vector<std::pair<double, double>> samples);
-  };
-  std::vector<OffsetCurve> front_offset_, back_offset_;  // (num_materials)
-  // The offsets of the runs' columns (boxes in the camera's axes), mm: front and back along the
-  // view, side across it.
-  struct ColumnOffsets {
-    double front = 0, back = 0, side = 0;
-  };
-  std::vector<ColumnOffsets> column_;     // (num_materials)
-  std::vector<Eigen::Vector3d> spacing_;  // (num_materials) of each field, mm
 };
 
 }  // namespace superz

@@ -5,11 +5,16 @@
 
 namespace superz {
 
-MaterialRuns::MaterialRuns(const SuperZBuffer& buffer)
+MaterialRuns::MaterialRuns(const SuperZBuffer& buffer, const Camera* camera,
+                           const std::vector<const ScalarVolume*>& occupancy)
     : width_(buffer.width),
       height_(buffer.height),
       num_materials_(int(buffer.material_rects.size())),
       step_(buffer.step) {
+  on_isosurface_.assign(std::size_t(num_materials_), 0);
+  if (camera)
+    for (std::size_t m = 0; m < on_isosurface_.size() && m < occupancy.size(); ++m)
+      on_isosurface_[m] = occupancy[m] != nullptr;
   const std::size_t pixels = buffer.num_pixels();
   offset_.assign(pixels + 1, 0);
   front_.reserve(buffer.num_segments() / 2 + 16);
@@ -37,6 +42,10 @@ MaterialRuns::MaterialRuns(const SuperZBuffer& buffer)
         material_.push_back(m);
       }
     }
+    if (camera) {
+      const int x = int(p % std::size_t(width_)), y = int(p / std::size_t(width_));
+      MoveEndsToIsosurface(camera->PixelRay(x + 0.5, y + 0.5), occupancy, first_run);
+    }
     offset_[p + 1] = std::uint32_t(front_.size());
     for (std::uint32_t r = first_run; r < front_.size(); ++r) {
       lo = std::min(lo, front_[r]);
@@ -59,6 +68,56 @@ MaterialRuns::MaterialRuns(const SuperZBuffer& buffer)
         const int z1 = std::min(cells_z_ - 1, int((back_[r] - depth0_) / kCellDepth));
         for (int z = z0; z <= z1; ++z) cells_[std::size_t(z) * cells_x_ * cells_y_ + column] = 1;
       }
+    }
+}
+
+void MaterialRuns::MoveEndsToIsosurface(const Ray& ray,
+                                        const std::vector<const ScalarVolume*>& occupancy,
+                                        std::uint32_t first_run) {
+  std::uint32_t kept = first_run;
+  for (std::uint32_t r = first_run; r < front_.size(); ++r) {
+    const std::size_t m = material_[r];
+    const ScalarVolume* field = on_isosurface_[m] ? occupancy[m] : nullptr;
+    if (field) {
+      const auto inside = [&](double z) {
+        return field->Sample(ray.origin + ray.direction * (z / ray.depth_per_unit_length)) >= 0.5f;
+      };
+      // March in quarter voxels (or half steps) from a step before the first sample, where the
+      // occupancy is still below 1/2, to the crossing, then bisect; the same from the back.
+      const double h = 0.5 * std::min(step_, 0.5 * field->geometry().spacing.minCoeff());
+      const double lo = front_[r] - step_, hi = back_[r] + step_;
+      double out = lo, z = lo;
+      while (z <= hi && !inside(z)) out = z, z += h;
+      if (z > hi) continue;  // never reaches 1/2: the rim of a surface the ray grazes
+      const auto bisect = [&](double a, double b) {  // inside(b) and not inside(a)
+        for (int i = 0; i < 12; ++i) {
+          const double mid = 0.5 * (a + b);
+          (inside(mid) ? b : a) = mid;
+        }
+        return 0.5 * (a + b);
+      };
+      const double front = z == lo ? lo : bisect(out, z);
+      double in = hi;
+      out = hi;
+      while (in > front && !inside(in)) out = in, in -= h;
+      const double back = in <= front ? front : (in == hi ? hi : bisect(out, in));
+      front_[r] = float(front);
+      back_[r] = float(back);
+    }
+    front_[kept] = front_[r];
+    back_[kept] = back_[r];
+    material_[kept] = material_[r];
+    ++kept;
+  }
+  front_.resize(kept);
+  back_.resize(kept);
+  material_.resize(kept);
+  // Keep the pixel's runs sorted by front (moved ends may pass one another); lists are short.
+  for (std::uint32_t i = first_run + 1; i < kept; ++i)
+    for (std::uint32_t j = i; j > first_run && front_[j] < front_[j - 1]; --j) {
+      std::swap(front_[j], front_[j - 1]);
+      std::swap(back_[j], back_[j - 1]);
+      std::swap(material_[j], material_[j - 1]);
     }
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/sim/phantom_lists.h"
@@ -48,9 +49,12 @@ TEST(GodObject, PushesOutOfTheSurfaceFromEverySide) {
       ASSERT_TRUE(c.in_contact);
       const Eigen::Vector3d spring = proxy.position() - pressed;
       EXPECT_GT(spring.dot(n), 0) << "the force points into the bone";
-      // The lists' normals are within 10° here; the target of 5° is not met yet.
-      EXPECT_LT(AngleDegrees(spring, n), 10.0);
-      EXPECT_NEAR(spring.norm(), depth, 0.3);
+      // Within 5° and 10 % of k·depth, the targets for surfaces up to 60° from the view,
+      // but for the volume's own error: the box-filtered occupancy's trilinear 0.5-isosurface,
+      // which the lists follow, lies up to 0.09 mm inside the sphere (0.088 at the poles, where
+      // its surface falls 0.3 voxel past a voxel centre).
+      EXPECT_LT(AngleDegrees(spring, n), 5.0);
+      EXPECT_NEAR(spring.norm(), depth, std::max(0.1 * depth, 0.11));
     }
   }
 }

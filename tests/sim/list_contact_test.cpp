@@ -30,10 +30,10 @@ Eigen::Vector3d Direction(double polar, double azimuth) {
   return {std::sin(t) * std::cos(a), -std::cos(t), std::sin(t) * std::sin(a)};
 }
 
-// Fronts and backs within 60° of the view: the plane fitted through the runs, corrected for the
-// sample grid and the calibrated α_min offset. What is left is the sample grid's phase (up to
-// half a step where a surface faces the view squarely, as at the poles) and curvature.
-TEST(ListContact, FrontsAndBacksMatchTheSphereWithinAQuarterMillimetre) {
+// Fronts and backs within 60° of the view: the plane fitted through the runs' ends, which lie on
+// the 0.5-isosurface along each pixel's ray. What is left is the fit's reach over the sphere's
+// curvature (0.11 mm, 4.3° at most here; before the ends were moved there, 0.28 mm and 8°).
+TEST(ListContact, FrontsAndBacksMatchTheSphereWithinATenthOfAMillimetreAndFiveDegrees) {
   const SphereLists lists(1.0);
   for (double polar : {0.0, 20.0, 40.0, 60.0, 120.0, 140.0, 160.0, 180.0})
     for (double azimuth : {0.0, 45.0, 130.0, 270.0})
@@ -45,13 +45,14 @@ TEST(ListContact, FrontsAndBacksMatchTheSphereWithinAQuarterMillimetre) {
                                           << " distance " << signed_distance);
         ASSERT_TRUE(s.found());
         EXPECT_EQ(s.kind, polar < 90 ? SurfaceKind::kFront : SurfaceKind::kBack);
-        EXPECT_NEAR(s.distance, signed_distance, 0.3);
-        EXPECT_LT(AngleDegrees(s.normal_W, n), 8.0);
+        EXPECT_NEAR(s.distance, signed_distance, 0.15);
+        EXPECT_LT(AngleDegrees(s.normal_W, n), 5.0);
       }
 }
 
-// Near the silhouette the lists know the boundary only to a pixel's columns: the distance to
-// about a millimetre, the normal to within 50°, and the side (inside or out) a millimetre away.
+// Near the silhouette the lists know the boundary only to a pixel's columns: the distance to half
+// a pixel (0.26 mm at most here), the normal to within 50° (the directions to the pixel squares
+// around), and the side (inside or out) a millimetre away.
 TEST(ListContact, SilhouettesGiveTheSideAndAnOutwardNormal) {
   const SphereLists lists(1.0);
   for (double polar : {80.0, 90.0, 100.0})
@@ -64,7 +65,7 @@ TEST(ListContact, SilhouettesGiveTheSideAndAnOutwardNormal) {
                                           << " distance " << signed_distance);
         ASSERT_TRUE(s.found());
         EXPECT_EQ(s.distance < 0, signed_distance < 0);
-        EXPECT_NEAR(s.distance, signed_distance, 1.3);
+        EXPECT_NEAR(s.distance, signed_distance, 0.4);
         EXPECT_LT(AngleDegrees(s.normal_W, n), 50.0);
       }
 }
@@ -89,9 +90,16 @@ TEST(ListContact, InsideTestOnRuns) {
   long work = 0;
   EXPECT_EQ(lists.contact->MaterialAt(kCentre, &work), 0);
   EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(0, -kRadius + 1, 0), &work), 0);
-  // The runs end where α falls below α_min, up to a voxel outside the 0.5-isosurface.
-  EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(0, -kRadius - 2, 0), &work), -1);
-  EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(kRadius + 2, 0, 0), &work), -1);
+  // The runs end on the 0.5-isosurface: a fifth of a millimetre either side is told apart along
+  // the view, and beside the silhouette a pixel and a fifth out is outside.
+  for (const double d : {-0.2, 0.2}) {
+    const int expected = d < 0 ? 0 : -1;
+    EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(0, -kRadius - d, 0), &work),
+              expected) << d;
+    EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(0, kRadius + d, 0), &work),
+              expected) << d;
+  }
+  EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(kRadius + 0.7, 0, 0), &work), -1);
   EXPECT_GT(work, 0);
   // At δ = 0 every sample is a segment, yet a pixel through the centre holds one run.
   const MaterialRuns& runs = lists.contact->runs();
