@@ -10,6 +10,7 @@ constexpr double kTouch = 0.01;       // mm: a sphere this close to a surface is
 constexpr int kMaxHits = 8;           // surface contacts followed in one step
 constexpr long kMaxSubsteps = 4096;   // a teleport (seek, loop) is swept coarser, never hangs
 constexpr double kSamePlane = 0.995;  // cos of the angle under which two planes are one
+constexpr double kSameSurface = 0.7;  // cos 45°: the surface under the proxy continues a plane
 
 }  // namespace
 
@@ -88,6 +89,26 @@ bool GodObject::Sweep(const Eigen::Vector3d& target, Plane* hit, ProxyContact* o
   return false;
 }
 
+void GodObject::RefreshPlanes(ProxyContact* out) {
+  // A plane is the surface's tangent where the proxy met it; on a curved surface the proxy slides
+  // off that tangent, so the plane of the surface under the proxy replaces it each step (the
+  // local tangent plane of Salisbury and Tarr's implicit-surface proxy).
+  if (num_planes_ == 0) return;
+  const ListSurface s = Query(proxy_, out);
+  if (!s.found() || s.distance > radius_ + substep_) return;
+  int closest = -1;
+  double best = kSameSurface;
+  for (int i = 0; i < num_planes_; ++i) {
+    const Plane& p = planes_[std::size_t(i)];
+    if (p.material == s.material && p.normal.dot(s.normal_W) > best)
+      best = p.normal.dot(s.normal_W), closest = i;
+  }
+  if (closest < 0) return;
+  Plane& p = planes_[std::size_t(closest)];
+  p.normal = s.normal_W;
+  p.point = proxy_ + (radius_ - s.distance) * s.normal_W;
+}
+
 void GodObject::SlideTowards(const Eigen::Vector3d& goal, ProxyContact* out) {
   for (int hits = 0; hits < kMaxHits; ++hits) {
     Plane plane;
@@ -129,6 +150,7 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
     if (blocking_[m]) open_hole_[m] = -1;
   }
   PushOut(&out);
+  RefreshPlanes(&out);
 
   // Planes stay only while the goal still presses on them.
   int kept = 0;
@@ -138,6 +160,7 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
       planes_[std::size_t(kept++)] = p;
   }
   num_planes_ = kept;
+  const int held_planes = kept;
 
   const Eigen::Vector3d previous = proxy_;
   SlideTowards(goal, &out);
@@ -165,7 +188,9 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
     Eigen::Vector3d lag = previous - proxy_;
     lag -= lag.dot(contact.normal) * contact.normal;
     const double cone = mu * out.penetration;
-    bool on_planes = true;
+    // Only a proxy that was already on the surface sticks: one that arrives this step, from
+    // however far in front, has nothing to stick to.
+    bool on_planes = held_planes > 0;
     for (int i = 0; i < num_planes_; ++i) {
       const Plane& p = planes_[std::size_t(i)];
       on_planes = on_planes && p.normal.dot(previous - p.point) >= -kTouch;

@@ -75,6 +75,8 @@ class GodObject {
   // The goal projected onto the active planes it lies behind (the frictionless proxy position).
   Eigen::Vector3d Constrain(const Eigen::Vector3d& goal) const;
   void PushOut(ProxyContact* out);
+  // Moves the held plane of the surface under the proxy to that surface's tangent there.
+  void RefreshPlanes(ProxyContact* out);
   ListSurface Query(const Eigen::Vector3d& p, ProxyContact* out) const;
 
   const ListContact& contact_;

@@ -210,9 +210,11 @@ TEST(GodObject, CoulombFrictionSticksThenSlips) {
   ProxyContact c;
   for (int i = 1; i <= 30; ++i) c = proxy.Update(pressed + (0.3 + 0.1 * i) * t);
   EXPECT_FALSE(c.sticking);
-  const Eigen::Vector3d goal = pressed + 3.3 * t;
-  const double lag = (proxy.position() - goal).dot(-t);
-  EXPECT_NEAR(lag, 0.3 * c.penetration, 0.1);
+  // The lag in the contact's tangent plane (which tilts as the proxy slides over the sphere).
+  const Eigen::Vector3d spring = proxy.position() - (pressed + 3.3 * t);
+  const Eigen::Vector3d lag = spring - spring.dot(c.normal_W) * c.normal_W;
+  EXPECT_LT(lag.dot(t), 0) << "behind the goal";
+  EXPECT_NEAR(lag.norm(), 0.3 * c.penetration, 0.05);
 }
 
 // Starting inside the bone, the proxy is put on the surface, so the force is felt at once.

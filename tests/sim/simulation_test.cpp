@@ -1,4 +1,5 @@
 #include "sim/simulation.h"
+#include "tests/sim/csv_table.h"
 #include "tests/sim/small_knee_scene.h"
 
 #include <gtest/gtest.h>
@@ -50,31 +51,8 @@ class SimulationTest : public ::testing::Test {
   fs::path dir_;
 };
 
-// haptics.csv as rows of named fields.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t Column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    EXPECT_NE(it, header.end()) << name;
-    return std::size_t(it - header.begin());
-  }
-};
-
-Csv ParseCsv(const std::string& text) {
-  Csv csv;
-  std::stringstream in(text);
-  std::string line;
-  for (bool header = true; std::getline(in, line); header = false) {
-    std::vector<std::string> fields;
-    std::stringstream f(line);
-    std::string field;
-    while (std::getline(f, field, ',')) fields.push_back(field);
-    if (line.ends_with(",")) fields.emplace_back();
-    (header ? csv.header : csv.rows.emplace_back()) = fields;
-  }
-  return csv;
-}
+using testing::CsvTable;
+using testing::ParseCsv;
 
 constexpr const char* kProbeAndDevice = R"(
 [probe]
@@ -152,7 +130,7 @@ TEST_F(SimulationTest, TheTipQueryIsComparedWithThePhantomsTrueSurface) {
   const SceneModel scene = Load(kProbeAndDevice);
   Simulation sim(scene);
   sim.Run({dir_ / "out", false, std::nullopt});
-  const Csv csv = ParseCsv(Read(dir_ / "out" / "haptics.csv"));
+  const CsvTable csv = ParseCsv(Read(dir_ / "out" / "haptics.csv"));
   // The truth, made here from the phantom itself, not from the run's own code path.
   PhantomSpec spec;
   spec.kind = PhantomKind::kKnee;
@@ -222,7 +200,7 @@ TEST_F(SimulationTest, AnInjectedStallMissesADeadlineEachTickItHoldsUp) {
   Simulation sim(scene);
   const RunSummary s = sim.Run({dir_ / "out", false, std::nullopt});
   EXPECT_EQ(s.device_counters.missed_deadlines, 3u);
-  const Csv csv = ParseCsv(Read(dir_ / "out" / "haptics.csv"));
+  const CsvTable csv = ParseCsv(Read(dir_ / "out" / "haptics.csv"));
   const std::size_t missed = csv.Column("missed_deadline"), fx = csv.Column("fx_out");
   for (const auto& row : csv.rows) {
     const double t = std::stod(row[0]);
