@@ -11,7 +11,7 @@ DynamicsParams DynamicsParams::FromPreset(const DevicePreset& preset,
   params.mass = preset.mass;
   params.damping = preset.spec.physical_damping;
   params.max_force = preset.spec.max_force;
-  params.encoder_resolution = preset.encoder_resolution;
+  params.encoder_resolution = preset.spec.position_resolution;
   params.workspace_radius = preset.spec.workspace_radius;
   params.workspace_centre_W = workspace_centre_W;
   return params;

@@ -43,7 +43,7 @@ DevicePreset Make(const Figures& f) {
   preset.spec.max_virtual_damping = f.max_virtual_damping * kNewtonSecondPerMetre;
   preset.spec.workspace_radius = f.workspace_radius * 1e3;
   preset.mass = f.mass;
-  preset.encoder_resolution = f.encoder_resolution;
+  preset.spec.position_resolution = f.encoder_resolution;
   preset.max_velocity = kDefaultMaxVelocity;
   preset.max_force_step = kDefaultForceStepFraction * f.max_force;
   return preset;

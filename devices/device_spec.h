@@ -19,6 +19,7 @@ struct DeviceSpec {
   double physical_damping = 0;      // N·s/mm, viscous damping b of the mechanism itself
   double max_virtual_damping = 0;   // N·s/mm, highest damping the device can render
   double workspace_radius = 0;      // mm, radius of the reachable sphere
+  double position_resolution = 0;   // mm, the smallest step of the positions it reports (0: exact)
 };
 
 /** A spec plus what a simulated copy of the device needs (VirtualDevice) and the safety limits
@@ -27,7 +28,6 @@ struct DeviceSpec {
 struct DevicePreset {
   DeviceSpec spec;
   double mass = 0;                // kg, apparent mass at the end effector
-  double encoder_resolution = 0;  // mm, position quantum of the encoders (0: exact)
   double max_velocity = 0;        // mm/s, above it a force trips the safety (0: no limit)
   double max_force_step = 0;      // N, largest output change in one servo tick (0: no limit)
 };

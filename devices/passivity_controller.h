@@ -19,21 +19,35 @@ namespace superz {
  * When E < 0 the controller adds a damping α = −E / (T·|v|²) (force −α·v, N·s/mm), capped at
  * max_damping, and credits the energy it will dissipate, α·T·|v|², back to E. Below
  * kMinSpeed no damping is added (no division blow-up; E stays negative until the device moves).
+ * Positions come in steps of the encoders' resolution q: a device at rest whose position flips
+ * by a count shows a tick velocity of q/T that no motion made (10 mm/s on an omega.3), and a
+ * sampled wall's energy creeps down by k·q² a flip. Damping that velocity would turn encoder
+ * counts into force pulses of α·q/T (0.3 N on an omega.3). So the damping opposes the tick
+ * velocity only when it is more than kNoiseCounts counts a tick (flips in all three axes at once
+ * make √3), and below that a smoother estimate where it is the smaller (the device's windowed
+ * velocity, about q/(8T) at rest; after a fast move it lags, and the tick velocity is taken). The observer always keeps the
+ * tick velocity, which alone pairs exactly with the held force.
  * No allocation, no exceptions; never returns NaN for finite inputs. */
 class PassivityController {
  public:
   /** Below this speed (mm/s) the controller does not act. */
   static constexpr double kMinSpeed = 1e-6;
+  /** Tick velocities up to this many encoder counts a tick may be quantisation alone. */
+  static constexpr double kNoiseCounts = 2.0;
 
-  /** max_damping: N·s/mm, the device's max_virtual_damping; negative or NaN is taken as 0. */
-  explicit PassivityController(double max_damping);
+  /** max_damping: N·s/mm, the device's max_virtual_damping; position_resolution: mm, its
+   * encoders' step (DeviceSpec; 0: exact). Negative or NaN is taken as 0. */
+  explicit PassivityController(double max_damping, double position_resolution = 0);
 
   /** One servo tick of period T (s): f_W is the environment's force (N, W) for the coming tick,
    * v_W the device's mean velocity (mm/s, W) over the tick that just ended, during which the
-   * previous call's f_W was held (HapticDevice::tick_velocity()). Returns the force to command:
-   * f_W, or f_W − α·v_W when the observed energy is negative and the controller is enabled. A
-   * non-finite input or T changes nothing and returns f_W when finite, else zero. */
-  Eigen::Vector3d Apply(const Eigen::Vector3d& f_W, const Eigen::Vector3d& v_W, double T);
+   * previous call's f_W was held (HapticDevice::tick_velocity()); smooth_W a smoother estimate
+   * (HapticDevice::linear_velocity(); default v_W) that the damping opposes where v_W is within
+   * encoder noise. Returns the force to command: f_W, or f_W minus the damping force when the
+   * observed energy is negative and the controller is enabled.
+   * A non-finite input or T changes nothing and returns f_W when finite, else zero. */
+  Eigen::Vector3d Apply(const Eigen::Vector3d& f_W, const Eigen::Vector3d& v_W, double T,
+                        const Eigen::Vector3d* smooth_W = nullptr);
 
   /** Back to the state after construction (energy zero, no history); keeps enabled(). */
   void Reset();
@@ -54,7 +68,8 @@ class PassivityController {
   double max_damping() const { return max_damping_; }
 
  private:
-  double max_damping_;  // N·s/mm
+  double max_damping_;          // N·s/mm
+  double position_resolution_;  // mm
   bool enabled_ = true;
   double energy_ = 0;      // N·mm
   double min_energy_ = 0;  // N·mm

@@ -25,7 +25,7 @@ HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMa
     : contact_(buffer, camera, materials),
       options_(options),
       device_(device),
-      passivity_(device.max_virtual_damping) {
+      passivity_(device.max_virtual_damping, device.position_resolution) {
   passivity_.set_enabled(options.passivity_control);
   const double k_c = device.max_stiffness;
   for (const SceneMaterial& m : scene.materials) {
@@ -115,7 +115,7 @@ HapticRecord HapticStepper::Step(HapticDevice& device, double t, double T, doubl
   }
   r.query_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   // A non-finite force goes to the device as it is, which zeroes and counts it.
-  r.f_W = force.allFinite() ? passivity_.Apply(force, device.tick_velocity(), T) : force;
+  r.f_W = force.allFinite() ? passivity_.Apply(force, device.tick_velocity(), T, &device.linear_velocity()) : force;
   r.passivity_damping = passivity_.damping();
   r.tau_W = torque;
   totals_.yields += std::uint64_t(r.yields);

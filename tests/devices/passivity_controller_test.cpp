@@ -230,5 +230,30 @@ TEST(PassivityController, StabilisesAVirtualTouchThroughItsTickVelocity) {
   EXPECT_GT(min_on, -1.0);
 }
 
+// A tick velocity within two encoder counts may be a count flip at rest: the damping then opposes
+// the smoother estimate, so a flip does not become a force pulse of α·q/T; beyond two counts it
+// opposes the tick velocity, which alone is in time for a fast oscillation.
+TEST(PassivityController, DampsTheSmootherVelocityWithinEncoderNoise) {
+  constexpr double q = 0.01, cap = 0.03;  // mm, N·s/mm: an omega.3
+  const Vector3d held(0, -3, 0);
+  for (const double counts : {1.0, 3.0}) {
+    SCOPED_TRACE(::testing::Message() << counts << " counts a tick");
+    PassivityController pc(cap, q);
+    pc.Apply(held, Vector3d::Zero(), kT);
+    // Moving out of the wall under its held force: the environment gave out energy.
+    const Vector3d tick(0, -counts * q / kT, 0), window(0, -q / (8 * kT), 0);
+    const Vector3d f = pc.Apply(held, tick, kT, &window);
+    const Vector3d damped = counts > PassivityController::kNoiseCounts ? tick : window;
+    EXPECT_NEAR((f - held - (-pc.damping() * damped)).norm(), 0.0, 1e-12);
+    EXPECT_GT(pc.damping(), 0.0);
+  }
+  // Without a resolution (exact encoders) the tick velocity is always taken.
+  PassivityController exact(cap);
+  exact.Apply(held, Vector3d::Zero(), kT);
+  const Vector3d tick(0, -q / kT, 0), window(0, -q / (8 * kT), 0);
+  const Vector3d f = exact.Apply(held, tick, kT, &window);
+  EXPECT_NEAR((f - held + exact.damping() * tick).norm(), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace superz

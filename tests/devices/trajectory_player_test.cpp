@@ -118,7 +118,7 @@ TEST(TrajectoryPlayer, DynamicReplayFollowsWithTheMechanismsLag) {
   const double expected = b * 20 / k - 20 * kT / 2;
   EXPECT_NEAR(lag, expected, 0.002);
   EXPECT_NEAR((player.position() - player.dynamics().position()).norm(), 0,
-              TouchPreset().encoder_resolution);
+              TouchPreset().spec.position_resolution);
   // A force against the motion pushes the device back from the target by f/k more.
   for (int i = 0; i < 700; ++i) {
     player.CommandForce(Vector3d(-std::min(0.4, i * 0.001), 0, 0));

@@ -123,10 +123,10 @@ TEST(VirtualDevice, WallAtMaxStiffnessStaysBounded) {
     SCOPED_TRACE(preset.spec.name);
     EXPECT_TRUE(run.finite);
     EXPECT_LE(run.late_max_energy, run.early_max_energy + 1e-4);  // no growth
-    EXPECT_NEAR(run.final_penetration, equilibrium, 2 * preset.encoder_resolution + 0.01);
+    EXPECT_NEAR(run.final_penetration, equilibrium, 2 * preset.spec.position_resolution + 0.01);
     // At rest but for a limit cycle of about one encoder step at the contact's frequency.
     const double omega = std::sqrt((K + k_hand) / (preset.mass * kKilogram));  // rad/s
-    EXPECT_LT(run.final_speed, omega * preset.encoder_resolution + 1.0);
+    EXPECT_LT(run.final_speed, omega * preset.spec.position_resolution + 1.0);
     EXPECT_EQ(run.counters.errors(), 0u);
     EXPECT_GT(run.max_output_force, 0.5 * K * equilibrium);  // the wall was really felt
   }
@@ -186,7 +186,7 @@ TEST(VirtualDevice, StartInContactFeelsTheForceAfterTheRamp) {
   EXPECT_EQ(max_during_hold_off, 0.0);
   // Felt: the wall and the hand share the 1 mm, k_h / (K + k_h) of it inside the wall.
   const double k_hand = options.hand.stiffness;
-  EXPECT_NEAR(final_force, K * k_hand / (K + k_hand), 3 * K * touch.encoder_resolution);
+  EXPECT_NEAR(final_force, K * k_hand / (K + k_hand), 3 * K * touch.spec.position_resolution);
   EXPECT_EQ(device.counters().held_off, std::uint64_t(hold_off));
   EXPECT_EQ(device.counters().errors(), 0u);
 }
@@ -221,7 +221,7 @@ TEST(VirtualDevice, StiffnessJumpInContactDoesNotTrip) {
   // Settled at the stiff wall's share of the hand's 4 mm.
   const double k_hand = options.hand.stiffness;
   EXPECT_NEAR(device.dynamics().position().y(), 4 * k_hand / (5.0 + k_hand),
-              2 * omega.encoder_resolution + 0.01);
+              2 * omega.spec.position_resolution + 0.01);
   EXPECT_LT(max_speed, 5.0);
 }
 
@@ -243,7 +243,7 @@ TEST(VirtualDevice, EncodersQuantiseAndVelocityIsEstimated) {
   options.preset = TouchPreset();
   VirtualDevice device(options);
   device.Open();
-  const double q = options.preset.encoder_resolution;
+  const double q = options.preset.spec.position_resolution;
   for (int i = 0; i < 1500; ++i) {
     device.SetHandTarget(Vector3d(20.0 * i * kT, 0, 0), Quaterniond::Identity(),
                          Vector3d(20, 0, 0));

@@ -13,7 +13,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "devices/device_spec.h"
 #include "geometry/surface_distance.h"
 #include "sim/contact_spheres.h"
 #include "sim/haptic_step.h"
@@ -216,15 +215,10 @@ TEST(HapticScenarios, AtFiveMetresASecondTheProxyStopsOnTheOuterSkin) {
 TEST(HapticScenarios, BoneAtTenTimesTheRatedStiffnessStaysStable) {
   const Scenario s = RunScenario("stiff", "press_hard",
                          {"material.tibia.haptics.stiffness=4.0", "device.replay=dynamic"});
-  // The observer sees positions through the encoders: it may dip by what a few counts at the
-  // device's force show (3 × 3.3 N × 0.055 mm), never run away.
-  const DevicePreset touch = ParseDevicePreset("touch");
-  EXPECT_GT(s.summary["passivity"]["min_energy_nmm"].get<double>(),
-            -3 * touch.spec.max_force * touch.encoder_resolution);
   EXPECT_EQ(s.summary["device_counters"]["errors"], 0);
   int entries = 0;
   bool before = false;
-  double deepest = 0;
+  double deepest = 0, pressed = 0;  // mm, the tip in the bone; its sphere below the proxy
   for (const Step& st : s.steps) {
     ASSERT_TRUE(st.output.allFinite());
     EXPECT_LE(st.output.norm(), 3.3 + 1e-9) << "t = " << st.t;
@@ -232,9 +226,15 @@ TEST(HapticScenarios, BoneAtTenTimesTheRatedStiffnessStaysStable) {
     entries += touching && !before;
     before = touching;
     if (touching) deepest = std::max(deepest, -s.Sdf(kTibia, st.device));
+    if (touching) pressed = std::max(pressed, st.penetration);
   }
   EXPECT_EQ(entries, 1) << "one touch, one contact: no chatter";
   EXPECT_LT(deepest, 3.0) << "the device does not sink into the bone";
+  // The observer's deficit stays within twice the energy the press stored, k·d²/2 at the coupled
+  // stiffness: positions quantised to the Touch's 0.055 mm make it creep by k·q² a count flip
+  // (what the mechanism's own damping takes), while an unstable contact would run away.
+  const double k = 4.0 * 0.4 / (4.0 + 0.4);
+  EXPECT_GT(s.summary["passivity"]["min_energy_nmm"].get<double>(), -k * pressed * pressed);
 }
 
 // A 3 ms stall in contact: three ticks of zero force, counted as missed deadlines, then the
