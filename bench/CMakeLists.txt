@@ -1,11 +1,16 @@
-# One Google Benchmark program per *_bench.cpp; each also runs once as a ctest smoke test.
+# One Google Benchmark program per *_bench.cpp; each also runs once as a ctest smoke test. Most
+# measure the renderer alone; <name>_libraries lists what a benchmark links instead.
+set(haptic_bench_libraries superz::sim)
 file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(source ${benches})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  # The benchmarks measure the renderer alone.
-  target_link_libraries(${name} PRIVATE superz::render superz::geometry benchmark::benchmark
-                        superz_warnings)
+  if(NOT DEFINED ${name}_libraries)
+    set(${name}_libraries superz::render superz::geometry)
+  endif()
+  target_link_libraries(${name} PRIVATE ${${name}_libraries} benchmark::benchmark superz_warnings)
+  # Scenes and trajectories are read from the source tree.
+  target_compile_definitions(${name} PRIVATE SUPERZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   if(SUPERZ_BUILD_TESTS)
     add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0 --superz_smoke)

@@ -54,6 +54,7 @@ class GodObject {
 
   const Eigen::Vector3d& position() const { return proxy_; }  // mm, W
   double radius() const { return radius_; }
+  double substep() const { return substep_; }  // mm
   /** Materials this sphere has punctured and not yet left. */
   bool punctured(int m) const {
     return blocking_[std::size_t(m)] == 0 && !materials_[std::size_t(m)].rigid;

@@ -78,6 +78,7 @@ class HapticStepper {
   const PassivityController& passivity() const { return passivity_; }
   const HapticTotals& totals() const { return totals_; }
   const std::vector<ContactSphere>& spheres() const { return spheres_; }
+  const std::vector<GodObject>& proxies() const { return proxies_; }  // (num spheres)
   /** Materials whose stiffness is above the device's max stiffness (each warned about once). */
   const std::vector<std::string>& stiffness_warnings() const { return stiffness_warnings_; }
 
