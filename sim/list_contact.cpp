@@ -102,8 +102,9 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
   Fit fit;
   const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
   const double pixel = PixelSize(u, v, z_ref);
-  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  // The normal equations' sums of rows (1, a, b) as scalars: accumulating Eigen's 3 × 3 on the
+  // stack stalled on store forwarding, and the matrix is symmetric.
+  double count = 0, sa = 0, sb = 0, saa = 0, sab = 0, sbb = 0, r1 = 0, ra = 0, rb = 0;
   int points = 0;
   for (int dy = -kFitRadius; dy <= kFitRadius; ++dy)
     for (int dx = -kFitRadius; dx <= kFitRadius; ++dx) {
@@ -120,12 +121,23 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
       }
       const double reach = (1 + std::max(std::abs(dx), std::abs(dy))) * pixel * kMaxSlope;
       if (!(std::abs(best - z_ref) <= reach + runs_.step())) continue;
-      const Eigen::Vector3d row(1.0, x + 0.5 - u, y + 0.5 - v);
-      normal_matrix += row * row.transpose();
-      rhs += row * best;
+      const double a = x + 0.5 - u, b = y + 0.5 - v;
+      count += 1;
+      sa += a;
+      sb += b;
+      saa += a * a;
+      sab += a * b;
+      sbb += b * b;
+      r1 += best;
+      ra += a * best;
+      rb += b * best;
       ++points;
     }
-  if (points < 4 || !(normal_matrix.determinant() > 1e-6)) return fit;
+  if (points < 4) return fit;
+  Eigen::Matrix3d normal_matrix;
+  normal_matrix << count, sa, sb, sa, saa, sab, sb, sab, sbb;
+  const Eigen::Vector3d rhs(r1, ra, rb);
+  if (!(normal_matrix.determinant() > 1e-6)) return fit;
   const Eigen::Vector3d c = normal_matrix.ldlt().solve(rhs);  // depth at (u, v), per px in x, y
   if (!c.allFinite()) return fit;
   // Samples sit a whole step apart: the surface crossing lies on average half a step before the
@@ -147,6 +159,64 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
   return fit;
 }
 
+ListContact::Column ListContact::NearestColumn(double u, double v, double z, double pixel,
+                                               double reach, int rp,
+                                               const std::vector<std::uint8_t>& blocking,
+                                               long* work) const {
+  // A pixel or run is skipped only when it must lie farther than the best by more than rounding,
+  // and ties go to the earliest run as in row order, so the answer is that of the full scan; the
+  // point's own pixel comes first, where the nearest run usually is.
+  constexpr double kMargin = 1e-9;  // mm, relative in the squared test
+  Column best;
+  const double half_step = 0.5 * runs_.step();
+  const auto visit = [&](int x, int y) {
+    const Eigen::Vector2d to_square = ToPixelSquare(x, y, u, v);
+    const double lateral = pixel * to_square.norm();
+    if (lateral > reach) return;
+    if (lateral > 0 && lateral + min_side_offset_ > best.distance + kMargin) return;
+    const std::size_t p = std::size_t(y) * runs_.width() + x;
+    for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
+      ++*work;
+      const int m = runs_.material(r);
+      const ColumnOffsets& offsets = column_[std::size_t(m)];
+      const double fs = runs_.front(r) - half_step + offsets.front;
+      if (z < fs - reach) break;  // fronts are sorted: the rest lie further still
+      if (!blocking[std::size_t(m)]) continue;
+      const double bs = runs_.back(r) - half_step - offsets.back;
+      if (z > bs + reach) continue;
+      const double dz = std::max({0.0, fs - z, z - bs});
+      double d;
+      if (lateral == 0 && dz == 0) {
+        d = -std::min(z - fs, bs - z);
+      } else {
+        // Outside the column: never nearer than a point inside one, and hypot only for a run
+        // that may be nearer than the best.
+        if (best.distance < 0) continue;
+        // Beside a column, its 0.5-isosurface lies the calibrated offset inside the pixel's edge.
+        const double side = lateral > 0 ? lateral + offsets.side : 0.0;
+        if (side * side + dz * dz > best.distance * best.distance * (1 + kMargin)) continue;
+        d = std::hypot(side, dz);
+      }
+      if (d < best.distance || (d == best.distance && r < best.run)) {
+        best.distance = d;
+        best.material = m;
+        best.run = r;
+        best.offset << to_square, (fs - z > 0 ? fs - z : (z - bs > 0 ? bs - z : 0.0));
+      }
+    }
+  };
+  const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
+  const bool own = i0 >= 0 && j0 >= 0 && i0 < runs_.width() && j0 < runs_.height();
+  if (own) visit(i0, j0);
+  for (int y = std::max(0, j0 - rp); y <= std::min(runs_.height() - 1, j0 + rp); ++y) {
+    const double row = pixel * std::abs(ToPixelSquare(i0, y, u, v).y());
+    if (row > 0 && row + min_side_offset_ > best.distance + kMargin) continue;
+    for (int x = std::max(0, i0 - rp); x <= std::min(runs_.width() - 1, i0 + rp); ++x)
+      if (!(own && x == i0 && y == j0)) visit(x, y);
+  }
+  return best;
+}
+
 ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
                                  const std::vector<std::uint8_t>& blocking) const {
   ListSurface out;
@@ -161,44 +231,14 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
                          z + reach + runs_.step()))
     return out;
 
-  // Pass 1: the runs as columns (a pixel's square × [front, back] of the surface the lists see),
-  // the nearest over the blocking materials.
+  // Pass 1: the runs as columns, the nearest over the blocking materials.
   const Eigen::Vector3d along = camera_->PixelRay(u, v).direction;
-  double best = INFINITY;
-  int best_material = -1;
-  double best_front = 0, best_back = 0;                   // raw front/back of the best run
-  Eigen::Vector3d best_offset = Eigen::Vector3d::Zero();  // image (px, px, mm), column − point
-  for (int y = std::max(0, j0 - rp); y <= std::min(runs_.height() - 1, j0 + rp); ++y)
-    for (int x = std::max(0, i0 - rp); x <= std::min(runs_.width() - 1, i0 + rp); ++x) {
-      const Eigen::Vector2d to_square = ToPixelSquare(x, y, u, v);
-      const double lateral = pixel * to_square.norm();
-      if (lateral > reach) continue;
-      const std::size_t p = std::size_t(y) * runs_.width() + x;
-      for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
-        ++out.work;
-        const int m = runs_.material(r);
-        const ColumnOffsets& offsets = column_[std::size_t(m)];
-        const double fs = runs_.front(r) - half_step + offsets.front;
-        if (z < fs - reach) break;  // fronts are sorted: the rest lie further still
-        if (!blocking[std::size_t(m)]) continue;
-        const double bs = runs_.back(r) - half_step - offsets.back;
-        if (z > bs + reach) continue;
-        const double dz = std::max({0.0, fs - z, z - bs});
-        // Beside a column, its 0.5-isosurface lies the calibrated offset inside the pixel's edge.
-        const double side = lateral > 0 ? lateral + offsets.side : 0.0;
-        const double d =
-            (lateral == 0 && dz == 0) ? -std::min(z - fs, bs - z) : std::hypot(side, dz);
-        if (d < best) {
-          best = d;
-          best_material = m;
-          best_front = runs_.front(r);
-          best_back = runs_.back(r);
-          best_offset << to_square, (fs - z > 0 ? fs - z : (z - bs > 0 ? bs - z : 0.0));
-        }
-      }
-    }
-  if (best_material < 0 || best > reach) return out;
-  const int m = best_material;
+  const Column column = NearestColumn(u, v, z, pixel, reach, rp, blocking, &out.work);
+  const double best = column.distance;
+  if (column.material < 0 || best > reach) return out;
+  const int m = column.material;
+  const double best_front = runs_.front(column.run), best_back = runs_.back(column.run);
+  const Eigen::Vector3d& best_offset = column.offset;
   const ColumnOffsets& offsets = column_[std::size_t(m)];
   const double fs = best_front - half_step + offsets.front;
   const double bs = best_back - half_step - offsets.back;
@@ -322,6 +362,7 @@ void ListContact::Calibrate(const std::vector<RenderMaterial>& materials) {
     column_[m].front = Offset(int(m), camera_->forward(), true);
     column_[m].back = Offset(int(m), camera_->forward(), false);
     column_[m].side = Offset(int(m), camera_->right(), true);
+    min_side_offset_ = std::min(min_side_offset_, column_[m].side);
   }
 }
 

@@ -5,6 +5,7 @@
 // is δ-independent; none of it allocates.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -68,6 +69,17 @@ class ListContact {
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // W, out of the material
     Eigen::Vector3d point = Eigen::Vector3d::Zero();   // W, on the surface the lists see
   };
+  struct Column {
+    double distance = INFINITY;  // mm, < 0 inside
+    int material = -1;           // -1: none
+    std::uint32_t run = 0;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // image (px, px, mm), column − point
+  };
+  // The nearest run of a blocking material within `reach` mm of image point (u, v) at depth z,
+  // seen as a column (a pixel's square × [front, back] of the surface the lists see), over the
+  // pixels within rp of the point's.
+  Column NearestColumn(double u, double v, double z, double pixel, double reach, int rp,
+                       const std::vector<std::uint8_t>& blocking, long* work) const;
   // Least-squares plane through the fronts (or backs) of material m's runs over the pixels
   // around image point (u, v) (5 × 5), each the run whose front (back) is nearest z_ref.
   Fit FitRunField(int m, double u, double v, double z_ref, bool front, long* work) const;
@@ -91,6 +103,7 @@ class ListContact {
     double front = 0, back = 0, side = 0;
   };
   std::vector<ColumnOffsets> column_;     // (num_materials)
+  double min_side_offset_ = 0;            // mm, the least of column_[m].side and 0
   std::vector<Eigen::Vector3d> spacing_;  // (num_materials) of each field, mm
 };
 
