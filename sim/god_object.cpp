@@ -21,17 +21,31 @@ GodObject::GodObject(const ListContact& contact, const std::vector<ProxyMaterial
       substep_(substep > 0 ? substep : 0.5),
       blocking_(materials.size(), 1) {}
 
-ListSurface GodObject::Query(const Eigen::Vector3d& p, ProxyContact* out) const {
+ListSurface GodObject::QueryLists(const Eigen::Vector3d& p, ProxyContact* out) const {
   ++out->queries;
   const ListSurface s = contact_.Nearest(p, radius_ + substep_, blocking_);
   out->work += s.work;
   return s;
 }
 
+ListSurface GodObject::Query(const Eigen::Vector3d& p, ProxyContact* out) {
+  for (const Answer& a : answers_)
+    if (a.valid && a.point == p) return a.surface;
+  Answer& a = answers_[std::size_t(next_answer_)];
+  next_answer_ ^= 1;
+  a = {true, p, QueryLists(p, out)};
+  return a.surface;
+}
+
+void GodObject::ForgetAnswers() {
+  for (Answer& a : answers_) a.valid = false;
+}
+
 void GodObject::Reset(const Eigen::Vector3d& p_W) {
   proxy_ = p_W.allFinite() ? p_W : Eigen::Vector3d::Zero();
   num_planes_ = 0;
   std::fill(blocking_.begin(), blocking_.end(), std::uint8_t(1));
+  ForgetAnswers();
   ProxyContact ignored;
   PushOut(&ignored);
 }
@@ -113,9 +127,12 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
   for (std::size_t m = 0; m < blocking_.size(); ++m) {
     if (blocking_[m]) continue;
     blocking_[m] = 1;
-    const ListSurface s = Query(proxy_, &out);
+    const ListSurface s = QueryLists(proxy_, &out);  // with m blocking, unlike the answers kept
     blocking_[m] = 0;
-    if (!s.found() || s.material != int(m) || s.distance >= radius_ - kTouch) blocking_[m] = 1;
+    if (!s.found() || s.material != int(m) || s.distance >= radius_ - kTouch) {
+      blocking_[m] = 1;
+      ForgetAnswers();
+    }
   }
   PushOut(&out);
 
@@ -170,6 +187,7 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
   // Yield: a penetrable material gives way once the normal force passes its yield force.
   if (!material.rigid && material.stiffness * out.penetration > material.yield_force) {
     blocking_[std::size_t(contact.material)] = 0;
+    ForgetAnswers();
     out.yielded_material = contact.material;
     int kept_planes = 0;
     for (int i = 0; i < num_planes_; ++i)

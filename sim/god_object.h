@@ -74,7 +74,12 @@ class GodObject {
   // The goal projected onto the active planes it lies behind (the frictionless proxy position).
   Eigen::Vector3d Constrain(const Eigen::Vector3d& goal) const;
   void PushOut(ProxyContact* out);
-  ListSurface Query(const Eigen::Vector3d& p, ProxyContact* out) const;
+  // The lists' nearest blocking surface near p; the same point and blocking set as one of the
+  // last two queries is answered from them (a proxy at rest or sticking asks again where it
+  // asked the step before) and not counted in out->queries.
+  ListSurface Query(const Eigen::Vector3d& p, ProxyContact* out);
+  ListSurface QueryLists(const Eigen::Vector3d& p, ProxyContact* out) const;
+  void ForgetAnswers();  // the blocking set changed
 
   const ListContact& contact_;
   const std::vector<ProxyMaterial>& materials_;
@@ -83,6 +88,13 @@ class GodObject {
   std::array<Plane, kMaxPlanes> planes_{};
   int num_planes_ = 0;
   std::vector<std::uint8_t> blocking_;  // (num_materials) 1: may not enter
+  struct Answer {
+    bool valid = false;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    ListSurface surface;
+  };
+  std::array<Answer, 2> answers_{};
+  int next_answer_ = 0;
 };
 
 }  // namespace superz
