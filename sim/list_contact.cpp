@@ -106,6 +106,10 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
   // stack stalled on store forwarding, and the matrix is symmetric.
   double count = 0, sa = 0, sb = 0, saa = 0, sab = 0, sbb = 0, r1 = 0, ra = 0, rb = 0;
   int points = 0;
+  const std::uint32_t* pixel_runs = runs_.offsets();
+  const std::uint16_t* materials = runs_.materials();
+  const float* surface = front ? runs_.fronts() : runs_.backs();
+  long visited = 0;
   for (int dy = -kFitRadius; dy <= kFitRadius; ++dy)
     for (int dx = -kFitRadius; dx <= kFitRadius; ++dx) {
       const int x = i0 + dx, y = j0 + dy;
@@ -113,10 +117,10 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
       const std::size_t p = std::size_t(y) * runs_.width() + x;
       // The run of m whose front (back) continues the reference surface.
       double best = INFINITY;
-      for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
-        ++*work;
-        if (runs_.material(r) != m) continue;
-        const double value = front ? runs_.front(r) : runs_.back(r);
+      visited += pixel_runs[p + 1] - pixel_runs[p];
+      for (std::uint32_t r = pixel_runs[p]; r < pixel_runs[p + 1]; ++r) {
+        if (materials[r] != m) continue;
+        const double value = surface[r];
         if (std::abs(value - z_ref) < std::abs(best - z_ref)) best = value;
       }
       const double reach = (1 + std::max(std::abs(dx), std::abs(dy))) * pixel * kMaxSlope;
@@ -133,6 +137,7 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
       rb += b * best;
       ++points;
     }
+  *work += visited;
   if (points < 4) return fit;
   Eigen::Matrix3d normal_matrix;
   normal_matrix << count, sa, sb, sa, saa, sab, sb, sab, sbb;
@@ -169,20 +174,27 @@ ListContact::Column ListContact::NearestColumn(double u, double v, double z, dou
   constexpr double kMargin = 1e-9;  // mm, relative in the squared test
   Column best;
   const double half_step = 0.5 * runs_.step();
+  const std::uint32_t* pixel_runs = runs_.offsets();
+  const float* fronts = runs_.fronts();
+  const float* backs = runs_.backs();
+  const std::uint16_t* materials = runs_.materials();
+  const ColumnOffsets* columns = column_.data();
+  const std::uint8_t* blocks = blocking.data();
+  long visited = 0;
   const auto visit = [&](int x, int y) {
     const Eigen::Vector2d to_square = ToPixelSquare(x, y, u, v);
     const double lateral = pixel * to_square.norm();
     if (lateral > reach) return;
     if (lateral > 0 && lateral + min_side_offset_ > best.distance + kMargin) return;
     const std::size_t p = std::size_t(y) * runs_.width() + x;
-    for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
-      ++*work;
-      const int m = runs_.material(r);
-      const ColumnOffsets& offsets = column_[std::size_t(m)];
-      const double fs = runs_.front(r) - half_step + offsets.front;
+    for (std::uint32_t r = pixel_runs[p]; r < pixel_runs[p + 1]; ++r) {
+      ++visited;
+      const int m = materials[r];
+      const ColumnOffsets& offsets = columns[m];
+      const double fs = fronts[r] - half_step + offsets.front;
       if (z < fs - reach) break;  // fronts are sorted: the rest lie further still
-      if (!blocking[std::size_t(m)]) continue;
-      const double bs = runs_.back(r) - half_step - offsets.back;
+      if (!blocks[m]) continue;
+      const double bs = backs[r] - half_step - offsets.back;
       if (z > bs + reach) continue;
       const double dz = std::max({0.0, fs - z, z - bs});
       double d;
@@ -214,6 +226,7 @@ ListContact::Column ListContact::NearestColumn(double u, double v, double z, dou
     for (int x = std::max(0, i0 - rp); x <= std::min(runs_.width() - 1, i0 + rp); ++x)
       if (!(own && x == i0 && y == j0)) visit(x, y);
   }
+  *work += visited;
   return best;
 }
 

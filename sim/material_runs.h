@@ -36,6 +36,12 @@ class MaterialRuns {
   float front(std::uint32_t r) const { return front_[r]; }  // mm, z_front of the first segment
   float back(std::uint32_t r) const { return back_[r]; }    // mm, z_back of the last segment
   int material(std::uint32_t r) const { return material_[r]; }
+  /** The same as arrays (num_runs; offsets: width·height + 1), for loops over many runs: held in
+   * registers, they need not be read again after every store the loop makes. */
+  const std::uint32_t* offsets() const { return offset_.data(); }
+  const float* fronts() const { return front_.data(); }
+  const float* backs() const { return back_.data(); }
+  const std::uint16_t* materials() const { return material_.data(); }
 
   /** The run of `material` (any material when -1) at pixel (x, y) whose [front, back] holds
    * depth z, the innermost (latest front) when several do; -1 when none or outside the image.
