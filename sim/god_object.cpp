@@ -99,10 +99,57 @@ bool GodObject::Sweep(const Eigen::Vector3d& target, Plane* hit, ProxyContact* o
   return false;
 }
 
-void GodObject::SlideTowards(const Eigen::Vector3d& goal, ProxyContact* out) {
+int GodObject::Deepest(const Eigen::Vector3d& x, const Eigen::Vector3d& goal, double* depth) const {
+  int deepest = 0;
+  *depth = -INFINITY;
+  for (int i = 0; i < num_planes_; ++i) {
+    const double d = planes_[std::size_t(i)].normal.dot(x - goal);
+    if (d > *depth) *depth = d, deepest = i;
+  }
+  return deepest;
+}
+
+Eigen::Vector3d GodObject::Target(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                                  bool* sticking) const {
+  *sticking = false;
+  const Eigen::Vector3d free = Constrain(goal);
+  if (!previous || num_planes_ == 0) return free;
+  // Coulomb friction: the proxy stays where it was while the tangential pull k·|Δt| is within
+  // μ·k·depth; beyond, it slips to the edge of the cone, behind the frictionless position.
+  double depth;
+  const Plane& contact = planes_[std::size_t(Deepest(free, goal, &depth))];
+  const double mu = std::max(0.0, materials_[std::size_t(contact.material)].friction);
+  const double penetration = std::max(0.0, depth);
+  if (!(mu > 0 && penetration > 0)) return free;
+  Eigen::Vector3d lag = *previous - free;
+  lag -= lag.dot(contact.normal) * contact.normal;
+  const double cone = mu * penetration;
+  bool on_planes = true;
+  for (int i = 0; i < num_planes_; ++i) {
+    const Plane& p = planes_[std::size_t(i)];
+    on_planes = on_planes && p.normal.dot(*previous - p.point) >= -kTouch;
+  }
+  if (on_planes && lag.norm() <= cone) {
+    *sticking = true;
+    return *previous;
+  }
+  return lag.norm() > 0 ? Eigen::Vector3d(free + lag * (cone / lag.norm())) : free;
+}
+
+void GodObject::SlideTowards(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                             ProxyContact* out) {
   for (int hits = 0; hits < kMaxHits; ++hits) {
+    // The sweep goes only as far as friction lets the proxy go: beyond the cone's edge it would
+    // check, sub-step by sub-step, a stretch of surface the proxy is then pulled back from.
+    bool sticking;
+    const Eigen::Vector3d target = Target(goal, previous, &sticking);
+    if (sticking) {
+      proxy_ = *previous;
+      out->sticking = true;
+      return;
+    }
     Plane plane;
-    if (!Sweep(Constrain(goal), &plane, out)) return;
+    if (!Sweep(target, &plane, out)) return;
     // A plane like one already held replaces it (a curved surface under a sliding proxy); a new
     // one takes a free slot or the oldest's.
     int slot = -1;
@@ -146,43 +193,18 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
   num_planes_ = kept;
 
   const Eigen::Vector3d previous = proxy_;
-  SlideTowards(goal, &out);
+  SlideTowards(goal, &previous, &out);
   if (num_planes_ == 0) return out;
-  // The plane pressed hardest gives the contact's material, normal and normal force.
-  int deepest = 0;
-  double depth = -INFINITY;
-  for (int i = 0; i < num_planes_; ++i) {
-    const Plane& p = planes_[std::size_t(i)];
-    const double d = p.normal.dot(proxy_ - goal);
-    if (d > depth) depth = d, deepest = i;
-  }
-  const Plane& contact = planes_[std::size_t(deepest)];
+  // The plane pressed hardest at the frictionless position gives the contact's material, normal
+  // and normal force.
+  double depth;
+  const Plane& contact = planes_[std::size_t(Deepest(Constrain(goal), goal, &depth))];
   const ProxyMaterial& material = materials_[std::size_t(contact.material)];
   out.in_contact = true;
   out.material = contact.material;
   out.normal_W = contact.normal;
   out.penetration = std::max(0.0, depth);
   out.planes = num_planes_;
-
-  // Coulomb friction: the proxy stays where it was while the tangential pull k·|Δt| is within
-  // μ·k·depth; beyond, it slips to the edge of the cone, behind the frictionless position.
-  const double mu = std::max(0.0, material.friction);
-  if (mu > 0 && out.penetration > 0) {
-    Eigen::Vector3d lag = previous - proxy_;
-    lag -= lag.dot(contact.normal) * contact.normal;
-    const double cone = mu * out.penetration;
-    bool on_planes = true;
-    for (int i = 0; i < num_planes_; ++i) {
-      const Plane& p = planes_[std::size_t(i)];
-      on_planes = on_planes && p.normal.dot(previous - p.point) >= -kTouch;
-    }
-    if (on_planes && lag.norm() <= cone) {
-      proxy_ = previous;
-      out.sticking = true;
-    } else if (lag.norm() > 0) {
-      proxy_ += lag * (cone / lag.norm());
-    }
-  }
 
   // Yield: a penetrable material gives way once the normal force passes its yield force.
   if (!material.rigid && material.stiffness * out.penetration > material.yield_force) {
@@ -194,7 +216,7 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
       if (planes_[std::size_t(i)].material != contact.material)
         planes_[std::size_t(kept_planes++)] = planes_[std::size_t(i)];
     num_planes_ = kept_planes;
-    SlideTowards(goal, &out);  // through the punctured material, to the next surface
+    SlideTowards(goal, nullptr, &out);  // through the punctured material, frictionless
   }
   return out;
 }

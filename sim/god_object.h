@@ -69,10 +69,18 @@ class GodObject {
   // Moves from proxy_ towards `target` in sub-steps; stops at the first position where the sphere
   // touches a blocking material and returns true with that contact's plane.
   bool Sweep(const Eigen::Vector3d& target, Plane* hit, ProxyContact* out);
-  // Sweeps towards the goal constrained by the planes, adding a plane at each surface met.
-  void SlideTowards(const Eigen::Vector3d& goal, ProxyContact* out);
+  // Sweeps towards the goal constrained by the planes and, given the proxy's position at the
+  // step's start (`previous`), held back by friction; adds a plane at each surface met.
+  void SlideTowards(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                    ProxyContact* out);
   // The goal projected onto the active planes it lies behind (the frictionless proxy position).
   Eigen::Vector3d Constrain(const Eigen::Vector3d& goal) const;
+  // Where the proxy may go this step: the frictionless position, or (previous given) the edge
+  // of the friction cone around it, or previous itself while it sticks.
+  Eigen::Vector3d Target(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                         bool* sticking) const;
+  // The active plane the point x lies deepest behind, seen from the goal; *depth, mm.
+  int Deepest(const Eigen::Vector3d& x, const Eigen::Vector3d& goal, double* depth) const;
   void PushOut(ProxyContact* out);
   // The lists' nearest blocking surface near p; the same point and blocking set as one of the
   // last two queries is answered from them (a proxy at rest or sticking asks again where it
