@@ -1,9 +1,10 @@
 // Haptic step benchmark (issue 13; DESIGN.md §7-8, §10) on the knee phantom (scenes/default.toml)
 // and the solids (scenes/solids.toml, with the built-in probe added):
 //  - HapticStep: HapticStepper::Step with 16 contact spheres, a VirtualDevice whose hand follows a
-//    trajectory that keeps contact (the knee's slide_bone.csv and press_hard.csv; on the solids a
-//    slide over the sphere made here), each step's own time as median, p99 and max (µs), the
-//    steps over T/2, and the heap allocations per step (operator new is counted: must be 0);
+//    trajectory (the knee's touch_tibia.csv, the default scene's, and two that keep contact,
+//    slide_bone.csv and press_hard.csv; on the solids a slide over the sphere made here): each
+//    step's own time as median, p99 and max (µs), the steps over T/2, and the heap allocations
+//    per step (operator new is counted: must be 0);
 //  - ProxyUpdates: the proxies alone (GodObject::Update of every sphere) on the goals that run
 //    gave; Nearest and MaterialAt: ListContact's queries alone at those goals;
 //  - ListNearest and AnalyticNearest: the lists' nearest surface against the ground truth
@@ -138,13 +139,11 @@ struct Rig {
   long steps() const { return long(std::floor(trajectory.duration() / kT)) + 1; }
 };
 
+// "knee/<trajectory>" (a recording in scenes/trajectories) or "solids/slide".
 std::unique_ptr<Rig> MakeRig(const std::string& name) {
-  if (name == "knee/slide_bone")
+  if (name.starts_with("knee/"))
     return std::make_unique<Rig>(
-        Knee(), ReadTrajectory((kScenes / "trajectories/slide_bone.csv").string()));
-  if (name == "knee/press_hard")
-    return std::make_unique<Rig>(
-        Knee(), ReadTrajectory((kScenes / "trajectories/press_hard.csv").string()));
+        Knee(), ReadTrajectory((kScenes / "trajectories" / (name.substr(5) + ".csv")).string()));
   return std::make_unique<Rig>(Solids(), SlideOverSphere(*Solids().scene));
 }
 
@@ -397,7 +396,10 @@ void BM_AnalyticNearest(benchmark::State& state, const Lists* lists, int materia
 }
 
 void Register() {
-  const std::vector<std::string> rigs = {"knee/slide_bone", "knee/press_hard", "solids/slide"};
+  // The default scene's own trajectory (through the skin to the bone and back), then two that
+  // keep contact on the bone, and a slide on the solids' sphere.
+  const std::vector<std::string> rigs = {"knee/touch_tibia", "knee/slide_bone", "knee/press_hard",
+                                         "solids/slide"};
   for (const std::string& r : rigs)
     benchmark::RegisterBenchmark(("HapticStep/" + r).c_str(), BM_HapticStep, r)
         ->Unit(benchmark::kMicrosecond);
