@@ -43,6 +43,7 @@ void GodObject::ForgetAnswers() {
 
 void GodObject::Reset(const Eigen::Vector3d& p_W) {
   proxy_ = p_W.allFinite() ? p_W : Eigen::Vector3d::Zero();
+  clear_ = false;
   num_planes_ = 0;
   std::fill(blocking_.begin(), blocking_.end(), std::uint8_t(1));
   ForgetAnswers();
@@ -52,7 +53,9 @@ void GodObject::Reset(const Eigen::Vector3d& p_W) {
 
 void GodObject::PushOut(ProxyContact* out) {
   // A proxy that overlaps a material (a start in contact, or surfaces that moved) is put back on
-  // the surface, along the normal; a few passes settle corners.
+  // the surface, along the normal; a few passes settle corners. A proxy that came through empty
+  // space has nothing to query.
+  if (clear_) return;
   for (int pass = 0; pass < 4; ++pass) {
     const ListSurface s = Query(proxy_, out);
     if (!s.found() || s.distance >= radius_ - kTouch) return;
@@ -79,8 +82,10 @@ bool GodObject::Sweep(const Eigen::Vector3d& target, Plane* hit, ProxyContact* o
   if (!(length > 1e-12)) return false;
   if (!contact_.MayTouch(start, target, radius_ + substep_)) {
     proxy_ = target;
+    clear_ = true;
     return false;
   }
+  clear_ = false;
   const long n = std::clamp(long(std::ceil(length / substep_)), 1L, kMaxSubsteps);
   for (long k = 1; k <= n; ++k) {
     const Eigen::Vector3d y = start + path * (double(k) / double(n));
@@ -145,6 +150,7 @@ void GodObject::SlideTowards(const Eigen::Vector3d& goal, const Eigen::Vector3d*
     const Eigen::Vector3d target = Target(goal, previous, &sticking);
     if (sticking) {
       proxy_ = *previous;
+      clear_ = false;
       out->sticking = true;
       return;
     }

@@ -93,6 +93,7 @@ class GodObject {
   const std::vector<ProxyMaterial>& materials_;
   double radius_, substep_;
   Eigen::Vector3d proxy_ = Eigen::Vector3d::Zero();
+  bool clear_ = false;  // no run lies within radius + substep of proxy_ (MayTouch said so)
   std::array<Plane, kMaxPlanes> planes_{};
   int num_planes_ = 0;
   std::vector<std::uint8_t> blocking_;  // (num_materials) 1: may not enter
