@@ -32,7 +32,7 @@ struct ProxyContact {
   int planes = 0;                                      // active constraint planes, 0..3
   bool sticking = false;                               // inside the friction cone
   int yielded_material = -1;                           // punctured this step, else -1
-  long queries = 0;                                    // surface queries this step
+  long queries = 0;                                    // queries of the lists this step
   long work = 0;                                       // runs looked at this step
 };
 

@@ -45,7 +45,7 @@ struct HapticRecord {
   Eigen::Vector3d f_out_W = Eigen::Vector3d::Zero();  // force the device output, N
   double passivity_damping = 0;                       // N·s/mm added this step
   bool missed_deadline = false;
-  long queries = 0;          // surface queries, all spheres
+  long queries = 0;          // queries of the lists, all spheres (not answers a proxy kept)
   long runs_visited = 0;     // runs those queries looked at
   double query_seconds = 0;  // the proxies' queries and motion
   double step_seconds = 0;   // the whole step
