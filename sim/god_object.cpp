@@ -24,25 +24,42 @@ GodObject::GodObject(const ListContact& contact, const std::vector<ProxyMaterial
       holes_(holes),
       open_hole_(materials.size(), -1) {}
 
-ListSurface GodObject::Query(const Eigen::Vector3d& p, ProxyContact* out) const {
+ListSurface GodObject::QueryLists(const Eigen::Vector3d& p, ProxyContact* out) const {
   ++out->queries;
   const ListSurface s = contact_.Nearest(p, radius_ + substep_, blocking_);
   out->work += s.work;
   return s;
 }
 
+ListSurface GodObject::Query(const Eigen::Vector3d& p, ProxyContact* out) {
+  for (const Answer& a : answers_)
+    if (a.valid && a.point == p) return a.surface;
+  Answer& a = answers_[std::size_t(next_answer_)];
+  next_answer_ ^= 1;
+  a = {true, p, QueryLists(p, out)};
+  return a.surface;
+}
+
+void GodObject::ForgetAnswers() {
+  for (Answer& a : answers_) a.valid = false;
+}
+
 void GodObject::Reset(const Eigen::Vector3d& p_W) {
   proxy_ = p_W.allFinite() ? p_W : Eigen::Vector3d::Zero();
+  clear_ = false;
   num_planes_ = 0;
   std::fill(blocking_.begin(), blocking_.end(), std::uint8_t(1));
   std::fill(open_hole_.begin(), open_hole_.end(), -1);
+  ForgetAnswers();
   ProxyContact ignored;
   PushOut(&ignored);
 }
 
 void GodObject::PushOut(ProxyContact* out) {
   // A proxy that overlaps a material (a start in contact, or surfaces that moved) is put back on
-  // the surface, along the normal; a few passes settle corners.
+  // the surface, along the normal; a few passes settle corners. A proxy that came through empty
+  // space has nothing to query.
+  if (clear_) return;
   for (int pass = 0; pass < 4; ++pass) {
     const ListSurface s = Query(proxy_, out);
     if (!s.found() || s.distance >= radius_ - kTouch) return;
@@ -69,8 +86,10 @@ bool GodObject::Sweep(const Eigen::Vector3d& target, Plane* hit, ProxyContact* o
   if (!(length > 1e-12)) return false;
   if (!contact_.MayTouch(start, target, radius_ + substep_)) {
     proxy_ = target;
+    clear_ = true;
     return false;
   }
+  clear_ = false;
   const long n = std::clamp(long(std::ceil(length / substep_)), 1L, kMaxSubsteps);
   for (long k = 1; k <= n; ++k) {
     const Eigen::Vector3d y = start + path * (double(k) / double(n));
@@ -109,13 +128,62 @@ void GodObject::RefreshPlanes(ProxyContact* out) {
   p.point = proxy_ + (radius_ - s.distance) * s.normal_W;
 }
 
-void GodObject::SlideTowards(const Eigen::Vector3d& goal, ProxyContact* out) {
+int GodObject::Deepest(const Eigen::Vector3d& x, const Eigen::Vector3d& goal, double* depth) const {
+  int deepest = 0;
+  *depth = -INFINITY;
+  for (int i = 0; i < num_planes_; ++i) {
+    const double d = planes_[std::size_t(i)].normal.dot(x - goal);
+    if (d > *depth) *depth = d, deepest = i;
+  }
+  return deepest;
+}
+
+Eigen::Vector3d GodObject::Target(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                                  bool* sticking) const {
+  *sticking = false;
+  const Eigen::Vector3d free = Constrain(goal);
+  if (!previous || num_planes_ == 0) return free;
+  // Coulomb friction: the proxy stays where it was while the tangential pull k·|Δt| is within
+  // μ·k·depth; beyond, it slips to the edge of the cone, behind the frictionless position.
+  double depth;
+  const Plane& contact = planes_[std::size_t(Deepest(free, goal, &depth))];
+  const double mu = std::max(0.0, materials_[std::size_t(contact.material)].friction);
+  const double penetration = std::max(0.0, depth);
+  if (!(mu > 0 && penetration > 0)) return free;
+  Eigen::Vector3d lag = *previous - free;
+  lag -= lag.dot(contact.normal) * contact.normal;
+  const double cone = mu * penetration;
+  bool on_planes = true;
+  for (int i = 0; i < num_planes_; ++i) {
+    const Plane& p = planes_[std::size_t(i)];
+    on_planes = on_planes && p.normal.dot(*previous - p.point) >= -kTouch;
+  }
+  if (on_planes && lag.norm() <= cone) {
+    *sticking = true;
+    return *previous;
+  }
+  return lag.norm() > 0 ? Eigen::Vector3d(free + lag * (cone / lag.norm())) : free;
+}
+
+void GodObject::SlideTowards(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                             ProxyContact* out) {
   for (int hits = 0; hits < kMaxHits; ++hits) {
+    // The sweep goes only as far as friction lets the proxy go: beyond the cone's edge it would
+    // check, sub-step by sub-step, a stretch of surface the proxy is then pulled back from.
+    bool sticking;
+    const Eigen::Vector3d target = Target(goal, previous, &sticking);
+    if (sticking) {
+      proxy_ = *previous;
+      clear_ = false;
+      out->sticking = true;
+      return;
+    }
     Plane plane;
-    if (!Sweep(Constrain(goal), &plane, out)) return;
+    if (!Sweep(target, &plane, out)) return;
     const std::size_t m = std::size_t(plane.material);
     if (holes_ && !materials_[m].rigid && holes_->Covers(plane.material, proxy_)) {
       blocking_[m] = 0;  // through an open tunnel: no new puncture
+      ForgetAnswers();
       continue;
     }
     // A plane like one already held replaces it (a curved surface under a sliding proxy); a new
@@ -142,9 +210,12 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
   for (std::size_t m = 0; m < blocking_.size(); ++m) {
     if (blocking_[m]) continue;
     blocking_[m] = 1;
-    const ListSurface s = Query(proxy_, &out);
+    const ListSurface s = QueryLists(proxy_, &out);  // with m blocking, unlike the answers kept
     blocking_[m] = 0;
-    if (!s.found() || s.material != int(m) || s.distance >= radius_ - kTouch) blocking_[m] = 1;
+    if (!s.found() || s.material != int(m) || s.distance >= radius_ - kTouch) {
+      blocking_[m] = 1;
+      ForgetAnswers();
+    }
     // The tunnel this proxy made runs on to where it is, and ends once it has left.
     if (holes_ && open_hole_[m] >= 0) holes_->Extend(open_hole_[m], proxy_);
     if (blocking_[m]) open_hole_[m] = -1;
@@ -160,20 +231,16 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
       planes_[std::size_t(kept++)] = p;
   }
   num_planes_ = kept;
-  const int held_planes = kept;
 
+  // Only a proxy that was already on the surface may stick: one that arrives this step, from
+  // however far in front, has nothing to stick to.
   const Eigen::Vector3d previous = proxy_;
-  SlideTowards(goal, &out);
+  SlideTowards(goal, kept > 0 ? &previous : nullptr, &out);
   if (num_planes_ == 0) return out;
-  // The plane pressed hardest gives the contact's material, normal and normal force.
-  int deepest = 0;
-  double depth = -INFINITY;
-  for (int i = 0; i < num_planes_; ++i) {
-    const Plane& p = planes_[std::size_t(i)];
-    const double d = p.normal.dot(proxy_ - goal);
-    if (d > depth) depth = d, deepest = i;
-  }
-  const Plane& contact = planes_[std::size_t(deepest)];
+  // The plane pressed hardest at the frictionless position gives the contact's material, normal
+  // and normal force.
+  double depth;
+  const Plane& contact = planes_[std::size_t(Deepest(Constrain(goal), goal, &depth))];
   const ProxyMaterial& material = materials_[std::size_t(contact.material)];
   out.in_contact = true;
   out.material = contact.material;
@@ -181,40 +248,19 @@ ProxyContact GodObject::Update(const Eigen::Vector3d& goal) {
   out.penetration = std::max(0.0, depth);
   out.planes = num_planes_;
 
-  // Coulomb friction: the proxy stays where it was while the tangential pull k·|Δt| is within
-  // μ·k·depth; beyond, it slips to the edge of the cone, behind the frictionless position.
-  const double mu = std::max(0.0, material.friction);
-  if (mu > 0 && out.penetration > 0) {
-    Eigen::Vector3d lag = previous - proxy_;
-    lag -= lag.dot(contact.normal) * contact.normal;
-    const double cone = mu * out.penetration;
-    // Only a proxy that was already on the surface sticks: one that arrives this step, from
-    // however far in front, has nothing to stick to.
-    bool on_planes = held_planes > 0;
-    for (int i = 0; i < num_planes_; ++i) {
-      const Plane& p = planes_[std::size_t(i)];
-      on_planes = on_planes && p.normal.dot(previous - p.point) >= -kTouch;
-    }
-    if (on_planes && lag.norm() <= cone) {
-      proxy_ = previous;
-      out.sticking = true;
-    } else if (lag.norm() > 0) {
-      proxy_ += lag * (cone / lag.norm());
-    }
-  }
-
   // Yield: a penetrable material gives way once the normal force passes its yield force.
   if (!material.rigid && material.stiffness * out.penetration > material.yield_force) {
     blocking_[std::size_t(contact.material)] = 0;
+    ForgetAnswers();
     out.yielded_material = contact.material;
-    if (holes_) open_hole_[std::size_t(contact.material)] =
-        holes_->Open(contact.material, proxy_, radius_);
+    if (holes_)
+      open_hole_[std::size_t(contact.material)] = holes_->Open(contact.material, proxy_, radius_);
     int kept_planes = 0;
     for (int i = 0; i < num_planes_; ++i)
       if (planes_[std::size_t(i)].material != contact.material)
         planes_[std::size_t(kept_planes++)] = planes_[std::size_t(i)];
     num_planes_ = kept_planes;
-    SlideTowards(goal, &out);  // through the punctured material, to the next surface
+    SlideTowards(goal, nullptr, &out);  // through the punctured material, frictionless
   }
   return out;
 }

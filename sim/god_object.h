@@ -33,7 +33,7 @@ struct ProxyContact {
   int planes = 0;                                      // active constraint planes, 0..3
   bool sticking = false;                               // inside the friction cone
   int yielded_material = -1;                           // punctured this step, else -1
-  long queries = 0;                                    // surface queries this step
+  long queries = 0;                                    // queries of the lists this step
   long work = 0;                                       // runs looked at this step
 };
 
@@ -56,6 +56,7 @@ class GodObject {
 
   const Eigen::Vector3d& position() const { return proxy_; }  // mm, W
   double radius() const { return radius_; }
+  double substep() const { return substep_; }  // mm
   /** Materials this sphere has punctured and not yet left. */
   bool punctured(int m) const {
     return blocking_[std::size_t(m)] == 0 && !materials_[std::size_t(m)].rigid;
@@ -70,24 +71,45 @@ class GodObject {
   // Moves from proxy_ towards `target` in sub-steps; stops at the first position where the sphere
   // touches a blocking material and returns true with that contact's plane.
   bool Sweep(const Eigen::Vector3d& target, Plane* hit, ProxyContact* out);
-  // Sweeps towards the goal constrained by the planes, adding a plane at each surface met.
-  void SlideTowards(const Eigen::Vector3d& goal, ProxyContact* out);
+  // Sweeps towards the goal constrained by the planes and, given the proxy's position at the
+  // step's start (`previous`), held back by friction; adds a plane at each surface met.
+  void SlideTowards(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                    ProxyContact* out);
   // The goal projected onto the active planes it lies behind (the frictionless proxy position).
   Eigen::Vector3d Constrain(const Eigen::Vector3d& goal) const;
+  // Where the proxy may go this step: the frictionless position, or (previous given) the edge
+  // of the friction cone around it, or previous itself while it sticks.
+  Eigen::Vector3d Target(const Eigen::Vector3d& goal, const Eigen::Vector3d* previous,
+                         bool* sticking) const;
+  // The active plane the point x lies deepest behind, seen from the goal; *depth, mm.
+  int Deepest(const Eigen::Vector3d& x, const Eigen::Vector3d& goal, double* depth) const;
   void PushOut(ProxyContact* out);
   // Moves the held plane of the surface under the proxy to that surface's tangent there.
   void RefreshPlanes(ProxyContact* out);
-  ListSurface Query(const Eigen::Vector3d& p, ProxyContact* out) const;
+  // The lists' nearest blocking surface near p; the same point and blocking set as one of the
+  // last two queries is answered from them (a proxy at rest or sticking asks again where it
+  // asked the step before) and not counted in out->queries.
+  ListSurface Query(const Eigen::Vector3d& p, ProxyContact* out);
+  ListSurface QueryLists(const Eigen::Vector3d& p, ProxyContact* out) const;
+  void ForgetAnswers();  // the blocking set changed
 
   const ListContact& contact_;
   const std::vector<ProxyMaterial>& materials_;
   double radius_, substep_;
   Eigen::Vector3d proxy_ = Eigen::Vector3d::Zero();
+  bool clear_ = false;  // no run lies within radius + substep of proxy_ (MayTouch said so)
   std::array<Plane, kMaxPlanes> planes_{};
   int num_planes_ = 0;
   std::vector<std::uint8_t> blocking_;  // (num_materials) 1: may not enter
   PunctureHoles* holes_;
   std::vector<int> open_hole_;  // (num_materials) the tunnel this proxy is making, else -1
+  struct Answer {
+    bool valid = false;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    ListSurface surface;
+  };
+  std::array<Answer, 2> answers_{};
+  int next_answer_ = 0;
 };
 
 }  // namespace superz

@@ -45,7 +45,7 @@ struct HapticRecord {
   Eigen::Vector3d f_out_W = Eigen::Vector3d::Zero();  // force the device output, N
   double passivity_damping = 0;                       // N·s/mm added this step
   bool missed_deadline = false;
-  long queries = 0;          // surface queries, all spheres
+  long queries = 0;          // queries of the lists, all spheres (not answers a proxy kept)
   long runs_visited = 0;     // runs those queries looked at
   double query_seconds = 0;  // the proxies' queries and motion
   double step_seconds = 0;   // the whole step
@@ -79,6 +79,7 @@ class HapticStepper {
   const HapticTotals& totals() const { return totals_; }
   const std::vector<ContactSphere>& spheres() const { return spheres_; }
   const PunctureHoles& holes() const { return holes_; }
+  const std::vector<GodObject>& proxies() const { return proxies_; }  // (num spheres)
   /** Materials whose stiffness is above the device's max stiffness (each warned about once). */
   const std::vector<std::string>& stiffness_warnings() const { return stiffness_warnings_; }
 

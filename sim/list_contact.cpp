@@ -89,9 +89,14 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
   Fit fit;
   const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
   const double pixel = PixelSize(u, v, z_ref);
-  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  // The normal equations' sums of rows (1, a, b) as scalars: accumulating Eigen's 3 × 3 on the
+  // stack stalled on store forwarding, and the matrix is symmetric.
+  double count = 0, sa = 0, sb = 0, saa = 0, sab = 0, sbb = 0, r1 = 0, ra = 0, rb = 0;
   int points = 0;
+  const std::uint32_t* pixel_runs = runs_.offsets();
+  const std::uint16_t* materials = runs_.materials();
+  const float* surface = front ? runs_.fronts() : runs_.backs();
+  long visited = 0;
   for (int dy = -kFitRadius; dy <= kFitRadius; ++dy)
     for (int dx = -kFitRadius; dx <= kFitRadius; ++dx) {
       const int x = i0 + dx, y = j0 + dy;
@@ -99,25 +104,35 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
       const std::size_t p = std::size_t(y) * runs_.width() + x;
       // The run of m whose front (back) continues the reference surface.
       double best = INFINITY;
-      for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
-        ++*work;
-        if (runs_.material(r) != m) continue;
-        const double value = front ? runs_.front(r) : runs_.back(r);
+      visited += pixel_runs[p + 1] - pixel_runs[p];
+      for (std::uint32_t r = pixel_runs[p]; r < pixel_runs[p + 1]; ++r) {
+        if (materials[r] != m) continue;
+        const double value = surface[r];
         if (std::abs(value - z_ref) < std::abs(best - z_ref)) best = value;
       }
       const double reach = (1 + std::max(std::abs(dx), std::abs(dy))) * pixel * kMaxSlope;
       if (!(std::abs(best - z_ref) <= reach + runs_.step())) continue;
-      const Eigen::Vector3d row(1.0, x + 0.5 - u, y + 0.5 - v);
-      normal_matrix += row * row.transpose();
-      rhs += row * best;
+      const double a = x + 0.5 - u, b = y + 0.5 - v;
+      count += 1;
+      sa += a;
+      sb += b;
+      saa += a * a;
+      sab += a * b;
+      sbb += b * b;
+      r1 += best;
+      ra += a * best;
+      rb += b * best;
       ++points;
     }
-  if (points < 4 || !(normal_matrix.determinant() > 1e-6)) return fit;
+  *work += visited;
+  if (points < 4) return fit;
+  Eigen::Matrix3d normal_matrix;
+  normal_matrix << count, sa, sb, sa, saa, sab, sb, sab, sbb;
+  const Eigen::Vector3d rhs(r1, ra, rb);
+  if (!(normal_matrix.determinant() > 1e-6)) return fit;
   const Eigen::Vector3d c = normal_matrix.ldlt().solve(rhs);  // depth at (u, v), per px in x, y
   if (!c.allFinite()) return fit;
-  // Samples sit a whole step apart: the surface crossing lies on average half a step before the
-  // first sample (front) and half a step after the last (back = last sample + one step).
-  fit.depth = c[0] + EndShift(m);
+  fit.depth = c[0] + EndShift(m);  // the run ends' surface
   const Camera& cam = *camera_;
   const Eigen::Vector3d tx = cam.Unproject(u + 0.5, v, fit.depth + 0.5 * c[1]) -
                              cam.Unproject(u - 0.5, v, fit.depth - 0.5 * c[1]);
@@ -134,6 +149,71 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
   return fit;
 }
 
+ListContact::Column ListContact::NearestColumn(double u, double v, double z, double pixel,
+                                               double reach, int rp,
+                                               const std::vector<std::uint8_t>& blocking,
+                                               long* work) const {
+  // A pixel or run is skipped only when it must lie farther than the best by more than rounding,
+  // and ties go to the earliest run as in row order, so the answer is that of the full scan; the
+  // point's own pixel comes first, where the nearest run usually is.
+  constexpr double kMargin = 1e-9;  // mm, relative in the squared test
+  Column best;
+  const double half_step = 0.5 * runs_.step();
+  const std::uint32_t* pixel_runs = runs_.offsets();
+  const float* fronts = runs_.fronts();
+  const float* backs = runs_.backs();
+  const std::uint16_t* materials = runs_.materials();
+  const std::uint8_t* blocks = blocking.data();
+  long visited = 0;
+  const auto visit = [&](int x, int y) {
+    const Eigen::Vector2d to_square = ToPixelSquare(x, y, u, v);
+    const double lateral = pixel * to_square.norm();
+    if (lateral > reach) return;
+    if (lateral > 0 && lateral > best.distance + kMargin) return;
+    const std::size_t p = std::size_t(y) * runs_.width() + x;
+    for (std::uint32_t r = pixel_runs[p]; r < pixel_runs[p + 1]; ++r) {
+      ++visited;
+      // Fronts are sorted: the rest lie further still (whatever their material's shift).
+      if (z < fronts[r] - half_step - reach) break;
+      const int m = materials[r];
+      if (!blocks[m]) continue;
+      const double shift = EndShift(m);
+      const double fs = fronts[r] + shift;
+      const double bs = backs[r] + shift;
+      if (z > bs + reach) continue;
+      const double dz = std::max({0.0, fs - z, z - bs});
+      double d;
+      if (lateral == 0 && dz == 0) {
+        d = -std::min(z - fs, bs - z);
+      } else {
+        // Outside the column: never nearer than a point inside one, and hypot only for a run
+        // that may be nearer than the best.
+        if (best.distance < 0) continue;
+        const double side = lateral;
+        if (side * side + dz * dz > best.distance * best.distance * (1 + kMargin)) continue;
+        d = std::hypot(side, dz);
+      }
+      if (d < best.distance || (d == best.distance && r < best.run)) {
+        best.distance = d;
+        best.material = m;
+        best.run = r;
+        best.offset << to_square, (fs - z > 0 ? fs - z : (z - bs > 0 ? bs - z : 0.0));
+      }
+    }
+  };
+  const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
+  const bool own = i0 >= 0 && j0 >= 0 && i0 < runs_.width() && j0 < runs_.height();
+  if (own) visit(i0, j0);
+  for (int y = std::max(0, j0 - rp); y <= std::min(runs_.height() - 1, j0 + rp); ++y) {
+    const double row = pixel * std::abs(ToPixelSquare(i0, y, u, v).y());
+    if (row > 0 && row > best.distance + kMargin) continue;
+    for (int x = std::max(0, i0 - rp); x <= std::min(runs_.width() - 1, i0 + rp); ++x)
+      if (!(own && x == i0 && y == j0)) visit(x, y);
+  }
+  *work += visited;
+  return best;
+}
+
 ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
                                  const std::vector<std::uint8_t>& blocking) const {
   ListSurface out;
@@ -143,49 +223,18 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
   const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
   const double pixel = PixelSize(u, v, z);
   const int rp = std::min(kMaxReachPixels, int(std::ceil(reach / pixel)));
-  const double half_step = 0.5 * runs_.step();
   if (!runs_.MayHoldRuns(u - rp - 1, v - rp - 1, z - reach - runs_.step(), u + rp + 1, v + rp + 1,
                          z + reach + runs_.step()))
     return out;
 
-  // Pass 1: the runs as columns (a pixel's square × [front, back] of the surface the lists see),
-  // the nearest over the blocking materials.
+  // Pass 1: the runs as columns, the nearest over the blocking materials.
   const Eigen::Vector3d along = camera_->PixelRay(u, v).direction;
-  double best = INFINITY;
-  int best_material = -1;
-  double best_front = 0, best_back = 0;                   // raw front/back of the best run
-  Eigen::Vector3d best_offset = Eigen::Vector3d::Zero();  // image (px, px, mm), column − point
-  for (int y = std::max(0, j0 - rp); y <= std::min(runs_.height() - 1, j0 + rp); ++y)
-    for (int x = std::max(0, i0 - rp); x <= std::min(runs_.width() - 1, i0 + rp); ++x) {
-      const Eigen::Vector2d to_square = ToPixelSquare(x, y, u, v);
-      const double lateral = pixel * to_square.norm();
-      if (lateral > reach) continue;
-      const std::size_t p = std::size_t(y) * runs_.width() + x;
-      for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
-        ++out.work;
-        const int m = runs_.material(r);
-        // Fronts are sorted: the rest lie further still (whatever their material's shift).
-        if (z < runs_.front(r) - half_step - reach) break;
-        const double shift = EndShift(m);
-        const double fs = runs_.front(r) + shift;
-        if (!blocking[std::size_t(m)]) continue;
-        const double bs = runs_.back(r) + shift;
-        if (z > bs + reach) continue;
-        const double dz = std::max({0.0, fs - z, z - bs});
-        const double side = lateral > 0 ? lateral : 0.0;
-        const double d =
-            (lateral == 0 && dz == 0) ? -std::min(z - fs, bs - z) : std::hypot(side, dz);
-        if (d < best) {
-          best = d;
-          best_material = m;
-          best_front = runs_.front(r);
-          best_back = runs_.back(r);
-          best_offset << to_square, (fs - z > 0 ? fs - z : (z - bs > 0 ? bs - z : 0.0));
-        }
-      }
-    }
-  if (best_material < 0 || best > reach) return out;
-  const int m = best_material;
+  const Column column = NearestColumn(u, v, z, pixel, reach, rp, blocking, &out.work);
+  const double best = column.distance;
+  if (column.material < 0 || best > reach) return out;
+  const int m = column.material;
+  const double best_front = runs_.front(column.run), best_back = runs_.back(column.run);
+  const Eigen::Vector3d& best_offset = column.offset;
   const double fs = best_front + EndShift(m);
   const double bs = best_back + EndShift(m);
 

@@ -50,6 +50,12 @@ class MaterialRuns {
   bool on_isosurface(int m) const {
     return m >= 0 && std::size_t(m) < on_isosurface_.size() && on_isosurface_[std::size_t(m)];
   }
+  /** The same as arrays (num_runs; offsets: width·height + 1), for loops over many runs: held in
+   * registers, they need not be read again after every store the loop makes. */
+  const std::uint32_t* offsets() const { return offset_.data(); }
+  const float* fronts() const { return front_.data(); }
+  const float* backs() const { return back_.data(); }
+  const std::uint16_t* materials() const { return material_.data(); }
 
   /** The run of `material` (any material when -1) at pixel (x, y) whose [front, back] holds
    * depth z, the innermost (latest front) when several do; -1 when none or outside the image.
