@@ -58,6 +58,7 @@ HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMa
   for (const ContactSphere& s : spheres_)
     proxies_.emplace_back(contact_, proxy_materials_, s.radius, substep, &holes_);
   previous_proxy_.assign(spheres_.size(), Eigen::Vector3d::Zero());
+  drag_.assign(spheres_.size(), 0.0);
 }
 
 void HapticStepper::Reset(const HapticDevice& device) {
@@ -94,6 +95,11 @@ HapticRecord HapticStepper::Step(HapticDevice& device, double t, double T, doubl
       if (c.yielded_material >= 0) ++r.yields;
       if (i == 0) r.tip_contact = c;
       const Eigen::Vector3d proxy = proxies_[i].position();
+      // Inside a material it has punctured, the sphere is dragged by that material's damping.
+      drag_[i] = 0;
+      for (std::size_t m = 0; m < damping_.size(); ++m)
+        if (proxies_[i].punctured(int(m))) drag_[i] += damping_[m];
+      if (drag_[i] > 0) ++r.spheres_inside;
       if (c.in_contact) {
         ++r.spheres_in_contact;
         const std::size_t m = std::size_t(c.material);
@@ -112,6 +118,22 @@ HapticRecord HapticStepper::Step(HapticDevice& device, double t, double T, doubl
       previous_proxy_[i] = proxy;
     }
     r.proxy_WT = proxies_[0].position();
+    // Tissue resists motion through it: F = −b·v per sphere inside, all of it together no more
+    // than the device can render (16 spheres in the skin would be 16 times the skin's damping).
+    double total = 0;
+    for (double b : drag_) total += b;
+    const double scale = device_.max_virtual_damping > 0 && total > device_.max_virtual_damping
+                             ? device_.max_virtual_damping / total
+                             : 1.0;
+    if (total > 0 && v.allFinite() && w.allFinite())
+      for (std::size_t i = 0; i < spheres_.size(); ++i) {
+        if (drag_[i] == 0) continue;
+        const Eigen::Vector3d arm = R * spheres_[i].centre_P;
+        const Eigen::Vector3d f = -scale * drag_[i] * (v + w.cross(arm));
+        r.drag_W += f;
+        force += f;
+        torque += arm.cross(f);
+      }
   }
   r.query_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   // A non-finite force goes to the device as it is, which zeroes and counts it.

@@ -39,8 +39,10 @@ struct HapticRecord {
   Eigen::Vector3d proxy_WT = Eigen::Vector3d::Zero();  // the tip sphere's proxy, mm
   ProxyContact tip_contact;                            // the tip sphere's proxy contact
   int spheres_in_contact = 0;
+  int spheres_inside = 0;                             // in a material they punctured
   int yields = 0;                                     // punctures this step
   Eigen::Vector3d f_W = Eigen::Vector3d::Zero();      // force commanded, N
+  Eigen::Vector3d drag_W = Eigen::Vector3d::Zero();   // of it, the punctured tissue's drag, N
   Eigen::Vector3d tau_W = Eigen::Vector3d::Zero();    // torque about the tip, N·mm
   Eigen::Vector3d f_out_W = Eigen::Vector3d::Zero();  // force the device output, N
   double passivity_damping = 0;                       // N·s/mm added this step
@@ -93,6 +95,7 @@ class HapticStepper {
   PunctureHoles holes_;                          // shared by the proxies
   std::vector<GodObject> proxies_;               // (num spheres)
   std::vector<Eigen::Vector3d> previous_proxy_;  // (num spheres) mm, last step's
+  std::vector<double> drag_;                     // (num spheres) N·s/mm, this step's
   PassivityController passivity_;
   HapticTotals totals_;
   std::vector<std::string> stiffness_warnings_;

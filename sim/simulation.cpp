@@ -73,7 +73,8 @@ RunSummary Simulation::Run(const RunOptions& options) {
   frames_csv << "frame,t,rect_x0,rect_y0,rect_x1,rect_y1,pixels,segments,fragments,layers,"
                 "rasterize_ms,merge_ms,total_ms\n";
   haptics_csv << "t,x,y,z,proxy_x,proxy_y,proxy_z,contact,material,penetration,nx,ny,nz,planes,"
-                 "sticking,spheres_in_contact,yields,list_material,list_distance,list_kind,"
+                 "sticking,spheres_in_contact,spheres_inside,yields,list_material,list_distance,"
+                 "list_kind,"
                  "true_distance,depth_error,normal_error_deg,"
                  "fx,fy,fz,tx,ty,tz,fx_out,fy_out,fz_out,passivity_damping,missed_deadline,"
                  "queries,runs_visited,list_us,truth_us,query_us,step_us\n";
@@ -131,12 +132,13 @@ RunSummary Simulation::Run(const RunOptions& options) {
                       e.depth_error, e.normal_error_deg);
       std::snprintf(
           line, sizeof line,
-          "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
+          "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,%d,"
           "%.6f,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6g,%d,%ld,%ld,%.3f,%.3f,"
           "%.3f,%.3f\n",
           r.t, r.p_WT.x(), r.p_WT.y(), r.p_WT.z(), r.proxy_WT.x(), r.proxy_WT.y(), r.proxy_WT.z(),
           int(c.in_contact), c.material, c.penetration, c.normal_W.x(), c.normal_W.y(),
-          c.normal_W.z(), c.planes, int(c.sticking), r.spheres_in_contact, r.yields, tip.material,
+          c.normal_W.z(), c.planes, int(c.sticking), r.spheres_in_contact, r.spheres_inside, r.yields,
+          tip.material,
           tip.found() ? tip.distance : 0.0, ToString(tip.kind), error_fields, r.f_W.x(), r.f_W.y(),
           r.f_W.z(), r.tau_W.x(), r.tau_W.y(), r.tau_W.z(), r.f_out_W.x(), r.f_out_W.y(),
           r.f_out_W.z(), r.passivity_damping, int(r.missed_deadline), r.queries, r.runs_visited,

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +16,7 @@
 
 #include "geometry/volume_io.h"
 #include "render/deep_exr.h"
+#include "tests/sim/csv_table.h"
 
 namespace superz {
 namespace {
@@ -46,19 +49,19 @@ fs::path TempDir(const std::string& name) {
 }
 
 TEST(Cli, UnknownCommandAndOptionFail) {
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   EXPECT_EQ(Superz({"frobnicate"}), 2);
-  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("unknown command 'frobnicate'"));
-  testing::internal::CaptureStderr();
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("unknown command 'frobnicate'"));
+  ::testing::internal::CaptureStderr();
   EXPECT_EQ(Superz({"render", "x.toml", "--out", "x.png", "--colour", "red"}), 1);
-  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("unknown option '--colour'"));
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("unknown option '--colour'"));
 }
 
 TEST(Cli, EveryCommandHasHelp) {
   for (const char* command : {"info", "render", "run", "record", "report", "bench", "view"}) {
-    testing::internal::CaptureStdout();
+    ::testing::internal::CaptureStdout();
     EXPECT_EQ(Superz({command, "--help"}), 0) << command;
-    EXPECT_THAT(testing::internal::GetCapturedStdout(), HasSubstr("usage: superz")) << command;
+    EXPECT_THAT(::testing::internal::GetCapturedStdout(), HasSubstr("usage: superz")) << command;
   }
 }
 
@@ -70,9 +73,9 @@ TEST(Cli, InfoListsLabelsOfAVolume) {
   std::vector<std::uint16_t> labels(24, 0);
   for (int i = 0; i < 5; ++i) labels[i] = 7;
   SaveNifti(dir / "labels.nii.gz", LabelVolume(g, labels, 8));
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(Superz({"info", (dir / "labels.nii.gz").string()}), 0);
-  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_THAT(out, HasSubstr("dimensions: 4 x 3 x 2"));
   EXPECT_THAT(out, HasSubstr("spacing: 0.5 0.5 2 mm"));
   EXPECT_THAT(out, HasSubstr("7: 5 voxels"));
@@ -80,20 +83,20 @@ TEST(Cli, InfoListsLabelsOfAVolume) {
 }
 
 TEST(Cli, InfoOfAMissingFileFailsWithItsName) {
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   EXPECT_EQ(Superz({"info", "/no/such/file.nii"}), 1);
-  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("/no/such/file.nii"));
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("/no/such/file.nii"));
 }
 
 TEST(Cli, RenderWritesTheImageAndStats) {
   const fs::path dir = TempDir("render");
   std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
                                    "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n";
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(Superz({"render", (dir / "s.toml").string(), "--out", (dir / "a.png").string(),
                     "--stats", (dir / "a.json").string(), "--set", "render.delta=0.5"}),
             0);
-  testing::internal::GetCapturedStdout();
+  ::testing::internal::GetCapturedStdout();
   EXPECT_GT(fs::file_size(dir / "a.png"), 100u);
   EXPECT_THAT(Read(dir / "a.json"), HasSubstr("\"delta\": 0.5"));
 }
@@ -103,12 +106,12 @@ TEST(Cli, RenderWritesDeepBufferAndMeasuresItAgainstTheReference) {
   std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
                                    "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n"
                                    "[probe]\nmesh = \"sphere\"\nposition = [12, 12, 12]\n";
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(Superz({"render", (dir / "s.toml").string(), "--out", (dir / "a.exr").string(),
                     "--reference", (dir / "ref.exr").string(), "--deep",
                     (dir / "deep.exr").string(), "--stats", (dir / "a.json").string()}),
             0);
-  EXPECT_THAT(testing::internal::GetCapturedStdout(), HasSubstr("exact mode error"));
+  EXPECT_THAT(::testing::internal::GetCapturedStdout(), HasSubstr("exact mode error"));
   const auto stats = nlohmann::json::parse(Read(dir / "a.json"));
   EXPECT_TRUE(stats["has_geometry"].get<bool>());
   // Exact mode with the probe merged stays within the DESIGN target of its reference.
@@ -120,22 +123,49 @@ TEST(Cli, RenderWritesDeepBufferAndMeasuresItAgainstTheReference) {
 
 TEST(Cli, RecordRegeneratesACommittedTrajectoryBitForBit) {
   const fs::path dir = TempDir("record");
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(Superz({"record", (kSource / "scenes/default.toml").string(), "--script",
                     (kSource / "scenes/trajectories/approach.waypoints").string(), "--out",
                     (dir / "approach.csv").string()}),
             0);
-  testing::internal::GetCapturedStdout();
+  ::testing::internal::GetCapturedStdout();
   const std::string committed = Read(kSource / "scenes/trajectories/approach.csv");
   ASSERT_FALSE(committed.empty());
   EXPECT_EQ(Read(dir / "approach.csv"), committed);
 }
 
+// The haptics.csv columns that are not wall-clock timings (*_us), row by row.
+std::string WithoutTimings(const std::string& csv) {
+  const testing::CsvTable table = testing::ParseCsv(csv);
+  std::string out;
+  for (const auto& row : table.rows) {
+    for (std::size_t i = 0; i < row.size(); ++i)
+      if (!table.header[i].ends_with("_us")) out += row[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// Two `superz run` processes on the same scene and trajectory (dynamic replay: the hand, the
+// device's dynamics and the proxies all in the loop) write the same forces to the last bit.
+TEST(Cli, RunIsBitIdenticalAcrossTwoProcesses) {
+  const fs::path dir = TempDir("two_processes");
+  const std::string run = std::string(SUPERZ_BINARY_DIR) + "/bin/superz run " +
+                          (kSource / "scenes/default.toml").string() +
+                          " --no-frames --set device.trajectory=trajectories/press_hard.csv"
+                          " --set device.replay=dynamic --set sim.duration=1.5 --out ";
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(std::system((run + (dir / name).string() + " > /dev/null 2>&1").c_str()), 0);
+  const std::string a = WithoutTimings(Read(dir / "a" / "haptics.csv"));
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 1000);
+  EXPECT_EQ(a, WithoutTimings(Read(dir / "b" / "haptics.csv")));
+}
+
 TEST(Cli, RecordNeedsAScript) {
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   EXPECT_EQ(Superz({"record", (kSource / "scenes/default.toml").string(), "--out", "/tmp/x.csv"}),
             1);
-  EXPECT_THAT(testing::internal::GetCapturedStderr(), HasSubstr("no waypoint script"));
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("no waypoint script"));
 }
 
 }  // namespace

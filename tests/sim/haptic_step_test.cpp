@@ -37,12 +37,16 @@ class ScriptedDevice final : public HapticDevice {
 // The 48³ knee (tibia: a cylinder of radius 6 mm about x = y = 23.5, z 5.0 .. 22.25; the skin
 // left out) with the built-in probe, its shaft turned to +y (behind the tip as it comes from +y).
 struct KneeRig {
-  explicit KneeRig(double delta, double stiffness = 0.3) {
-    const std::string k = std::to_string(stiffness);
+  explicit KneeRig(double delta, double stiffness = 0.3, double damping = 0.0,
+                   double yield_force = 1e9) {
+    const std::string haptics = "{ stiffness = " + std::to_string(stiffness) +
+                                ", damping = " + std::to_string(damping) +
+                                ", friction = 0.0, yield_force = " + std::to_string(yield_force) +
+                                " }";
     scene = std::make_unique<SceneModel>(LoadScene(ParseSceneText(
         testing::SmallKneeScene(96) + "delta = " + std::to_string(delta) +
-            "\n[[material]]\nname = \"tibia\"\nlabel = 2\nhaptics = { stiffness = " + k +
-            ", damping = 0.0, friction = 0.0 }\n[probe]\nmesh = \"probe\"\n",
+            "\n[[material]]\nname = \"tibia\"\nlabel = 2\nhaptics = " + haptics +
+            "\n[probe]\nmesh = \"probe\"\n",
         "knee.toml", ".")));
     camera = std::make_unique<Camera>(scene->description.camera);
     materials = RenderMaterials(*scene);
@@ -108,6 +112,43 @@ TEST(HapticStepper, FromBehindTheForcePointsOutOfTheBone) {
   // k_c = 0.4 N/mm in series with 0.3 N/mm: 0.171 N/mm at 1 mm.
   EXPECT_NEAR(last.f_out_W.y(), 0.3 * 0.4 / 0.7 * 1.0, 0.3 * 0.4 / 0.7 * 0.3);
   EXPECT_EQ(device.counters().errors(), 0u);
+}
+
+// Through the tibia made penetrable: once punctured, the tissue drags each sphere inside it by its
+// damping, −b·v, all spheres together capped at the device's max virtual damping; held still,
+// nothing.
+TEST(HapticStepper, InsideAPuncturedMaterialTheProbeIsDragged) {
+  constexpr double b = 0.001;  // N·s/mm
+  const KneeRig rig(1.0, 0.3, b, 0.05);
+  ScriptedDevice device(TouchPreset());
+  device.rotation_next = ShaftAlong(Eigen::Vector3d::UnitY());
+  HapticStepper stepper(*rig.scene, rig.materials, *rig.camera, rig.buffer, device.spec());
+  const Eigen::Vector3d from = kAxis + Eigen::Vector3d(0, kTibiaRadius + kTipRadius + 3, 0);
+  const Eigen::Vector3d to = kAxis;  // 10.5 mm in 500 ticks: 21 mm/s
+  std::vector<HapticRecord> all;
+  Press(&stepper, &device, from, to, 500, 100, &all);
+  int dragged = 0, held = 0;
+  for (std::size_t k = 1; k < all.size(); ++k) {
+    const HapticRecord& r = all[k];
+    if (r.spheres_inside == 0 || r.spheres_in_contact > 0) continue;
+    const Eigen::Vector3d v = (r.p_WT - all[k - 1].p_WT) / kT;
+    if (v.norm() > 1) {
+      ++dragged;
+      // Against the motion, b·|v| a sphere inside, up to the device's cap in all.
+      EXPECT_GT(-r.drag_W.normalized().dot(v.normalized()), 0.99) << r.t;
+      const double per_sphere = b * v.norm();
+      EXPECT_GT(r.drag_W.norm(), 0.5 * per_sphere) << r.t;
+      EXPECT_LE(r.drag_W.norm(),
+                std::min(r.spheres_inside * per_sphere,
+                         device.spec().max_virtual_damping * v.norm()) * 1.5) << r.t;
+    } else if (k + 1 == all.size()) {
+      ++held;
+      EXPECT_LT(r.drag_W.norm(), 1e-3) << "at rest, no drag";
+    }
+  }
+  EXPECT_GT(dragged, 100);
+  EXPECT_EQ(held, 1);
+  EXPECT_GT(stepper.totals().yields, 0u);
 }
 
 // δ only changes how the lists are cut into segments, never the runs: the same press gives the
