@@ -27,9 +27,9 @@ struct DeviceSpec {
  * estimate) is written beside it in devices/device_spec.cpp. */
 struct DevicePreset {
   DeviceSpec spec;
-  double mass = 0;                // kg, apparent mass at the end effector
-  double max_velocity = 0;        // mm/s, above it a force trips the safety (0: no limit)
-  double max_force_step = 0;      // N, largest output change in one servo tick (0: no limit)
+  double mass = 0;            // kg, apparent mass at the end effector
+  double max_velocity = 0;    // mm/s, above it a force trips the safety (0: no limit)
+  double max_force_step = 0;  // N, largest output change in one servo tick (0: no limit)
 };
 
 /** 1 kg expressed in superz units: F[N] = m · a[mm/s²] needs m in N·s²/mm. */

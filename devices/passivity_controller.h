@@ -25,9 +25,9 @@ namespace superz {
  * counts into force pulses of α·q/T (0.3 N on an omega.3). So the damping opposes the tick
  * velocity only when it is more than kNoiseCounts counts a tick (flips in all three axes at once
  * make √3), and below that a smoother estimate where it is the smaller (the device's windowed
- * velocity, about q/(8T) at rest; after a fast move it lags, and the tick velocity is taken). The observer always keeps the
- * tick velocity, which alone pairs exactly with the held force.
- * No allocation, no exceptions; never returns NaN for finite inputs. */
+ * velocity, about q/(8T) at rest; after a fast move it lags, and the tick velocity is taken). The
+ * observer always keeps the tick velocity, which alone pairs exactly with the held force. No
+ * allocation, no exceptions; never returns NaN for finite inputs. */
 class PassivityController {
  public:
   /** Below this speed (mm/s) the controller does not act. */

@@ -56,8 +56,8 @@ ContactError ContactGroundTruth::Compare(const ListSurface& list, const Eigen::V
   return e;
 }
 
-void ContactErrorLog::Add(const ListSurface& list, const ContactError& error,
-                          double list_seconds, double truth_seconds) {
+void ContactErrorLog::Add(const ListSurface& list, const ContactError& error, double list_seconds,
+                          double truth_seconds) {
   if (!error.valid) return;
   depth_.push_back(std::abs(error.depth_error));
   normal_.push_back(error.normal_error_deg);

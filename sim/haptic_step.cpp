@@ -137,7 +137,9 @@ HapticRecord HapticStepper::Step(HapticDevice& device, double t, double T, doubl
   }
   r.query_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   // A non-finite force goes to the device as it is, which zeroes and counts it.
-  r.f_W = force.allFinite() ? passivity_.Apply(force, device.tick_velocity(), T, &device.linear_velocity()) : force;
+  r.f_W = force.allFinite()
+              ? passivity_.Apply(force, device.tick_velocity(), T, &device.linear_velocity())
+              : force;
   r.passivity_damping = passivity_.damping();
   r.tau_W = torque;
   totals_.yields += std::uint64_t(r.yields);

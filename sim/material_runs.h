@@ -74,9 +74,9 @@ class MaterialRuns {
 
   int width_ = 0, height_ = 0, num_materials_ = 0;
   double step_ = 0;
-  std::vector<std::uint32_t> offset_;    // (width·height + 1)
-  std::vector<float> front_, back_;      // (num_runs), mm
-  std::vector<std::uint16_t> material_;  // (num_runs)
+  std::vector<std::uint32_t> offset_;        // (width·height + 1)
+  std::vector<float> front_, back_;          // (num_runs), mm
+  std::vector<std::uint16_t> material_;      // (num_runs)
   std::vector<std::uint8_t> on_isosurface_;  // (num_materials)
   // Coarse occupancy: cell (cx, cy, cz) is set when some run overlaps it.
   int cells_x_ = 0, cells_y_ = 0, cells_z_ = 0;

@@ -23,8 +23,8 @@ bool PunctureHoles::Covers(int material, const Eigen::Vector3d& centre_W) const 
     if (h.material != material) continue;
     const Eigen::Vector3d axis = h.exit - h.entry;
     const double length2 = axis.squaredNorm();
-    const double s = length2 > 0 ? std::clamp((centre_W - h.entry).dot(axis) / length2, 0.0, 1.0)
-                                 : 0.0;
+    const double s =
+        length2 > 0 ? std::clamp((centre_W - h.entry).dot(axis) / length2, 0.0, 1.0) : 0.0;
     if ((centre_W - (h.entry + s * axis)).squaredNorm() <= h.radius * h.radius) return true;
   }
   return false;

@@ -18,8 +18,8 @@ class PunctureHoles {
    * ends there until Extend moves its end. Returns the hole's handle. */
   int Open(int material, const Eigen::Vector3d& entry_W, double radius);
 
-  /** The tunnel of hole `handle` reaches on to exit_W (mm): where its sphere's centre is now. A handle
-   * whose hole was forgotten is ignored. */
+  /** The tunnel of hole `handle` reaches on to exit_W (mm): where its sphere's centre is now. A
+   * handle whose hole was forgotten is ignored. */
   void Extend(int handle, const Eigen::Vector3d& exit_W);
 
   /** Whether a sphere centred at centre_W (mm) that meets `material` is in one of its tunnels:

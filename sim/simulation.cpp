@@ -113,9 +113,8 @@ RunSummary Simulation::Run(const RunOptions& options) {
     for (; device_ && step < steps && step * T < t_frame + 1e-12; ++step) {
       // A stall holds up every step until it is over (a 3 ms stall misses three 1 ms ticks).
       const long held = step - stall_step;
-      const double stall = stall_step >= 0 && held >= 0 && held < stall_ticks
-                               ? double(stall_ticks - held) * T
-                               : 0.0;
+      const double stall =
+          stall_step >= 0 && held >= 0 && held < stall_ticks ? double(stall_ticks - held) * T : 0.0;
       const HapticRecord r = stepper->Step(*device_, step * T, T, stall);
       const ProxyContact& c = r.tip_contact;
       const auto list_start = Clock::now();
@@ -137,12 +136,12 @@ RunSummary Simulation::Run(const RunOptions& options) {
           "%.3f,%.3f\n",
           r.t, r.p_WT.x(), r.p_WT.y(), r.p_WT.z(), r.proxy_WT.x(), r.proxy_WT.y(), r.proxy_WT.z(),
           int(c.in_contact), c.material, c.penetration, c.normal_W.x(), c.normal_W.y(),
-          c.normal_W.z(), c.planes, int(c.sticking), r.spheres_in_contact, r.spheres_inside, r.yields,
-          tip.material,
-          tip.found() ? tip.distance : 0.0, ToString(tip.kind), error_fields, r.f_W.x(), r.f_W.y(),
-          r.f_W.z(), r.tau_W.x(), r.tau_W.y(), r.tau_W.z(), r.f_out_W.x(), r.f_out_W.y(),
-          r.f_out_W.z(), r.passivity_damping, int(r.missed_deadline), r.queries, r.runs_visited,
-          list_seconds * 1e6, truth_seconds * 1e6, r.query_seconds * 1e6, r.step_seconds * 1e6);
+          c.normal_W.z(), c.planes, int(c.sticking), r.spheres_in_contact, r.spheres_inside,
+          r.yields, tip.material, tip.found() ? tip.distance : 0.0, ToString(tip.kind),
+          error_fields, r.f_W.x(), r.f_W.y(), r.f_W.z(), r.tau_W.x(), r.tau_W.y(), r.tau_W.z(),
+          r.f_out_W.x(), r.f_out_W.y(), r.f_out_W.z(), r.passivity_damping, int(r.missed_deadline),
+          r.queries, r.runs_visited, list_seconds * 1e6, truth_seconds * 1e6, r.query_seconds * 1e6,
+          r.step_seconds * 1e6);
       haptics_csv << line;
       step_us.push_back(r.step_seconds * 1e6);
       query_us.push_back(r.query_seconds * 1e6);

@@ -64,23 +64,23 @@ struct Scenario {
 
 // Runs scenes/default.toml with the trajectory and overrides, as `superz run` does.
 Scenario RunScenario(const std::string& name, const std::string& trajectory,
-             std::vector<std::string> overrides = {}) {
+                     std::vector<std::string> overrides = {}) {
   overrides.push_back("device.trajectory=trajectories/" + trajectory + ".csv");
   Scenario s;
-  s.scene = std::make_unique<SceneModel>(LoadScene(ParseSceneFile(
-      fs::path(SUPERZ_SOURCE_DIR) / "scenes" / "default.toml", overrides)));
+  s.scene = std::make_unique<SceneModel>(LoadScene(
+      ParseSceneFile(fs::path(SUPERZ_SOURCE_DIR) / "scenes" / "default.toml", overrides)));
   const fs::path out = fs::temp_directory_path() / ("superz_scenario_" + name);
   fs::remove_all(out);
   Simulation(*s.scene).Run({out, false, std::nullopt});
   s.summary = nlohmann::json::parse(Read(out / "summary.json"));
-  s.tip_radius = ContactSpheresAlongAxis(*s.scene->probe_mesh, HapticOptions{}.contact_spheres).front().radius;
+  s.tip_radius =
+      ContactSpheresAlongAxis(*s.scene->probe_mesh, HapticOptions{}.contact_spheres).front().radius;
   const testing::CsvTable csv = testing::ParseCsv(Read(out / "haptics.csv"));
   const auto column = [&](const char* n) { return csv.Column(n); };
   const std::size_t x = column("x"), px = column("proxy_x"), contact = column("contact"),
-                    material = column("material"), pen = column("penetration"),
-                    nx = column("nx"), spheres = column("spheres_in_contact"),
-                    yields = column("yields"), fx = column("fx"), fo = column("fx_out"),
-                    missed = column("missed_deadline");
+                    material = column("material"), pen = column("penetration"), nx = column("nx"),
+                    spheres = column("spheres_in_contact"), yields = column("yields"),
+                    fx = column("fx"), fo = column("fx_out"), missed = column("missed_deadline");
   for (const auto& row : csv.rows) {
     const auto num = [&](std::size_t i) { return std::stod(row[i]); };
     const auto vec = [&](std::size_t i) { return Eigen::Vector3d(num(i), num(i + 1), num(i + 2)); };
@@ -214,7 +214,7 @@ TEST(HapticScenarios, AtFiveMetresASecondTheProxyStopsOnTheOuterSkin) {
 // the coupling and the passivity controller keep it passive, bounded and without chatter.
 TEST(HapticScenarios, BoneAtTenTimesTheRatedStiffnessStaysStable) {
   const Scenario s = RunScenario("stiff", "press_hard",
-                         {"material.tibia.haptics.stiffness=4.0", "device.replay=dynamic"});
+                                 {"material.tibia.haptics.stiffness=4.0", "device.replay=dynamic"});
   EXPECT_EQ(s.summary["device_counters"]["errors"], 0);
   int entries = 0;
   bool before = false;

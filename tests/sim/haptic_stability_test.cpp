@@ -177,8 +177,8 @@ TEST(HapticStability, PresetsAtTheirMaxStiffnessStayPassiveAndDoNotChatter) {
     // later estimate. Below that, the deficit would be carried over from tick to tick, which the
     // controller exists to prevent (with it off the observer ends 3 to 11 times further down).
     const double epsilon =
-        run.max_command * (run.max_tick_move +
-                           PassivityController::kNoiseCounts * preset.spec.position_resolution);
+        run.max_command *
+        (run.max_tick_move + PassivityController::kNoiseCounts * preset.spec.position_resolution);
     EXPECT_GE(run.min_energy, -epsilon);
     for (std::size_t i = 0; i < replay.ends.size(); ++i) {
       SCOPED_TRACE(::testing::Message() << "touch " << i);

@@ -39,15 +39,14 @@ class ScriptedDevice final : public HapticDevice {
 struct KneeRig {
   explicit KneeRig(double delta, double stiffness = 0.3, double damping = 0.0,
                    double yield_force = 1e9) {
-    const std::string haptics = "{ stiffness = " + std::to_string(stiffness) +
-                                ", damping = " + std::to_string(damping) +
-                                ", friction = 0.0, yield_force = " + std::to_string(yield_force) +
-                                " }";
-    scene = std::make_unique<SceneModel>(LoadScene(ParseSceneText(
-        testing::SmallKneeScene(96) + "delta = " + std::to_string(delta) +
-            "\n[[material]]\nname = \"tibia\"\nlabel = 2\nhaptics = " + haptics +
-            "\n[probe]\nmesh = \"probe\"\n",
-        "knee.toml", ".")));
+    const std::string haptics =
+        "{ stiffness = " + std::to_string(stiffness) + ", damping = " + std::to_string(damping) +
+        ", friction = 0.0, yield_force = " + std::to_string(yield_force) + " }";
+    scene = std::make_unique<SceneModel>(LoadScene(
+        ParseSceneText(testing::SmallKneeScene(96) + "delta = " + std::to_string(delta) +
+                           "\n[[material]]\nname = \"tibia\"\nlabel = 2\nhaptics = " + haptics +
+                           "\n[probe]\nmesh = \"probe\"\n",
+                       "knee.toml", ".")));
     camera = std::make_unique<Camera>(scene->description.camera);
     materials = RenderMaterials(*scene);
     SuperZBuilder builder(*camera, scene->description.render);
@@ -138,9 +137,10 @@ TEST(HapticStepper, InsideAPuncturedMaterialTheProbeIsDragged) {
       EXPECT_GT(-r.drag_W.normalized().dot(v.normalized()), 0.99) << r.t;
       const double per_sphere = b * v.norm();
       EXPECT_GT(r.drag_W.norm(), 0.5 * per_sphere) << r.t;
-      EXPECT_LE(r.drag_W.norm(),
-                std::min(r.spheres_inside * per_sphere,
-                         device.spec().max_virtual_damping * v.norm()) * 1.5) << r.t;
+      EXPECT_LE(r.drag_W.norm(), std::min(r.spheres_inside * per_sphere,
+                                          device.spec().max_virtual_damping * v.norm()) *
+                                     1.5)
+          << r.t;
     } else if (k + 1 == all.size()) {
       ++held;
       EXPECT_LT(r.drag_W.norm(), 1e-3) << "at rest, no drag";

@@ -95,9 +95,11 @@ TEST(ListContact, InsideTestOnRuns) {
   for (const double d : {-0.2, 0.2}) {
     const int expected = d < 0 ? 0 : -1;
     EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(0, -kRadius - d, 0), &work),
-              expected) << d;
+              expected)
+        << d;
     EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(0, kRadius + d, 0), &work),
-              expected) << d;
+              expected)
+        << d;
   }
   EXPECT_EQ(lists.contact->MaterialAt(kCentre + Eigen::Vector3d(kRadius + 0.7, 0, 0), &work), -1);
   EXPECT_GT(work, 0);
