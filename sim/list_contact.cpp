@@ -214,6 +214,58 @@ ListContact::Column ListContact::NearestColumn(double u, double v, double z, dou
   return best;
 }
 
+ListContact::Silhouette ListContact::FitSilhouette(int m, double u, double v, double z, int cx,
+                                                   int cy, long* work) const {
+  Silhouette out;
+  const int i0 = cx, j0 = cy;
+  double count = 0, sa = 0, sb = 0, saa = 0, sab = 0, sbb = 0, r1 = 0, ra = 0, rb = 0;
+  double middles = 0;
+  const double shift = EndShift(m);
+  for (int dy = -kFitRadius; dy <= kFitRadius; ++dy)
+    for (int dx = -kFitRadius; dx <= kFitRadius; ++dx) {
+      const int x = i0 + dx, y = j0 + dy;
+      if (x < 0 || y < 0 || x >= runs_.width() || y >= runs_.height()) continue;
+      const std::size_t p = std::size_t(y) * runs_.width() + x;
+      // The run of m nearest depth z (holding it, or the nearest end).
+      double best_gap = INFINITY, length = 0, middle = 0;
+      for (std::uint32_t r = runs_.begin(p); r < runs_.end(p); ++r) {
+        ++*work;
+        if (runs_.material(r) != m) continue;
+        const double f = runs_.front(r) + shift, b = runs_.back(r) + shift;
+        const double gap = std::max({0.0, f - z, z - b});
+        if (gap < best_gap) best_gap = gap, length = b - f, middle = 0.5 * (f + b);
+      }
+      // A run far from z belongs to another part of the material, not to this rim.
+      if (!(best_gap <= length)) continue;
+      const double a = x + 0.5 - u, b = y + 0.5 - v, l2 = length * length;
+      count += 1;
+      sa += a;
+      sb += b;
+      saa += a * a;
+      sab += a * b;
+      sbb += b * b;
+      r1 += l2;
+      ra += a * l2;
+      rb += b * l2;
+      middles += middle;
+    }
+  if (count < 4) return out;
+  Eigen::Matrix3d normal_matrix;
+  normal_matrix << count, sa, sb, sa, saa, sab, sb, sab, sbb;
+  if (!(normal_matrix.determinant() > 1e-6)) return out;
+  const Eigen::Vector3d c = normal_matrix.ldlt().solve(Eigen::Vector3d(r1, ra, rb));
+  const double slope = std::hypot(c[1], c[2]);  // mm² per pixel
+  if (!c.allFinite() || !(slope > 1e-9)) return out;
+  // L² grows inward: the outward normal is down its gradient (image y runs down, W's up up).
+  const Eigen::Vector3d n = -(c[1] * camera_->right() - c[2] * camera_->up());
+  out.normal = n.normalized();
+  out.inside = c[0] / slope;
+  out.middle = middles / count;
+  out.radius = slope / PixelSize(u, v, z) / 8.0;
+  out.ok = out.normal.allFinite() && out.radius > 0 && std::isfinite(out.radius);
+  return out;
+}
+
 ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
                                  const std::vector<std::uint8_t>& blocking) const {
   ListSurface out;
@@ -267,6 +319,44 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
              std::abs(best_offset.z()) >= pixel * best_offset.head<2>().norm()) {
     kind = best_offset.z() > 0 ? SurfaceKind::kFront : SurfaceKind::kBack;
   }
+  // The columns place a silhouette to half a pixel and turn its normal toward a pixel's square;
+  // the runs' lengths across the rim do better, where they agree with the columns to a pixel.
+  struct Rim {
+    bool ok = false;
+    double distance = 0;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  };
+  const auto rim_answer = [&](double columns) {  // the columns' distance
+    Rim answer;
+    // Outside, the pixels around the nearest column: the point's own may see none of the rim.
+    const auto column_pixel = [](double t, double to_square) {
+      if (to_square == 0) return int(std::floor(t));
+      const int edge = int(std::lround(t + to_square));
+      return to_square > 0 ? edge : edge - 1;
+    };
+    const Silhouette rim = FitSilhouette(m, u, v, z, column_pixel(u, best_offset.x()),
+                                         column_pixel(v, best_offset.y()), &out.work);
+    if (!rim.ok || !(std::abs(-rim.inside * pixel - columns) <= pixel)) return answer;
+    // Across the rim (s inward across the view, t along it from the runs' middles) the surface
+    // is the parabola s = t²/2R: the point's nearest point on it by Newton's method, from t.
+    const double s = rim.inside * pixel, t = z - rim.middle, R = rim.radius;
+    double foot = t;
+    for (int i = 0; i < 8; ++i) {
+      const double g = (foot * foot / (2 * R) - s) * foot / R + (foot - t);
+      const double h = (3 * foot * foot / (2 * R) - s) / R + 1;
+      if (!(h > 0)) break;
+      foot -= g / h;
+    }
+    const double ds = foot * foot / (2 * R) - s, dt = foot - t;
+    answer.distance = std::hypot(ds, dt) * (s > t * t / (2 * R) ? -1.0 : 1.0);
+    answer.normal = (rim.normal + (foot / R) * camera_->forward()).normalized();
+    answer.ok = std::isfinite(answer.distance) && answer.normal.allFinite() &&
+                std::abs(answer.distance - columns) <= pixel;
+    return answer;
+  };
+  if (kind == SurfaceKind::kSide) {
+    if (const Rim rim = rim_answer(distance); rim.ok) distance = rim.distance, normal = rim.normal;
+  }
   if (!normal.allFinite() || !(normal.norm() > 1e-12)) normal = -along;
   out.material = m;
   out.distance = distance;
@@ -296,6 +386,16 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
   // steep front fitted near a silhouette) or much farther than the column is the wrong surface.
   if (best >= 0 && kind == SurfaceKind::kSide && !(d > -0.5 * pixel && d <= best + pixel))
     return out;
+  // Outside, a plane steeper than 60° to the view is a rim's flank, which the rim's own model
+  // may place nearer.
+  if (best >= 0 && kind != SurfaceKind::kSide && std::abs(fit.normal.dot(along)) < 0.5) {
+    if (const Rim rim = rim_answer(best); rim.ok && rim.distance >= 0 && rim.distance < d) {
+      out.distance = rim.distance;
+      out.normal_W = rim.normal;
+      out.kind = SurfaceKind::kSide;
+      return out;
+    }
+  }
   out.distance = d;
   out.normal_W = fit.normal;
   out.kind = front ? SurfaceKind::kFront : SurfaceKind::kBack;

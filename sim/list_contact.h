@@ -78,6 +78,20 @@ class ListContact {
   // Least-squares plane through the fronts (or backs) of material m's runs over the pixels
   // around image point (u, v) (5 × 5), each the run whose front (back) is nearest z_ref.
   Fit FitRunField(int m, double u, double v, double z_ref, bool front, long* work) const;
+  struct Silhouette {
+    bool ok = false;
+    double inside = 0;                                 // px from the silhouette, > 0 inside
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // W, across the view, out of m
+    double middle = 0;                                 // mm, depth of the runs' middles
+    double radius = 0;                                 // mm, the rim's radius of curvature
+  };
+  // Where material m's silhouette passes image point (u, v) at depth z: near a smooth rim of
+  // radius R a run's length L (back − front) falls to zero as √(8·R·s) at s inside it, so L² is
+  // linear in s. A least-squares plane through L² over the 5 × 5 pixels that have a run of m
+  // about z gives the silhouette's direction across the view (its gradient), its place to a
+  // fraction of a pixel (where L² extrapolates to zero) and R (the gradient over 8). The pixels
+  // are those around pixel (cx, cy): the point's, or outside the nearest column's.
+  Silhouette FitSilhouette(int m, double u, double v, double z, int cx, int cy, long* work) const;
   // No run of m at pixel (x, y) comes within `slack` mm of depth z: an exit sideways, where a
   // sloped front or back would still have a run near z.
   bool IsSilhouette(int m, int x, int y, double z, double slack, long* work) const;
