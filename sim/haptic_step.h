@@ -1,8 +1,9 @@
 #pragma once
 // One haptic step (DESIGN.md §7-8): device pose → the probe's contact spheres → a proxy on the
-// super-z lists for each → spring-damper forces through the virtual coupling, summed to force and
-// torque about the tip → passivity controller → device. Shared by the run loop and the viewer.
-// Never throws, never allocates.
+// super-z lists for each (punctures leave tunnels the others pass through) → spring-damper forces
+// through the virtual coupling and the drag of punctured tissue, summed to force and torque about
+// the tip → passivity controller → device. Shared by the run loop and the viewer. Never throws,
+// never allocates.
 
 #include <Eigen/Core>
 #include <memory>
@@ -62,8 +63,9 @@ struct HapticTotals {
 
 class HapticStepper {
  public:
-  /** Builds the lists' runs and calibration, and one proxy per contact sphere of the scene's
-   * probe (the tip alone without a probe mesh). All references must outlive the stepper. */
+  /** Builds the lists' runs (ends on each material's isosurface) and one proxy per contact sphere
+   * of the scene's probe (the tip alone without a probe mesh). All references must outlive the
+   * stepper. */
   HapticStepper(const SceneModel& scene, const std::vector<RenderMaterial>& materials,
                 const Camera& camera, const SuperZBuffer& buffer, const DeviceSpec& device,
                 const HapticOptions& options = {});
