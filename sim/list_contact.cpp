@@ -323,6 +323,7 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
   // the runs' lengths across the rim do better, where they agree with the columns to a pixel.
   struct Rim {
     bool ok = false;
+    bool steep = false;  // the surface there is steeper than a fitted plane may be (kMaxSlope)
     double distance = 0;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   };
@@ -350,6 +351,7 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
     const double ds = foot * foot / (2 * R) - s, dt = foot - t;
     answer.distance = std::hypot(ds, dt) * (s > t * t / (2 * R) ? -1.0 : 1.0);
     answer.normal = (rim.normal + (foot / R) * camera_->forward()).normalized();
+    answer.steep = std::abs(foot) / R < 1.0 / kMaxSlope;
     answer.ok = std::isfinite(answer.distance) && answer.normal.allFinite() &&
                 std::abs(answer.distance - columns) <= pixel;
     return answer;
@@ -368,6 +370,16 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
   // the columns' answer, and so does an inside point nearer a side exit than the plane.
   const bool front =
       best < 0 ? kind != SurfaceKind::kBack || z - fs <= bs - z : z <= 0.5 * (fs + bs);
+  // Where the surface is steeper than a plane fit may follow, a fit sees only its flatter side and
+  // tilts toward the view: the rim's answer stands.
+  if (kind != SurfaceKind::kSide) {
+    if (const Rim rim = rim_answer(best); rim.ok && rim.steep) {
+      out.distance = rim.distance;
+      out.normal_W = rim.normal;
+      out.kind = SurfaceKind::kSide;
+      return out;
+    }
+  }
   Fit fit = FitRunField(m, u, v, front ? best_front : best_back, front, &out.work);
   if (!fit.ok) return out;
   double d = fit.normal.dot(p_W - fit.point);

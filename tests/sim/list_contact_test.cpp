@@ -52,8 +52,7 @@ TEST(ListContact, FrontsAndBacksMatchTheSphereWithinATenthOfAMillimetreAndFiveDe
 
 // Near the silhouette the runs' lengths across the rim place it to a fraction of a pixel and give
 // its normal: on the silhouette itself (90° from the view) within 0.1 mm and 2° (the pixel columns
-// alone: 0.21 mm and 27°). At 80° and 100° the same within 0.16 mm and 9°, but where a fitted
-// front or back plane is taken near the rim, which can be 45° off.
+// alone: 0.21 mm and 27°), at 80° and 100° within 0.16 mm and 9° (46° before).
 TEST(ListContact, SilhouettesGiveTheSideAndAnOutwardNormal) {
   const SphereLists lists(1.0);
   for (double polar : {80.0, 90.0, 100.0})
@@ -68,7 +67,7 @@ TEST(ListContact, SilhouettesGiveTheSideAndAnOutwardNormal) {
         EXPECT_EQ(s.distance < 0, signed_distance < 0);
         const bool rim = polar == 90.0;
         EXPECT_NEAR(s.distance, signed_distance, rim ? 0.1 : 0.2);
-        EXPECT_LT(AngleDegrees(s.normal_W, n), rim ? 2.0 : 50.0);
+        EXPECT_LT(AngleDegrees(s.normal_W, n), rim ? 2.0 : 10.0);
       }
 }
 
