@@ -51,7 +51,10 @@ HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMa
       std::max<std::size_t>(proxy_materials_.size(), std::size_t(contact_.runs().num_materials())));
   damping_.resize(proxy_materials_.size(), 0.0);
   if (scene.probe_mesh)
-    spheres_ = ContactSpheresAlongAxis(*scene.probe_mesh, std::max(1, options.contact_spheres));
+    spheres_ = ContactSpheresAlongAxis(
+        *scene.probe_mesh, options.contact_spheres > 0 ? options.contact_spheres
+                           : scene.description.probe   ? scene.description.probe->contact_spheres
+                                                       : ProbeSpec{}.contact_spheres);
   else
     spheres_ = {ContactSphere{}};
   const double substep = HalfVoxel(materials, 0.5 * buffer.step);

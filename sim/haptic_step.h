@@ -27,7 +27,8 @@ struct HapticOptions {
   bool coupling = true;
   /** The passivity controller acts (off: it only observes). */
   bool passivity_control = true;
-  int contact_spheres = 16;  // along the probe's axis; 1 = the tip alone
+  /** Contact spheres along the probe's axis; 0: the scene's [probe] contact_spheres. */
+  int contact_spheres = 0;
   /** Live loops: a step whose measured time (plus any injected stall) exceeds T misses its
    * deadline. Replays (false) judge by the injected stall alone and stay bit-reproducible. */
   bool wall_clock_deadlines = false;

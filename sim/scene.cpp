@@ -188,6 +188,7 @@ std::optional<ProbeSpec> ParseProbe(TomlReader& root, const std::filesystem::pat
     p.mesh_file = ResolveExisting(*t, "mesh", base, "mesh file");
   p.color = t->Vector3("color", p.color.cast<double>()).cast<float>();
   p.opacity = t->NumberIn("opacity", p.opacity, 0, 1);
+  p.contact_spheres = int(t->Integer("contact_spheres", p.contact_spheres, 1, 256));
   p.X_WP.translation() = t->Vector3("position", Eigen::Vector3d::Zero());
   // Rotation as the direction the shaft points (+z of P) in W.
   const Eigen::Vector3d axis = t->Vector3("axis", Eigen::Vector3d::UnitZ());

@@ -56,6 +56,7 @@ struct ProbeSpec {
   Eigen::Vector3f color{0.2f, 0.4f, 0.9f};
   double opacity = 1.0;
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  // pose when no device drives it
+  int contact_spheres = 16;  // along the shaft, for contact; 1: the tip alone (radii: the mesh's)
 };
 
 /** A static polygonal object: a label's surface extracted as a mesh (the paper's skin as

@@ -74,7 +74,9 @@ Scenario RunScenario(const std::string& name, const std::string& trajectory,
   Simulation(*s.scene).Run({out, false, std::nullopt});
   s.summary = nlohmann::json::parse(Read(out / "summary.json"));
   s.tip_radius =
-      ContactSpheresAlongAxis(*s.scene->probe_mesh, HapticOptions{}.contact_spheres).front().radius;
+      ContactSpheresAlongAxis(*s.scene->probe_mesh, s.scene->description.probe->contact_spheres)
+          .front()
+          .radius;
   const testing::CsvTable csv = testing::ParseCsv(Read(out / "haptics.csv"));
   const auto column = [&](const char* n) { return csv.Column(n); };
   const std::size_t x = column("x"), px = column("proxy_x"), contact = column("contact"),

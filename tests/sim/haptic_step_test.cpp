@@ -151,6 +151,27 @@ TEST(HapticStepper, InsideAPuncturedMaterialTheProbeIsDragged) {
   EXPECT_GT(stepper.totals().yields, 0u);
 }
 
+// The chain of contact spheres is the scene's [probe] contact_spheres unless the options say.
+TEST(HapticStepper, TheSceneSetsTheContactSpheres) {
+  KneeRig rig(1.0);
+  ScriptedDevice device(TouchPreset());
+  EXPECT_EQ(HapticStepper(*rig.scene, rig.materials, *rig.camera, rig.buffer, device.spec())
+                .spheres()
+                .size(),
+            16u);
+  rig.scene->description.probe->contact_spheres = 5;
+  EXPECT_EQ(HapticStepper(*rig.scene, rig.materials, *rig.camera, rig.buffer, device.spec())
+                .spheres()
+                .size(),
+            5u);
+  HapticOptions tip;
+  tip.contact_spheres = 1;
+  EXPECT_EQ(HapticStepper(*rig.scene, rig.materials, *rig.camera, rig.buffer, device.spec(), tip)
+                .spheres()
+                .size(),
+            1u);
+}
+
 // δ only changes how the lists are cut into segments, never the runs: the same press gives the
 // same force.
 TEST(HapticStepper, DeltaDoesNotChangeTheForce) {

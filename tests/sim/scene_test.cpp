@@ -84,6 +84,24 @@ TEST(SceneParser, OutOfRangeValueNamesTheRange) {
   EXPECT_THAT(ErrorOf(text), HasSubstr("render.delta: expected a number in [0, 1], got 1.5"));
 }
 
+TEST(SceneParser, ProbeContactSpheresAndAStall) {
+  const std::string text = std::string(kScene) +
+                           "[probe]\ncontact_spheres = 4\n[sim]\nstall = { at = 2.5, duration = "
+                           "0.003 }\n";
+  const SceneDescription s = ParseSceneText(text, "scene.toml", ".");
+  ASSERT_TRUE(s.probe.has_value());
+  EXPECT_EQ(s.probe->contact_spheres, 4);
+  EXPECT_DOUBLE_EQ(s.sim.stall_at, 2.5);
+  EXPECT_DOUBLE_EQ(s.sim.stall_duration, 0.003);
+  EXPECT_EQ(
+      ParseSceneText(kScene + std::string("[probe]\n"), "scene.toml", ".").probe->contact_spheres,
+      16);
+  EXPECT_THAT(ErrorOf(kScene + std::string("[probe]\ncontact_spheres = 0\n")),
+              HasSubstr("probe.contact_spheres"));
+  EXPECT_THAT(ErrorOf(kScene + std::string("[sim]\nstall = { at = 1, for = 2 }\n")),
+              HasSubstr("unknown key 'sim.stall.for'"));
+}
+
 TEST(SceneParser, NanIsRejected) {
   std::string text = kScene;
   text.replace(text.find("delta = 0.5"), 11, "delta = nan");
