@@ -10,6 +10,7 @@ DynamicsParams DynamicsParams::FromPreset(const DevicePreset& preset,
   DynamicsParams params;
   params.mass = preset.mass;
   params.damping = preset.spec.physical_damping;
+  params.friction = preset.spec.physical_friction;
   params.max_force = preset.spec.max_force;
   params.encoder_resolution = preset.spec.position_resolution;
   params.workspace_radius = preset.spec.workspace_radius;
@@ -21,6 +22,7 @@ DeviceDynamics::DeviceDynamics(const DynamicsParams& params)
     : params_(params), mass_(std::max(params.mass, 1e-9) * kKilogram) {
   params_.substeps = std::max(1, params_.substeps);
   params_.damping = std::max(0.0, params_.damping);
+  params_.friction = std::max(0.0, params_.friction);
   Reset(params_.workspace_centre_W, Eigen::Quaterniond::Identity());
 }
 
@@ -63,13 +65,19 @@ void DeviceDynamics::Step(double T, const Eigen::Vector3d& f_W, DeviceCounters* 
   }
   const double h = T / params_.substeps;
   const double b = params_.damping;
-  // Exact solution of m·dv/dt = F − b·v over h with F constant: decay e = exp(−b·h/m).
+  // Exact solution of m·dv/dt = F − b·v over h with F constant: decay e = exp(−b·h/m), and
+  // v(h) = v_free + gain·F_friction, x(h) = x_free + reach·F_friction, linear in the friction.
   const double rate = b / mass_;
   const double decay = std::exp(-rate * h);
   const double travel = rate > 0 ? -std::expm1(-rate * h) / rate : h;  // ∫ e^{−rate·s} ds
+  const double gain = travel / mass_;
+  const double reach = b > 0 ? (h - travel) / b : 0.5 * h * h / mass_;
+  const double stop = travel - decay * reach / gain;  // x(h) − x(0) per v(0) when it sticks
+  const double f_c = params_.friction;
   bool hit = false;
   for (int s = 0; s < params_.substeps; ++s) {
     const Eigen::Vector3d force = motor + HandForce();
+    const Eigen::Vector3d x0 = x_, v0 = v_;
     if (b > 0) {
       const Eigen::Vector3d v_terminal = force / b;
       x_ += v_terminal * h + (v_ - v_terminal) * travel;
@@ -78,6 +86,21 @@ void DeviceDynamics::Step(double T, const Eigen::Vector3d& f_W, DeviceCounters* 
       const Eigen::Vector3d a = force / mass_;
       x_ += v_ * h + 0.5 * h * h * a;
       v_ += a * h;
+    }
+    const double speed = v_.norm();
+    if (f_c > 0 && speed > 0) {
+      // Implicit Coulomb friction against the frictionless velocity: where a friction up to f_c
+      // stops the mechanism within the substep it sticks (it takes the net force, so a mechanism
+      // at rest under |F| ≤ f_c stays exactly where it is); beyond, it slides against f_c. It
+      // never reverses the velocity.
+      if (speed <= gain * f_c) {
+        x_ = x0 + stop * v0;
+        v_.setZero();
+      } else {
+        const Eigen::Vector3d f = -f_c / speed * v_;
+        x_ += reach * f;
+        v_ += gain * f;
+      }
     }
     if (params_.workspace_radius > 0) {
       // End stop: an inelastic sphere, the outward velocity is lost.

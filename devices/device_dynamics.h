@@ -1,5 +1,6 @@
 #pragma once
-// The physics of a simulated haptic device: a point mass with physical damping, motors driven by
+// The physics of a simulated haptic device: a point mass with physical damping and Coulomb
+// friction, motors driven by
 // a zero-order hold, saturation, an end stop at the workspace sphere and quantised encoders,
 // pulled by a virtual hand (a spring-damper to a target pose).
 
@@ -22,6 +23,7 @@ struct HandParams {
 struct DynamicsParams {
   double mass = 0.045;            // kg
   double damping = 0.004;         // N·s/mm, physical damping b of the mechanism
+  double friction = 0;            // N, Coulomb friction f_c of the mechanism (static = sliding)
   double max_force = 0;           // N, motor saturation (0: none)
   double encoder_resolution = 0;  // mm, quantum of sensed positions (0: exact)
   double workspace_radius = 0;    // mm, end stop sphere (0: none)
@@ -33,11 +35,16 @@ struct DynamicsParams {
                                    const Eigen::Vector3d& workspace_centre_W);
 };
 
-/** Integrates m·a = f_motor + f_hand − b·v over each servo period T: the motor force is held
- * constant over T (zero-order hold) and each of the substeps integrates the mass-damper exactly
- * with the hand force of the substep's start. Exact integration keeps the mechanism's damping
- * exact, so a wall K rendered at period T behaves as on hardware: passive when b > K·T/2
- * (Colgate). Deterministic, no allocation, no exceptions. */
+/** Integrates m·a = f_motor + f_hand − b·v + f_friction over each servo period T: the motor force
+ * is held constant over T (zero-order hold) and each of the substeps integrates the mass-damper
+ * exactly with the hand force of the substep's start. Exact integration keeps the mechanism's
+ * damping exact, so a wall K rendered at period T behaves as on hardware: passive when
+ * b > K·T/2 (Colgate). The friction is isotropic Coulomb friction at the handle, solved
+ * implicitly per substep (Kikuuwe et al., "Fixed-step friction simulation", IROS 2005; a Karnopp
+ * stick band of width f_c·h/m): it only ever slows the velocity, down to zero but never past it,
+ * and holds the mechanism still while the net force is at most f_c, so that the quantised wall
+ * stays passive when f_c > K·Δ/2 (Abbott & Okamura). Deterministic, no allocation, no
+ * exceptions. */
 class DeviceDynamics {
  public:
   explicit DeviceDynamics(const DynamicsParams& params);

@@ -21,6 +21,7 @@ struct Figures {
   double workspace_radius;      // m
   double mass;                  // kg
   double encoder_resolution;    // mm
+  double physical_friction;     // N
 };
 
 // No maker publishes the viscous damping of the mechanism. A maker's (and CHAI3D's) max stiffness
@@ -32,6 +33,13 @@ double EstimatedPhysicalDamping(double max_stiffness_n_per_m) {
   return kPhysicalDampingMargin * max_stiffness_n_per_m * kRatedServoPeriod / 2;  // N·s/m
 }
 
+// Nor do most makers publish the mechanism's Coulomb friction. Abbott & Okamura's condition for a
+// wall K sensed in steps Δ to stay passive is f_c > K·Δ/2; the rated stiffness is stable on the
+// real encoders, so, as for the damping, our estimate is that bound with a margin.
+double EstimatedPhysicalFriction(double max_stiffness_n_per_m, double encoder_resolution_mm) {
+  return kPhysicalFrictionMargin * max_stiffness_n_per_m * encoder_resolution_mm * 1e-3 / 2;  // N
+}
+
 DevicePreset Make(const Figures& f) {
   DevicePreset preset;
   preset.spec.name = f.name;
@@ -40,6 +48,7 @@ DevicePreset Make(const Figures& f) {
   preset.spec.max_torque = 0;  // all three presets are 3-DoF output devices
   preset.spec.max_stiffness = f.max_stiffness * kNewtonPerMetre;
   preset.spec.physical_damping = EstimatedPhysicalDamping(f.max_stiffness) * kNewtonSecondPerMetre;
+  preset.spec.physical_friction = f.physical_friction;
   preset.spec.max_virtual_damping = f.max_virtual_damping * kNewtonSecondPerMetre;
   preset.spec.workspace_radius = f.workspace_radius * 1e3;
   preset.mass = f.mass;
@@ -66,6 +75,9 @@ DevicePreset TouchPreset() {
   f.workspace_radius = 0.075;     // CHAI3D
   f.mass = 0.045;                 // estimate
   f.encoder_resolution = 0.055;   // the maker's nominal position resolution (~450 dpi)
+  // 3D Systems' Touch data sheet: backdrive friction < 0.26 N. We take the bound itself, 24× the
+  // K·Δ/2 = 0.011 N that Abbott & Okamura ask for at the rated stiffness.
+  f.physical_friction = 0.26;
   return Make(f);
 }
 
@@ -79,6 +91,8 @@ DevicePreset FalconPreset() {
   f.workspace_radius = 0.04;     // CHAI3D
   f.mass = 0.15;                 // estimate
   f.encoder_resolution = 0.06;   // estimate (Novint quotes about 400 dpi, 0.064 mm)
+  // Estimate, no figure published: 1.5 × K·Δ/2 = 0.135 N.
+  f.physical_friction = EstimatedPhysicalFriction(f.max_stiffness, f.encoder_resolution);
   return Make(f);
 }
 
@@ -92,6 +106,8 @@ DevicePreset Omega3Preset() {
   f.workspace_radius = 0.075;     // CHAI3D
   f.mass = 0.2;                   // estimate
   f.encoder_resolution = 0.01;    // estimate (the maker quotes a resolution below 0.01 mm)
+  // Estimate, no figure published: 1.5 × K·Δ/2 = 0.0375 N.
+  f.physical_friction = EstimatedPhysicalFriction(f.max_stiffness, f.encoder_resolution);
   return Make(f);
 }
 

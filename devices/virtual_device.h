@@ -23,9 +23,9 @@ struct VirtualDeviceOptions {
 /** The mechanism's parameters for these options (preset, centre, hand, substeps). */
 DynamicsParams MakeDynamicsParams(const VirtualDeviceOptions& options);
 
-/** HapticDevice whose mechanism is DeviceDynamics with the preset's mass, physical damping,
- * saturation, workspace and encoders. It senses quantised positions only; velocities come from
- * the windowed finite difference, as on hardware. Move it with SetHandTarget (mouse, script or
+/** HapticDevice whose mechanism is DeviceDynamics with the preset's mass, physical damping and
+ * friction, saturation, workspace and encoders. It senses quantised positions only; velocities come
+ * from the windowed finite difference, as on hardware. Move it with SetHandTarget (mouse, script or
  * trajectory). */
 class VirtualDevice final : public HapticDevice {
  public:

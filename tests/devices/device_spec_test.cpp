@@ -20,6 +20,7 @@ TEST(DevicePreset, TouchFiguresInSuperzUnits) {
   // is our estimate, 1.5 × Colgate's bound 0.4 N/mm × 1 ms / 2.
   EXPECT_DOUBLE_EQ(touch.spec.max_virtual_damping, 0.004);
   EXPECT_DOUBLE_EQ(touch.spec.physical_damping, 0.0003);
+  EXPECT_DOUBLE_EQ(touch.spec.physical_friction, 0.26);  // the maker's backdrive friction
   EXPECT_DOUBLE_EQ(touch.spec.workspace_radius, 75.0);
   EXPECT_LE(touch.spec.max_continuous_force, touch.spec.max_force);
 }
@@ -30,6 +31,7 @@ TEST(DevicePreset, FalconAndOmega3) {
   EXPECT_DOUBLE_EQ(falcon.spec.max_stiffness, 3.0);
   EXPECT_DOUBLE_EQ(falcon.spec.max_virtual_damping, 0.020);
   EXPECT_DOUBLE_EQ(falcon.spec.physical_damping, 0.00225);
+  EXPECT_DOUBLE_EQ(falcon.spec.physical_friction, 0.135);  // 1.5 × 3 N/mm × 0.06 mm / 2
   EXPECT_DOUBLE_EQ(falcon.spec.workspace_radius, 40.0);
   const DevicePreset omega = Omega3Preset();
   EXPECT_DOUBLE_EQ(omega.spec.max_force, 12.0);
@@ -37,6 +39,7 @@ TEST(DevicePreset, FalconAndOmega3) {
   EXPECT_DOUBLE_EQ(omega.spec.max_stiffness, 5.0);
   EXPECT_DOUBLE_EQ(omega.spec.max_virtual_damping, 0.030);
   EXPECT_DOUBLE_EQ(omega.spec.physical_damping, 0.00375);
+  EXPECT_DOUBLE_EQ(omega.spec.physical_friction, 0.0375);  // 1.5 × 5 N/mm × 0.01 mm / 2
   EXPECT_DOUBLE_EQ(omega.spec.workspace_radius, 75.0);
 }
 
@@ -57,6 +60,17 @@ TEST(DevicePreset, EveryPresetIsPassiveAtItsMaxStiffness) {
     EXPECT_GT(preset.spec.max_virtual_damping, b) << name;
     EXPECT_GT(preset.mass, 0) << name;
     EXPECT_GT(preset.max_force_step, 0) << name;
+  }
+}
+
+TEST(DevicePreset, EveryPresetsFrictionAbsorbsItsEncoderSteps) {
+  // Abbott & Okamura: a wall K sensed in steps Δ is passive only when the mechanism's Coulomb
+  // friction f_c > K·Δ/2. Below a newton: the presets are backdrivable.
+  for (const char* name : {"touch", "falcon", "omega3"}) {
+    const DevicePreset preset = ParseDevicePreset(name);
+    const double bound = preset.spec.max_stiffness * preset.spec.position_resolution / 2;
+    EXPECT_GT(preset.spec.physical_friction, bound) << name;
+    EXPECT_LT(preset.spec.physical_friction, 1.0) << name;
   }
 }
 
@@ -82,6 +96,7 @@ TEST(DevicePreset, NullHasNoCapabilities) {
   EXPECT_EQ(null.spec.max_force, 0);
   EXPECT_EQ(null.spec.workspace_radius, 0);
   EXPECT_EQ(null.spec.physical_damping, 0);
+  EXPECT_EQ(null.spec.physical_friction, 0);
   EXPECT_EQ(null.spec.max_virtual_damping, 0);
 }
 

@@ -192,10 +192,13 @@ TEST(PassivityController, BelowTheBoundTheObserverStaysPositive) {
 }
 
 // The same loop through a VirtualDevice (encoders of the Touch, finite-difference velocities)
-// with HapticDevice::tick_velocity() as the observer's velocity.
+// with HapticDevice::tick_velocity() as the observer's velocity. The mechanism has no friction:
+// the Touch's 0.26 N takes 4·f_c·A a cycle and holds this wall's rings by itself, and the test
+// is of what the controller holds.
 double LateSwingOnTheDevice(double K, bool controller, double* min_observed) {
   VirtualDeviceOptions options;
   options.preset = TouchPreset();
+  options.preset.spec.physical_friction = 0;
   options.hand.damping = 0;
   options.workspace_centre_W = Vector3d(0, -10, 0);
   VirtualDevice device(options, SafetyLimits::None());

@@ -58,10 +58,13 @@ TEST(RecordScript, FollowsTheScriptAtTheRate) {
         std::max(max_error, (trajectory.p_WD[i] - script.Evaluate(trajectory.t[i]).p_W).norm());
     EXPECT_NEAR(trajectory.R_WD[i].angularDistance(script.waypoints[0].R_W), 0, 1e-9);
   }
-  // Lag b·v/k at the 37.5 mm/s peak, plus tremor and encoder steps: well under a millimetre.
-  EXPECT_LT(max_error, 0.6);
+  // Lag b·v/k at the 37.5 mm/s peak, plus tremor and encoder steps (under 0.6 mm), plus the
+  // mechanism's friction f_c/k: it slides behind the hand by that much and stops anywhere within
+  // it of the hand at rest.
+  const double friction_lag = TouchPreset().spec.physical_friction / HandParams{}.stiffness;
+  EXPECT_LT(max_error, 0.6 + friction_lag);
   EXPECT_GT(max_error, 0.05);  // it is a simulated device, not the script itself
-  EXPECT_NEAR(trajectory.p_WD.back().y(), 20.0, 0.3);
+  EXPECT_NEAR(trajectory.p_WD.back().y(), 20.0, 0.3 + friction_lag);
 }
 
 TEST(RecordScript, RateMustDivideTheHapticRate) {

@@ -110,12 +110,14 @@ TEST(TrajectoryPlayer, DynamicReplayFollowsWithTheMechanismsLag) {
   TrajectoryPlayer player(Ramp(), Options(ReplayMode::kDynamic));
   player.Open();
   for (int i = 0; i < 1000; ++i) player.Step(kT);
-  // The hand drags the device; at v = 20 mm/s the lag is b·v/k (b the mechanism's own damping),
-  // less v·T/2: each tick holds the hand's target at the tick's end, half a tick ahead.
+  // The hand drags the device; at v = 20 mm/s the lag is (b·v + f_c)/k (b and f_c the mechanism's
+  // own damping and sliding friction), less v·T/2: each tick holds the hand's target at the
+  // tick's end, half a tick ahead.
   const double b = TouchPreset().spec.physical_damping;
+  const double f_c = TouchPreset().spec.physical_friction;
   const double k = HandParams{}.stiffness;
   const double lag = player.target().p_WD.x() - player.dynamics().position().x();
-  const double expected = b * 20 / k - 20 * kT / 2;
+  const double expected = (b * 20 + f_c) / k - 20 * kT / 2;
   EXPECT_NEAR(lag, expected, 0.002);
   EXPECT_NEAR((player.position() - player.dynamics().position()).norm(), 0,
               TouchPreset().spec.position_resolution);

@@ -123,7 +123,10 @@ TEST(VirtualDevice, WallAtMaxStiffnessStaysBounded) {
     SCOPED_TRACE(preset.spec.name);
     EXPECT_TRUE(run.finite);
     EXPECT_LE(run.late_max_energy, run.early_max_energy + 1e-4);  // no growth
-    EXPECT_NEAR(run.final_penetration, equilibrium, 2 * preset.spec.position_resolution + 0.01);
+    // The mechanism's friction holds it anywhere the wall and the hand differ by f_c or less.
+    const double stiction = preset.spec.physical_friction / (K + k_hand);
+    EXPECT_NEAR(run.final_penetration, equilibrium,
+                2 * preset.spec.position_resolution + 0.01 + stiction);
     // At rest but for a limit cycle of about one encoder step at the contact's frequency.
     const double omega = std::sqrt((K + k_hand) / (preset.mass * kKilogram));  // rad/s
     EXPECT_LT(run.final_speed, omega * preset.spec.position_resolution + 1.0);
@@ -134,8 +137,11 @@ TEST(VirtualDevice, WallAtMaxStiffnessStaysBounded) {
 
 TEST(VirtualDevice, WallAboveTheColgateBoundRingsUp) {
   // The same push at three times the stiffest passive wall 2b/T gains energy that the push at
-  // the rating does not: the test above can fail. (The motors' saturation bounds the ring.)
-  for (const DevicePreset& preset : {TouchPreset(), FalconPreset(), Omega3Preset()}) {
+  // the rating does not: the test above can fail. (The motors' saturation bounds the ring.) The
+  // bound is the viscous damping's: the mechanisms here have no friction, which takes 4·f_c·A
+  // per cycle of amplitude A and holds small rings that the zero-order hold feeds.
+  for (DevicePreset preset : {TouchPreset(), FalconPreset(), Omega3Preset()}) {
+    preset.spec.physical_friction = 0;
     const double bound = 2 * preset.spec.physical_damping / kT;
     const WallRun rated =
         PushIntoWall(preset, preset.spec.max_stiffness, 2.0, SafetyLimits::None());
@@ -186,7 +192,10 @@ TEST(VirtualDevice, StartInContactFeelsTheForceAfterTheRamp) {
   EXPECT_EQ(max_during_hold_off, 0.0);
   // Felt: the wall and the hand share the 1 mm, k_h / (K + k_h) of it inside the wall.
   const double k_hand = options.hand.stiffness;
-  EXPECT_NEAR(final_force, K * k_hand / (K + k_hand), 3 * K * touch.spec.position_resolution);
+  // Friction holds the device anywhere the two differ by f_c or less: ±K·f_c/(K + k_h) of force.
+  const double stiction = K * touch.spec.physical_friction / (K + k_hand);
+  EXPECT_NEAR(final_force, K * k_hand / (K + k_hand),
+              3 * K * touch.spec.position_resolution + stiction);
   EXPECT_EQ(device.counters().held_off, std::uint64_t(hold_off));
   EXPECT_EQ(device.counters().errors(), 0u);
 }
@@ -223,6 +232,67 @@ TEST(VirtualDevice, StiffnessJumpInContactDoesNotTrip) {
   EXPECT_NEAR(device.dynamics().position().y(), 4 * k_hand / (5.0 + k_hand),
               2 * omega.spec.position_resolution + 0.01);
   EXPECT_LT(max_speed, 5.0);
+}
+
+// Coulomb friction of the mechanism (Karnopp's stick band, solved implicitly): a push up to f_c
+// from rest moves nothing, not even by rounding; a push above it slides the mechanism, at
+// (F − f_c)/m to begin with.
+TEST(VirtualDevice, FrictionHoldsBelowItsForceAndSlipsAbove) {
+  const DevicePreset falcon = FalconPreset();
+  const double f_c = falcon.spec.physical_friction;
+  VirtualDeviceOptions options;
+  options.preset = falcon;
+  VirtualDevice device(options, SafetyLimits::None());
+  device.set_hand_attached(false);
+  device.Open();
+  for (int i = 0; i < 100; ++i) {
+    device.CommandForce(Vector3d(0.6, 0.8, 0) * f_c);
+    device.Step(kT);
+  }
+  EXPECT_EQ(device.dynamics().position(), Vector3d::Zero());
+  EXPECT_EQ(device.dynamics().velocity(), Vector3d::Zero());
+  device.CommandForce(Vector3d(2 * f_c, 0, 0));
+  device.Step(kT);
+  // Over the tick the damping takes about b·T/(2m) = 0.75% of that velocity: within 1%.
+  const double a = f_c / (falcon.mass * kKilogram);
+  EXPECT_NEAR(device.dynamics().velocity().x(), a * kT, 0.01 * a * kT);
+  EXPECT_NEAR(device.dynamics().position().x(), a * kT * kT / 2, 0.01 * a * kT * kT / 2);
+}
+
+// Released while moving, the mechanism slows under its damping and friction and stops within the
+// distance friction alone would take, m·v²/(2·f_c); friction never turns the velocity around and,
+// stopped, the mechanism stays still: the friction does not chatter about zero velocity.
+TEST(VirtualDevice, FrictionStopsAFreeMechanismWithoutReversing) {
+  for (const DevicePreset& preset : {TouchPreset(), FalconPreset(), Omega3Preset()}) {
+    SCOPED_TRACE(preset.spec.name);
+    VirtualDeviceOptions options;
+    options.preset = preset;
+    options.hand.stiffness = 0;  // the hand only launches the mechanism through its damping
+    options.hand.damping = 0.1;
+    VirtualDevice device(options, SafetyLimits::None());
+    device.Open();
+    const Vector3d v0(30, -40, 0);  // mm/s
+    for (int i = 0; i < 20; ++i) {
+      device.SetHandTarget(Vector3d::Zero(), Quaterniond::Identity(), v0);
+      device.Step(kT);
+    }
+    device.set_hand_attached(false);
+    const DeviceDynamics& d = device.dynamics();
+    const Vector3d start = d.position(), launch = d.velocity();
+    ASSERT_GT(launch.norm(), 0.5 * v0.norm());
+    const double m = preset.mass * kKilogram, f_c = preset.spec.physical_friction;
+    int stopped_at = -1;
+    for (int i = 0; i < 2000; ++i) {
+      device.Step(kT);
+      ASSERT_GE(d.velocity().dot(launch.normalized()), 0) << "tick " << i;
+      if (stopped_at < 0 && d.velocity() == Vector3d::Zero()) stopped_at = i;
+      if (stopped_at >= 0) {
+        ASSERT_EQ(d.velocity(), Vector3d::Zero()) << "tick " << i;
+      }
+    }
+    EXPECT_GE(stopped_at, 0);
+    EXPECT_LT((d.position() - start).norm(), m * launch.squaredNorm() / (2 * f_c));
+  }
 }
 
 TEST(VirtualDevice, EndStopHoldsTheWorkspace) {

@@ -168,9 +168,10 @@ TEST(HapticStability, PresetsAtTheirMaxStiffnessStayPassiveAndDoNotChatter) {
   for (const DevicePreset& preset : Presets()) {
     SCOPED_TRACE(preset.spec.name);
     const TouchRun run = RunTouches(preset, replay);
-    // Held, the hand and the coupled wall share the target's depth as springs in series.
+    // Held, the hand and the coupled wall share the target's depth as springs in series, less the
+    // mechanism's friction: sliding in, it stops once the hand outpushes the wall by f_c or less.
     const double k = preset.spec.max_stiffness / 2, k_h = SoftHand().stiffness;
-    const double held = k * k_h / (k + k_h) * kDepth;
+    const double held = k * (k_h * kDepth - preset.spec.physical_friction) / (k + k_h);
     // The observer learns of a tick's energy only once the tick is over: the environment can give
     // out at most |f|·|Δx| in that tick before the controller answers, and while the tick
     // velocity is within the encoders' noise (two counts) the controller damps a smoother,
@@ -189,17 +190,15 @@ TEST(HapticStability, PresetsAtTheirMaxStiffnessStayPassiveAndDoNotChatter) {
   }
 }
 
-// BUG (open, issue 13's note): a gentle touch (the target crosses
-// the surface at about 3.5 mm/s) chatters on the presets' quantised encoders. The wall's surface
-// falls between two encoder counts: as the device creeps across a count boundary the sensed tip
-// jumps one count into the wall, the force jumps by k·q (0.09 N on the Falcon, 1.5 N/mm ×
-// 0.06 mm), the device is kicked back across the boundary and the force drops to zero, until the
-// hand's push exceeds k·q. The mechanism has no Coulomb friction to take that energy (Abbott &
-// Okamura's condition f_c > K·q/2). Seen: 6 contact transitions per touch on the Falcon, 4 on the
-// omega.3 (4 and 4 with the controller off: it adds to the chatter, reading a one-count step as
-// q/T and damping out of contact); which presets chatter depends on where the surface falls
-// between their counts.
-TEST(HapticStability, DISABLED_GentleTouchesDoNotChatter) {
+// A gentle touch (the hand's target crosses the surface at about 3.5 mm/s) does not chatter on the
+// presets' quantised encoders. Where the wall's surface falls between two counts, the device
+// creeping across a count boundary sees its tip jump one count Δ into the wall and the force jump
+// by K·Δ (0.09 N on the Falcon's coupled 1.5 N/mm × 0.06 mm); without friction that kick threw it
+// back across the boundary and the force dropped to zero, until the hand's push exceeded K·Δ (6
+// contact transitions per touch on the Falcon, 4 on the omega.3). The mechanism's Coulomb friction
+// takes that energy: Abbott & Okamura's wall is passive when f_c > K·Δ/2 (and b > K·T/2), which
+// every preset's physical_friction meets at its rated stiffness.
+TEST(HapticStability, GentleTouchesDoNotChatter) {
   const TouchReplay replay = Touches(5, 4.0, 2.0);
   for (const DevicePreset& preset : Presets()) {
     SCOPED_TRACE(preset.spec.name);
