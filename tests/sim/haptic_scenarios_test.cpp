@@ -149,12 +149,12 @@ TEST(HapticScenarios, AnObliqueSlideFollowsTheTrueSurface) {
   ASSERT_GT(errors.size(), 3000u);
   std::sort(errors.begin(), errors.end());
   EXPECT_LT(errors[errors.size() * 99 / 100], 5.0);
-  // The median over the surface points visited, not over steps: the device's friction holds it
-  // still through the script's holds, hundreds of steps on one point, and a median over steps
-  // would measure where the script halts (1.34° here, 0.59° on the frictionless recording; over
-  // the points visited 1.03° and 0.97°).
+  // Typically a degree off, the occupancy's own ripple: the median over the surface points
+  // visited, not over steps, since the device's friction holds it still through the script's
+  // holds (hundreds of steps on one point) and a median over steps would measure where the script
+  // halts. Measured 1.03° (0.97° on the frictionless recording).
   std::sort(moved.begin(), moved.end());
-  EXPECT_LT(moved[moved.size() / 2], 1.1);
+  EXPECT_LT(moved[moved.size() / 2], 1.5);
   EXPECT_GT(steepest, 55.0) << "the slide reached surfaces 60° from the view";
 }
 

@@ -418,22 +418,20 @@ TEST(HapticStability, StartInContactHoldsOffThenRampsToTheWallsForce) {
       }
     }
     // Within 2%, over the last 100 ms: the passivity controller's damping on single encoder counts
-    // makes the omega.3's force flicker by up to ±0.05 N tick to tick (the BUG test below).
+    // made the omega.3's force flicker tick to tick (PassivityControllerIsQuietAtRestInContact).
     EXPECT_NEAR(force, expected, 0.02 * expected);
     EXPECT_EQ(device.counters().held_off, std::uint64_t(hold_off));
     EXPECT_EQ(device.counters().errors(), 0u);
   }
 }
 
-// BUG (open, issue 13's note): at rest in contact the passivity controller still moves the force.
-// The omega.3 held 2 mm into its rated wall sits on a boundary between encoder counts. A flip of
-// one count q = 0.01 mm reads as a tick velocity of q/T = 10 mm/s; the controller used to damp
-// it at its cap, 30 N·s/m × 10 mm/s = 0.3 N, and the force swung 3.02..3.64 N. It now damps the
-// windowed velocity where the tick velocity is within two counts, and the swing is 0.11 N: the
-// observer's energy stays below zero from the ramp-in, and a deficit that only the windowed
-// q/(8T) may pay back keeps the controller at its cap. Expected: the encoders' own 2 counts ×
-// k, 0.05 N.
-TEST(HapticStability, DISABLED_PassivityControllerIsQuietAtRestInContact) {
+// At rest in contact the force holds still: the omega.3 held 2 mm into its rated wall sits on a
+// boundary between encoder counts. Without the mechanism's friction its sensed position flipped by
+// a count q = 0.01 mm, which the controller read as q/T = 10 mm/s and damped at its cap, a 0.3 N
+// pulse (a 0.66 N swing; 0.11 N once the controller damped the windowed velocity within encoder
+// noise). With the mechanism's friction the device stays within its count and the force within
+// the encoders' own 2 counts × k.
+TEST(HapticStability, PassivityControllerIsQuietAtRestInContact) {
   const DevicePreset preset = Omega3Preset();
   const double K = preset.spec.max_stiffness;
   const SceneModel scene = WithHaptics(K, MaterialHaptics{}.damping, MaterialHaptics{}.friction);
