@@ -25,6 +25,7 @@ add_subdirectory(geometry)
 add_subdirectory(render)
 add_subdirectory(devices)
 add_subdirectory(sim)
+add_subdirectory(app)
 
 if(SUPERZ_BUILD_TESTS)
   enable_testing()

@@ -1,11 +1,11 @@
 #include <cstdio>
 
+#include "app/command_line.h"
+#include "app/commands.h"
 #include "devices/record_script.h"
 #include "devices/trajectory_io.h"
 #include "devices/waypoint_script.h"
 #include "geometry/check.h"
-#include "sim/command_line.h"
-#include "sim/commands.h"
 #include "sim/scene.h"
 
 namespace superz {

@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/viewer.h"
+#include "app/viewer.h"
 
 namespace superz {
 

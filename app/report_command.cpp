@@ -1,9 +1,9 @@
 #include <cstdio>
 #include <thread>
 
-#include "sim/command_line.h"
-#include "sim/commands.h"
-#include "sim/report.h"
+#include "app/command_line.h"
+#include "app/commands.h"
+#include "app/report.h"
 #include "sim/scene.h"
 
 namespace superz {

@@ -1,4 +1,4 @@
-#include "sim/cli.h"
+#include "app/cli.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>

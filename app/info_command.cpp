@@ -1,11 +1,11 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "app/command_line.h"
+#include "app/commands.h"
 #include "geometry/check.h"
 #include "geometry/mesh.h"
 #include "geometry/volume_io.h"
-#include "sim/command_line.h"
-#include "sim/commands.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/report.h"
+#include "app/report.h"
 #include "tests/sim/small_knee_scene.h"
 
 #include <gmock/gmock.h>
@@ -11,9 +11,9 @@
 #include <set>
 #include <sstream>
 
+#include "app/commands.h"
 #include "geometry/check.h"
 #include "render/image.h"
-#include "sim/commands.h"
 
 namespace superz {
 namespace {

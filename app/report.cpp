@@ -1,4 +1,4 @@
-#include "sim/report.h"
+#include "app/report.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,13 +9,13 @@
 #include <set>
 #include <sstream>
 
+#include "app/plot.h"
 #include "geometry/check.h"
 #include "render/camera.h"
 #include "render/compositor.h"
 #include "render/reference_renderer.h"
 #include "render/superz_builder.h"
 #include "sim/percentiles.h"
-#include "sim/plot.h"
 
 namespace superz {
 namespace {

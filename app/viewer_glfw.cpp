@@ -1,4 +1,4 @@
-// Implements sim/viewer.h with GLFW. The window's GL goes only through pointers from
+// Implements app/viewer.h with GLFW. The window's GL goes only through pointers from
 // glfwGetProcAddress (GLFW_INCLUDE_NONE: no gl* declaration is even visible here), because
 // libOSMesa, which the FrameRenderer rasterizes with, exports the gl* symbols itself
 // (DESIGN.md §6). Both contexts live on this thread: the window's is made current again after
@@ -15,13 +15,13 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "app/viewer.h"
 #include "devices/virtual_device.h"
 #include "geometry/check.h"
 #include "render/superz_builder.h"
 #include "sim/haptic_step.h"
 #include "sim/output_image.h"
 #include "sim/scene_objects.h"
-#include "sim/viewer.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/plot.h"
+#include "app/plot.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>

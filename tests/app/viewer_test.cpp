@@ -1,4 +1,4 @@
-#include "sim/viewer.h"
+#include "app/viewer.h"
 
 #include <fcntl.h>
 #include <gmock/gmock.h>
@@ -15,10 +15,10 @@
 #include <fstream>
 #include <string>
 
+#include "app/commands.h"
 #include "geometry/check.h"
 #include "render/camera.h"
 #include "render/gl_context.h"
-#include "sim/commands.h"
 #include "sim/scene.h"
 
 extern char** environ;

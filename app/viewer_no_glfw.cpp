@@ -1,6 +1,6 @@
-// sim/viewer.h without GLFW: every entry point says the viewer was not compiled.
+// app/viewer.h without GLFW: every entry point says the viewer was not compiled.
+#include "app/viewer.h"
 #include "geometry/check.h"
-#include "sim/viewer.h"
 
 namespace superz {
 namespace {

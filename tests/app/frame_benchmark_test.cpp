@@ -1,4 +1,4 @@
-#include "sim/frame_benchmark.h"
+#include "app/frame_benchmark.h"
 #include "tests/sim/small_knee_scene.h"
 
 #include <gmock/gmock.h>
@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "app/commands.h"
 #include "geometry/check.h"
-#include "sim/commands.h"
 
 namespace superz {
 namespace {

@@ -1,3 +1,3 @@
-#include "sim/cli.h"
+#include "app/cli.h"
 
 int main(int argc, char** argv) { return superz::RunCli(argc, argv); }

@@ -1,4 +1,4 @@
-#include "sim/frame_benchmark.h"
+#include "app/frame_benchmark.h"
 
 #include <algorithm>
 #include <chrono>

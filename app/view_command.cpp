@@ -1,10 +1,10 @@
 #include <cstdio>
 
+#include "app/command_line.h"
+#include "app/commands.h"
+#include "app/viewer.h"
 #include "geometry/check.h"
-#include "sim/command_line.h"
-#include "sim/commands.h"
 #include "sim/scene.h"
-#include "sim/viewer.h"
 
 namespace superz {
 namespace {

@@ -1,7 +1,7 @@
 #include <cstdio>
 
-#include "sim/command_line.h"
-#include "sim/commands.h"
+#include "app/command_line.h"
+#include "app/commands.h"
 #include "sim/scene.h"
 #include "sim/simulation.h"
 

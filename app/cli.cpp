@@ -1,12 +1,12 @@
-#include "sim/cli.h"
+#include "app/cli.h"
 
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
 
+#include "app/commands.h"
 #include "geometry/check.h"
-#include "sim/commands.h"
 
 namespace superz {
 namespace {

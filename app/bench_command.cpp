@@ -1,9 +1,9 @@
 #include <cstdio>
 
+#include "app/command_line.h"
+#include "app/commands.h"
+#include "app/frame_benchmark.h"
 #include "geometry/check.h"
-#include "sim/command_line.h"
-#include "sim/commands.h"
-#include "sim/frame_benchmark.h"
 #include "sim/scene.h"
 
 namespace superz {

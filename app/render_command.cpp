@@ -3,6 +3,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "app/command_line.h"
+#include "app/commands.h"
+#include "app/report.h"
 #include "geometry/check.h"
 #include "render/compositor.h"
 #include "render/deep_exr.h"
@@ -12,11 +15,8 @@
 #include "render/overlap_view.h"
 #include "render/reference_renderer.h"
 #include "render/superz_builder.h"
-#include "sim/command_line.h"
-#include "sim/commands.h"
 #include "sim/list_statistics.h"
 #include "sim/output_image.h"
-#include "sim/report.h"
 #include "sim/scene.h"
 #include "sim/scene_objects.h"
 

@@ -1,0 +1,15 @@
+# The superz program and what only it needs: the command line, its commands, the viewer, the
+# report, its plots and the frame benchmark.
+superz_add_library(app)
+superz_add_optional_sources(superz_app glfw ${SUPERZ_WITH_VIEWER})
+target_link_libraries(superz_app
+  PUBLIC superz::sim
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+if(SUPERZ_WITH_VIEWER)
+  target_link_libraries(superz_app PRIVATE glfw)
+  target_compile_definitions(superz_app PUBLIC SUPERZ_HAS_VIEWER=1)
+endif()
+
+add_executable(superz main.cpp)
+target_link_libraries(superz PRIVATE superz::app superz_warnings)
+set_target_properties(superz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
