@@ -11,8 +11,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SUPERZ_WITH_OSMESA "Rasterize geometry offscreen with OSMesa" ON)
 option(SUPERZ_WITH_VIEWER "Interactive viewer window (GLFW)" ON)
-option(SUPERZ_BUILD_BENCHMARKS "Google Benchmark programs in bench/" ON)
-option(SUPERZ_BUILD_TESTS "GoogleTest suites in tests/" ON)
+# Tests and benchmarks are the project's own: off when superz is a subproject of another build.
+option(SUPERZ_BUILD_BENCHMARKS "Google Benchmark programs in bench/" ${PROJECT_IS_TOP_LEVEL})
+option(SUPERZ_BUILD_TESTS "GoogleTest suites in tests/" ${PROJECT_IS_TOP_LEVEL})
 option(SUPERZ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SUPERZ_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SUPERZ_NATIVE "Optimise for this machine's CPU (-march=native); not portable" OFF)
