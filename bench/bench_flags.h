@@ -2,6 +2,8 @@
 // superz's own benchmark flags (--superz_NAME), taken out of argv before Google Benchmark parses
 // the rest.
 
+#include <benchmark/benchmark.h>
+
 #include <cstring>
 #include <initializer_list>
 #include <utility>
@@ -20,6 +22,15 @@ inline std::vector<char*> TakeSuperzFlags(
     if (!taken) rest.push_back(argv[i]);
   }
   return rest;
+}
+
+/** Takes --superz_smoke into *smoke and hands the rest to Google Benchmark; false for an argument
+ * neither knows (reported). */
+inline bool InitializeBenchmarks(int argc, char** argv, bool* smoke) {
+  std::vector<char*> args = TakeSuperzFlags(argc, argv, {{"--superz_smoke", smoke}});
+  int n = int(args.size());
+  benchmark::Initialize(&n, args.data());
+  return !benchmark::ReportUnrecognizedArguments(n, args.data());
 }
 
 }  // namespace superz

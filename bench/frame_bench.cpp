@@ -269,11 +269,7 @@ BENCHMARK(BM_FullRecomposite)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)
 }  // namespace superz
 
 int main(int argc, char** argv) {
-  std::vector<char*> args =
-      superz::TakeSuperzFlags(argc, argv, {{"--superz_smoke", &superz::g_smoke}});
-  int n = int(args.size());
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  if (!superz::InitializeBenchmarks(argc, argv, &superz::g_smoke)) return 1;
 #ifndef SUPERZ_HAS_OSMESA
   std::printf("frame_bench: skipped, superz was built without OSMesa\n");
   return 0;

@@ -433,11 +433,7 @@ void Register() {
 }  // namespace superz
 
 int main(int argc, char** argv) {
-  std::vector<char*> args =
-      superz::TakeSuperzFlags(argc, argv, {{"--superz_smoke", &superz::g_smoke}});
-  int n = int(args.size());
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  if (!superz::InitializeBenchmarks(argc, argv, &superz::g_smoke)) return 1;
   superz::Register();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -23,6 +23,33 @@ std::vector<const ScalarVolume*> Occupancies(const std::vector<RenderMaterial>& 
   return fields;
 }
 
+/** Least squares of a plane value = c0 + c1·a + c2·b over pixel offsets (a, b) from a point. The
+ * normal equations' sums as scalars: accumulating Eigen's 3 × 3 on the stack stalled on store
+ * forwarding, and the matrix is symmetric. */
+struct PixelPlaneFit {
+  double count = 0, sa = 0, sb = 0, saa = 0, sab = 0, sbb = 0, r1 = 0, ra = 0, rb = 0;
+  void Add(double a, double b, double value) {
+    count += 1;
+    sa += a;
+    sb += b;
+    saa += a * a;
+    sab += a * b;
+    sbb += b * b;
+    r1 += value;
+    ra += a * value;
+    rb += b * value;
+  }
+  /** (c0, c1, c2); false with fewer than four points or a degenerate spread. */
+  bool Solve(Eigen::Vector3d* c) const {
+    if (count < 4) return false;
+    Eigen::Matrix3d normal_matrix;
+    normal_matrix << count, sa, sb, sa, saa, sab, sb, sab, sbb;
+    if (!(normal_matrix.determinant() > 1e-6)) return false;
+    *c = normal_matrix.ldlt().solve(Eigen::Vector3d(r1, ra, rb));
+    return c->allFinite();
+  }
+};
+
 /** From image point (u, v) to the nearest point of pixel (x, y)'s square, in pixels (zero
  * inside it). */
 Eigen::Vector2d ToPixelSquare(int x, int y, double u, double v) {
@@ -89,10 +116,7 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
   Fit fit;
   const int i0 = int(std::floor(u)), j0 = int(std::floor(v));
   const double pixel = PixelSize(u, v, z_ref);
-  // The normal equations' sums of rows (1, a, b) as scalars: accumulating Eigen's 3 × 3 on the
-  // stack stalled on store forwarding, and the matrix is symmetric.
-  double count = 0, sa = 0, sb = 0, saa = 0, sab = 0, sbb = 0, r1 = 0, ra = 0, rb = 0;
-  int points = 0;
+  PixelPlaneFit plane;
   const std::uint32_t* pixel_runs = runs_.offsets();
   const std::uint16_t* materials = runs_.materials();
   const float* surface = front ? runs_.fronts() : runs_.backs();
@@ -112,26 +136,11 @@ ListContact::Fit ListContact::FitRunField(int m, double u, double v, double z_re
       }
       const double reach = (1 + std::max(std::abs(dx), std::abs(dy))) * pixel * kMaxSlope;
       if (!(std::abs(best - z_ref) <= reach + runs_.step())) continue;
-      const double a = x + 0.5 - u, b = y + 0.5 - v;
-      count += 1;
-      sa += a;
-      sb += b;
-      saa += a * a;
-      sab += a * b;
-      sbb += b * b;
-      r1 += best;
-      ra += a * best;
-      rb += b * best;
-      ++points;
+      plane.Add(x + 0.5 - u, y + 0.5 - v, best);
     }
   *work += visited;
-  if (points < 4) return fit;
-  Eigen::Matrix3d normal_matrix;
-  normal_matrix << count, sa, sb, sa, saa, sab, sb, sab, sbb;
-  const Eigen::Vector3d rhs(r1, ra, rb);
-  if (!(normal_matrix.determinant() > 1e-6)) return fit;
-  const Eigen::Vector3d c = normal_matrix.ldlt().solve(rhs);  // depth at (u, v), per px in x, y
-  if (!c.allFinite()) return fit;
+  Eigen::Vector3d c;  // depth at (u, v), per px in x, y
+  if (!plane.Solve(&c)) return fit;
   fit.depth = c[0] + EndShift(m);  // the run ends' surface
   const Camera& cam = *camera_;
   const Eigen::Vector3d tx = cam.Unproject(u + 0.5, v, fit.depth + 0.5 * c[1]) -
@@ -218,7 +227,7 @@ ListContact::Silhouette ListContact::FitSilhouette(int m, double u, double v, do
                                                    int cy, long* work) const {
   Silhouette out;
   const int i0 = cx, j0 = cy;
-  double count = 0, sa = 0, sb = 0, saa = 0, sab = 0, sbb = 0, r1 = 0, ra = 0, rb = 0;
+  PixelPlaneFit plane;  // of L²
   double middles = 0;
   const double shift = EndShift(m);
   for (int dy = -kFitRadius; dy <= kFitRadius; ++dy)
@@ -237,30 +246,18 @@ ListContact::Silhouette ListContact::FitSilhouette(int m, double u, double v, do
       }
       // A run far from z belongs to another part of the material, not to this rim.
       if (!(best_gap <= length)) continue;
-      const double a = x + 0.5 - u, b = y + 0.5 - v, l2 = length * length;
-      count += 1;
-      sa += a;
-      sb += b;
-      saa += a * a;
-      sab += a * b;
-      sbb += b * b;
-      r1 += l2;
-      ra += a * l2;
-      rb += b * l2;
+      plane.Add(x + 0.5 - u, y + 0.5 - v, length * length);
       middles += middle;
     }
-  if (count < 4) return out;
-  Eigen::Matrix3d normal_matrix;
-  normal_matrix << count, sa, sb, sa, saa, sab, sb, sab, sbb;
-  if (!(normal_matrix.determinant() > 1e-6)) return out;
-  const Eigen::Vector3d c = normal_matrix.ldlt().solve(Eigen::Vector3d(r1, ra, rb));
+  Eigen::Vector3d c;
+  if (!plane.Solve(&c)) return out;
   const double slope = std::hypot(c[1], c[2]);  // mm² per pixel
-  if (!c.allFinite() || !(slope > 1e-9)) return out;
+  if (!(slope > 1e-9)) return out;
   // L² grows inward: the outward normal is down its gradient (image y runs down, W's up up).
   const Eigen::Vector3d n = -(c[1] * camera_->right() - c[2] * camera_->up());
   out.normal = n.normalized();
   out.inside = c[0] / slope;
-  out.middle = middles / count;
+  out.middle = middles / plane.count;
   out.radius = slope / PixelSize(u, v, z) / 8.0;
   out.ok = out.normal.allFinite() && out.radius > 0 && std::isfinite(out.radius);
   return out;
@@ -372,13 +369,12 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
       best < 0 ? kind != SurfaceKind::kBack || z - fs <= bs - z : z <= 0.5 * (fs + bs);
   // Where the surface is steeper than a plane fit may follow, a fit sees only its flatter side and
   // tilts toward the view: the rim's answer stands.
-  if (kind != SurfaceKind::kSide) {
-    if (const Rim rim = rim_answer(best); rim.ok && rim.steep) {
-      out.distance = rim.distance;
-      out.normal_W = rim.normal;
-      out.kind = SurfaceKind::kSide;
-      return out;
-    }
+  const Rim rim = kind != SurfaceKind::kSide ? rim_answer(best) : Rim{};
+  if (rim.ok && rim.steep) {
+    out.distance = rim.distance;
+    out.normal_W = rim.normal;
+    out.kind = SurfaceKind::kSide;
+    return out;
   }
   Fit fit = FitRunField(m, u, v, front ? best_front : best_back, front, &out.work);
   if (!fit.ok) return out;
@@ -400,13 +396,12 @@ ListSurface ListContact::Nearest(const Eigen::Vector3d& p_W, double reach,
     return out;
   // Outside, a plane steeper than 60° to the view is a rim's flank, which the rim's own model
   // may place nearer.
-  if (best >= 0 && kind != SurfaceKind::kSide && std::abs(fit.normal.dot(along)) < 0.5) {
-    if (const Rim rim = rim_answer(best); rim.ok && rim.distance >= 0 && rim.distance < d) {
-      out.distance = rim.distance;
-      out.normal_W = rim.normal;
-      out.kind = SurfaceKind::kSide;
-      return out;
-    }
+  if (best >= 0 && rim.ok && std::abs(fit.normal.dot(along)) < 0.5 && rim.distance >= 0 &&
+      rim.distance < d) {
+    out.distance = rim.distance;
+    out.normal_W = rim.normal;
+    out.kind = SurfaceKind::kSide;
+    return out;
   }
   out.distance = d;
   out.normal_W = fit.normal;

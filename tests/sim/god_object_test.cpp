@@ -22,6 +22,16 @@ const PhantomLists& Sphere() {
   return lists;
 }
 
+// The Fig. 28 concentric shells; the outer one (25.6 mm down to 17.9 mm from the centre) is
+// nearly transparent, like skin.
+const PhantomLists& Shells() {
+  static const PhantomLists lists(
+      "spheres",
+      "[[material]]\nname = \"inner\"\nlabel = 1\n[[material]]\nname = \"middle\"\nlabel = 2\n"
+      "[[material]]\nname = \"outer\"\nlabel = 3\nopacity = 0.04\n");
+  return lists;
+}
+
 // Drives the goal from `from` to `to` in `steps` equal steps and returns the last contact.
 ProxyContact Drive(GodObject* proxy, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                    int steps) {
@@ -61,10 +71,7 @@ TEST(GodObject, PushesOutOfTheSurfaceFromEverySide) {
 
 // A goal 10 mm past the surface in one step (5 m/s at 2 kHz) stops on the surface it crossed.
 TEST(GodObject, AFastMoveStopsAtTheFirstSurface) {
-  static const PhantomLists shells(
-      "spheres",
-      "[[material]]\nname = \"inner\"\nlabel = 1\n[[material]]\nname = \"middle\"\nlabel = 2\n"
-      "[[material]]\nname = \"outer\"\nlabel = 3\nopacity = 0.04\n");
+  const PhantomLists& shells = Shells();
   // Only the outer shell (25.6 mm down to 17.9 mm from the centre) blocks.
   ProxyMaterial open, skin;
   open.rigid = false;
@@ -161,10 +168,7 @@ TEST(GodObject, AFollowerPassesThroughTheTunnelOfAPuncture) {
 // Through a shell and back by the same way: the tunnel reaches through the shell, so the way out
 // is open; without it the shell's inner surface would have to be punctured again from inside.
 TEST(GodObject, LeavesByTheTunnelItMade) {
-  static const PhantomLists shells(
-      "spheres",
-      "[[material]]\nname = \"inner\"\nlabel = 1\n[[material]]\nname = \"middle\"\nlabel = 2\n"
-      "[[material]]\nname = \"outer\"\nlabel = 3\nopacity = 0.04\n");
+  const PhantomLists& shells = Shells();
   ProxyMaterial open, skin;
   open.rigid = false;
   open.yield_force = 0;
