@@ -3,8 +3,8 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "app/frame_benchmark.h"
-#include "geometry/check.h"
-#include "sim/scene.h"
+#include "superz/base/check.h"
+#include "superz/sim/scene.h"
 
 namespace superz {
 namespace {

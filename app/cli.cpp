@@ -6,7 +6,7 @@
 #include <string>
 
 #include "app/commands.h"
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

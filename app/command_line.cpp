@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 

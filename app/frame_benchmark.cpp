@@ -9,14 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "devices/trajectory_io.h"
-#include "geometry/check.h"
-#include "geometry/mesh.h"
-#include "render/camera.h"
-#include "render/compositor.h"
-#include "render/frame_renderer.h"
-#include "render/superz_builder.h"
-#include "sim/scene_objects.h"
+#include "superz/base/check.h"
+#include "superz/devices/trajectory_io.h"
+#include "superz/geometry/mesh.h"
+#include "superz/render/camera.h"
+#include "superz/render/compositor.h"
+#include "superz/render/frame_renderer.h"
+#include "superz/render/superz_builder.h"
+#include "superz/sim/scene_objects.h"
 
 namespace superz {
 namespace {

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/list_statistics.h"
-#include "sim/percentiles.h"
-#include "sim/scene.h"
+#include "superz/sim/list_statistics.h"
+#include "superz/sim/percentiles.h"
+#include "superz/sim/scene.h"
 
 namespace superz {
 

@@ -3,9 +3,9 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
-#include "geometry/check.h"
-#include "geometry/mesh.h"
-#include "geometry/volume_io.h"
+#include "superz/base/check.h"
+#include "superz/geometry/mesh.h"
+#include "superz/geometry/volume_io.h"
 
 namespace superz {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image.h"
+#include "superz/render/image.h"
 
 namespace superz {
 

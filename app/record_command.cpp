@@ -2,11 +2,11 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
-#include "devices/record_script.h"
-#include "devices/trajectory_io.h"
-#include "devices/waypoint_script.h"
-#include "geometry/check.h"
-#include "sim/scene.h"
+#include "superz/base/check.h"
+#include "superz/devices/record_script.h"
+#include "superz/devices/trajectory_io.h"
+#include "superz/devices/waypoint_script.h"
+#include "superz/sim/scene.h"
 
 namespace superz {
 namespace {

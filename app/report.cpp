@@ -10,12 +10,12 @@
 #include <sstream>
 
 #include "app/plot.h"
-#include "geometry/check.h"
-#include "render/camera.h"
-#include "render/compositor.h"
-#include "render/reference_renderer.h"
-#include "render/superz_builder.h"
-#include "sim/percentiles.h"
+#include "superz/base/check.h"
+#include "superz/render/camera.h"
+#include "superz/render/compositor.h"
+#include "superz/render/reference_renderer.h"
+#include "superz/render/superz_builder.h"
+#include "superz/sim/percentiles.h"
 
 namespace superz {
 namespace {

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "render/image.h"
-#include "render/render_settings.h"
-#include "sim/list_statistics.h"
-#include "sim/scene.h"
+#include "superz/render/image.h"
+#include "superz/render/render_settings.h"
+#include "superz/sim/list_statistics.h"
+#include "superz/sim/scene.h"
 
 namespace superz {
 

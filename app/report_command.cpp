@@ -4,7 +4,7 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "app/report.h"
-#include "sim/scene.h"
+#include "superz/sim/scene.h"
 
 namespace superz {
 namespace {

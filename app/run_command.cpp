@@ -2,8 +2,8 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
-#include "sim/scene.h"
-#include "sim/simulation.h"
+#include "superz/sim/scene.h"
+#include "superz/sim/simulation.h"
 
 namespace superz {
 namespace {

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "render/frame_renderer.h"
-#include "sim/scene.h"
+#include "superz/render/frame_renderer.h"
+#include "superz/sim/scene.h"
 
 namespace superz {
 

@@ -16,12 +16,12 @@
 #include <stdexcept>
 
 #include "app/viewer.h"
-#include "devices/virtual_device.h"
-#include "geometry/check.h"
-#include "render/superz_builder.h"
-#include "sim/haptic_step.h"
-#include "sim/output_image.h"
-#include "sim/scene_objects.h"
+#include "superz/base/check.h"
+#include "superz/devices/virtual_device.h"
+#include "superz/render/superz_builder.h"
+#include "superz/sim/haptic_step.h"
+#include "superz/sim/output_image.h"
+#include "superz/sim/scene_objects.h"
 
 namespace superz {
 namespace {

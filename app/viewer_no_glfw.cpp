@@ -1,6 +1,6 @@
 // app/viewer.h without GLFW: every entry point says the viewer was not compiled.
 #include "app/viewer.h"
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

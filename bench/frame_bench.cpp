@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "bench/bench_flags.h"
-#include "geometry/mesh.h"
-#include "geometry/phantom.h"
-#include "render/compositor.h"
-#include "render/frame_renderer.h"
-#include "render/mesh_reference.h"
-#include "render/superz_builder.h"
+#include "superz/geometry/mesh.h"
+#include "superz/geometry/phantom.h"
+#include "superz/render/compositor.h"
+#include "superz/render/frame_renderer.h"
+#include "superz/render/mesh_reference.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {

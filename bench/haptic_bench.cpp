@@ -24,13 +24,13 @@
 #include <vector>
 
 #include "bench/bench_flags.h"
-#include "devices/trajectory_io.h"
-#include "devices/virtual_device.h"
-#include "geometry/phantom.h"
-#include "geometry/surface_distance.h"
-#include "render/superz_builder.h"
-#include "sim/haptic_step.h"
-#include "sim/scene.h"
+#include "superz/devices/trajectory_io.h"
+#include "superz/devices/virtual_device.h"
+#include "superz/geometry/phantom.h"
+#include "superz/geometry/surface_distance.h"
+#include "superz/render/superz_builder.h"
+#include "superz/sim/haptic_step.h"
+#include "superz/sim/scene.h"
 #include "tests/allocation_counter.h"
 
 namespace superz {

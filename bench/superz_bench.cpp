@@ -26,12 +26,12 @@
 #include <vector>
 
 #include "bench/bench_flags.h"
-#include "geometry/phantom.h"
-#include "render/compositor.h"
-#include "render/lane_lists.h"
-#include "render/lane_opacities.h"
-#include "render/reference_renderer.h"
-#include "render/superz_builder.h"
+#include "superz/geometry/phantom.h"
+#include "superz/render/compositor.h"
+#include "superz/render/lane_lists.h"
+#include "superz/render/lane_opacities.h"
+#include "superz/render/reference_renderer.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "geometry/volume_io.h"
-#include "render/deep_exr.h"
+#include "superz/geometry/volume_io.h"
+#include "superz/render/deep_exr.h"
 #include "tests/sim/csv_table.h"
 
 namespace superz {

@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "app/commands.h"
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

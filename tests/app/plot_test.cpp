@@ -8,7 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

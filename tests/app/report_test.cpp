@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "geometry/check.h"
-#include "render/image.h"
+#include "superz/base/check.h"
+#include "superz/render/image.h"
 
 namespace superz {
 namespace {

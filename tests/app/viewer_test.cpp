@@ -16,10 +16,10 @@
 #include <string>
 
 #include "app/commands.h"
-#include "geometry/check.h"
-#include "render/camera.h"
-#include "render/gl_context.h"
-#include "sim/scene.h"
+#include "superz/base/check.h"
+#include "superz/render/camera.h"
+#include "superz/render/gl_context.h"
+#include "superz/sim/scene.h"
 
 extern char** environ;
 

@@ -1,1 +1,1 @@
-superz_add_tests(superz::devices superz::geometry)
+superz_add_tests(superz::devices)

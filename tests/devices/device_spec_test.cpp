@@ -1,9 +1,9 @@
-#include "devices/device_spec.h"
+#include "superz/devices/device_spec.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

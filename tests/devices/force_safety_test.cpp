@@ -1,4 +1,4 @@
-#include "devices/force_safety.h"
+#include "superz/devices/force_safety.h"
 
 #include <gtest/gtest.h>
 

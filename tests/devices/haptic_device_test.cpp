@@ -1,4 +1,4 @@
-#include "devices/haptic_device.h"
+#include "superz/devices/haptic_device.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "devices/velocity_estimator.h"
+#include "superz/devices/velocity_estimator.h"
 
 namespace superz {
 namespace {

@@ -12,11 +12,11 @@
 #include <new>
 #include <string>
 
-#include "devices/haptic_device.h"
-#include "devices/passivity_controller.h"
-#include "devices/trajectory_player.h"
-#include "devices/trajectory_recorder.h"
-#include "devices/virtual_device.h"
+#include "superz/devices/haptic_device.h"
+#include "superz/devices/passivity_controller.h"
+#include "superz/devices/trajectory_player.h"
+#include "superz/devices/trajectory_recorder.h"
+#include "superz/devices/virtual_device.h"
 #include "tests/allocation_counter.h"
 
 namespace superz {

@@ -1,4 +1,4 @@
-#include "devices/passivity_controller.h"
+#include "superz/devices/passivity_controller.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "devices/device_dynamics.h"
-#include "devices/virtual_device.h"
+#include "superz/devices/device_dynamics.h"
+#include "superz/devices/virtual_device.h"
 
 namespace superz {
 namespace {

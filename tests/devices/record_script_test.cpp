@@ -1,4 +1,4 @@
-#include "devices/record_script.h"
+#include "superz/devices/record_script.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "devices/hand_tremor.h"
-#include "devices/trajectory_io.h"
-#include "geometry/check.h"
+#include "superz/base/check.h"
+#include "superz/devices/hand_tremor.h"
+#include "superz/devices/trajectory_io.h"
 
 namespace superz {
 namespace {

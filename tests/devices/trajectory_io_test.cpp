@@ -1,4 +1,4 @@
-#include "devices/trajectory_io.h"
+#include "superz/devices/trajectory_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "devices/trajectory_recorder.h"
+#include "superz/devices/trajectory_recorder.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,8 +15,8 @@
 #include <sstream>
 #include <thread>
 
-#include "devices/trajectory_io.h"
-#include "geometry/check.h"
+#include "superz/base/check.h"
+#include "superz/devices/trajectory_io.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "devices/trajectory.h"
+#include "superz/devices/trajectory.h"
 
 #include <gtest/gtest.h>
 

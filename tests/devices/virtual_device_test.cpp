@@ -1,4 +1,4 @@
-#include "devices/virtual_device.h"
+#include "superz/devices/virtual_device.h"
 
 #include <gtest/gtest.h>
 

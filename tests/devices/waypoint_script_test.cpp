@@ -1,11 +1,11 @@
-#include "devices/waypoint_script.h"
+#include "superz/devices/waypoint_script.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

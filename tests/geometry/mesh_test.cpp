@@ -1,4 +1,4 @@
-#include "geometry/mesh.h"
+#include "superz/geometry/mesh.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 #include "tests/geometry/temp_dir.h"
 
 namespace superz {

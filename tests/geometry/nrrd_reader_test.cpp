@@ -4,8 +4,8 @@
 
 #include <cstdlib>
 
-#include "geometry/check.h"
-#include "geometry/volume_io.h"
+#include "superz/base/check.h"
+#include "superz/geometry/volume_io.h"
 #include "tests/geometry/temp_dir.h"
 
 namespace superz {

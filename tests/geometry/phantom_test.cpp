@@ -1,4 +1,4 @@
-#include "geometry/phantom.h"
+#include "superz/geometry/phantom.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

@@ -1,8 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "geometry/check.h"
-#include "geometry/volume_io.h"
+#include "superz/base/check.h"
+#include "superz/geometry/volume_io.h"
 #include "tests/geometry/temp_dir.h"
 
 namespace superz {

@@ -1,4 +1,4 @@
-#include "geometry/surface_distance.h"
+#include "superz/geometry/surface_distance.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "geometry/check.h"
-#include "geometry/phantom.h"
+#include "superz/base/check.h"
+#include "superz/geometry/phantom.h"
 
 namespace superz {
 namespace {

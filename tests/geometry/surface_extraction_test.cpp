@@ -1,4 +1,4 @@
-#include "geometry/surface_extraction.h"
+#include "superz/geometry/surface_extraction.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <map>
 #include <numbers>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

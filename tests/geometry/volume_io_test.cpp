@@ -1,9 +1,9 @@
-#include "geometry/volume_io.h"
+#include "superz/geometry/volume_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 #include "tests/geometry/temp_dir.h"
 
 namespace superz {

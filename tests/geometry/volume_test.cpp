@@ -1,4 +1,4 @@
-#include "geometry/volume.h"
+#include "superz/geometry/volume.h"
 
 #include <gtest/gtest.h>
 

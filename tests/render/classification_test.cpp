@@ -1,15 +1,15 @@
-#include "render/classification.h"
+#include "superz/render/classification.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "geometry/check.h"
-#include "render/compositor.h"
-#include "render/reference_renderer.h"
-#include "render/superz_builder.h"
 #include "render_test_scenes.h"
+#include "superz/base/check.h"
+#include "superz/render/compositor.h"
+#include "superz/render/reference_renderer.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {

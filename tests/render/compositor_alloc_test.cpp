@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "render/compositor.h"
-#include "render/superz_builder.h"
 #include "render_test_scenes.h"
+#include "superz/render/compositor.h"
+#include "superz/render/superz_builder.h"
 #include "tests/allocation_counter.h"
 
 namespace superz {

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <limits>
 
-#include "render/compositor.h"
-#include "render/reference_renderer.h"
-#include "render/superz_builder.h"
 #include "render_test_scenes.h"
+#include "superz/render/compositor.h"
+#include "superz/render/reference_renderer.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "render/compositor.h"
+#include "superz/render/compositor.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/check.h"
-#include "render/lane_lists.h"
-#include "render/reference_renderer.h"
-#include "render/superz_builder.h"
 #include "render_test_scenes.h"
+#include "superz/base/check.h"
+#include "superz/render/lane_lists.h"
+#include "superz/render/reference_renderer.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {

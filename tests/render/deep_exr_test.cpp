@@ -1,4 +1,4 @@
-#include "render/deep_exr.h"
+#include "superz/render/deep_exr.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,10 +6,10 @@
 
 #include <filesystem>
 
-#include "geometry/check.h"
-#include "render/compositor.h"
-#include "render/superz_builder.h"
 #include "render_test_scenes.h"
+#include "superz/base/check.h"
+#include "superz/render/compositor.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {

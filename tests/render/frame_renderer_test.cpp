@@ -1,4 +1,4 @@
-#include "render/frame_renderer.h"
+#include "superz/render/frame_renderer.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,13 +8,13 @@
 #include <cstring>
 #include <new>
 
-#include "geometry/check.h"
-#include "geometry/mesh.h"
-#include "geometry/surface_extraction.h"
-#include "render/compositor.h"
-#include "render/gl_context.h"
-#include "render/mesh_reference.h"
-#include "render/superz_builder.h"
+#include "superz/base/check.h"
+#include "superz/geometry/mesh.h"
+#include "superz/geometry/surface_extraction.h"
+#include "superz/render/compositor.h"
+#include "superz/render/gl_context.h"
+#include "superz/render/mesh_reference.h"
+#include "superz/render/superz_builder.h"
 #include "tests/allocation_counter.h"
 #include "tests/render/test_volumes.h"
 

@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
-#include "geometry/check.h"
-#include "render/image.h"
+#include "superz/base/check.h"
+#include "superz/render/image.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "render/lane_lists.h"
+#include "superz/render/lane_lists.h"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <limits>
 #include <random>
 
-#include "geometry/check.h"
 #include "list_buffers.h"
-#include "render/compositor.h"
+#include "superz/base/check.h"
+#include "superz/render/compositor.h"
 
 namespace superz {
 namespace {

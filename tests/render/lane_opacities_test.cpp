@@ -1,4 +1,4 @@
-#include "render/lane_opacities.h"
+#include "superz/render/lane_opacities.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "geometry/check.h"
 #include "list_buffers.h"
-#include "render/compositor.h"
+#include "superz/base/check.h"
+#include "superz/render/compositor.h"
 
 namespace superz {
 namespace {

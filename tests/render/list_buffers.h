@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "render/superz_buffer.h"
+#include "superz/render/superz_buffer.h"
 
 namespace superz::testing {
 

@@ -1,4 +1,4 @@
-#include "render/merge.h"
+#include "superz/render/merge.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,12 +6,12 @@
 #include <cmath>
 #include <iostream>
 
-#include "geometry/check.h"
-#include "geometry/mesh.h"
-#include "geometry/phantom.h"
-#include "render/compositor.h"
-#include "render/mesh_reference.h"
-#include "render/superz_builder.h"
+#include "superz/base/check.h"
+#include "superz/geometry/mesh.h"
+#include "superz/geometry/phantom.h"
+#include "superz/render/compositor.h"
+#include "superz/render/mesh_reference.h"
+#include "superz/render/superz_builder.h"
 #include "tests/render/test_volumes.h"
 
 namespace superz {

@@ -1,4 +1,4 @@
-#include "render/mesh_reference.h"
+#include "superz/render/mesh_reference.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "geometry/mesh.h"
-#include "render/rasterizer.h"
-#include "render/reference_renderer.h"
+#include "superz/geometry/mesh.h"
+#include "superz/render/rasterizer.h"
+#include "superz/render/reference_renderer.h"
 #include "tests/render/test_volumes.h"
 
 namespace superz {

@@ -1,4 +1,4 @@
-#include "render/overlap_view.h"
+#include "superz/render/overlap_view.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "render/rasterizer.h"
+#include "superz/render/rasterizer.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,11 +8,11 @@
 #include <optional>
 #include <random>
 
-#include "geometry/check.h"
-#include "geometry/mesh.h"
-#include "render/camera.h"
-#include "render/gl_context.h"
-#include "render/volume_geometry.h"
+#include "superz/base/check.h"
+#include "superz/geometry/mesh.h"
+#include "superz/render/camera.h"
+#include "superz/render/gl_context.h"
+#include "superz/render/volume_geometry.h"
 
 namespace superz {
 namespace {

@@ -7,10 +7,10 @@
 #include <memory>
 #include <vector>
 
-#include "geometry/volume.h"
-#include "render/camera.h"
-#include "render/material.h"
-#include "render/render_settings.h"
+#include "superz/geometry/volume.h"
+#include "superz/render/camera.h"
+#include "superz/render/material.h"
+#include "superz/render/render_settings.h"
 
 namespace superz::testing {
 

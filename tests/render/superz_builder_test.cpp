@@ -1,14 +1,14 @@
-#include "render/superz_builder.h"
+#include "superz/render/superz_builder.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "geometry/check.h"
-#include "render/compositor.h"
-#include "render/reference_renderer.h"
 #include "render_test_scenes.h"
+#include "superz/base/check.h"
+#include "superz/render/compositor.h"
+#include "superz/render/reference_renderer.h"
 
 namespace superz {
 namespace {

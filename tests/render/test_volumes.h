@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "geometry/volume.h"
-#include "render/material.h"
+#include "superz/geometry/volume.h"
+#include "superz/render/material.h"
 
 namespace superz::testing {
 

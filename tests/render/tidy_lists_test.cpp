@@ -1,4 +1,4 @@
-#include "render/tidy_lists.h"
+#include "superz/render/tidy_lists.h"
 
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <limits>
 #include <random>
 
-#include "geometry/check.h"
 #include "list_buffers.h"
-#include "render/compositor.h"
-#include "render/superz_builder.h"
 #include "render_test_scenes.h"
+#include "superz/base/check.h"
+#include "superz/render/compositor.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/god_object.h"
+#include "superz/sim/god_object.h"
 
 #include <gtest/gtest.h>
 

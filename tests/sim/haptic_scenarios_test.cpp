@@ -13,11 +13,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "geometry/surface_distance.h"
-#include "sim/contact_spheres.h"
-#include "sim/haptic_step.h"
-#include "sim/scene.h"
-#include "sim/simulation.h"
+#include "superz/geometry/surface_distance.h"
+#include "superz/sim/contact_spheres.h"
+#include "superz/sim/haptic_step.h"
+#include "superz/sim/scene.h"
+#include "superz/sim/simulation.h"
 #include "tests/sim/csv_table.h"
 
 namespace superz {

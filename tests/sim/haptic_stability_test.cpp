@@ -1,4 +1,4 @@
-#include "sim/haptic_step.h"
+#include "superz/sim/haptic_step.h"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "devices/trajectory_player.h"
-#include "devices/virtual_device.h"
-#include "devices/waypoint_script.h"
+#include "superz/devices/trajectory_player.h"
+#include "superz/devices/virtual_device.h"
+#include "superz/devices/waypoint_script.h"
 #include "tests/sim/phantom_lists.h"
 
 // Closed-loop stability of the haptic step (DESIGN.md §7-8): a simulated device, held by a hand,

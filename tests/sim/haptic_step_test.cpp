@@ -1,4 +1,4 @@
-#include "sim/haptic_step.h"
+#include "superz/sim/haptic_step.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <limits>
 #include <memory>
 
-#include "render/superz_builder.h"
-#include "sim/scene.h"
+#include "superz/render/superz_builder.h"
+#include "superz/sim/scene.h"
 #include "tests/sim/small_knee_scene.h"
 
 namespace superz {

@@ -1,4 +1,4 @@
-#include "sim/list_contact.h"
+#include "superz/sim/list_contact.h"
 
 #include <gtest/gtest.h>
 

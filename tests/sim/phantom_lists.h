@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "render/superz_builder.h"
-#include "sim/list_contact.h"
-#include "sim/scene.h"
+#include "superz/render/superz_builder.h"
+#include "superz/sim/list_contact.h"
+#include "superz/sim/scene.h"
 
 namespace superz::testing {
 

@@ -1,4 +1,4 @@
-#include "sim/scene.h"
+#include "superz/sim/scene.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "geometry/check.h"
+#include "superz/base/check.h"
 
 namespace superz {
 namespace {

@@ -1,4 +1,4 @@
-#include "sim/simulation.h"
+#include "superz/sim/simulation.h"
 #include "tests/sim/csv_table.h"
 #include "tests/sim/small_knee_scene.h"
 
@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "geometry/phantom.h"
-#include "geometry/volume_io.h"
-#include "render/gl_context.h"
-#include "sim/scene.h"
+#include "superz/geometry/phantom.h"
+#include "superz/geometry/volume_io.h"
+#include "superz/render/gl_context.h"
+#include "superz/sim/scene.h"
 
 namespace superz {
 namespace {

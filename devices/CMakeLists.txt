@@ -1,3 +1,0 @@
-superz_add_library(devices)
-target_link_libraries(superz_devices PUBLIC superz::geometry Eigen3::Eigen PRIVATE Threads::Threads)
-

@@ -1,0 +1,3 @@
+superz_add_library(devices)
+target_link_libraries(superz_devices PUBLIC superz::base Eigen3::Eigen PRIVATE Threads::Threads)
+

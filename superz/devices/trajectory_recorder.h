@@ -1,0 +1,62 @@
+#pragma once
+// Records device samples to the trajectory CSV format (devices/trajectory_io.h), block by block,
+// so that a killed process loses at most the last block.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "superz/devices/trajectory.h"
+
+namespace superz {
+
+struct RecorderOptions {
+  std::size_t block_rows = 250;  // rows per write; a killed process loses at most these
+  bool with_buttons = false;     // write the buttons column
+  bool with_force = false;       // write fx,fy,fz
+  bool sync = false;             // fsync each block (also survives a power cut; slower)
+};
+
+/** Writes the header at once, then whole blocks of rows, each with a single write(2) of complete
+ * lines: at every moment the file is valid CSV ending in a complete row. Append never throws and
+ * allocates nothing (the block buffer is sized up front); samples with a non-finite value or a
+ * time not after the previous one are dropped and counted, so the file always reads back. */
+class TrajectoryRecorder {
+ public:
+  /** Creates (truncates) path and writes the header; throws InputError when it cannot. */
+  TrajectoryRecorder(const std::string& path, const RecorderOptions& options = {});
+  ~TrajectoryRecorder();
+  TrajectoryRecorder(const TrajectoryRecorder&) = delete;
+  TrajectoryRecorder& operator=(const TrajectoryRecorder&) = delete;
+
+  void Append(const TrajectorySample& sample);
+  /** Writes the rows still buffered (a partial block). Returns false on a write error. */
+  bool Flush();
+  /** Flushes and closes; later appends are dropped. */
+  void Close();
+
+  const std::string& path() const { return path_; }
+  std::uint64_t rows_appended() const { return rows_appended_; }  // accepted rows
+  std::uint64_t rows_written() const { return rows_written_; }    // rows in the file
+  std::uint64_t dropped() const { return dropped_; }
+  std::uint64_t write_errors() const { return write_errors_; }
+
+ private:
+  bool WriteAll(const char* data, std::size_t size);
+
+  std::string path_;
+  RecorderOptions options_;
+  int fd_ = -1;
+  std::vector<char> buffer_;  // block_rows · kMaxCsvRowChars bytes
+  std::size_t used_ = 0;      // bytes of buffer_ holding rows
+  std::size_t buffered_rows_ = 0;
+  bool has_last_time_ = false;
+  double last_time_ = 0;
+  std::uint64_t rows_appended_ = 0;
+  std::uint64_t rows_written_ = 0;
+  std::uint64_t dropped_ = 0;
+  std::uint64_t write_errors_ = 0;
+};
+
+}  // namespace superz

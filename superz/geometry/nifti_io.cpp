@@ -1,0 +1,314 @@
+// NIfTI-1 and NIfTI-2 (.nii, .nii.gz) through niftilib's nifti2_io, which reads both versions, and
+// a NIfTI-1 writer.
+//
+// Geometry: spacing is pixdim[1..3]; the origin is the translation of the sform when
+// sform_code > 0, else of the qform when qform_code > 0, else 0. superz grids are axis aligned, so
+// any rotation or flip in the sform/qform is ignored with a warning on stderr (once per file): the
+// voxel axes are taken as world x, y, z.
+
+#include <nifti2_io.h>
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "superz/base/check.h"
+#include "superz/geometry/volume_reader.h"
+
+namespace superz {
+namespace {
+
+struct NiftiDeleter {
+  void operator()(nifti_image* image) const { nifti_image_free(image); }
+};
+using NiftiPtr = std::unique_ptr<nifti_image, NiftiDeleter>;
+
+void QuietNiftilib() {
+  // niftilib reports on stderr; our InputErrors say what went wrong instead.
+  static std::once_flag once;
+  std::call_once(once, [] { nifti_set_debug_level(0); });
+}
+
+std::int32_t Swap32(std::int32_t v) {
+  const std::uint32_t u = std::uint32_t(v);
+  return std::int32_t((u >> 24) | ((u >> 8) & 0xff00u) | ((u << 8) & 0xff0000u) | (u << 24));
+}
+
+std::string Printable(const unsigned char* bytes, std::size_t n) {
+  std::string s;
+  for (std::size_t i = 0; i < n && bytes[i] != 0; ++i)
+    s += (bytes[i] >= 32 && bytes[i] < 127) ? char(bytes[i]) : '?';
+  return s;
+}
+
+struct HeaderStart {
+  int version = 1;
+  double pixdim[3] = {1.0, 1.0, 1.0};  // as stored: niftilib replaces bad ones by 1
+};
+
+template <typename T>
+T Load(const unsigned char* bytes, bool swapped) {
+  unsigned char copy[sizeof(T)];
+  std::memcpy(copy, bytes, sizeof(T));
+  if (swapped) std::reverse(copy, copy + sizeof(T));
+  T value;
+  std::memcpy(&value, copy, sizeof(T));
+  return value;
+}
+
+/** Checks sizeof_hdr and the magic ourselves (niftilib would take a bad file for ANALYZE or fail
+ * without saying why) and keeps the stored pixdim. */
+HeaderStart CheckNiftiHeaderStart(const std::filesystem::path& path) {
+  unsigned char header[540] = {};
+  gzFile file = gzopen(path.c_str(), "rb");
+  if (!file) ThrowVolumeError(path, "file", "a file that cannot be opened", "a readable file");
+  const int got = gzread(file, header, sizeof(header));
+  gzclose(file);
+  if (got < 348)
+    ThrowVolumeError(path, "header", std::to_string(got < 0 ? 0 : got) + " bytes",
+                     "a NIfTI header of 348 (NIfTI-1) or 540 (NIfTI-2) bytes");
+  std::int32_t size = 0;
+  std::memcpy(&size, header, 4);
+  if (size != 348 && size != 540 && Swap32(size) != 348 && Swap32(size) != 540)
+    ThrowVolumeError(path, "sizeof_hdr", std::to_string(size), "348 (NIfTI-1) or 540 (NIfTI-2)");
+  const bool v2 = size == 540 || Swap32(size) == 540;
+  const bool swapped = size != 348 && size != 540;
+  HeaderStart start;
+  start.version = v2 ? 2 : 1;
+  for (int a = 0; a < 3; ++a)
+    start.pixdim[a] = v2 ? Load<double>(header + 104 + 8 * (a + 1), swapped)
+                         : double(Load<float>(header + 76 + 4 * (a + 1), swapped));
+  if (v2) {
+    if (got < 540)
+      ThrowVolumeError(path, "header", std::to_string(got) + " bytes", "540 bytes (NIfTI-2)");
+    if (std::memcmp(header + 4, "n+2\0", 4) != 0)  // niftilib does not check the last 4
+      ThrowVolumeError(path, "magic", "'" + Printable(header + 4, 4) + "'",
+                       "'n+2' (single-file NIfTI-2)");
+    return start;
+  }
+  if (std::memcmp(header + 344, "n+1\0", 4) != 0)
+    ThrowVolumeError(path, "magic", "'" + Printable(header + 344, 4) + "'",
+                     "'n+1' (single-file NIfTI-1)");
+  return start;
+}
+
+bool ToVoxelType(int datatype, VoxelType* type) {
+  switch (datatype) {
+    case DT_UINT8:
+      *type = VoxelType::kUint8;
+      return true;
+    case DT_INT8:
+      *type = VoxelType::kInt8;
+      return true;
+    case DT_UINT16:
+      *type = VoxelType::kUint16;
+      return true;
+    case DT_INT16:
+      *type = VoxelType::kInt16;
+      return true;
+    case DT_UINT32:
+      *type = VoxelType::kUint32;
+      return true;
+    case DT_INT32:
+      *type = VoxelType::kInt32;
+      return true;
+    case DT_FLOAT32:
+      *type = VoxelType::kFloat32;
+      return true;
+    case DT_FLOAT64:
+      *type = VoxelType::kFloat64;
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool IsIdentityRotation(const nifti_dmat44& m, const double spacing[3]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const double expected = r == c ? 1.0 : 0.0;
+      if (std::abs(m.m[r][c] / spacing[c] - expected) > 1e-4) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+DecodedVolume ReadNifti(const std::filesystem::path& path, const VolumeLoadOptions& options,
+                        bool with_data) {
+  RequireFile(path);
+  QuietNiftilib();
+  const HeaderStart start = CheckNiftiHeaderStart(path);
+  const int version = start.version;
+  NiftiPtr image(nifti_image_read(path.c_str(), 0));
+  if (!image)
+    ThrowVolumeError(path, "header", "a header niftilib rejects",
+                     "a valid NIfTI-" + std::to_string(version) + " header");
+
+  DecodedVolume volume;
+  volume.info.format = version == 2 ? "nifti2" : "nifti1";
+  if (!ToVoxelType(image->datatype, &volume.type))
+    ThrowVolumeError(
+        path, "datatype",
+        std::to_string(image->datatype) + " (" + nifti_datatype_string(image->datatype) + ")",
+        "a supported voxel type: uint8, int8, uint16, int16, uint32, int32, float32 "
+        "or float64");
+  volume.info.data_type = ToString(volume.type);
+
+  std::int64_t extra = 1;
+  for (int d = 4; d <= 7; ++d)
+    if (image->dim[0] >= d && image->dim[d] > 1) extra *= image->dim[d];
+  if (extra != 1) {
+    std::ostringstream shown;
+    shown << "dim[0] = " << image->dim[0] << " with dim[4..7] = " << image->dim[4] << " "
+          << image->dim[5] << " " << image->dim[6] << " " << image->dim[7];
+    ThrowVolumeError(path, "dim", shown.str(), "a 3-D volume (dim[4..7] = 1)");
+  }
+  const std::int64_t dims[3] = {image->dim[1], image->dim[0] >= 2 ? image->dim[2] : 1,
+                                image->dim[0] >= 3 ? image->dim[3] : 1};
+  const std::size_t bytes =
+      CheckedPayloadBytes(path, "dim[1..3]", dims, VoxelSize(volume.type), options);
+  const double spacing[3] = {start.pixdim[0], image->dim[0] >= 2 ? start.pixdim[1] : 1.0,
+                             image->dim[0] >= 3 ? start.pixdim[2] : 1.0};
+  CheckSpacing(path, "pixdim[1..3]", spacing);
+
+  GridGeometry& g = volume.info.geometry;
+  g.dims = Eigen::Vector3i(int(dims[0]), int(dims[1]), int(dims[2]));
+  g.spacing = Eigen::Vector3d(spacing[0], spacing[1], spacing[2]);
+  const nifti_dmat44* transform = nullptr;
+  const char* which = "";
+  if (image->sform_code > 0) {
+    transform = &image->sto_xyz;
+    which = "sform";
+  } else if (image->qform_code > 0) {
+    transform = &image->qto_xyz;
+    which = "qform";
+  }
+  if (transform) {
+    g.origin = Eigen::Vector3d(transform->m[0][3], transform->m[1][3], transform->m[2][3]);
+    if (!g.origin.allFinite())
+      ThrowVolumeError(path, std::string(which) + " translation", "a non-finite origin",
+                       "finite numbers (mm)");
+    if (!IsIdentityRotation(*transform, spacing))
+      WarnOnce(path,
+               std::string("the ") + which +
+                   " rotates or flips the voxel axes; superz ignores that and takes the voxel "
+                   "axes as world x, y, z (origin = the " +
+                   which + " translation)");
+  }
+  if (std::isfinite(image->scl_slope) && image->scl_slope != 0.0 &&
+      std::isfinite(image->scl_inter)) {
+    volume.scale_slope = image->scl_slope;
+    volume.scale_inter = image->scl_inter;
+  }
+  if (!with_data) return volume;
+
+  // An uncompressed file too short for its voxels: say so before niftilib tries.
+  const bool compressed = nifti_is_gzfile(path.c_str()) != 0;
+  if (!compressed) {
+    const std::uintmax_t size = std::filesystem::file_size(path);
+    const std::uintmax_t need = std::uintmax_t(image->iname_offset) + bytes;
+    if (size < need)
+      ThrowVolumeError(path, "data", std::to_string(size) + " bytes in the file",
+                       std::to_string(need) + " bytes (vox_offset " +
+                           std::to_string(image->iname_offset) + " + " + std::to_string(bytes) +
+                           " bytes of voxels)");
+  }
+  if (nifti_image_load(image.get()) < 0 || image->data == nullptr)
+    ThrowVolumeError(path, "data", "truncated or unreadable voxel data",
+                     std::to_string(bytes) + " bytes of voxels after vox_offset " +
+                         std::to_string(image->iname_offset));
+  volume.bytes.resize(bytes);
+  std::memcpy(volume.bytes.data(), image->data, bytes);
+  return volume;
+}
+
+namespace {
+
+bool HasNiftiExtension(const std::filesystem::path& path, bool* compressed) {
+  const std::string name = path.filename().string();
+  auto ends_with = [&](const std::string& suffix) {
+    return name.size() > suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  *compressed = ends_with(".nii.gz");
+  return *compressed || ends_with(".nii");
+}
+
+void WriteNifti(const std::filesystem::path& path, const GridGeometry& g, int datatype,
+                const void* data, std::size_t bytes) {
+  QuietNiftilib();
+  bool compressed = false;
+  if (!HasNiftiExtension(path, &compressed))
+    ThrowVolumeError(path, "extension", "'" + path.filename().string() + "'",
+                     "a name ending in .nii or .nii.gz");
+  SUPERZ_CHECK((g.dims.array() > 0).all(), "cannot write an empty grid");
+  const std::int64_t dims[8] = {3, g.dims.x(), g.dims.y(), g.dims.z(), 1, 1, 1, 1};
+  NiftiPtr image(nifti_make_new_nim(dims, datatype, 0));
+  SUPERZ_CHECK(image != nullptr, "niftilib could not make an image");
+  image->data = std::malloc(bytes);
+  SUPERZ_CHECK(image->data != nullptr, "out of memory");
+  std::memcpy(image->data, data, bytes);
+
+  image->nifti_type = NIFTI_FTYPE_NIFTI1_1;
+  image->dx = image->pixdim[1] = g.spacing.x();
+  image->dy = image->pixdim[2] = g.spacing.y();
+  image->dz = image->pixdim[3] = g.spacing.z();
+  image->xyz_units = NIFTI_UNITS_MM;
+  image->scl_slope = 1.0;
+  image->scl_inter = 0.0;
+  // Axis-aligned grid: identity rotation, the origin as translation, in both qform and sform.
+  image->qform_code = NIFTI_XFORM_SCANNER_ANAT;
+  image->quatern_b = image->quatern_c = image->quatern_d = 0.0;
+  image->qoffset_x = g.origin.x();
+  image->qoffset_y = g.origin.y();
+  image->qoffset_z = g.origin.z();
+  image->qfac = 1.0;
+  image->pixdim[0] = 1.0;
+  image->qto_xyz = nifti_quatern_to_dmat44(0, 0, 0, g.origin.x(), g.origin.y(), g.origin.z(),
+                                           g.spacing.x(), g.spacing.y(), g.spacing.z(), 1.0);
+  image->qto_ijk = nifti_dmat44_inverse(image->qto_xyz);
+  image->sform_code = NIFTI_XFORM_SCANNER_ANAT;
+  image->sto_xyz = image->qto_xyz;
+  image->sto_ijk = image->qto_ijk;
+
+  if (nifti_set_filenames(image.get(), path.c_str(), 0, 1) != 0)
+    ThrowVolumeError(path, "file name", "'" + path.string() + "'", "a name niftilib accepts");
+  image->nifti_type = NIFTI_FTYPE_NIFTI1_1;
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+  nifti_image_write(image.get());  // void: success is checked below
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path, error);
+  if (error || (!compressed && size < 352 + bytes))
+    ThrowVolumeError(path, "file", "nothing written (is the folder there and writable?)",
+                     "a NIfTI-1 file of " + std::to_string(352 + bytes) + " bytes");
+}
+
+}  // namespace
+
+void SaveNifti(const std::filesystem::path& path, const LabelVolume& volume) {
+  const GridGeometry& g = volume.geometry();
+  if (volume.bits_per_label() == 8) {
+    std::vector<std::uint8_t> narrow(volume.labels().size());
+    for (std::size_t i = 0; i < narrow.size(); ++i) {
+      SUPERZ_CHECK(volume.labels()[i] <= 255, "an 8-bit label volume holds labels <= 255");
+      narrow[i] = std::uint8_t(volume.labels()[i]);
+    }
+    WriteNifti(path, g, DT_UINT8, narrow.data(), narrow.size());
+  } else {
+    WriteNifti(path, g, DT_UINT16, volume.labels().data(), volume.labels().size() * 2);
+  }
+}
+
+void SaveNifti(const std::filesystem::path& path, const ScalarVolume& volume) {
+  WriteNifti(path, volume.geometry(), DT_FLOAT32, volume.values().data(),
+             volume.values().size() * sizeof(float));
+}
+
+}  // namespace superz

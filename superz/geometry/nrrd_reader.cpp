@@ -1,0 +1,294 @@
+// NRRD (.nrrd, .nhdr) through teem, and 3D Slicer's .seg.nrrd: a 3-D labelmap, or 4-D with a
+// segment ("list") axis whose layers are turned into labels here.
+//
+// Geometry: with a space (space directions), the spacing of each axis is the length of its
+// direction and the origin is the space origin; a rotation in the directions is ignored with a
+// warning (superz grids are axis aligned). Without a space, "spacings" give the spacing (1 mm when
+// absent) and the origin is 0.
+//
+// Segment layers: segment i (keys Segment<i>_Layer, Segment<i>_LabelValue) becomes label i + 1;
+// without those keys, a voxel that is non-zero in layer l gets label l + 1. Where layers overlap
+// the last segment wins.
+
+#include <teem/nrrd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "superz/geometry/volume_reader.h"
+
+namespace superz {
+namespace {
+
+// teem keeps its error messages (biff) and some state in globals: one caller at a time.
+std::mutex& TeemMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+struct NrrdDeleter {
+  void operator()(Nrrd* nrrd) const { nrrdNuke(nrrd); }
+};
+using NrrdPtr = std::unique_ptr<Nrrd, NrrdDeleter>;
+struct IoDeleter {
+  void operator()(NrrdIoState* nio) const { nrrdIoStateNix(nio); }
+};
+
+std::string TakeBiff() {
+  char* text = biffGetDone(NRRD);
+  std::string message = text ? text : "";
+  std::free(text);
+  while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+  for (char& c : message)
+    if (c == '\n') c = ' ';
+  return message;
+}
+
+std::string KeyValue(const Nrrd* nrrd, const std::string& key) {
+  char* value = nrrdKeyValueGet(nrrd, key.c_str());
+  if (!value) return {};
+  std::string result = value;
+  if (!nrrdStateKeyValueReturnInternalPointers) std::free(value);
+  return result;
+}
+
+bool ToVoxelType(int type, VoxelType* out) {
+  switch (type) {
+    case nrrdTypeUChar:
+      *out = VoxelType::kUint8;
+      return true;
+    case nrrdTypeChar:
+      *out = VoxelType::kInt8;
+      return true;
+    case nrrdTypeUShort:
+      *out = VoxelType::kUint16;
+      return true;
+    case nrrdTypeShort:
+      *out = VoxelType::kInt16;
+      return true;
+    case nrrdTypeUInt:
+      *out = VoxelType::kUint32;
+      return true;
+    case nrrdTypeInt:
+      *out = VoxelType::kInt32;
+      return true;
+    case nrrdTypeFloat:
+      *out = VoxelType::kFloat32;
+      return true;
+    case nrrdTypeDouble:
+      *out = VoxelType::kFloat64;
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void CheckMagic(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  if (in.gcount() < 8 || std::strncmp(magic, "NRRD000", 7) != 0) {
+    std::string found(magic, std::size_t(in.gcount()));
+    for (char& c : found)
+      if (c < 32 || c > 126) c = '?';
+    ThrowVolumeError(path, "magic", "'" + found + "'", "'NRRD000X' (X = 1..5)");
+  }
+}
+
+/** The axis holding segment layers of a 4-D .seg.nrrd, or -1. */
+int ListAxis(const Nrrd* nrrd) {
+  for (unsigned a = 0; a < nrrd->dim; ++a)
+    if (nrrd->axis[a].kind == nrrdKindList || nrrd->axis[a].kind == nrrdKindVector ||
+        nrrd->axis[a].kind == nrrdKindPoint)
+      return int(a);
+  return -1;
+}
+
+double StoredValue(const unsigned char* data, VoxelType type, std::size_t index) {
+  switch (type) {
+    case VoxelType::kUint8:
+      return data[index];
+    case VoxelType::kInt8:
+      return reinterpret_cast<const std::int8_t*>(data)[index];
+    case VoxelType::kUint16:
+      return reinterpret_cast<const std::uint16_t*>(data)[index];
+    case VoxelType::kInt16:
+      return reinterpret_cast<const std::int16_t*>(data)[index];
+    case VoxelType::kUint32:
+      return reinterpret_cast<const std::uint32_t*>(data)[index];
+    case VoxelType::kInt32:
+      return reinterpret_cast<const std::int32_t*>(data)[index];
+    case VoxelType::kFloat32:
+      return reinterpret_cast<const float*>(data)[index];
+    case VoxelType::kFloat64:
+      return reinterpret_cast<const double*>(data)[index];
+  }
+  return 0.0;
+}
+
+NrrdPtr LoadLocked(const std::filesystem::path& path, bool skip_data) {
+  NrrdPtr nrrd(nrrdNew());
+  std::unique_ptr<NrrdIoState, IoDeleter> nio(nrrdIoStateNew());
+  nio->skipData = skip_data ? AIR_TRUE : AIR_FALSE;
+  if (nrrdLoad(nrrd.get(), path.c_str(), nio.get()) != 0) {
+    const std::string why = TakeBiff();
+    if (skip_data)
+      ThrowVolumeError(path, "header", "a header teem rejects (" + why + ")",
+                       "a valid NRRD header");
+    ThrowVolumeError(path, "data", "voxel data teem cannot read (" + why + ")",
+                     "as many voxels as the header's sizes and type ask for");
+  }
+  return nrrd;
+}
+
+}  // namespace
+
+DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOptions& options,
+                       bool with_data) {
+  RequireFile(path);
+  CheckMagic(path);
+  std::lock_guard<std::mutex> lock(TeemMutex());
+  NrrdPtr nrrd = LoadLocked(path, /*skip_data=*/true);
+
+  const std::string name = path.filename().string();
+  const bool seg = EndsWith(name, ".seg.nrrd");
+  DecodedVolume volume;
+  volume.info.format = "nrrd";
+  VoxelType stored;
+  if (!ToVoxelType(nrrd->type, &stored))
+    ThrowVolumeError(
+        path, "type", std::string("'") + airEnumStr(nrrdType, nrrd->type) + "'",
+        "a supported voxel type: uchar, char, ushort, short, uint, int, float or double");
+  const int list_axis = nrrd->dim == 4 ? ListAxis(nrrd.get()) : -1;
+  if (nrrd->dim != 3 && !(seg && nrrd->dim == 4 && list_axis >= 0))
+    ThrowVolumeError(path, "dimension", std::to_string(nrrd->dim),
+                     seg ? "3, or 4 with a 'list' segment axis (.seg.nrrd)" : "3");
+
+  // The three spatial axes, in order.
+  int spatial[3], n = 0;
+  for (unsigned a = 0; a < nrrd->dim; ++a)
+    if (int(a) != list_axis) spatial[n++] = int(a);
+  std::int64_t dims[3];
+  for (int d = 0; d < 3; ++d) dims[d] = std::int64_t(nrrd->axis[spatial[d]].size);
+  const std::size_t layers = list_axis >= 0 ? nrrd->axis[list_axis].size : 1;
+  {
+    // The payload read from disk holds every layer.
+    std::int64_t all[3] = {dims[0] * std::int64_t(layers), dims[1], dims[2]};
+    if (layers > 1) CheckedPayloadBytes(path, "sizes", all, VoxelSize(stored), options);
+  }
+  volume.type = list_axis >= 0 ? VoxelType::kUint16 : stored;
+  const std::size_t bytes = CheckedPayloadBytes(path, "sizes", dims, VoxelSize(stored), options);
+
+  double spacing[3];
+  GridGeometry& g = volume.info.geometry;
+  g.origin.setZero();
+  if (nrrd->spaceDim > 0) {
+    if (nrrd->spaceDim != 3)
+      ThrowVolumeError(path, "space dimension", std::to_string(nrrd->spaceDim), "3");
+    bool rotated = false;
+    for (int d = 0; d < 3; ++d) {
+      const double* v = nrrd->axis[spatial[d]].spaceDirection;
+      const Eigen::Vector3d dir(v[0], v[1], v[2]);
+      spacing[d] = dir.norm();
+      if (spacing[d] > 0.0 && std::isfinite(spacing[d]) &&
+          (dir / spacing[d] - Eigen::Vector3d::Unit(d)).norm() > 1e-4)
+        rotated = true;
+    }
+    CheckSpacing(path, "space directions (lengths)", spacing);
+    if (!std::isnan(nrrd->spaceOrigin[0]))
+      g.origin = Eigen::Vector3d(nrrd->spaceOrigin[0], nrrd->spaceOrigin[1], nrrd->spaceOrigin[2]);
+    if (!g.origin.allFinite())
+      ThrowVolumeError(path, "space origin", "a non-finite origin", "finite numbers (mm)");
+    if (rotated)
+      WarnOnce(path,
+               "the space directions rotate or flip the voxel axes; superz ignores that "
+               "and takes the voxel axes as world x, y, z");
+  } else {
+    for (int d = 0; d < 3; ++d) {
+      const double s = nrrd->axis[spatial[d]].spacing;
+      spacing[d] = std::isnan(s) ? 1.0 : s;  // NaN: not given
+    }
+    CheckSpacing(path, "spacings", spacing);
+  }
+  g.dims = Eigen::Vector3i(int(dims[0]), int(dims[1]), int(dims[2]));
+  g.spacing = Eigen::Vector3d(spacing[0], spacing[1], spacing[2]);
+  volume.info.data_type = ToString(volume.type);
+  if (!with_data) return volume;
+
+  nrrd = LoadLocked(path, /*skip_data=*/false);
+  if (!nrrd->data) ThrowVolumeError(path, "data", "no voxels", std::to_string(bytes) + " bytes");
+  if (list_axis < 0) {
+    volume.bytes.resize(bytes);
+    std::memcpy(volume.bytes.data(), nrrd->data, bytes);
+    return volume;
+  }
+
+  // Segment layers -> labels. (layer, stored value) -> label, from the Segment<i>_* keys.
+  std::map<std::pair<long, long>, std::uint16_t> label_of;
+  for (int i = 0; i < 65535; ++i) {
+    const std::string layer = KeyValue(nrrd.get(), "Segment" + std::to_string(i) + "_Layer");
+    const std::string value = KeyValue(nrrd.get(), "Segment" + std::to_string(i) + "_LabelValue");
+    if (layer.empty() && value.empty()) break;
+    char* end = nullptr;
+    const long l = std::strtol(layer.c_str(), &end, 10);
+    const long v = value.empty() ? 1 : std::strtol(value.c_str(), nullptr, 10);
+    if (layer.empty() || *end != '\0' || l < 0 || std::size_t(l) >= layers)
+      ThrowVolumeError(path, "Segment" + std::to_string(i) + "_Layer", "'" + layer + "'",
+                       "a layer index below " + std::to_string(layers));
+    label_of[{l, v}] = std::uint16_t(i + 1);
+  }
+  std::size_t strides[4];
+  {
+    std::size_t s = 1;
+    for (unsigned a = 0; a < nrrd->dim; ++a) {
+      strides[a] = s;
+      s *= nrrd->axis[a].size;
+    }
+  }
+  const auto* data = static_cast<const unsigned char*>(nrrd->data);
+  std::vector<std::uint16_t> labels(g.num_voxels(), 0);
+  std::uint16_t max_label = 0;
+  for (int k = 0; k < g.dims.z(); ++k)
+    for (int j = 0; j < g.dims.y(); ++j)
+      for (int i = 0; i < g.dims.x(); ++i) {
+        const std::size_t base =
+            i * strides[spatial[0]] + j * strides[spatial[1]] + k * strides[spatial[2]];
+        std::uint16_t label = 0;
+        for (std::size_t l = 0; l < layers; ++l) {
+          const double v = StoredValue(data, stored, base + l * strides[list_axis]);
+          if (v == 0.0) continue;
+          if (label_of.empty()) {
+            label = std::uint16_t(l + 1);
+          } else {
+            const auto it = label_of.find({long(l), long(v)});
+            if (it != label_of.end()) label = std::max(label, it->second);
+          }
+        }
+        labels[g.Index(i, j, k)] = label;
+        max_label = std::max(max_label, label);
+      }
+  if (max_label <= 255) {
+    volume.type = VoxelType::kUint8;
+    volume.bytes.resize(labels.size());
+    for (std::size_t v = 0; v < labels.size(); ++v) volume.bytes[v] = std::uint8_t(labels[v]);
+  } else {
+    volume.bytes.resize(labels.size() * 2);
+    std::memcpy(volume.bytes.data(), labels.data(), volume.bytes.size());
+  }
+  volume.info.data_type = ToString(volume.type);
+  return volume;
+}
+
+}  // namespace superz

@@ -1,0 +1,123 @@
+#include "superz/geometry/volume.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "superz/base/check.h"
+
+namespace superz {
+
+LabelVolume::LabelVolume(GridGeometry geometry, std::vector<std::uint16_t> labels,
+                         int bits_per_label)
+    : geometry_(std::move(geometry)), labels_(std::move(labels)), bits_per_label_(bits_per_label) {
+  SUPERZ_CHECK(labels_.size() == geometry_.num_voxels(), "label count must match the grid");
+  SUPERZ_CHECK(bits_per_label == 8 || bits_per_label == 16, "labels are 8 or 16 bit");
+}
+
+std::map<std::uint16_t, std::size_t> LabelVolume::LabelCounts() const {
+  std::vector<std::size_t> counts(65536, 0);
+  for (std::uint16_t l : labels_) ++counts[l];
+  std::map<std::uint16_t, std::size_t> result;
+  for (std::size_t l = 0; l < counts.size(); ++l)
+    if (counts[l] > 0) result[std::uint16_t(l)] = counts[l];
+  return result;
+}
+
+ScalarVolume::ScalarVolume(GridGeometry geometry, std::vector<float> values, float outside)
+    : geometry_(std::move(geometry)), values_(std::move(values)), outside_(outside) {
+  SUPERZ_CHECK(values_.size() == geometry_.num_voxels(), "value count must match the grid");
+}
+
+float ScalarVolume::Sample(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3d q = geometry_.ToIndex(p_W);
+  const Eigen::Vector3i& n = geometry_.dims;
+  if (!(q.x() > -1.0 && q.y() > -1.0 && q.z() > -1.0 && q.x() < n.x() && q.y() < n.y() &&
+        q.z() < n.z()))
+    return outside_;
+  const int i = int(std::floor(q.x())), j = int(std::floor(q.y())), k = int(std::floor(q.z()));
+  const double fx = q.x() - i, fy = q.y() - j, fz = q.z() - k;
+  auto v = [&](int a, int b, int c) -> double {
+    if (a < 0 || b < 0 || c < 0 || a >= n.x() || b >= n.y() || c >= n.z()) return outside_;
+    return values_[geometry_.Index(a, b, c)];
+  };
+  const double c00 = v(i, j, k) * (1 - fx) + v(i + 1, j, k) * fx;
+  const double c10 = v(i, j + 1, k) * (1 - fx) + v(i + 1, j + 1, k) * fx;
+  const double c01 = v(i, j, k + 1) * (1 - fx) + v(i + 1, j, k + 1) * fx;
+  const double c11 = v(i, j + 1, k + 1) * (1 - fx) + v(i + 1, j + 1, k + 1) * fx;
+  const double c0 = c00 * (1 - fy) + c10 * fy;
+  const double c1 = c01 * (1 - fy) + c11 * fy;
+  return float(c0 * (1 - fz) + c1 * fz);
+}
+
+Eigen::Vector3d ScalarVolume::Gradient(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3d g;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    h[a] = 0.5 * geometry_.spacing[a];
+    g[a] = (double(Sample(p_W + h)) - double(Sample(p_W - h))) / geometry_.spacing[a];
+  }
+  return g;
+}
+
+std::pair<float, float> ScalarVolume::Range() const {
+  if (values_.empty()) return {0.0f, 0.0f};
+  const auto [lo, hi] = std::minmax_element(values_.begin(), values_.end());
+  return {*lo, *hi};
+}
+
+ScalarVolume LabelIndicator(const LabelVolume& volume, std::uint16_t label) {
+  const GridGeometry& g = volume.geometry();
+  Eigen::Vector3i lo = g.dims, hi = Eigen::Vector3i::Constant(-1);
+  for (int k = 0; k < g.dims.z(); ++k)
+    for (int j = 0; j < g.dims.y(); ++j)
+      for (int i = 0; i < g.dims.x(); ++i)
+        if (volume.at(i, j, k) == label) {
+          lo = lo.cwiseMin(Eigen::Vector3i(i, j, k));
+          hi = hi.cwiseMax(Eigen::Vector3i(i, j, k));
+        }
+  if ((hi.array() < 0).any()) return ScalarVolume(GridGeometry{}, {});
+  // One voxel of margin so the trilinear ramp down to 0 lies inside the crop.
+  lo = (lo.array() - 1).matrix();
+  hi = (hi.array() + 1).matrix();
+  GridGeometry crop;
+  crop.dims = hi - lo + Eigen::Vector3i::Ones();
+  crop.spacing = g.spacing;
+  crop.origin = g.origin + g.spacing.cwiseProduct(lo.cast<double>());
+  std::vector<float> values(crop.num_voxels(), 0.0f);
+  for (int k = 0; k < crop.dims.z(); ++k)
+    for (int j = 0; j < crop.dims.y(); ++j)
+      for (int i = 0; i < crop.dims.x(); ++i) {
+        const int x = lo.x() + i, y = lo.y() + j, z = lo.z() + k;
+        if (x < 0 || y < 0 || z < 0 || x >= g.dims.x() || y >= g.dims.y() || z >= g.dims.z())
+          continue;
+        values[crop.Index(i, j, k)] = volume.at(x, y, z) == label ? 1.0f : 0.0f;
+      }
+  return ScalarVolume(crop, std::move(values));
+}
+
+ScalarVolume Downsample(const ScalarVolume& volume, int factor) {
+  SUPERZ_CHECK(factor >= 1, "downsampling factor must be at least 1");
+  if (factor == 1) return volume;
+  const GridGeometry& g = volume.geometry();
+  GridGeometry coarse;
+  coarse.dims = (g.dims.array() + factor - 1) / factor;
+  coarse.spacing = g.spacing * factor;
+  coarse.origin = g.origin + 0.5 * (factor - 1) * g.spacing;
+  std::vector<float> values(coarse.num_voxels(), 0.0f);
+  for (int z = 0; z < coarse.dims.z(); ++z)
+    for (int y = 0; y < coarse.dims.y(); ++y)
+      for (int x = 0; x < coarse.dims.x(); ++x) {
+        double sum = 0;
+        int n = 0;
+        for (int k = z * factor; k < std::min((z + 1) * factor, g.dims.z()); ++k)
+          for (int j = y * factor; j < std::min((y + 1) * factor, g.dims.y()); ++j)
+            for (int i = x * factor; i < std::min((x + 1) * factor, g.dims.x()); ++i) {
+              sum += volume.at(i, j, k);
+              ++n;
+            }
+        values[coarse.Index(x, y, z)] = float(sum / n);
+      }
+  return ScalarVolume(coarse, std::move(values), volume.outside());
+}
+
+}  // namespace superz

@@ -1,0 +1,62 @@
+#pragma once
+// What every volume-file reader hands back before conversion to labels or scalars: the header's
+// geometry, the voxel type and the voxels as native-endian bytes. Internal to geometry/; callers
+// use geometry/volume_io.h.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "superz/geometry/volume_io.h"
+
+namespace superz {
+
+enum class VoxelType { kUint8, kInt8, kUint16, kInt16, kUint32, kInt32, kFloat32, kFloat64 };
+
+std::size_t VoxelSize(VoxelType type);
+/** "uint8", "int16", "float32", ... (the names of VolumeFileInfo::data_type). */
+std::string ToString(VoxelType type);
+
+struct DecodedVolume {
+  VolumeFileInfo info;
+  VoxelType type = VoxelType::kUint8;
+  std::vector<unsigned char> bytes;  // (num_voxels * VoxelSize), native byte order, x fastest;
+                                     // empty when only the header was read
+  double scale_slope = 1.0;          // scalar value = slope * stored + inter (NIfTI scl_*)
+  double scale_inter = 0.0;
+};
+
+/** Each reader: header only when `with_data` is false. Throws InputError for bad input. */
+DecodedVolume ReadInr(const std::filesystem::path& path, const VolumeLoadOptions& options,
+                      bool with_data);
+DecodedVolume ReadNifti(const std::filesystem::path& path, const VolumeLoadOptions& options,
+                        bool with_data);
+/** `.seg.nrrd` with a segment ("list") axis comes back as uint8/uint16 labels, one per segment. */
+DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOptions& options,
+                       bool with_data);
+DecodedVolume ReadRaw(const std::filesystem::path& path, const VolumeLoadOptions& options,
+                      bool with_data);
+
+/** Throws InputError "FILE: FIELD: found FOUND, expected EXPECTED". */
+[[noreturn]] void ThrowVolumeError(const std::filesystem::path& path, std::string_view field,
+                                   std::string_view found, std::string_view expected);
+/** Throws unless `path` names an existing regular file. */
+void RequireFile(const std::filesystem::path& path);
+/** Byte size of dims x voxel_size, checked for overflow and against options.max_bytes; dims must
+ * be positive and fit in int. `field` names the header field of the dimensions. */
+std::size_t CheckedPayloadBytes(const std::filesystem::path& path, std::string_view field,
+                                const std::int64_t dims[3], std::size_t voxel_size,
+                                const VolumeLoadOptions& options);
+/** Throws unless each spacing is finite and > 0. */
+void CheckSpacing(const std::filesystem::path& path, std::string_view field,
+                  const double spacing[3]);
+/** Reverses the bytes of each voxel in place. */
+void SwapBytes(std::vector<unsigned char>& bytes, std::size_t voxel_size);
+bool HostIsLittleEndian();
+/** Prints a warning about `path` to stderr once per process and message. */
+void WarnOnce(const std::filesystem::path& path, const std::string& message);
+
+}  // namespace superz

@@ -1,0 +1,131 @@
+#include "superz/render/classification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "superz/base/check.h"
+
+namespace superz {
+namespace {
+
+bool InUnit(double v) { return v >= 0.0 && v <= 1.0; }  // false for NaN
+
+std::string Num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+double StepCorrectedAlpha(double alpha0, double exponent) {
+  if (alpha0 <= 0.0) return 0.0;
+  if (alpha0 >= 1.0) return 1.0;
+  return -std::expm1(exponent * std::log1p(-alpha0));
+}
+
+void ValidateRenderSettings(const RenderSettings& s) {
+  if (!(s.step > 0.0) || !std::isfinite(s.step))
+    throw InputError("render.step: got " + Num(s.step) + ", expected a positive number of mm");
+  if (!InUnit(s.alpha_min))
+    throw InputError("render.alpha_min: got " + Num(s.alpha_min) + ", expected a value in [0, 1]");
+  if (!InUnit(s.delta))
+    throw InputError("render.delta: got " + Num(s.delta) + ", expected a value in [0, 1]");
+  if (!InUnit(s.early_termination))
+    throw InputError("render.early_termination: got " + Num(s.early_termination) +
+                     ", expected a value in [0, 1]");
+  if (!s.light_direction.allFinite() || s.light_direction.norm() < 1e-12)
+    throw InputError("light.direction: expected a finite non-zero vector");
+}
+
+void ValidateMaterial(const RenderMaterial& m, int index) {
+  const std::string who = "material " + std::to_string(index) + " (\"" + m.name + "\")";
+  if (!InUnit(m.opacity))
+    throw InputError(who + ": opacity got " + Num(m.opacity) + ", expected a value in [0, 1]");
+  if (!InUnit(m.transparency))
+    throw InputError(who + ": transparency got " + Num(m.transparency) +
+                     ", expected a value in [0, 1]");
+  if (m.shown() && !m.field)
+    throw InputError(who + ": has no field (occupancy or intensity volume)");
+}
+
+MaterialClassifier::MaterialClassifier(const RenderMaterial& material,
+                                       const RenderSettings& settings)
+    : material_(&material), field_(material.field.get()) {
+  if (!field_) throw InputError("material \"" + material.name + "\": has no field");
+  const GridGeometry& g = field_->geometry();
+  // Support of the field: voxels that can give a non-zero opacity. A label material's occupancy
+  // is zero elsewhere; a transfer function may map any value (and the outside value) to
+  // non-zero opacity, so its support is the whole grid.
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = g.dims - Eigen::Vector3i::Ones();
+  if (!material.is_transfer() && g.num_voxels() > 0) {
+    lo = g.dims;
+    hi = Eigen::Vector3i::Constant(-1);
+    const std::vector<float>& v = field_->values();
+    for (int k = 0; k < g.dims.z(); ++k)
+      for (int j = 0; j < g.dims.y(); ++j) {
+        const float* row = &v[g.Index(0, j, k)];
+        int i0 = -1, i1 = -1;
+        for (int i = 0; i < g.dims.x(); ++i)
+          if (row[i] > 0.0f) {
+            if (i0 < 0) i0 = i;
+            i1 = i;
+          }
+        if (i0 < 0) continue;
+        lo = lo.cwiseMin(Eigen::Vector3i(i0, j, k));
+        hi = hi.cwiseMax(Eigen::Vector3i(i1, j, k));
+      }
+  }
+  if (g.num_voxels() == 0 || (hi.array() < lo.array()).any()) {
+    bounds_.setEmpty();
+  } else {
+    // Trilinear sampling is non-zero up to one voxel beyond the outer non-zero voxel centres.
+    bounds_ = Eigen::AlignedBox3d(
+        g.origin + g.spacing.cwiseProduct((lo.array() - 1).matrix().cast<double>()),
+        g.origin + g.spacing.cwiseProduct((hi.array() + 1).matrix().cast<double>()));
+  }
+  to_light_ = -settings.light_direction.normalized();
+  step_exponent_ = settings.step / 1.0;
+  opacity_ = material.opacity;
+  shading_ = material.shading;
+  transfer_ = material.is_transfer();
+}
+
+double MaterialClassifier::Alpha(const Eigen::Vector3d& p_W) const {
+  const double v = field_->Sample(p_W);
+  double a0;
+  if (transfer_) {
+    a0 = material_->transfer.Opacity(float(v));
+  } else {
+    a0 = opacity_ * std::clamp(v, 0.0, 1.0);
+  }
+  return StepCorrectedAlpha(a0, step_exponent_);
+}
+
+void MaterialClassifier::Shade(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction,
+                               SampleClass& sample) const {
+  const Eigen::Vector3d grad = field_->Gradient(p_W);
+  const double norm = grad.norm();
+  sample.diffuse = shading_.ambient;
+  sample.specular = 0.0;
+  // A near-zero gradient (uniform interior) has no direction: ambient only.
+  if (!(norm > 1e-6)) return;
+  const Eigen::Vector3d n = -grad / norm;
+  const double nl = n.dot(to_light_);
+  if (nl > 0.0) sample.diffuse += shading_.diffuse * nl;
+  const Eigen::Vector3d h = (to_light_ - ray_direction).normalized();
+  const double nh = n.dot(h);
+  if (nh > 0.0 && shading_.specular > 0.0)
+    sample.specular = shading_.specular * std::pow(nh, shading_.shininess);
+}
+
+SampleClass MaterialClassifier::Classify(const Eigen::Vector3d& p_W,
+                                         const Eigen::Vector3d& ray_direction) const {
+  SampleClass s;
+  s.alpha = Alpha(p_W);
+  if (s.alpha > 0.0) Shade(p_W, ray_direction, s);
+  return s;
+}
+
+}  // namespace superz

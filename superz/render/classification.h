@@ -1,0 +1,67 @@
+#pragma once
+// Classification of one material at a point (DESIGN.md §3): the sample's opacity over one ray
+// step (partial-volume occupancy or a transfer function, then step correction) and its Phong shade
+// terms from the field's gradient. The builder and the reference renderer share this, so the two
+// agree sample for sample.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "superz/render/material.h"
+#include "superz/render/render_settings.h"
+
+namespace superz {
+
+/** One classified sample. Colour of the sample (unpremultiplied, linear RGB) is
+ * material.color · diffuse + specular (white highlights). */
+struct SampleClass {
+  double alpha = 0.0;     // opacity over one step, in [0, 1]
+  double diffuse = 0.0;   // ambient + diffuse·max(0, n·l)
+  double specular = 0.0;  // specular·max(0, n·h)^shininess
+};
+
+/** Samples one material. Immutable after construction; safe to share between threads. */
+class MaterialClassifier {
+ public:
+  /** `material.field` must be set; throws InputError naming the material otherwise. The light
+   * direction (the way the light travels, W) comes from `settings`. */
+  MaterialClassifier(const RenderMaterial& material, const RenderSettings& settings);
+
+  /** Opacity over one step at p_W (mm, W): α₀ = opacity·occupancy (label) or TF(intensity), then
+   * α = 1 − (1 − α₀)^(step / 1 mm). No shading (cheap). */
+  double Alpha(const Eigen::Vector3d& p_W) const;
+  /** Shade terms at p_W for a ray travelling along `ray_direction` (unit, W). The normal is
+   * −∇field normalised; where |∇field| is near zero only the ambient term is kept. */
+  void Shade(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction,
+             SampleClass& sample) const;
+  /** Alpha and shade together. */
+  SampleClass Classify(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction) const;
+
+  /** World box outside which the material is empty, mm: the non-zero voxels' centres ± one voxel
+   * (trilinear sampling reaches that far) for a label material, the whole grid ± one voxel for a
+   * transfer-function material (outside it no sample is taken). Empty for an empty field. */
+  const Eigen::AlignedBox3d& bounds() const { return bounds_; }
+  const RenderMaterial& material() const { return *material_; }
+
+ private:
+  const RenderMaterial* material_;
+  const ScalarVolume* field_;
+  Eigen::AlignedBox3d bounds_;
+  Eigen::Vector3d to_light_;  // unit, towards the light
+  double step_exponent_;      // step / 1 mm
+  double opacity_;
+  Shading shading_;
+  bool transfer_;
+};
+
+/** Step correction α = 1 − (1 − α₀)^exponent, stable for small α₀ and exact for α₀ = 1. */
+double StepCorrectedAlpha(double alpha0, double exponent);
+
+/** Throws InputError naming the field when settings are out of range: step not positive and
+ * finite, alpha_min, delta or early_termination outside [0, 1] or NaN. */
+void ValidateRenderSettings(const RenderSettings& settings);
+/** Throws InputError when a material's opacity or transparency is outside [0, 1] or NaN, or its
+ * field is missing. `index` names it in the message. */
+void ValidateMaterial(const RenderMaterial& material, int index);
+
+}  // namespace superz

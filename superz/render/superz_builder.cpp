@@ -1,0 +1,401 @@
+#include "superz/render/superz_builder.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "superz/base/check.h"
+#include "superz/render/classification.h"
+#include "superz/render/csr_splice.h"
+#include "superz/render/parallel_rows.h"
+#include "superz/render/ray_samples.h"
+
+namespace superz {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One segment while building (the buffer stores the same fields as arrays).
+struct SegRec {
+  float z_front, z_back, tau, shade_diffuse, shade_specular;
+  std::uint16_t material, count;
+};
+static_assert(sizeof(SegRec) == 24);
+
+bool SegLess(const SegRec& a, const SegRec& b) {
+  return a.z_front < b.z_front || (a.z_front == b.z_front && a.material < b.material);
+}
+
+// Whether two neighbouring sample opacities stay in one segment (DESIGN.md §4).
+bool Similar(double a, double b, double delta, SegmentCriterion criterion) {
+  if (criterion == SegmentCriterion::kLinear) return std::abs(b - a) < delta;
+  const double la = std::log1p(-a), lb = std::log1p(-b);
+  if (std::isinf(la) && std::isinf(lb)) return true;  // both opaque: same optical density
+  return std::abs(lb - la) < delta;
+}
+
+// Casts one material along one ray and appends its segments (sorted by z_front) to `out`.
+void CastRay(const MaterialClassifier& cls, std::uint16_t m, const Ray& ray, double s_max,
+             const RenderSettings& st, std::vector<SegRec>& out, std::size_t& samples) {
+  const SampleRange range = RaySampleRange(ray, cls.bounds(), st.step, s_max);
+  if (range.empty()) return;
+  bool open = false;
+  double prev = 0, acc_a = 0, tau = 0, sd = 0, ss = 0;
+  long first = 0, n = 0;
+  auto close = [&](long end) {
+    if (!open) return;
+    out.push_back({SampleDepth(first, st.step, ray), SampleDepth(end, st.step, ray), float(tau),
+                   float(sd), float(ss), m, std::uint16_t(n)});
+    open = false;
+  };
+  for (long k = range.k0; k <= range.k1; ++k) {
+    const Eigen::Vector3d p = ray.origin + (double(k) * st.step) * ray.direction;
+    const double a = cls.Alpha(p);
+    ++samples;
+    if (a <= 0.0 || a < st.alpha_min) {
+      close(k);
+      continue;
+    }
+    if (open && (!Similar(prev, a, st.delta, st.criterion) || n == 65535)) close(k);
+    if (!open) {
+      open = true;
+      first = k;
+      n = 0;
+      acc_a = tau = sd = ss = 0;
+    }
+    SampleClass s;
+    s.alpha = a;
+    cls.Shade(p, ray.direction, s);
+    // Front-to-back accumulation within the segment (Eqs. 1-2), restarted at its first sample.
+    const double w = (1.0 - acc_a) * a;
+    sd += w * s.diffuse;
+    ss += w * s.specular;
+    acc_a += w;
+    tau += a >= 1.0 ? std::numeric_limits<double>::infinity() : -std::log1p(-a);
+    ++n;
+    prev = a;
+  }
+  close(range.k1 + 1);
+}
+
+int ThreadCount(const BuildOptions& o) { return ResolveThreads(o.threads); }
+
+void CheckMaterials(const std::vector<RenderMaterial>& materials) {
+  if (materials.size() > 65535)
+    throw InputError("materials: got " + std::to_string(materials.size()) +
+                     ", at most 65535 are supported");
+  for (std::size_t i = 0; i < materials.size(); ++i) ValidateMaterial(materials[i], int(i));
+}
+
+// Per-row cast output: segments of the row's pixels, pixel by pixel, and each pixel's count.
+struct RowOut {
+  std::vector<std::uint32_t> counts;  // (row pixels)
+  std::vector<SegRec> segs;
+  std::size_t samples = 0, rays = 0;
+};
+
+// Appends pixel segments to the SoA buffer.
+void Append(SuperZBuffer& b, const SegRec& s) {
+  b.z_front.push_back(s.z_front);
+  b.z_back.push_back(s.z_back);
+  b.tau.push_back(s.tau);
+  b.shade_diffuse.push_back(s.shade_diffuse);
+  b.shade_specular.push_back(s.shade_specular);
+  b.material.push_back(s.material);
+  b.count.push_back(s.count);
+}
+
+SegRec Get(const SuperZBuffer& b, std::size_t i) {
+  return {b.z_front[i],        b.z_back[i],   b.tau[i],  b.shade_diffuse[i],
+          b.shade_specular[i], b.material[i], b.count[i]};
+}
+
+void Reserve(SuperZBuffer& b, std::size_t n) {
+  b.z_front.reserve(n);
+  b.z_back.reserve(n);
+  b.tau.reserve(n);
+  b.shade_diffuse.reserve(n);
+  b.shade_specular.reserve(n);
+  b.material.reserve(n);
+  b.count.reserve(n);
+}
+
+void CheckSegmentTotal(std::size_t total) {
+  if (total >= std::numeric_limits<std::uint32_t>::max())
+    throw InputError("super-z buffer: " + std::to_string(total) +
+                     " segments exceed the 2^32 limit; raise delta or lower the image size");
+}
+
+}  // namespace
+
+std::function<void(int, int)> StderrProgress(double after_seconds) {
+  struct State {
+    Clock::time_point start = Clock::now();
+    int last_decile = -1;
+  };
+  auto state = std::make_shared<State>();
+  return [state, after_seconds](int done, int total) {
+    if (done == 0 || total == 0) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - state->start).count();
+    const int decile = int(10L * done / total);
+    if (elapsed < after_seconds || decile == state->last_decile) return;
+    state->last_decile = decile;
+    std::fprintf(stderr, "superz: casting %d%% (%.1f s)\n", decile * 10, elapsed);
+  };
+}
+
+SuperZBuilder::SuperZBuilder(const Camera& camera, const RenderSettings& settings,
+                             BuildOptions options)
+    : camera_(camera), settings_(settings), options_(std::move(options)) {
+  ValidateRenderSettings(settings_);
+  if (camera_.width() > kMaxImageSide || camera_.height() > kMaxImageSide)
+    throw InputError("image size " + std::to_string(camera_.width()) + "x" +
+                     std::to_string(camera_.height()) + " exceeds the cap of " +
+                     std::to_string(kMaxImageSide) + " pixels a side");
+}
+
+PixelRect SuperZBuilder::ProjectBox(const Eigen::AlignedBox3d& box) const {
+  const PixelRect full = PixelRect::Full(camera_.width(), camera_.height());
+  if (box.isEmpty()) return {};
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d q = camera_.Project(box.corner(Eigen::AlignedBox3d::CornerType(c)));
+    // A corner at or behind the eye (perspective) projects nowhere sensible: take everything.
+    if (camera_.spec().projection == Projection::kPerspective && q.z() + camera_.spec().near <= 0)
+      return full;
+    x0 = std::min(x0, q.x());
+    y0 = std::min(y0, q.y());
+    x1 = std::max(x1, q.x());
+    y1 = std::max(y1, q.y());
+  }
+  // One pixel of margin: a pixel is hit when its centre ray crosses the box.
+  PixelRect r{int(std::floor(x0)) - 1, int(std::floor(y0)) - 1, int(std::ceil(x1)) + 1,
+              int(std::ceil(y1)) + 1};
+  if (!(x0 > -1e9 && x1 < 1e9 && y0 > -1e9 && y1 < 1e9)) return full;
+  return r.Intersect(full);
+}
+
+SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) {
+  const auto start = Clock::now();
+  CheckMaterials(materials);
+  const int W = camera_.width(), H = camera_.height();
+  std::vector<std::unique_ptr<MaterialClassifier>> cls(materials.size());
+  for (std::size_t m = 0; m < materials.size(); ++m)
+    if (materials[m].shown())
+      cls[m] = std::make_unique<MaterialClassifier>(materials[m], settings_);
+
+  std::vector<RowOut> rows(H);
+  ParallelRows(
+      0, H, ThreadCount(options_),
+      [&](int y) {
+        RowOut& row = rows[y];
+        row.counts.assign(W, 0);
+        std::vector<SegRec> pixel;
+        for (int x = 0; x < W; ++x) {
+          const Ray ray = camera_.PixelCentreRay(x, y);
+          const double s_max = RayFarDistance(camera_, ray);
+          pixel.clear();
+          for (std::size_t m = 0; m < cls.size(); ++m) {
+            if (!cls[m]) continue;
+            ++row.rays;
+            CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, pixel, row.samples);
+          }
+          // Each material's run is sorted; a stable sort keeps ties in material order.
+          std::stable_sort(pixel.begin(), pixel.end(), SegLess);
+          row.counts[x] = std::uint32_t(pixel.size());
+          row.segs.insert(row.segs.end(), pixel.begin(), pixel.end());
+        }
+      },
+      options_.progress);
+
+  SuperZBuffer b;
+  b.width = W;
+  b.height = H;
+  b.step = settings_.step;
+  b.material_rects.assign(materials.size(), PixelRect{});
+  std::size_t total = 0;
+  stats_ = {};
+  for (const RowOut& r : rows) {
+    total += r.segs.size();
+    stats_.samples += r.samples;
+    stats_.rays += r.rays;
+  }
+  CheckSegmentTotal(total);
+  Reserve(b, total);
+  b.offset.resize(b.num_pixels() + 1);
+  std::size_t p = 0, i = 0;
+  b.offset[0] = 0;
+  for (int y = 0; y < H; ++y) {
+    const RowOut& r = rows[y];
+    std::size_t j = 0;
+    for (int x = 0; x < W; ++x, ++p) {
+      for (std::uint32_t c = 0; c < r.counts[x]; ++c, ++j) {
+        const SegRec& s = r.segs[j];
+        Append(b, s);
+        PixelRect& rect = b.material_rects[s.material];
+        rect = rect.Union({x, y, x + 1, y + 1});
+      }
+      i += r.counts[x];
+      b.offset[p + 1] = std::uint32_t(i);
+    }
+    std::vector<SegRec>().swap(rows[y].segs);
+  }
+  stats_.segments = total;
+  stats_.recast_rect = PixelRect::Full(W, H);
+  stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  b.revision = NewBufferRevision();
+  return b;
+}
+
+void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMaterial>& materials,
+                           int index, const std::optional<Eigen::AlignedBox3d>& region_W) {
+  const auto start = Clock::now();
+  CheckMaterials(materials);
+  const int W = camera_.width(), H = camera_.height();
+  if (buffer.width != W || buffer.height != H || buffer.offset.size() != buffer.num_pixels() + 1)
+    throw InputError("sub-object update: buffer is " + std::to_string(buffer.width) + "x" +
+                     std::to_string(buffer.height) + ", the camera " + std::to_string(W) + "x" +
+                     std::to_string(H));
+  if (index < 0 || std::size_t(index) >= materials.size())
+    throw InputError("sub-object update: material index " + std::to_string(index) +
+                     " is outside [0, " + std::to_string(materials.size()) + ")");
+  if (buffer.material_rects.size() < materials.size())
+    buffer.material_rects.resize(materials.size(), PixelRect{});
+  const RenderMaterial& mat = materials[index];
+  std::unique_ptr<MaterialClassifier> cls;
+  if (mat.shown()) cls = std::make_unique<MaterialClassifier>(mat, settings_);
+
+  PixelRect rect;
+  if (region_W) {
+    rect = ProjectBox(*region_W);
+  } else {
+    rect = buffer.material_rects[index];
+    if (cls) rect = rect.Union(ProjectBox(cls->bounds()));
+  }
+  rect = rect.Intersect(PixelRect::Full(W, H));  // hand-written rectangles may reach outside
+  const std::uint16_t m = std::uint16_t(index);
+
+  // Re-cast the material inside the rectangle, row by row.
+  std::vector<RowOut> rows(H);
+  stats_ = {};
+  if (!rect.empty()) {
+    ParallelRows(
+        rect.y0, rect.y1, ThreadCount(options_),
+        [&](int y) {
+          RowOut& row = rows[y];
+          row.counts.assign(rect.width(), 0);
+          for (int x = rect.x0; x < rect.x1; ++x) {
+            const std::size_t before = row.segs.size();
+            if (cls) {
+              const Ray ray = camera_.PixelCentreRay(x, y);
+              ++row.rays;
+              CastRay(*cls, m, ray, RayFarDistance(camera_, ray), settings_, row.segs, row.samples);
+            }
+            row.counts[x - rect.x0] = std::uint32_t(row.segs.size() - before);
+          }
+        },
+        options_.progress);
+  }
+
+  // The rectangle's rows on their own: outside it their segments as they were, inside without
+  // the old segments of m and with the new ones merged in. They then replace their old entries in
+  // place, so that the other rows are moved, not copied into a new buffer.
+  const int y0 = rect.empty() ? 0 : rect.y0, y1 = rect.empty() ? 0 : rect.y1;
+  const std::size_t p0 = std::size_t(y0) * W, p1 = std::size_t(y1) * W;
+  const std::size_t first = buffer.offset[p0], last = buffer.offset[p1];
+  std::size_t recast = 0;
+  for (const RowOut& r : rows) recast += r.segs.size();
+  SuperZBuffer band;
+  Reserve(band, last - first + recast);
+  band.offset.reserve(p1 - p0 + 1);
+  band.offset.assign(1, 0);
+  PixelRect m_rect;  // where m's segments are afterwards
+  auto add = [&](const SegRec& s, int x, int y) {
+    Append(band, s);
+    if (s.material == m) m_rect = m_rect.Union({x, y, x + 1, y + 1});
+  };
+  for (int y = y0; y < y1; ++y) {
+    std::size_t j = 0;
+    for (int x = 0; x < W; ++x) {
+      const std::size_t p = std::size_t(y) * W + x;
+      const std::size_t b0 = buffer.offset[p], b1 = buffer.offset[p + 1];
+      if (!rect.Contains(x, y)) {
+        for (std::size_t i = b0; i < b1; ++i) add(Get(buffer, i), x, y);
+      } else {
+        const RowOut& r = rows[y];
+        const std::size_t n_new = r.counts[x - rect.x0];
+        std::size_t i = b0, k = 0;
+        while (i < b1 || k < n_new) {
+          if (i < b1 && buffer.material[i] == m) {
+            ++i;
+            continue;
+          }
+          if (k < n_new && (i >= b1 || SegLess(r.segs[j + k], Get(buffer, i)))) {
+            add(r.segs[j + k], x, y);
+            ++k;
+          } else {
+            add(Get(buffer, i), x, y);
+            ++i;
+          }
+        }
+        j += n_new;
+        stats_.segments += n_new;
+      }
+      band.offset.push_back(std::uint32_t(band.num_segments()));
+    }
+  }
+  CheckSegmentTotal(buffer.num_segments() - (last - first) + band.num_segments());
+  // m's pixels in the other rows are as they were; only the old rectangle can hold them.
+  const PixelRect old_m = buffer.material_rects[index].Intersect(PixelRect::Full(W, H));
+  for (int y = old_m.y0; y < old_m.y1; ++y) {
+    if (y >= y0 && y < y1) continue;
+    for (int x = old_m.x0; x < old_m.x1; ++x) {
+      const std::size_t p = std::size_t(y) * W + x;
+      for (std::size_t i = buffer.offset[p]; i < buffer.offset[p + 1]; ++i)
+        if (buffer.material[i] == m) {
+          m_rect = m_rect.Union({x, y, x + 1, y + 1});
+          break;
+        }
+    }
+  }
+  // Room first, so that the splices cannot fail half-way and leave the buffer broken.
+  const std::size_t n = band.num_segments();
+  ReserveSplice(buffer.z_front, first, last, n);
+  ReserveSplice(buffer.z_back, first, last, n);
+  ReserveSplice(buffer.tau, first, last, n);
+  ReserveSplice(buffer.shade_diffuse, first, last, n);
+  ReserveSplice(buffer.shade_specular, first, last, n);
+  ReserveSplice(buffer.material, first, last, n);
+  ReserveSplice(buffer.count, first, last, n);
+  Splice(buffer.z_front, first, last, band.z_front);
+  Splice(buffer.z_back, first, last, band.z_back);
+  Splice(buffer.tau, first, last, band.tau);
+  Splice(buffer.shade_diffuse, first, last, band.shade_diffuse);
+  Splice(buffer.shade_specular, first, last, band.shade_specular);
+  Splice(buffer.material, first, last, band.material);
+  Splice(buffer.count, first, last, band.count);
+  SpliceOffsets(buffer.offset, p0, p1, band.offset);
+  buffer.material_rects[index] = m_rect;
+  for (const RowOut& r : rows) {
+    stats_.samples += r.samples;
+    stats_.rays += r.rays;
+  }
+  const std::uint64_t from = buffer.revision;
+  buffer.revision = NewBufferRevision();
+  if (from == 0) {  // an unknown revision starts no chain
+    buffer.edits.clear();
+  } else {
+    if (buffer.edits.size() >= SuperZBuffer::kMaxEdits) buffer.edits.erase(buffer.edits.begin());
+    buffer.edits.push_back({from, buffer.revision, rect});
+  }
+  stats_.recast_rect = rect;
+  stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace superz

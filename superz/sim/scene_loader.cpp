@@ -1,0 +1,133 @@
+#include <array>
+
+#include "superz/base/check.h"
+#include "superz/geometry/surface_extraction.h"
+#include "superz/geometry/volume_io.h"
+#include "superz/sim/scene.h"
+
+namespace superz {
+namespace {
+
+// Distinct default colours for materials a scene does not describe.
+constexpr std::array<std::array<float, 3>, 8> kPalette{{{0.95f, 0.92f, 0.84f},
+                                                        {0.85f, 0.35f, 0.30f},
+                                                        {0.40f, 0.75f, 0.45f},
+                                                        {0.35f, 0.55f, 0.90f},
+                                                        {0.95f, 0.80f, 0.30f},
+                                                        {0.70f, 0.45f, 0.85f},
+                                                        {0.30f, 0.80f, 0.80f},
+                                                        {0.90f, 0.60f, 0.55f}}};
+
+SceneMaterial DefaultMaterial(const std::string& name, int label, std::size_t index) {
+  SceneMaterial m;
+  m.look.name = name;
+  m.label = label;
+  const auto& c = kPalette[index % kPalette.size()];
+  m.look.color = {c[0], c[1], c[2]};
+  m.look.opacity = 0.5;
+  return m;
+}
+
+CameraSpec FrameVolume(CameraSpec camera, const Eigen::AlignedBox3d& box) {
+  // Look along +y at the volume's centre, the image wide enough to hold it.
+  const Eigen::Vector3d centre = box.center(), extent = box.sizes();
+  camera.at = centre;
+  camera.from = centre - Eigen::Vector3d(0, extent.y() + 2 * extent.norm(), 0);
+  camera.up = Eigen::Vector3d::UnitZ();
+  const double aspect = double(camera.width) / double(camera.height);
+  camera.view_width = 1.1 * std::max(extent.x(), extent.z() * aspect);
+  camera.far = 4 * extent.norm() + 2 * extent.y();
+  return camera;
+}
+
+}  // namespace
+
+SceneModel LoadScene(const SceneDescription& description) {
+  SceneModel model;
+  model.description = description;
+  model.materials = description.materials;
+  const VolumeSource& source = description.volume;
+
+  if (source.phantom) {
+    Phantom phantom = MakePhantom(*source.phantom);
+    model.bounds = phantom.labels.geometry().Bounds();
+    if (model.materials.empty())
+      for (std::size_t i = 0; i < phantom.materials.size(); ++i)
+        model.materials.push_back(
+            DefaultMaterial(phantom.materials[i].name, phantom.materials[i].label, i));
+    for (SceneMaterial& m : model.materials) {
+      if (m.label < 0) continue;
+      const PhantomMaterial* found = nullptr;
+      for (const PhantomMaterial& pm : phantom.materials)
+        if (pm.label == m.label) found = &pm;
+      if (!found)
+        throw InputError(description.file.string() + ": material '" + m.look.name + "' has label " +
+                         std::to_string(m.label) + ", which the " + ToString(source.phantom->kind) +
+                         " phantom does not have");
+      m.signed_distance = found->signed_distance;
+      // Hidden materials are not classified at all: no work for what is not shown.
+      if (m.look.shown()) m.look.field = std::make_shared<ScalarVolume>(found->occupancy);
+    }
+    model.labels = std::move(phantom.labels);
+  } else {
+    model.labels = LoadLabelVolume(source.file);
+    model.bounds = model.labels->geometry().Bounds();
+    if (model.materials.empty()) {
+      std::size_t i = 0;
+      for (const auto& [label, count] : model.labels->LabelCounts())
+        if (label != 0)
+          model.materials.push_back(DefaultMaterial("label" + std::to_string(label), label, i++));
+    }
+    for (SceneMaterial& m : model.materials)
+      if (m.label >= 0 && m.look.shown()) {
+        auto field = std::make_shared<ScalarVolume>(LabelIndicator(*model.labels, m.label));
+        if (field->values().empty())
+          throw InputError(source.file.string() + ": material '" + m.look.name + "' has label " +
+                           std::to_string(m.label) + ", which the volume does not contain");
+        m.look.field = std::move(field);
+      }
+  }
+  for (const auto& [name, path] : source.scalars)
+    model.scalars[name] = std::make_shared<ScalarVolume>(LoadScalarVolume(path));
+  for (SceneMaterial& m : model.materials)
+    if (m.label < 0 && m.look.shown()) m.look.field = model.scalars.at(m.scalar);
+
+  if (!description.camera_given)
+    model.description.camera = FrameVolume(description.camera, model.bounds);
+  Camera check(model.description.camera);  // throws for a degenerate camera
+  (void)check;
+
+  if (const auto& probe = description.probe) {
+    if (probe->mesh == "probe")
+      model.probe_mesh = MakeProbeMesh();
+    else if (probe->mesh == "sphere")
+      model.probe_mesh = MakeSphereMesh(5.0);
+    else
+      model.probe_mesh = LoadMesh(probe->mesh_file);
+  }
+  for (const SurfaceSpec& surface : description.surfaces) {
+    if (!surface.mesh_file.empty()) {
+      model.surface_meshes.push_back(LoadMesh(surface.mesh_file));
+      continue;
+    }
+    SurfaceOptions options;
+    options.smoothing_passes = surface.smoothing_passes;
+    options.target_triangles = surface.target_triangles;
+    options.downsample = surface.downsample;
+    const ScalarVolume indicator = LabelIndicator(*model.labels, std::uint16_t(surface.label));
+    Mesh mesh = indicator.values().empty() ? Mesh() : ExtractSurface(indicator, options);
+    if (mesh.num_triangles() == 0)
+      throw InputError(description.file.string() + ": surface '" + surface.name + "': label " +
+                       std::to_string(surface.label) + " is not in the volume");
+    model.surface_meshes.push_back(std::move(mesh));
+  }
+  return model;
+}
+
+std::vector<RenderMaterial> RenderMaterials(const SceneModel& model) {
+  std::vector<RenderMaterial> looks;
+  for (const SceneMaterial& m : model.materials) looks.push_back(m.look);
+  return looks;
+}
+
+}  // namespace superz

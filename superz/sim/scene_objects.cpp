@@ -1,0 +1,68 @@
+#include "superz/sim/scene_objects.h"
+
+#include "superz/devices/trajectory_io.h"
+#include "superz/devices/trajectory_player.h"
+#include "superz/devices/virtual_device.h"
+
+namespace superz {
+
+std::vector<GeometryObject> SceneGeometry(const SceneModel& scene) {
+  std::vector<GeometryObject> objects;
+  if (const auto& probe = scene.description.probe) {
+    GeometryObject o;
+    o.name = "probe";
+    o.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
+    o.material.color = probe->color;
+    o.material.opacity = probe->opacity;
+    o.moving = true;
+    o.X_WB = probe->X_WP;
+    objects.push_back(std::move(o));
+  }
+  for (std::size_t i = 0; i < scene.description.surfaces.size(); ++i) {
+    const SurfaceSpec& surface = scene.description.surfaces[i];
+    GeometryObject o;
+    o.name = surface.name;
+    o.mesh = std::make_shared<const Mesh>(scene.surface_meshes[i]);
+    o.material.color = surface.color;
+    o.material.opacity = surface.opacity;
+    o.material.wireframe = surface.wireframe;
+    o.moving = false;
+    objects.push_back(std::move(o));
+  }
+  return objects;
+}
+
+std::unique_ptr<HapticDevice> MakeSceneDevice(const SceneModel& scene, double* duration) {
+  if (duration) *duration = 0;
+  const auto& d = scene.description.device;
+  if (!d) return nullptr;
+  VirtualDeviceOptions device;
+  device.preset = ParseDevicePreset(d->preset);
+  device.workspace_centre_W = scene.bounds.center();
+  switch (d->kind) {
+    case DeviceKind::kTrajectory: {
+      Trajectory trajectory = ReadTrajectory(d->trajectory.string());
+      if (duration) *duration = trajectory.duration();
+      PlayerOptions options;
+      options.mode = d->dynamic_replay ? ReplayMode::kDynamic : ReplayMode::kKinematic;
+      options.device = device;
+      return std::make_unique<TrajectoryPlayer>(std::move(trajectory), options);
+    }
+    case DeviceKind::kVirtual:
+      return std::make_unique<VirtualDevice>(device);
+    case DeviceKind::kNull:
+      return std::make_unique<NullDevice>();
+  }
+  return nullptr;
+}
+
+Eigen::Isometry3d ProbePose(const SceneModel& scene, const HapticDevice* device) {
+  if (!device)
+    return scene.description.probe ? scene.description.probe->X_WP : Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  X_WP.linear() = device->rotation().normalized().toRotationMatrix();
+  X_WP.translation() = device->position();
+  return X_WP;
+}
+
+}  // namespace superz
