@@ -16,7 +16,7 @@
 #include "superz/render/compositor.h"
 #include "superz/render/frame_renderer.h"
 #include "superz/render/superz_builder.h"
-#include "superz/sim/scene_objects.h"
+#include "superz/sim/scene_runtime.h"
 
 namespace superz {
 namespace {
@@ -87,20 +87,20 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
                      ", expected at least 2 (the first frame is the full one)");
   FrameBenchmark r;
   r.scene = scene.description.file.filename().string();
-  const Camera camera(scene.description.camera);
-  const RenderSettings& settings = scene.description.render;
-  const std::vector<RenderMaterial> materials = RenderMaterials(scene);
+  // The first full cast builds the buffer the frames use; the frames need no device.
+  const BuildOptions build{.threads = options.build_threads, .progress = {}};
+  const SceneRuntime runtime(scene, {.build = build, .haptics = false});
+  const Camera& camera = runtime.camera();
+  const RenderSettings& settings = runtime.settings();
+  const std::vector<RenderMaterial>& materials = runtime.materials();
+  const SuperZBuffer& buffer = runtime.buffer();
+  const std::vector<MaterialLook>& looks = runtime.looks();
   r.width = camera.width();
   r.height = camera.height();
   r.frames = options.frames;
-
-  // The first full re-cast builds the buffer the frames use.
-  SuperZBuilder builder(camera, settings, {.threads = options.build_threads, .progress = {}});
-  const SuperZBuffer buffer = builder.Build(materials);
-  std::vector<double> recast_ms{builder.last_stats().seconds * 1e3};
+  std::vector<double> recast_ms{runtime.build_stats().seconds * 1e3};
   r.lists = MeasureLists(buffer);
 
-  const std::vector<MaterialLook> looks = LooksOf(materials);
   Compositor full;  // its own compositor and image: the frames' image stays as it is
   full.Reserve(buffer, settings.mode);
   Image full_image;
@@ -109,7 +109,7 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
 
   // The scene's objects (probe first, then static surfaces); a scene without a probe gets the
   // built-in one, swept across the volume.
-  std::vector<GeometryObject> objects = SceneGeometry(scene);
+  std::vector<GeometryObject> objects = runtime.objects();
   if (!scene.description.probe) {
     GeometryObject probe;
     probe.name = "probe";
@@ -149,6 +149,7 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
       composite_ms.push_back(MillisecondsSince(start));
     }
     for (int i = due(k, recasts); i > 0; --i) {
+      SuperZBuilder builder(camera, settings, build);
       const SuperZBuffer again = builder.Build(materials);
       recast_ms.push_back(builder.last_stats().seconds * 1e3);
     }

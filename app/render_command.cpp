@@ -14,11 +14,11 @@
 #include "superz/render/mesh_reference.h"
 #include "superz/render/overlap_view.h"
 #include "superz/render/reference_renderer.h"
-#include "superz/render/superz_builder.h"
 #include "superz/sim/list_statistics.h"
 #include "superz/sim/output_image.h"
 #include "superz/sim/scene.h"
-#include "superz/sim/scene_objects.h"
+#include "superz/sim/scene_runtime.h"
+#include "superz/sim/sim_state.h"
 
 namespace superz {
 namespace {
@@ -69,23 +69,21 @@ int RenderCommand(const Args& raw_args) {
     return 2;
   }
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
-  const Camera camera(scene.description.camera);
-  const RenderSettings& settings = scene.description.render;
-  const std::vector<RenderMaterial> materials = RenderMaterials(scene);
-  const std::vector<MaterialLook> looks = LooksOf(materials);
-
-  BuildOptions options;
-  options.progress = StderrProgress();
-  SuperZBuilder builder(camera, settings, options);
-  const SuperZBuffer buffer = builder.Build(materials);
-  const BuildStats build = builder.last_stats();
+  // A still: no device and no contact runs, even when the scene has them.
+  const SceneRuntime runtime(scene, {.build = {.progress = StderrProgress()}, .haptics = false});
+  const Camera& camera = runtime.camera();
+  const RenderSettings& settings = runtime.settings();
+  const std::vector<RenderMaterial>& materials = runtime.materials();
+  const std::vector<MaterialLook>& looks = runtime.looks();
+  const SuperZBuffer& buffer = runtime.buffer();
+  const BuildStats& build = runtime.build_stats();
+  const std::vector<GeometryObject>& objects = runtime.objects();
 
   // The first frame of a frame renderer is the full composite, merged with the probe if any.
-  std::vector<GeometryObject> objects = SceneGeometry(scene);
-  FrameRenderer frames(camera, settings, buffer, looks, objects);
+  SimState state(runtime);
+  const FrameRenderer& frames = state.frame_renderer();
   const auto composite_start = Clock::now();
-  const FrameStats& frame =
-      frames.num_moving() > 0 ? frames.RenderFrame(objects[0].X_WB) : frames.RenderFrame();
+  const FrameStats& frame = state.RenderFrame();
   const double composite_seconds = Since(composite_start);
   WriteOutputImage(*cl.Value("--out"), frames.image());
 

@@ -14,8 +14,8 @@
 #include "superz/render/camera.h"
 #include "superz/render/compositor.h"
 #include "superz/render/reference_renderer.h"
-#include "superz/render/superz_builder.h"
 #include "superz/sim/percentiles.h"
+#include "superz/sim/scene_runtime.h"
 
 namespace superz {
 namespace {
@@ -295,9 +295,10 @@ std::vector<ReportRow> RunReport(const SceneModel& scene, const ReportOptions& o
     for (double delta : deltas) {
       settings.criterion = c;
       settings.delta = delta;
-      SuperZBuilder builder(camera, settings, {.threads = options.threads, .progress = {}});
-      const SuperZBuffer buffer = builder.Build(materials);
-      const double build_seconds = builder.last_stats().seconds;
+      const SceneRuntime runtime(
+          scene, {.build = {.threads = options.threads}, .settings = settings, .haptics = false});
+      const SuperZBuffer& buffer = runtime.buffer();
+      const double build_seconds = runtime.build_stats().seconds;
       const ListStatistics lists = MeasureLists(buffer);
       for (CompositeMode mode : kModes) compositor.Reserve(buffer, mode);
       for (CompositeMode mode : kModes)

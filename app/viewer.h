@@ -80,7 +80,7 @@ class Viewer {
   /** Writes ReadFramebuffer() as a PNG. Throws InputError for an unwritable file. */
   void WriteScreenshot(const std::filesystem::path& path);
 
-  const FrameRenderer& frames() const;
+  const FrameRenderer& frame_renderer() const;
   /** The probe's pose X_WP now (mm, W; the tip at the origin, the shaft along +z). */
   Eigen::Isometry3d probe_pose() const;
   const ViewerStatus& status() const;

@@ -18,10 +18,10 @@
 #include "app/viewer.h"
 #include "superz/base/check.h"
 #include "superz/devices/virtual_device.h"
-#include "superz/render/superz_builder.h"
 #include "superz/sim/haptic_step.h"
 #include "superz/sim/output_image.h"
-#include "superz/sim/scene_objects.h"
+#include "superz/sim/scene_runtime.h"
+#include "superz/sim/sim_state.h"
 
 namespace superz {
 namespace {
@@ -140,11 +140,10 @@ double Since(Clock::time_point start) {
 }  // namespace
 
 struct Viewer::Impl {
-  Impl(const SceneModel& s, const ViewerOptions& o)
-      : scene(s), options(o), camera(s.description.camera), materials(RenderMaterials(s)) {}
+  Impl(const SceneModel& s, const ViewerOptions& o) : scene(s), options(o) {}
   // Here rather than in ~Viewer, so that a constructor that throws closes the window too.
   ~Impl() {
-    frames.reset();  // the OSMesa context goes before the window's
+    state.reset();  // the OSMesa context goes before the window's
     if (window) {
       glfwMakeContextCurrent(window);
       if (texture) gl.DeleteTextures(1, &texture);
@@ -155,28 +154,23 @@ struct Viewer::Impl {
   }
 
   void OpenWindow();
-  void MakeDevice();
+  void Restarted();
   void MakeWindowCurrent();
   void AdvanceClock(double dt);
-  Eigen::Isometry3d ProbePose() const;
   void Upload(const Image& image);
   void Draw();
   void CheckGl(const char* what);
 
+  const Camera& camera() const { return runtime->camera(); }
+
   const SceneModel& scene;
   ViewerOptions options;
-  Camera camera;
-  std::vector<RenderMaterial> materials;
-  std::vector<MaterialLook> looks;
-  SuperZBuffer buffer;
-  std::unique_ptr<FrameRenderer> frames;
+  std::unique_ptr<SceneRuntime> runtime;  // the lists, cast once
+  std::unique_ptr<SimState> state;        // frames, device (null: the probe stays put), proxies
+  std::vector<MaterialLook> looks;        // as the keys left them
 
-  std::unique_ptr<HapticDevice> device;  // null: the probe stays at its scene pose
-  VirtualDevice* virtual_device = nullptr;
+  VirtualDevice* virtual_device = nullptr;           // the state's device, when virtual
   Eigen::Vector3d hand_W = Eigen::Vector3d::Zero();  // virtual device's hand target, mm
-  double haptic_period = 1e-3;                       // s
-  long haptic_steps = 0;
-  std::unique_ptr<HapticStepper> stepper;  // contact queries and forces each step
 
   bool glfw_initialised = false;
   GLFWwindow* window = nullptr;
@@ -197,7 +191,7 @@ void Viewer::Impl::OpenWindow() {
     throw std::runtime_error("viewer: GLFW could not start (" + LastGlfwError() +
                              "); headless: xvfb-run -a superz view ...");
   glfw_initialised = true;
-  const int w = camera.width(), h = camera.height();
+  const int w = scene.description.camera.width, h = scene.description.camera.height;
   int scale = options.scale;
   if (scale <= 0) scale = options.frames > 0 ? 1 : std::max(1, 512 / std::max(w, h));
   glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
@@ -227,16 +221,12 @@ void Viewer::Impl::OpenWindow() {
   CheckGl("creating the texture");
 }
 
-void Viewer::Impl::MakeDevice() {
-  device.reset();
-  virtual_device = nullptr;
-  haptic_steps = 0;
+// After the state made its device anew: the clock back to 0 and the hand where the device is.
+void Viewer::Impl::Restarted() {
   status.time = 0;
-  device = MakeSceneDevice(scene);
+  HapticDevice* device = state->device();
+  virtual_device = dynamic_cast<VirtualDevice*>(device);
   if (!device) return;
-  virtual_device = dynamic_cast<VirtualDevice*>(device.get());
-  device->Open();
-  if (stepper) stepper->Reset(*device);  // a restart: the proxies start again with the device
   hand_W = device->position();
   if (virtual_device) virtual_device->SetHandTarget(hand_W, device->rotation());
 }
@@ -249,15 +239,9 @@ void Viewer::Impl::MakeWindowCurrent() {
 
 void Viewer::Impl::AdvanceClock(double dt) {
   if (!status.paused) status.time += dt;
-  if (!device) return;
   // The haptic steps up to the clock, as the run loop does (its frame 0 also takes one step).
-  while (double(haptic_steps) * haptic_period < status.time + 1e-12) {
-    stepper->Step(*device, double(haptic_steps) * haptic_period, haptic_period);
-    ++haptic_steps;
-  }
+  state->StepHapticsUntil(status.time);
 }
-
-Eigen::Isometry3d Viewer::Impl::ProbePose() const { return superz::ProbePose(scene, device.get()); }
 
 void Viewer::Impl::Upload(const Image& image) {
   // Only pixels that changed are converted (the frame renderer touches its dirty rectangles).
@@ -281,7 +265,7 @@ void Viewer::Impl::Draw() {
   gl.Viewport(0, 0, fw, fh);
   gl.ClearColor(0, 0, 0, 1);
   gl.Clear(kGlColorBufferBit);
-  const ImageArea a = FitImage(camera.width(), camera.height(), fw, fh);
+  const ImageArea a = FitImage(camera().width(), camera().height(), fw, fh);
   gl.Viewport(a.x0, fh - a.y0 - a.height, a.width, a.height);  // GL's y goes up
   gl.Enable(kGlTexture2D);
   gl.BindTexture(kGlTexture2D, texture);
@@ -316,24 +300,16 @@ Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
   Impl& m = *impl_;
   m.OpenWindow();  // first: a missing display fails before the (long) cast
 
-  BuildOptions build;
-  build.progress = StderrProgress();
-  SuperZBuilder builder(m.camera, scene.description.render, build);
-  m.buffer = builder.Build(m.materials);
-  m.looks = LooksOf(m.materials);
-  m.frames = std::make_unique<FrameRenderer>(m.camera, scene.description.render, m.buffer, m.looks,
-                                             SceneGeometry(scene));
-  m.haptic_period = 1.0 / scene.description.sim.haptic_rate;
-  m.MakeDevice();
-  if (m.device) {
-    HapticOptions haptics;
-    haptics.wall_clock_deadlines = true;  // a live loop
-    m.stepper = std::make_unique<HapticStepper>(scene, m.materials, m.camera, m.buffer,
-                                                m.device->spec(), haptics);
-  }
+  m.runtime = std::make_unique<SceneRuntime>(
+      scene, RuntimeOptions{.build = {.progress = StderrProgress()}});
+  m.looks = m.runtime->looks();
+  HapticOptions haptics;
+  haptics.wall_clock_deadlines = true;  // a live loop
+  m.state = std::make_unique<SimState>(*m.runtime, haptics);
+  m.Restarted();
   if (m.virtual_device)
     m.status.mode = "virtual (drag: move, scroll: depth)";
-  else if (m.device)
+  else if (m.state->device())
     m.status.mode = scene.description.device->kind == DeviceKind::kTrajectory
                         ? "trajectory"
                         : ToString(scene.description.device->kind);
@@ -389,11 +365,10 @@ bool Viewer::Step() {
   m.last_step = start;
   m.AdvanceClock(dt);
 
-  const FrameStats& s =
-      m.scene.description.probe ? m.frames->RenderFrame(m.ProbePose()) : m.frames->RenderFrame();
+  const FrameStats& s = m.state->RenderFrame();
   m.status.frame_ms = s.total_seconds * 1e3;
   m.MakeWindowCurrent();
-  m.Upload(m.frames->image());
+  m.Upload(m.state->frame_renderer().image());
   m.Draw();
   glfwSwapBuffers(m.window);
   ++m.status.frame;
@@ -428,30 +403,33 @@ void Viewer::ChangeTransparency(double delta) {
   if (m.looks.empty()) return;
   MaterialLook& look = m.looks[std::size_t(m.status.material)];
   look.transparency = std::clamp(look.transparency + delta, 0.0, 1.0);
-  m.frames->SetLooks(m.looks);  // re-composite only: the lists stay
+  m.state->frame_renderer().SetLooks(m.looks);  // re-composite only: the lists stay
 }
 
 void Viewer::TogglePause() { impl_->status.paused = !impl_->status.paused; }
 
-void Viewer::Restart() { impl_->MakeDevice(); }
+void Viewer::Restart() {
+  impl_->state->Restart();
+  impl_->Restarted();
+}
 
 void Viewer::DragHandTo(double x, double y) {
   Impl& m = *impl_;
   if (!m.virtual_device) return;
   int ww = 1, wh = 1;
   glfwGetWindowSize(m.window, &ww, &wh);
-  const ImageArea a = FitImage(m.camera.width(), m.camera.height(), ww, wh);
-  m.hand_W =
-      m.camera.Unproject((x - a.x0) * m.camera.width() / a.width,
-                         (y - a.y0) * m.camera.height() / a.height, m.camera.Depth(m.hand_W));
-  m.virtual_device->SetHandTarget(m.hand_W, m.device->rotation());
+  const Camera& camera = m.camera();
+  const ImageArea a = FitImage(camera.width(), camera.height(), ww, wh);
+  m.hand_W = camera.Unproject((x - a.x0) * camera.width() / a.width,
+                              (y - a.y0) * camera.height() / a.height, camera.Depth(m.hand_W));
+  m.virtual_device->SetHandTarget(m.hand_W, m.virtual_device->rotation());
 }
 
 void Viewer::MoveHandInDepth(double depth_mm) {
   Impl& m = *impl_;
   if (!m.virtual_device) return;
-  m.hand_W += depth_mm * m.camera.forward();
-  m.virtual_device->SetHandTarget(m.hand_W, m.device->rotation());
+  m.hand_W += depth_mm * m.camera().forward();
+  m.virtual_device->SetHandTarget(m.hand_W, m.virtual_device->rotation());
 }
 
 std::vector<std::uint8_t> Viewer::ReadFramebuffer(int* width, int* height) {
@@ -492,9 +470,9 @@ void Viewer::WriteScreenshot(const std::filesystem::path& path) {
   WriteOutputImage(path, image);
 }
 
-const FrameRenderer& Viewer::frames() const { return *impl_->frames; }
+const FrameRenderer& Viewer::frame_renderer() const { return impl_->state->frame_renderer(); }
 const ViewerStatus& Viewer::status() const { return impl_->status; }
-Eigen::Isometry3d Viewer::probe_pose() const { return impl_->ProbePose(); }
+Eigen::Isometry3d Viewer::probe_pose() const { return impl_->state->ProbePose(); }
 
 double Viewer::transparency(int material) const {
   return impl_->looks.at(std::size_t(material)).transparency;
@@ -508,7 +486,7 @@ std::string Viewer::StatusLine() const {
   if (!m.looks.empty()) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "%d %s t=%.1f", s.material + 1,
-                  m.materials[std::size_t(s.material)].name.c_str(),
+                  m.runtime->materials()[std::size_t(s.material)].name.c_str(),
                   m.looks[std::size_t(s.material)].transparency);
     material = buf;
   }

@@ -26,7 +26,7 @@ void Viewer::DragHandTo(double, double) { NotCompiled(); }
 void Viewer::MoveHandInDepth(double) { NotCompiled(); }
 std::vector<std::uint8_t> Viewer::ReadFramebuffer(int*, int*) { NotCompiled(); }
 void Viewer::WriteScreenshot(const std::filesystem::path&) { NotCompiled(); }
-const FrameRenderer& Viewer::frames() const { NotCompiled(); }
+const FrameRenderer& Viewer::frame_renderer() const { NotCompiled(); }
 const ViewerStatus& Viewer::status() const { NotCompiled(); }
 Eigen::Isometry3d Viewer::probe_pose() const { NotCompiled(); }
 std::string Viewer::StatusLine() const { NotCompiled(); }

@@ -22,7 +22,14 @@ double HalfVoxel(const std::vector<RenderMaterial>& materials, double fallback) 
 HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMaterial>& materials,
                              const Camera& camera, const SuperZBuffer& buffer,
                              const DeviceSpec& device, const HapticOptions& options)
-    : contact_(buffer, camera, materials),
+    : HapticStepper(scene, std::make_shared<const ListContact>(buffer, camera, materials),
+                    materials, buffer, device, options) {}
+
+HapticStepper::HapticStepper(const SceneModel& scene, std::shared_ptr<const ListContact> contact,
+                             const std::vector<RenderMaterial>& materials,
+                             const SuperZBuffer& buffer, const DeviceSpec& device,
+                             const HapticOptions& options)
+    : contact_(std::move(contact)),
       options_(options),
       device_(device),
       passivity_(device.max_virtual_damping, device.position_resolution) {
@@ -47,8 +54,8 @@ HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMa
                                     " N/mm is above the device's max stiffness " +
                                     std::to_string(k_c) + " N/mm (" + device.name + ")");
   }
-  proxy_materials_.resize(
-      std::max<std::size_t>(proxy_materials_.size(), std::size_t(contact_.runs().num_materials())));
+  proxy_materials_.resize(std::max<std::size_t>(proxy_materials_.size(),
+                                                std::size_t(contact_->runs().num_materials())));
   damping_.resize(proxy_materials_.size(), 0.0);
   if (scene.probe_mesh)
     spheres_ = ContactSpheresAlongAxis(
@@ -59,7 +66,7 @@ HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMa
     spheres_ = {ContactSphere{}};
   const double substep = HalfVoxel(materials, 0.5 * buffer.step);
   for (const ContactSphere& s : spheres_)
-    proxies_.emplace_back(contact_, proxy_materials_, s.radius, substep, &holes_);
+    proxies_.emplace_back(*contact_, proxy_materials_, s.radius, substep, &holes_);
   previous_proxy_.assign(spheres_.size(), Eigen::Vector3d::Zero());
   drag_.assign(spheres_.size(), 0.0);
 }

@@ -70,6 +70,11 @@ class HapticStepper {
   HapticStepper(const SceneModel& scene, const std::vector<RenderMaterial>& materials,
                 const Camera& camera, const SuperZBuffer& buffer, const DeviceSpec& device,
                 const HapticOptions& options = {});
+  /** The same on runs built already (a SceneRuntime's, shared by every state made from it);
+   * `materials` and `buffer` as above. */
+  HapticStepper(const SceneModel& scene, std::shared_ptr<const ListContact> contact,
+                const std::vector<RenderMaterial>& materials, const SuperZBuffer& buffer,
+                const DeviceSpec& device, const HapticOptions& options = {});
 
   /** Proxies at the device's spheres now (pushed out of any material they start in). */
   void Reset(const HapticDevice& device);
@@ -79,7 +84,7 @@ class HapticStepper {
    * sends zero force for its tick (HapticDevice::MissedDeadline). */
   HapticRecord Step(HapticDevice& device, double t, double T, double stall = 0);
 
-  const ListContact& contact() const { return contact_; }
+  const ListContact& contact() const { return *contact_; }
   const PassivityController& passivity() const { return passivity_; }
   const HapticTotals& totals() const { return totals_; }
   const std::vector<ContactSphere>& spheres() const { return spheres_; }
@@ -89,7 +94,7 @@ class HapticStepper {
   const std::vector<std::string>& stiffness_warnings() const { return stiffness_warnings_; }
 
  private:
-  ListContact contact_;
+  std::shared_ptr<const ListContact> contact_;  // the runs, built once
   HapticOptions options_;
   DeviceSpec device_;
   std::vector<ProxyMaterial> proxy_materials_;  // (num_materials) rendered stiffness

@@ -2,21 +2,16 @@
 // The loop (DESIGN.md §8): a haptic step at haptic_rate (device pose → probe pose → contact
 // queries on the super-z lists and on the volume → force → device) and a graphics frame at
 // frame_rate (rasterize the probe, re-composite its dirty rectangle), on a simulated clock so a
-// replay is bit-reproducible. Only what the scene has is built: no device, no haptic loop; no
-// probe, no GL context.
+// replay is bit-reproducible. What the scene builds once is a SceneRuntime; each run is a fresh
+// SimState on it, written out by RunOutputs. Only what the scene has is built: no device, no
+// haptic loop; no probe, no GL context.
 
 #include <filesystem>
-#include <memory>
 #include <optional>
-#include <vector>
 
-#include "superz/devices/haptic_device.h"
-#include "superz/render/camera.h"
-#include "superz/render/frame_renderer.h"
-#include "superz/render/superz_buffer.h"
-#include "superz/sim/haptic_step.h"
-#include "superz/sim/percentiles.h"
+#include "superz/sim/run_outputs.h"
 #include "superz/sim/scene.h"
+#include "superz/sim/scene_runtime.h"
 
 namespace superz {
 
@@ -26,43 +21,20 @@ struct RunOptions {
   std::optional<double> duration;  // s; overrides the scene's
 };
 
-struct RunSummary {
-  double build_seconds = 0;
-  std::size_t frames = 0;
-  std::size_t haptic_steps = 0;
-  Percentiles frame_total_ms, frame_rasterize_ms, frame_merge_ms, frame_pixels;
-  Percentiles haptic_step_us;     // the whole step
-  Percentiles haptic_query_us;    // the proxies' queries and motion alone
-  std::size_t contact_steps = 0;  // steps with a contact sphere in contact
-  HapticTotals haptics;
-  double passivity_min_energy = 0;  // N·mm, the observer's minimum
-  std::uint64_t passivity_acted_steps = 0;
-  DeviceCounters device_counters;
-};
-
 class Simulation {
  public:
-  /** Builds the super-z buffer, and the frame renderer and device the scene asks for. */
+  /** Casts the super-z lists (progress on stderr) and builds the contact runs when the scene
+   * has a device. `scene` must outlive the simulation. */
   explicit Simulation(const SceneModel& scene);
-  ~Simulation();
 
-  /** Runs to the end of the duration (the trajectory's length by default) and writes the outputs
-   * under options.out_dir. */
-  RunSummary Run(const RunOptions& options);
+  /** Runs from the start to the end of the duration (the scene's [sim] duration, else the
+   * trajectory's length) and writes the outputs under options.out_dir. */
+  RunSummary Run(const RunOptions& options) const;
 
-  const SuperZBuffer& buffer() const { return buffer_; }
-  const FrameRenderer& frames() const { return *frames_; }
-  bool has_device() const { return device_ != nullptr; }
+  const SceneRuntime& runtime() const { return runtime_; }
 
  private:
-  const SceneModel& scene_;
-  Camera camera_;
-  std::vector<RenderMaterial> materials_;
-  SuperZBuffer buffer_;
-  double build_seconds_ = 0;
-  std::unique_ptr<FrameRenderer> frames_;
-  std::unique_ptr<HapticDevice> device_;  // null: no haptic loop
-  double default_duration_ = 0;
+  SceneRuntime runtime_;
 };
 
 }  // namespace superz

@@ -185,7 +185,8 @@ TEST_F(ViewerTest, ScreenshotIsTheFrameRenderersImageWithTheProbe) {
   options.frames = 3;
   options.screenshot = dir_ / "v.png";
   Viewer viewer(*scene_, options);
-  ASSERT_TRUE(viewer.frames().has_geometry());  // the OSMesa rasterizer lives in this process
+  ASSERT_TRUE(
+      viewer.frame_renderer().has_geometry());  // the OSMesa rasterizer lives in this process
   EXPECT_EQ(viewer.Run(), 0);
   EXPECT_EQ(viewer.status().frame, 3);
   EXPECT_NEAR(viewer.status().time, 2.0 / 20.0, 1e-12);  // frame i at i / frame_rate
@@ -194,7 +195,7 @@ TEST_F(ViewerTest, ScreenshotIsTheFrameRenderersImageWithTheProbe) {
   const std::vector<std::uint8_t> window = viewer.ReadFramebuffer(&w, &h);
   ASSERT_EQ(w, 64);
   ASSERT_EQ(h, 64);
-  const Image& image = viewer.frames().image();
+  const Image& image = viewer.frame_renderer().image();
   EXPECT_LE(MaxDifference(window, image), 1);
 
   // The PNG holds the same pixels.
@@ -241,7 +242,7 @@ TEST_F(ViewerTest, TransparencyReCompositesAndTheWindowFollows) {
   EXPECT_EQ(viewer.status().material, 0);
   ASSERT_TRUE(viewer.Step());
   const std::vector<std::uint8_t> after = viewer.ReadFramebuffer(&w, &h);
-  EXPECT_LE(MaxDifference(after, viewer.frames().image()), 1);
+  EXPECT_LE(MaxDifference(after, viewer.frame_renderer().image()), 1);
   EXPECT_NE(before, after);  // the femur is gone
   EXPECT_THAT(viewer.StatusLine(), HasSubstr("femur t=0.0"));
   EXPECT_THAT(viewer.StatusLine(), HasSubstr("trajectory"));
@@ -304,7 +305,7 @@ TEST_F(ViewerTest, VirtualDeviceFollowsTheDragAndTheScroll) {
   const std::vector<std::uint8_t> window = viewer.ReadFramebuffer(&w, &h);
   ASSERT_EQ(w, 128);
   // Each image pixel is 2 × 2 window pixels.
-  const Image& image = viewer.frames().image();
+  const Image& image = viewer.frame_renderer().image();
   int worst = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)

@@ -69,8 +69,8 @@ TEST_F(SimulationTest, SceneWithoutGeometryOrDeviceBuildsNeither) {
   const int contexts_before = GlContext::contexts_created();
   const SceneModel scene = Load("");
   Simulation sim(scene);
-  EXPECT_FALSE(sim.has_device());
-  EXPECT_FALSE(sim.frames().has_geometry());
+  EXPECT_FALSE(sim.runtime().has_haptics());
+  EXPECT_TRUE(sim.runtime().objects().empty());
   const RunSummary s = sim.Run({dir_ / "out", false, std::nullopt});
   EXPECT_EQ(GlContext::contexts_created(), contexts_before) << "no geometry: no GL context";
   EXPECT_EQ(s.haptic_steps, 0u);
@@ -81,7 +81,7 @@ TEST_F(SimulationTest, SceneWithoutGeometryOrDeviceBuildsNeither) {
 TEST_F(SimulationTest, ReplayWritesEveryFrameAndStep) {
   const SceneModel scene = Load(kProbeAndDevice);
   Simulation sim(scene);
-  ASSERT_TRUE(sim.has_device());
+  ASSERT_TRUE(sim.runtime().has_haptics());
   const RunSummary s = sim.Run({dir_ / "out", true, std::nullopt});
   // 0.5 s at 20 Hz: frames at 0, 0.05, ..., 0.5; 200 Hz haptics: 100 steps.
   EXPECT_EQ(s.frames, 11u);

@@ -1,12 +1,13 @@
-#include "superz/sim/scene_objects.h"
+#include "superz/sim/scene_runtime.h"
 
 #include "superz/devices/trajectory_io.h"
 #include "superz/devices/trajectory_player.h"
 #include "superz/devices/virtual_device.h"
 
 namespace superz {
+namespace {
 
-std::vector<GeometryObject> SceneGeometry(const SceneModel& scene) {
+std::vector<GeometryObject> SceneObjects(const SceneModel& scene) {
   std::vector<GeometryObject> objects;
   if (const auto& probe = scene.description.probe) {
     GeometryObject o;
@@ -32,13 +33,29 @@ std::vector<GeometryObject> SceneGeometry(const SceneModel& scene) {
   return objects;
 }
 
-std::unique_ptr<HapticDevice> MakeSceneDevice(const SceneModel& scene, double* duration) {
+}  // namespace
+
+SceneRuntime::SceneRuntime(const SceneModel& scene, const RuntimeOptions& options)
+    : scene_(&scene),
+      camera_(scene.description.camera),
+      settings_(options.settings.value_or(scene.description.render)),
+      materials_(RenderMaterials(scene)),
+      looks_(LooksOf(materials_)),
+      objects_(SceneObjects(scene)) {
+  SuperZBuilder builder(camera_, settings_, options.build);
+  buffer_ = builder.Build(materials_);
+  build_stats_ = builder.last_stats();
+  if (options.haptics && scene.description.device)
+    contact_ = std::make_shared<const ListContact>(buffer_, camera_, materials_);
+}
+
+std::unique_ptr<HapticDevice> SceneRuntime::MakeDevice(double* duration) const {
   if (duration) *duration = 0;
-  const auto& d = scene.description.device;
-  if (!d) return nullptr;
+  const auto& d = scene_->description.device;
+  if (!d || !contact_) return nullptr;
   VirtualDeviceOptions device;
   device.preset = ParseDevicePreset(d->preset);
-  device.workspace_centre_W = scene.bounds.center();
+  device.workspace_centre_W = scene_->bounds.center();
   switch (d->kind) {
     case DeviceKind::kTrajectory: {
       Trajectory trajectory = ReadTrajectory(d->trajectory.string());
@@ -56,9 +73,10 @@ std::unique_ptr<HapticDevice> MakeSceneDevice(const SceneModel& scene, double* d
   return nullptr;
 }
 
-Eigen::Isometry3d ProbePose(const SceneModel& scene, const HapticDevice* device) {
+Eigen::Isometry3d SceneRuntime::ProbePose(const HapticDevice* device) const {
   if (!device)
-    return scene.description.probe ? scene.description.probe->X_WP : Eigen::Isometry3d::Identity();
+    return scene_->description.probe ? scene_->description.probe->X_WP
+                                     : Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
   X_WP.linear() = device->rotation().normalized().toRotationMatrix();
   X_WP.translation() = device->position();
