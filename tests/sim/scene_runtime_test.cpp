@@ -1,0 +1,161 @@
+#include "superz/sim/scene_runtime.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "superz/render/gl_context.h"
+#include "superz/sim/sim_state.h"
+#include "tests/sim/small_knee_scene.h"
+
+namespace superz {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Down into the knee's front over 0.3 s, so that the proxies meet the skin.
+constexpr const char* kTrajectory =
+    "t,x,y,z,qw,qx,qy,qz\n"
+    "0,23.5,-5,23.5,1,0,0,0\n"
+    "0.3,23.5,14,23.5,1,0,0,0\n";
+
+class SceneRuntimeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("superz_runtime_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "probe.csv") << kTrajectory;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  SceneModel Load(const std::string& extra) {
+    return LoadScene(
+        ParseSceneText(testing::SmallKneeScene(32) + extra, "runtime_test.toml", dir_));
+  }
+  fs::path dir_;
+};
+
+constexpr const char* kDevice = R"(
+[device]
+kind = "trajectory"
+trajectory = "probe.csv"
+[sim]
+haptic_rate = 1000
+)";
+
+// The forces of a state's steps up to t, one a step.
+std::vector<Eigen::Vector3d> Forces(SimState& state, double t) {
+  std::vector<Eigen::Vector3d> forces;
+  state.StepHapticsUntil(t, [&](const HapticRecord& r) { forces.push_back(r.f_out_W); });
+  return forces;
+}
+
+TEST_F(SceneRuntimeTest, AStillOfASceneWithADeviceBuildsNoDeviceNorContactRuns) {
+  const SceneModel scene = Load(kDevice);
+  const SceneRuntime haptic(scene);
+  ASSERT_TRUE(haptic.has_haptics());
+  EXPECT_NE(haptic.MakeDevice(), nullptr);
+
+  const SceneRuntime still(scene, {.haptics = false});
+  EXPECT_FALSE(still.has_haptics());
+  EXPECT_EQ(still.contact(), nullptr);
+  EXPECT_EQ(still.MakeDevice(), nullptr);
+  const int contexts_before = GlContext::contexts_created();
+  SimState state(still);
+  EXPECT_EQ(state.device(), nullptr);
+  EXPECT_EQ(state.stepper(), nullptr);
+  state.StepHapticsUntil(1.0);
+  EXPECT_EQ(state.haptic_steps(), 0);
+  EXPECT_GT(state.RenderFrame().pixels, 0u);
+  EXPECT_EQ(GlContext::contexts_created(), contexts_before) << "no geometry: no GL context";
+}
+
+TEST_F(SceneRuntimeTest, StepsFollowTheSimulatedClock) {
+  const SceneModel scene = Load(kDevice);
+  const SceneRuntime runtime(scene);
+  SimState state(runtime);
+  EXPECT_DOUBLE_EQ(state.haptic_period(), 1e-3);
+  EXPECT_DOUBLE_EQ(state.trajectory_duration(), 0.3);
+  state.StepHapticsUntil(0.0);  // a frame at t = 0 takes step 0
+  EXPECT_EQ(state.haptic_steps(), 1);
+  state.StepHapticsUntil(0.0105);  // steps 1..10 (at 1 ms .. 10 ms)
+  EXPECT_EQ(state.haptic_steps(), 11);
+  state.StepHapticsUntil(0.0105);  // nothing more is due
+  EXPECT_EQ(state.haptic_steps(), 11);
+  state.StepHapticsUntil(1.0, {}, 20);  // the limit holds
+  EXPECT_EQ(state.haptic_steps(), 20);
+}
+
+TEST_F(SceneRuntimeTest, StatesOnOneRuntimeShareNothingThatChanges) {
+  const SceneModel scene = Load(kDevice);
+  const SceneRuntime runtime(scene);
+  SimState alone(runtime);
+  const std::vector<Eigen::Vector3d> expected = Forces(alone, 0.3);
+  double peak = 0;
+  for (const Eigen::Vector3d& f : expected) peak = std::max(peak, f.norm());
+  ASSERT_GT(peak, 0.1) << "the trajectory must reach the skin for this test to mean anything";
+
+  // Two states stepped in turn give each the same forces as a state stepped alone.
+  SimState a(runtime), b(runtime);
+  std::vector<Eigen::Vector3d> fa, fb;
+  for (int ms = 0; ms <= 300; ++ms) {
+    const double t = ms * 1e-3;
+    a.StepHapticsUntil(t, [&](const HapticRecord& r) { fa.push_back(r.f_out_W); });
+    if (ms % 3 == 0) b.StepHapticsUntil(t, [&](const HapticRecord& r) { fb.push_back(r.f_out_W); });
+  }
+  b.StepHapticsUntil(0.3, [&](const HapticRecord& r) { fb.push_back(r.f_out_W); });
+  ASSERT_EQ(fa.size(), expected.size());
+  ASSERT_EQ(fb.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(fa[i], expected[i]) << "step " << i;
+    EXPECT_EQ(fb[i], expected[i]) << "step " << i;
+  }
+}
+
+TEST_F(SceneRuntimeTest, ARestartReplaysWithoutARecast) {
+  const SceneModel scene = Load(kDevice);
+  const SceneRuntime runtime(scene);
+  const SuperZBuffer* buffer = &runtime.buffer();
+  const double build_seconds = runtime.build_stats().seconds;
+  SimState state(runtime);
+  const std::vector<Eigen::Vector3d> first = Forces(state, 0.3);
+  state.Restart();
+  EXPECT_EQ(state.haptic_steps(), 0);
+  const std::vector<Eigen::Vector3d> again = Forces(state, 0.3);
+  ASSERT_EQ(again.size(), first.size());
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(again[i], first[i]) << "step " << i;
+  EXPECT_EQ(&runtime.buffer(), buffer);
+  EXPECT_EQ(runtime.build_stats().seconds, build_seconds) << "a restart casts nothing";
+}
+
+TEST_F(SceneRuntimeTest, TheScenesStallHoldsUpTheStepsItCovers) {
+  const SceneModel scene = Load(std::string(kDevice) + "stall = { at = 0.05, duration = 0.003 }\n");
+  const SceneRuntime runtime(scene);
+  SimState state(runtime);
+  std::vector<double> missed;
+  state.StepHapticsUntil(0.1, [&](const HapticRecord& r) {
+    if (r.missed_deadline) missed.push_back(r.t);
+  });
+  ASSERT_EQ(missed.size(), 3u) << "a 3 ms stall misses three 1 ms ticks";
+  EXPECT_NEAR(missed[0], 0.050, 1e-12);
+  EXPECT_NEAR(missed[2], 0.052, 1e-12);
+}
+
+TEST_F(SceneRuntimeTest, OtherRenderSettingsCastOtherLists) {
+  const SceneModel scene = Load("");
+  const SceneRuntime scenes(scene, {.haptics = false});
+  RenderSettings coarse = scene.description.render;
+  coarse.step = 2.0;
+  const SceneRuntime other(scene, {.settings = coarse, .haptics = false});
+  EXPECT_EQ(scenes.buffer().step, 1.0);
+  EXPECT_EQ(other.buffer().step, 2.0);
+  EXPECT_LT(other.build_stats().samples, scenes.build_stats().samples)
+      << "twice the step: about half the samples";
+}
+
+}  // namespace
+}  // namespace superz
