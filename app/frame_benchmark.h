@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "superz/sim/list_statistics.h"
+#include "superz/render/list_statistics.h"
 #include "superz/sim/percentiles.h"
 #include "superz/sim/scene.h"
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "superz/render/image.h"
+#include "superz/render/list_statistics.h"
 #include "superz/render/render_settings.h"
-#include "superz/sim/list_statistics.h"
 #include "superz/sim/scene.h"
 
 namespace superz {

@@ -18,8 +18,8 @@
 #include "app/viewer.h"
 #include "superz/base/check.h"
 #include "superz/devices/virtual_device.h"
+#include "superz/render/output_image.h"
 #include "superz/sim/haptic_step.h"
-#include "superz/sim/output_image.h"
 #include "superz/sim/scene_runtime.h"
 #include "superz/sim/sim_state.h"
 

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "superz/base/check.h"
-#include "superz/sim/list_statistics.h"
-#include "superz/sim/output_image.h"
+#include "superz/render/list_statistics.h"
+#include "superz/render/output_image.h"
 #include "superz/sim/sim_state.h"
 
 namespace superz {

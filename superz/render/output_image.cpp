@@ -1,4 +1,4 @@
-#include "superz/sim/output_image.h"
+#include "superz/render/output_image.h"
 
 namespace superz {
 

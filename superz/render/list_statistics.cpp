@@ -1,4 +1,4 @@
-#include "superz/sim/list_statistics.h"
+#include "superz/render/list_statistics.h"
 
 #include <algorithm>
 
