@@ -1,8 +1,8 @@
 #include <cstdio>
 
+#include "app/bench_replay.h"
 #include "app/command_line.h"
 #include "app/commands.h"
-#include "app/frame_benchmark.h"
 #include "superz/base/check.h"
 #include "superz/sim/scene.h"
 
@@ -57,7 +57,7 @@ int BenchCommand(const Args& args) {
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
   BenchOptions options;
   options.frames = int(cl.Integer("--frames", 2, 1000000).value_or(options.frames));
-  const FrameBenchmark result = RunFrameBenchmark(scene, options);
+  const BenchReplay result = RunBenchReplay(scene, options);
   std::fputs(FormatBenchTable(result, compare ? &baseline : nullptr, tolerances).c_str(), stdout);
 
   if (cl.Switch("--update-baseline")) {

@@ -1,4 +1,4 @@
-#include "app/frame_benchmark.h"
+#include "app/bench_replay.h"
 #include "tests/sim/small_knee_scene.h"
 
 #include <gmock/gmock.h>
@@ -42,20 +42,20 @@ constexpr bool kHasOsMesa = true;
 constexpr bool kHasOsMesa = false;
 #endif
 
-class FrameBenchmarkTest : public ::testing::Test {
+class BenchReplayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     if (!kHasOsMesa) return;
     dir_ = new fs::path(fs::temp_directory_path() /
-                        ("superz_frame_benchmark_test_" + std::to_string(::getpid())));
+                        ("superz_bench_replay_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     std::ofstream(*dir_ / "probe.csv") << kTrajectory;
     std::ofstream(*dir_ / "scene.toml") << kVolume << kProbeAndDevice;
     std::ofstream(*dir_ / "bare.toml") << kVolume;
     scene_ = new SceneModel(LoadScene(ParseSceneFile(*dir_ / "scene.toml")));
-    first_ = new FrameBenchmark(RunFrameBenchmark(*scene_, Options()));
-    second_ = new FrameBenchmark(RunFrameBenchmark(*scene_, Options()));
+    first_ = new BenchReplay(RunBenchReplay(*scene_, Options()));
+    second_ = new BenchReplay(RunBenchReplay(*scene_, Options()));
   }
   static void TearDownTestSuite() {
     if (!kHasOsMesa) return;
@@ -77,15 +77,15 @@ class FrameBenchmarkTest : public ::testing::Test {
   }
   static fs::path* dir_;
   static SceneModel* scene_;
-  static FrameBenchmark* first_;
-  static FrameBenchmark* second_;
+  static BenchReplay* first_;
+  static BenchReplay* second_;
 };
-fs::path* FrameBenchmarkTest::dir_ = nullptr;
-SceneModel* FrameBenchmarkTest::scene_ = nullptr;
-FrameBenchmark* FrameBenchmarkTest::first_ = nullptr;
-FrameBenchmark* FrameBenchmarkTest::second_ = nullptr;
+fs::path* BenchReplayTest::dir_ = nullptr;
+SceneModel* BenchReplayTest::scene_ = nullptr;
+BenchReplay* BenchReplayTest::first_ = nullptr;
+BenchReplay* BenchReplayTest::second_ = nullptr;
 
-TEST_F(FrameBenchmarkTest, CountersAreIdenticalAcrossRuns) {
+TEST_F(BenchReplayTest, CountersAreIdenticalAcrossRuns) {
   EXPECT_EQ(first_->counters, second_->counters);
   EXPECT_EQ(first_->probe_path, BenchProbePath::kTrajectory);
   EXPECT_EQ(first_->counters.at("frames"), 24);
@@ -98,7 +98,7 @@ TEST_F(FrameBenchmarkTest, CountersAreIdenticalAcrossRuns) {
   for (const auto& [name, ratio] : first_->ratios) EXPECT_GT(ratio, 0) << name;
 }
 
-TEST_F(FrameBenchmarkTest, BaselineRoundTripPasses) {
+TEST_F(BenchReplayTest, BaselineRoundTripPasses) {
   const fs::path file = *dir_ / "baselines" / "round_trip.json";
   WriteBaseline(file, BaselineOf(*first_, "test box"));
   const BenchBaseline back = ReadBaseline(file);
@@ -115,7 +115,7 @@ TEST_F(FrameBenchmarkTest, BaselineRoundTripPasses) {
   for (const BenchRegression& r : regressions) ADD_FAILURE() << r.ToString();
 }
 
-TEST_F(FrameBenchmarkTest, CountersTenPercentOffAreRegressions) {
+TEST_F(BenchReplayTest, CountersTenPercentOffAreRegressions) {
   BenchBaseline doctored = BaselineOf(*first_, "");
   for (auto& [name, value] : doctored.ratios) value = 0;  // counters only: ratios are noisy
   for (auto& [name, value] : doctored.counters)
@@ -137,7 +137,7 @@ TEST_F(FrameBenchmarkTest, CountersTenPercentOffAreRegressions) {
   EXPECT_TRUE(CompareToBaseline(*second_, close).empty());
 }
 
-TEST_F(FrameBenchmarkTest, RatiosMayRiseButNotFallFar) {
+TEST_F(BenchReplayTest, RatiosMayRiseButNotFallFar) {
   BenchBaseline b = BaselineOf(*first_, "");
   for (auto& [name, value] : b.ratios) value *= 0.2;  // the run is much faster: fine
   EXPECT_TRUE(CompareToBaseline(*second_, b).empty());
@@ -157,19 +157,19 @@ TEST_F(FrameBenchmarkTest, RatiosMayRiseButNotFallFar) {
   EXPECT_TRUE(std::isnan(f[1].value));
 }
 
-TEST_F(FrameBenchmarkTest, SceneWithoutProbeSweepsTheBuiltInOne) {
+TEST_F(BenchReplayTest, SceneWithoutProbeSweepsTheBuiltInOne) {
   const SceneModel bare = LoadScene(ParseSceneFile(*dir_ / "bare.toml"));
   BenchOptions o = Options();
   o.frames = 6;
-  const FrameBenchmark r = RunFrameBenchmark(bare, o);
+  const BenchReplay r = RunBenchReplay(bare, o);
   EXPECT_EQ(r.probe_path, BenchProbePath::kSweep);
   EXPECT_GT(r.counters.at("fragments"), 0);
   o.frames = 1;
-  EXPECT_THAT([&] { RunFrameBenchmark(bare, o); },
+  EXPECT_THAT([&] { RunBenchReplay(bare, o); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("--frames 1, expected at least 2")));
 }
 
-TEST_F(FrameBenchmarkTest, ReadBaselineNamesTheFileAndField) {
+TEST_F(BenchReplayTest, ReadBaselineNamesTheFileAndField) {
   const fs::path missing = *dir_ / "missing.json";
   EXPECT_THAT([&] { ReadBaseline(missing); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("missing.json: cannot read")));
@@ -185,7 +185,7 @@ TEST_F(FrameBenchmarkTest, ReadBaselineNamesTheFileAndField) {
                   HasSubstr("field 'counters.pixels' is \"many\", expected a number")));
 }
 
-TEST_F(FrameBenchmarkTest, CommandUpdatesThenChecksTheBaseline) {
+TEST_F(BenchReplayTest, CommandUpdatesThenChecksTheBaseline) {
   const std::string scene = (*dir_ / "scene.toml").string();
   const std::string file = (*dir_ / "command.json").string();
   EXPECT_EQ(BenchCommand({"--help"}), 0);

@@ -271,7 +271,7 @@ BENCHMARK(BM_FullRecomposite)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)
 int main(int argc, char** argv) {
   if (!superz::InitializeBenchmarks(argc, argv, &superz::g_smoke)) return 1;
 #ifndef SUPERZ_HAS_OSMESA
-  std::printf("frame_bench: skipped, superz was built without OSMesa\n");
+  std::printf("merge_bench: skipped, superz was built without OSMesa\n");
   return 0;
 #endif
   if (superz::g_smoke) {

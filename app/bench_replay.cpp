@@ -1,4 +1,4 @@
-#include "app/frame_benchmark.h"
+#include "app/bench_replay.h"
 
 #include <algorithm>
 #include <chrono>
@@ -81,11 +81,11 @@ std::string ToString(BenchProbePath path) {
   return "?";
 }
 
-FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& options) {
+BenchReplay RunBenchReplay(const SceneModel& scene, const BenchOptions& options) {
   if (options.frames < 2)
     throw InputError("bench: --frames " + std::to_string(options.frames) +
                      ", expected at least 2 (the first frame is the full one)");
-  FrameBenchmark r;
+  BenchReplay r;
   r.scene = scene.description.file.filename().string();
   // The first full cast builds the buffer the frames use; the frames need no device.
   const BuildOptions build{.threads = options.build_threads, .progress = {}};
@@ -177,7 +177,7 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
   return r;
 }
 
-BenchBaseline BaselineOf(const FrameBenchmark& r, const std::string& machine) {
+BenchBaseline BaselineOf(const BenchReplay& r, const std::string& machine) {
   BenchBaseline b;
   b.scene = r.scene;
   b.machine = machine;
@@ -256,7 +256,7 @@ std::string BenchRegression::ToString() const {
   return text;
 }
 
-std::vector<BenchRegression> CompareToBaseline(const FrameBenchmark& result,
+std::vector<BenchRegression> CompareToBaseline(const BenchReplay& result,
                                                const BenchBaseline& baseline,
                                                const BenchTolerances& tolerances) {
   std::vector<BenchRegression> out;
@@ -286,7 +286,7 @@ std::vector<BenchRegression> CompareToBaseline(const FrameBenchmark& result,
   return out;
 }
 
-std::string FormatBenchTable(const FrameBenchmark& r, const BenchBaseline* baseline,
+std::string FormatBenchTable(const BenchReplay& r, const BenchBaseline* baseline,
                              const BenchTolerances& tolerances) {
   std::ostringstream out;
   char line[256];

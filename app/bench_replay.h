@@ -32,7 +32,7 @@ enum class BenchProbePath {
 };
 std::string ToString(BenchProbePath path);
 
-struct FrameBenchmark {
+struct BenchReplay {
   std::string scene;  // file name
   int width = 0, height = 0;
   int frames = 0;
@@ -52,7 +52,7 @@ struct FrameBenchmark {
 
 /** Builds the lists (timed: the full re-cast), renders the frames, times the full re-composite.
  * Throws InputError for frames < 2; NotCompiledError without OSMesa. */
-FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& options = {});
+BenchReplay RunBenchReplay(const SceneModel& scene, const BenchOptions& options = {});
 
 /** What a baseline file holds (bench/baselines/NAME.json). times_ms is for information only. */
 struct BenchBaseline {
@@ -61,7 +61,7 @@ struct BenchBaseline {
   std::map<std::string, double> counters, ratios, times_ms;
 };
 
-BenchBaseline BaselineOf(const FrameBenchmark& result, const std::string& machine);
+BenchBaseline BaselineOf(const BenchReplay& result, const std::string& machine);
 /** Throws InputError when the file cannot be written. */
 void WriteBaseline(const std::filesystem::path& file, const BenchBaseline& baseline);
 /** Throws InputError naming the file for a missing file, bad JSON, or a missing or non-numeric
@@ -83,12 +83,12 @@ struct BenchRegression {
 /** Every metric of the baseline that the result misses, differs in (counters) or falls below
  * (ratios); a metric missing from the result is a regression with value NaN. Frames must match
  * exactly. */
-std::vector<BenchRegression> CompareToBaseline(const FrameBenchmark& result,
+std::vector<BenchRegression> CompareToBaseline(const BenchReplay& result,
                                                const BenchBaseline& baseline,
                                                const BenchTolerances& tolerances = {});
 
 /** A text table of times, ratios and counters, with the baseline's values when given. */
-std::string FormatBenchTable(const FrameBenchmark& result, const BenchBaseline* baseline,
+std::string FormatBenchTable(const BenchReplay& result, const BenchBaseline* baseline,
                              const BenchTolerances& tolerances = {});
 
 }  // namespace superz
