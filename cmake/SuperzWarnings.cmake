@@ -18,10 +18,11 @@ if(SUPERZ_SANITIZE)
   target_link_options(superz_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# superz_add_library(NAME FOLDER [OPTIONAL_STUBS ...]) collects FOLDER/*.cpp into superz_NAME
-# with alias superz::NAME.
+# superz_add_library(NAME) collects this folder's *.cpp and internal/*.cpp into superz_NAME with
+# alias superz::NAME.
 function(superz_add_library name)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cpp)
   list(FILTER sources EXCLUDE REGEX "(_osmesa|_no_osmesa|_glfw|_no_glfw|main)\\.cpp$")
   add_library(superz_${name} STATIC ${sources})
   add_library(superz::${name} ALIAS superz_${name})

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "superz/geometry/volume_reader.h"
+#include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
 namespace {

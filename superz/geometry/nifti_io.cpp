@@ -18,7 +18,7 @@
 #include <sstream>
 
 #include "superz/base/check.h"
-#include "superz/geometry/volume_reader.h"
+#include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
 namespace {

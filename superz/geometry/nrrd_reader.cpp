@@ -22,7 +22,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "superz/geometry/volume_reader.h"
+#include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
 namespace {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "superz/geometry/volume_reader.h"
+#include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
 namespace {

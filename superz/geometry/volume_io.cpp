@@ -8,7 +8,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "superz/geometry/volume_reader.h"
+#include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
 namespace {

@@ -7,7 +7,7 @@
 #include "superz/base/check.h"
 #include "superz/devices/device_spec.h"
 #include "superz/geometry/volume_io.h"
-#include "superz/sim/toml_reader.h"
+#include "superz/sim/internal/toml_reader.h"
 
 namespace superz {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // What every volume-file reader hands back before conversion to labels or scalars: the header's
-// geometry, the voxel type and the voxels as native-endian bytes. Internal to geometry/; callers
-// use geometry/volume_io.h.
+// geometry, the voxel type and the voxels as native-endian bytes. Callers
+// use superz/geometry/volume_io.h.
 
 #include <cstddef>
 #include <cstdint>

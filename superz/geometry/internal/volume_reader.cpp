@@ -1,4 +1,4 @@
-#include "superz/geometry/volume_reader.h"
+#include "superz/geometry/internal/volume_reader.h"
 
 #include <bit>
 #include <climits>

@@ -1,4 +1,4 @@
-#include "superz/sim/toml_reader.h"
+#include "superz/sim/internal/toml_reader.h"
 
 #include <cmath>
 #include <sstream>
