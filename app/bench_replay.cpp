@@ -89,7 +89,7 @@ BenchReplay RunBenchReplay(const SceneModel& scene, const BenchOptions& options)
   r.scene = scene.description.file.filename().string();
   // The first full cast builds the buffer the frames use; the frames need no device.
   const BuildOptions build{.threads = options.build_threads, .progress = {}};
-  const SceneRuntime runtime(scene, {.build = build, .haptics = false});
+  const SceneRuntime runtime(scene, {.build = build, .haptics = RuntimeHaptics::kNone});
   const Camera& camera = runtime.camera();
   const RenderSettings& settings = runtime.settings();
   const std::vector<RenderMaterial>& materials = runtime.materials();

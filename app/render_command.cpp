@@ -70,7 +70,8 @@ int RenderCommand(const Args& raw_args) {
   }
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
   // A still: no device and no contact runs, even when the scene has them.
-  const SceneRuntime runtime(scene, {.build = {.progress = StderrProgress()}, .haptics = false});
+  const SceneRuntime runtime(
+      scene, {.build = {.progress = StderrProgress()}, .haptics = RuntimeHaptics::kNone});
   const Camera& camera = runtime.camera();
   const RenderSettings& settings = runtime.settings();
   const std::vector<RenderMaterial>& materials = runtime.materials();

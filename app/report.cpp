@@ -295,8 +295,9 @@ std::vector<ReportRow> RunReport(const SceneModel& scene, const ReportOptions& o
     for (double delta : deltas) {
       settings.criterion = c;
       settings.delta = delta;
-      const SceneRuntime runtime(
-          scene, {.build = {.threads = options.threads}, .settings = settings, .haptics = false});
+      const SceneRuntime runtime(scene, {.build = {.threads = options.threads},
+                                         .settings = settings,
+                                         .haptics = RuntimeHaptics::kNone});
       const SuperZBuffer& buffer = runtime.buffer();
       const double build_seconds = runtime.build_stats().seconds;
       const ListStatistics lists = MeasureLists(buffer);

@@ -45,8 +45,9 @@ SceneRuntime::SceneRuntime(const SceneModel& scene, const RuntimeOptions& option
   SuperZBuilder builder(camera_, settings_, options.build);
   buffer_ = builder.Build(materials_);
   build_stats_ = builder.last_stats();
-  if (options.haptics && scene.description.device)
-    contact_ = std::make_shared<const ListContact>(buffer_, camera_, materials_);
+  const bool haptics = options.haptics == RuntimeHaptics::kAlways ||
+                       (options.haptics == RuntimeHaptics::kAsScene && scene.description.device);
+  if (haptics) contact_ = std::make_shared<const ListContact>(buffer_, camera_, materials_);
 }
 
 std::unique_ptr<HapticDevice> SceneRuntime::MakeDevice(double* duration) const {

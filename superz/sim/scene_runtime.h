@@ -32,19 +32,24 @@
 
 namespace superz {
 
+/** Whether a runtime builds the lists' contact runs, which every haptic loop needs. */
+enum class RuntimeHaptics {
+  kAsScene,  // when the scene has a [device]
+  kNone,     // never: states have no device (a still render, a report)
+  kAlways,   // always: a program bringing its own device (SimState's device constructor)
+};
+
 struct RuntimeOptions {
   BuildOptions build;  // threads and progress of the one cast
   /** Render settings instead of the scene's (other δ or criteria over the same scene). */
   std::optional<RenderSettings> settings;
-  /** False: no contact runs and states without a device, even when the scene has one (a still
-   * render, a report). */
-  bool haptics = true;
+  RuntimeHaptics haptics = RuntimeHaptics::kAsScene;
 };
 
 class SceneRuntime {
  public:
-  /** Casts the lists once; builds the contact runs when the scene has a device and
-   * options.haptics. `scene` must outlive the runtime. */
+  /** Casts the lists once; builds the contact runs as options.haptics says. `scene` must
+   * outlive the runtime. */
   explicit SceneRuntime(const SceneModel& scene, const RuntimeOptions& options = {});
 
   const SceneModel& scene() const { return *scene_; }
@@ -62,7 +67,8 @@ class SceneRuntime {
   const std::shared_ptr<const ListContact>& contact() const { return contact_; }
   bool has_haptics() const { return contact_ != nullptr; }
 
-  /** A new device of the scene's kind (null without haptics). A trajectory device replays its
+  /** A new device of the scene's kind (null without haptics or without a [device]). A
+   * trajectory device replays its
    * file; `duration` (s), when given, receives the trajectory's length (0 for other devices).
    * The virtual device's workspace is centred on the volume. */
   std::unique_ptr<HapticDevice> MakeDevice(double* duration = nullptr) const;

@@ -1,29 +1,46 @@
 #include "superz/sim/sim_state.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace superz {
 
 SimState::SimState(const SceneRuntime& runtime, const HapticOptions& haptics)
     : runtime_(&runtime), haptics_(haptics) {
-  frame_renderer_ = std::make_unique<FrameRenderer>(
-      runtime.camera(), runtime.settings(), runtime.buffer(), runtime.looks(), runtime.objects());
-  const SimSettings& sim = runtime.scene().description.sim;
-  period_ = 1.0 / sim.haptic_rate;
-  if (sim.stall_duration > 0) {
-    stall_step_ = long(std::llround(sim.stall_at / period_));
-    stall_ticks_ = long(std::ceil(sim.stall_duration / period_ - 1e-9));
-  }
-  MakeDevice();
+  MakeFrameRendererAndClocks();
+  Start(runtime.MakeDevice(&trajectory_duration_));
+}
+
+SimState::SimState(const SceneRuntime& runtime, std::unique_ptr<HapticDevice> device,
+                   const HapticOptions& haptics)
+    : runtime_(&runtime), haptics_(haptics), own_device_(true) {
+  if (!device) throw std::invalid_argument("SimState: the device is null");
+  if (!runtime.has_haptics())
+    throw std::invalid_argument(
+        "SimState: a device needs a runtime with contact runs (RuntimeHaptics::kAlways)");
+  MakeFrameRendererAndClocks();
+  Start(std::move(device));
 }
 
 SimState::~SimState() {
   if (device_) device_->Close();
 }
 
-void SimState::MakeDevice() {
+void SimState::MakeFrameRendererAndClocks() {
+  frame_renderer_ =
+      std::make_unique<FrameRenderer>(runtime_->camera(), runtime_->settings(), runtime_->buffer(),
+                                      runtime_->looks(), runtime_->objects());
+  const SimSettings& sim = runtime_->scene().description.sim;
+  period_ = 1.0 / sim.haptic_rate;
+  if (sim.stall_duration > 0) {
+    stall_step_ = long(std::llround(sim.stall_at / period_));
+    stall_ticks_ = long(std::ceil(sim.stall_duration / period_ - 1e-9));
+  }
+}
+
+void SimState::Start(std::unique_ptr<HapticDevice> device) {
   if (device_) device_->Close();
-  device_ = runtime_->MakeDevice(&trajectory_duration_);
+  device_ = std::move(device);
   haptic_steps_ = 0;
   if (!device_) return;
   device_->Open();
@@ -34,7 +51,11 @@ void SimState::MakeDevice() {
   stepper_->Reset(*device_);
 }
 
-void SimState::Restart() { MakeDevice(); }
+void SimState::Restart() {
+  if (!own_device_) return Start(runtime_->MakeDevice(&trajectory_duration_));
+  haptic_steps_ = 0;  // the caller's device stays open where it is
+  stepper_->Reset(*device_);
+}
 
 void SimState::StepHapticsUntil(double t, const std::function<void(const HapticRecord&)>& on_step,
                                 long step_limit) {

@@ -22,6 +22,11 @@ class SimState {
    * runtime has haptics, the scene's device, opened, with a proxy per contact sphere. The
    * runtime must outlive the state. */
   explicit SimState(const SceneRuntime& runtime, const HapticOptions& haptics = {});
+  /** The same with a device of the caller's (any HapticDevice: real hardware, a replay, a
+   * stub), opened here. Throws std::invalid_argument for a null device or a runtime without
+   * contact runs (RuntimeHaptics::kAlways builds them whatever the scene says). */
+  SimState(const SceneRuntime& runtime, std::unique_ptr<HapticDevice> device,
+           const HapticOptions& haptics = {});
   ~SimState();
   SimState(const SimState&) = delete;
   SimState& operator=(const SimState&) = delete;
@@ -33,8 +38,9 @@ class SimState {
                         long step_limit = std::numeric_limits<long>::max());
   /** The next frame at the probe's pose now (the whole image the first time). */
   const FrameStats& RenderFrame();
-  /** A new device and the proxies back at it: the replay (or the virtual hand) from its start.
-   * The clocks go back to 0; the frame renderer keeps its image. */
+  /** The scene's device made anew and the proxies back at it: the replay (or the virtual hand)
+   * from its start; a caller's device is kept, the proxies back at its pose. The clocks go back
+   * to 0; the frame renderer keeps its image. */
   void Restart();
 
   const SceneRuntime& runtime() const { return *runtime_; }
@@ -52,13 +58,15 @@ class SimState {
   long haptic_steps() const { return haptic_steps_; }
 
  private:
-  void MakeDevice();
+  void MakeFrameRendererAndClocks();
+  void Start(std::unique_ptr<HapticDevice> device);
 
   const SceneRuntime* runtime_;
   HapticOptions haptics_;
   std::unique_ptr<FrameRenderer> frame_renderer_;
   std::unique_ptr<HapticDevice> device_;    // null: no haptic loop
   std::unique_ptr<HapticStepper> stepper_;  // with the device
+  bool own_device_ = false;                 // the caller's: a restart keeps it
   double trajectory_duration_ = 0;          // s
   double period_ = 1e-3;                    // s, 1/haptic_rate
   long haptic_steps_ = 0;                   // taken

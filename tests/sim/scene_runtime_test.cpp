@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <vector>
 
 #include "superz/render/gl_context.h"
@@ -60,7 +61,7 @@ TEST_F(SceneRuntimeTest, AStillOfASceneWithADeviceBuildsNoDeviceNorContactRuns) 
   ASSERT_TRUE(haptic.has_haptics());
   EXPECT_NE(haptic.MakeDevice(), nullptr);
 
-  const SceneRuntime still(scene, {.haptics = false});
+  const SceneRuntime still(scene, {.haptics = RuntimeHaptics::kNone});
   EXPECT_FALSE(still.has_haptics());
   EXPECT_EQ(still.contact(), nullptr);
   EXPECT_EQ(still.MakeDevice(), nullptr);
@@ -145,12 +146,60 @@ TEST_F(SceneRuntimeTest, TheScenesStallHoldsUpTheStepsItCovers) {
   EXPECT_NEAR(missed[2], 0.052, 1e-12);
 }
 
+// A program's own device: it glides along +y at 60 mm/s from in front of the knee, into it.
+class GlidingDevice final : public HapticDevice {
+ public:
+  GlidingDevice() : HapticDevice(TouchPreset().spec, SafetyLimits::FromPreset(TouchPreset())) {}
+  int opened = 0;
+
+ protected:
+  void DoOpen(DeviceState* state) override {
+    ++opened;
+    state->p_WD = Eigen::Vector3d(23.5, -5, 23.5);
+  }
+  bool DoStep(double T, const Eigen::Vector3d&, const Eigen::Vector3d&, DeviceState* state,
+              DeviceCounters*) override {
+    state->p_WD.y() += 60.0 * T;
+    return false;
+  }
+};
+
+TEST_F(SceneRuntimeTest, AProgramsOwnDevicePlugsIn) {
+  const SceneModel scene = Load("");  // no [device]: the program brings its own
+  EXPECT_FALSE(SceneRuntime(scene).has_haptics()) << "as the scene says: no device, no runs";
+  const SceneRuntime runtime(scene, {.haptics = RuntimeHaptics::kAlways});
+  ASSERT_TRUE(runtime.has_haptics());
+  auto owned = std::make_unique<GlidingDevice>();
+  const GlidingDevice* device = owned.get();
+  SimState state(runtime, std::move(owned));
+  ASSERT_EQ(state.device(), device);
+  EXPECT_EQ(device->opened, 1);
+  const std::vector<Eigen::Vector3d> forces = Forces(state, 0.3);
+  ASSERT_EQ(forces.size(), 301u);
+  EXPECT_NEAR(forces.front().norm(), 0.0, 1e-12) << "in front of the knee, nothing";
+  // Gliding in along +y, the knee pushes back along −y.
+  EXPECT_LT(forces.back().y(), -0.1);
+
+  // A restart keeps the program's device where it is (it is not re-opened) and starts the
+  // clock and the proxies again there.
+  state.Restart();
+  EXPECT_EQ(state.device(), device);
+  EXPECT_EQ(device->opened, 1);
+  EXPECT_EQ(state.haptic_steps(), 0);
+}
+
+TEST_F(SceneRuntimeTest, ADeviceWithoutContactRunsIsRefused) {
+  const SceneModel scene = Load("");
+  const SceneRuntime runtime(scene);
+  EXPECT_THROW(SimState(runtime, std::make_unique<GlidingDevice>()), std::invalid_argument);
+}
+
 TEST_F(SceneRuntimeTest, OtherRenderSettingsCastOtherLists) {
   const SceneModel scene = Load("");
-  const SceneRuntime scenes(scene, {.haptics = false});
+  const SceneRuntime scenes(scene, {.haptics = RuntimeHaptics::kNone});
   RenderSettings coarse = scene.description.render;
   coarse.step = 2.0;
-  const SceneRuntime other(scene, {.settings = coarse, .haptics = false});
+  const SceneRuntime other(scene, {.settings = coarse, .haptics = RuntimeHaptics::kNone});
   EXPECT_EQ(scenes.buffer().step, 1.0);
   EXPECT_EQ(other.buffer().step, 2.0);
   EXPECT_LT(other.build_stats().samples, scenes.build_stats().samples)
