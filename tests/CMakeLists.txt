@@ -1,4 +1,5 @@
 include(GoogleTest)
+add_subdirectory(base)
 add_subdirectory(geometry)
 add_subdirectory(render)
 add_subdirectory(devices)

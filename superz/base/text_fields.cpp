@@ -7,12 +7,9 @@
 #include <iterator>
 
 #include "superz/base/check.h"
+#include "superz/base/source_location.h"
 
 namespace superz {
-
-std::string FileLocation(const std::string& name, int line, int column) {
-  return name + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
-}
 
 std::string ReadTextFile(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
@@ -102,22 +99,6 @@ std::string FormatNumber9(double value) {
   const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value,
                                     std::chars_format::general, 9);
   return std::string(buffer.data(), result.ptr);
-}
-
-void CheckUnitNorm(double norm, const std::string& what, const std::string& name, int line,
-                   int column, double silent, double normalise,
-                   std::vector<std::string>* warnings) {
-  const double e = std::abs(norm - 1);
-  if (e <= silent) return;
-  if (e <= normalise) {
-    warnings->push_back(
-        FileLocation(name, line, column) + what + " has norm " + FormatNumber9(norm) +
-        ", not 1; normalised (|norm - 1| <= " + FormatNumber9(normalise) + " is normalised)");
-    return;
-  }
-  throw InputError(FileLocation(name, line, column) + what + " has norm " + FormatNumber9(norm) +
-                   ", expected 1 (|norm - 1| <= " + FormatNumber9(normalise) +
-                   " is normalised with a warning, more is rejected)");
 }
 
 }  // namespace superz

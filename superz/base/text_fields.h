@@ -1,6 +1,6 @@
 #pragma once
-// Line and field splitting for the devices' text formats (trajectory CSV, DeviceLog, waypoint
-// scripts), with the file:line:column locations their errors carry.
+// Line and field splitting for line-based text formats (trajectory CSV, DeviceLog, waypoint
+// scripts); their errors carry file:line:column locations (source_location.h).
 
 #include <string>
 #include <string_view>
@@ -18,8 +18,6 @@ struct TextField {
   int column = 1;  // 1-based character column of its first character
 };
 
-/** "name:line:column: " */
-std::string FileLocation(const std::string& name, int line, int column);
 /** Reads a whole file; throws InputError "path: cannot open WHAT". */
 std::string ReadTextFile(const std::string& path, const std::string& what);
 
@@ -38,10 +36,5 @@ double ParseFiniteNumber(const TextField& field, const std::string& what, const 
 
 /** %.9g, locale-independent. */
 std::string FormatNumber9(double value);
-
-/** Rotations read from text must be unit within a tolerance. With e = |norm − 1|: e <= silent is
- * accepted, e <= normalise is accepted with a warning appended to *warnings, larger throws. */
-void CheckUnitNorm(double norm, const std::string& what, const std::string& name, int line,
-                   int column, double silent, double normalise, std::vector<std::string>* warnings);
 
 }  // namespace superz

@@ -3,11 +3,13 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "superz/base/source_location.h"
 #include "superz/base/text_fields.h"
+#include "superz/base/warnings.h"
+#include "superz/devices/unit_rotation.h"
 
 namespace superz {
 namespace {
@@ -290,9 +292,9 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
     throw InputError(FileLocation(name, head.number + 1, 1) +
                      "no samples after the header; expected at least one row");
   }
-  if (!warnings) {
-    for (const std::string& w : local_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  // Unasked-for warnings go to the channel: the first of this file shown, the rest counted.
+  if (!warnings)
+    for (const std::string& w : local_warnings) Warn("devices.rotation_normalised:" + name, w);
   return trajectory;
 }
 

@@ -33,7 +33,8 @@ constexpr double kUnitNormaliseTolerance = 1e-2;
 constexpr double kDeviceLogMetresToMm = 1000.0;
 
 /** Reads a CSV or DeviceLog trajectory file (detected from its header line). Warnings (normalised
- * quaternions) are appended to *warnings, or printed to stderr when warnings is null. */
+ * quaternions) are appended to *warnings, or, when warnings is null, reported through the warning
+ * channel (base/warnings.h; the first of a file shown, the rest counted). */
 Trajectory ReadTrajectory(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 /** The same from text already in memory; name is used in messages in place of the file name. */

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <cstdio>
 
 #include "superz/base/check.h"
+#include "superz/base/source_location.h"
 #include "superz/base/text_fields.h"
+#include "superz/base/warnings.h"
 #include "superz/devices/trajectory.h"
 #include "superz/devices/trajectory_io.h"
+#include "superz/devices/unit_rotation.h"
 
 namespace superz {
 namespace {
@@ -155,9 +157,9 @@ WaypointScript ParseWaypointScript(std::string_view text, const std::string& nam
     throw InputError(FileLocation(name, 1, 1) +
                      "no waypoints; expected lines 'T X Y Z [QW QX QY QZ]'");
   }
-  if (!warnings) {
-    for (const std::string& w : local_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  // Unasked-for warnings go to the channel: the first of this file shown, the rest counted.
+  if (!warnings)
+    for (const std::string& w : local_warnings) Warn("devices.rotation_normalised:" + name, w);
   return script;
 }
 

@@ -57,7 +57,9 @@ struct WaypointScript {
 
 /** Throws InputError naming file:line:column, the value found and what was expected: unknown
  * statements, wrong field counts, non-numbers, NaN/Inf, times that do not increase, non-unit
- * quaternions, a non-positive rate, a negative tremor, or no waypoint at all. */
+ * quaternions, a non-positive rate, a negative tremor, or no waypoint at all. Nearly unit
+ * quaternions are normalised with a warning, appended to *warnings or, when it is null, reported
+ * through the warning channel (base/warnings.h). */
 WaypointScript ParseWaypointScript(std::string_view text, const std::string& name,
                                    std::vector<std::string>* warnings = nullptr);
 WaypointScript ReadWaypointScript(const std::string& path,

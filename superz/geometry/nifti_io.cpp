@@ -3,8 +3,8 @@
 //
 // Geometry: spacing is pixdim[1..3]; the origin is the translation of the sform when
 // sform_code > 0, else of the qform when qform_code > 0, else 0. superz grids are axis aligned, so
-// any rotation or flip in the sform/qform is ignored with a warning on stderr (once per file): the
-// voxel axes are taken as world x, y, z.
+// any rotation or flip in the sform/qform is ignored with a warning through the warning channel
+// (once per file): the voxel axes are taken as world x, y, z.
 
 #include <nifti2_io.h>
 

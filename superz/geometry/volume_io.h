@@ -6,7 +6,7 @@
 // Orientation: superz grids are axis aligned. The origin is the file's translation (NIfTI sform,
 // else qform; NRRD space origin; INR TX/TY/TZ; raw "origin"), the spacing its voxel size (NIfTI
 // pixdim, NRRD direction lengths or spacings). A rotation or flip in the file is ignored with a
-// warning on stderr (once per file): the voxel axes are taken as world x, y, z.
+// warning through the warning channel (once per file): the voxel axes are taken as world x, y, z.
 // Raw sidecar: FILE.raw.json = {"dims": [nx, ny, nz], "spacing": [..] (mm, default 1),
 // "origin": [..] (mm, default 0), "type": "uint8|uint16|int16|float32", "endian":
 // "little|big" (default little)}.

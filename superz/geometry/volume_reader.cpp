@@ -3,13 +3,11 @@
 #include <bit>
 #include <climits>
 #include <cmath>
-#include <cstdio>
-#include <mutex>
-#include <set>
 #include <sstream>
 #include <utility>
 
 #include "superz/base/check.h"
+#include "superz/base/warnings.h"
 
 namespace superz {
 
@@ -120,11 +118,8 @@ void SwapBytes(std::vector<unsigned char>& bytes, std::size_t voxel_size) {
 bool HostIsLittleEndian() { return std::endian::native == std::endian::little; }
 
 void WarnOnce(const std::filesystem::path& path, const std::string& message) {
-  static std::mutex mutex;
-  static std::set<std::string> shown;
   const std::string line = path.string() + ": " + message;
-  std::lock_guard<std::mutex> lock(mutex);
-  if (shown.insert(line).second) std::fprintf(stderr, "superz: warning: %s\n", line.c_str());
+  Warn("geometry.volume:" + line, line);
 }
 
 }  // namespace superz

@@ -56,7 +56,8 @@ void CheckSpacing(const std::filesystem::path& path, std::string_view field,
 /** Reverses the bytes of each voxel in place. */
 void SwapBytes(std::vector<unsigned char>& bytes, std::size_t voxel_size);
 bool HostIsLittleEndian();
-/** Prints a warning about `path` to stderr once per process and message. */
+/** Reports "PATH: MESSAGE" through the warning channel (base/warnings.h), keyed by both: delivered
+ * once per process and message, repeats counted. */
 void WarnOnce(const std::filesystem::path& path, const std::string& message);
 
 }  // namespace superz

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
+
+#include "superz/base/warnings.h"
 
 namespace superz {
 namespace {
@@ -41,11 +42,14 @@ HapticStepper::HapticStepper(const SceneModel& scene, const std::vector<RenderMa
     damping_.push_back(device.max_virtual_damping > 0
                            ? std::min(h.damping, device.max_virtual_damping)
                            : h.damping);
-    if (k_c > 0 && h.stiffness > k_c)
+    if (k_c > 0 && h.stiffness > k_c) {
       stiffness_warnings_.push_back("material " + m.look.name + ": stiffness " +
                                     std::to_string(h.stiffness) +
                                     " N/mm is above the device's max stiffness " +
                                     std::to_string(k_c) + " N/mm (" + device.name + ")");
+      Warn("sim.stiffness_above_device:" + m.look.name + ":" + device.name,
+           stiffness_warnings_.back());
+    }
   }
   proxy_materials_.resize(
       std::max<std::size_t>(proxy_materials_.size(), std::size_t(contact_.runs().num_materials())));

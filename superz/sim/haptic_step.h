@@ -85,7 +85,8 @@ class HapticStepper {
   const std::vector<ContactSphere>& spheres() const { return spheres_; }
   const PunctureHoles& holes() const { return holes_; }
   const std::vector<GodObject>& proxies() const { return proxies_; }  // (num spheres)
-  /** Materials whose stiffness is above the device's max stiffness (each warned about once). */
+  /** Materials whose stiffness is above the device's max stiffness; each is also reported once
+   * through the warning channel (base/warnings.h). */
   const std::vector<std::string>& stiffness_warnings() const { return stiffness_warnings_; }
 
  private:

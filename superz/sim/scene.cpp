@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "superz/base/check.h"
+#include "superz/base/source_location.h"
 #include "superz/devices/device_spec.h"
 #include "superz/geometry/volume_io.h"
 #include "superz/sim/toml_reader.h"
@@ -296,10 +297,9 @@ toml::table ParseToml(const std::string& text, const std::string& file_name) {
   try {
     return toml::parse(text, file_name);
   } catch (const toml::parse_error& e) {
-    std::ostringstream s;
-    s << file_name << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
-      << e.description();
-    throw InputError(s.str());
+    const toml::source_position& at = e.source().begin;
+    throw InputError(FileLocation(file_name, int(at.line), int(at.column)) +
+                     std::string(e.description()));
   }
 }
 

@@ -92,8 +92,6 @@ RunSummary Simulation::Run(const RunOptions& options) {
   if (device_) {
     stepper =
         std::make_unique<HapticStepper>(scene_, materials_, camera_, buffer_, device_->spec());
-    for (const std::string& w : stepper->stiffness_warnings())
-      std::fprintf(stderr, "superz run: warning: %s\n", w.c_str());
     stepper->Reset(*device_);
   }
   // The lists' own answer at the tip, for the log: every material, 5 mm around, against the

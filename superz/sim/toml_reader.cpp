@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "superz/base/check.h"
+#include "superz/base/source_location.h"
 
 namespace superz {
 namespace {
@@ -63,11 +64,8 @@ std::string TomlReader::Dotted(const std::string& key) const {
 std::string TomlReader::Where(const std::string& key) const {
   const toml::node* node = table_->get(key);
   const toml::source_region& src = node ? node->source() : table_->source();
-  std::ostringstream s;
-  s << file_;
-  if (src.begin.line > 0) s << ":" << src.begin.line << ":" << src.begin.column;
-  s << ": " << Dotted(key);
-  return s.str();
+  return SourceLocation{file_, int(src.begin.line), int(src.begin.column)}.ToString() + ": " +
+         Dotted(key);
 }
 
 void TomlReader::Fail(const std::string& key, const std::string& message) const {

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "superz/base/warnings.h"
 
 namespace superz {
 namespace {
@@ -185,6 +186,17 @@ TEST_F(TrajectoryIo, QuaternionNormTolerance) {
               HasSubstr("has norm 0, expected 1"));
   EXPECT_THAT(ErrorOf("axis.txt", "TIME POSITION ORIENTATION\n0 0 0 0 0 0 2 0.5\n"),
               HasSubstr("axis.txt:2:9: ORIENTATION axis has norm 2, expected 1"));
+}
+
+TEST_F(TrajectoryIo, WithoutAListWarningsGoToTheChannelOncePerFile) {
+  ResetWarnings();
+  std::vector<std::string> delivered;
+  ScopedWarningSink sink{[&](std::string_view, std::string_view m) { delivered.emplace_back(m); }};
+  ParseTrajectory(std::string(kHeader) + "0,0,0,0,1.004,0,0,0\n1,0,0,0,1.003,0,0,0\n", "two.csv");
+  ASSERT_EQ(delivered.size(), 1u);
+  EXPECT_THAT(delivered[0], HasSubstr("two.csv:2:9: quaternion (qw,qx,qy,qz) has norm 1.004"));
+  EXPECT_EQ(WarningCountOf("devices.rotation_normalised:two.csv"), 2);
+  ResetWarnings();
 }
 
 TEST_F(TrajectoryIo, MissingFile) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 
+#include "superz/base/warnings.h"
 #include "superz/render/superz_builder.h"
 #include "superz/sim/scene.h"
 #include "tests/sim/small_knee_scene.h"
@@ -198,8 +199,14 @@ TEST(HapticStepper, ASaturatedPressOutputsTheMaxForce) {
   device.rotation_next = ShaftAlong(-Eigen::Vector3d::UnitY());
   HapticOptions options;
   options.coupling = false;  // the 50 N/mm wall as it is
+  ResetWarnings();
   HapticStepper stepper(*rig.scene, rig.materials, *rig.camera, rig.buffer, device.spec(), options);
   EXPECT_EQ(stepper.stiffness_warnings().size(), 1u);
+  // ... and reported through the channel, once however many steppers are built.
+  HapticStepper again(*rig.scene, rig.materials, *rig.camera, rig.buffer, device.spec(), options);
+  ASSERT_EQ(WarningCounts().size(), 1u);
+  EXPECT_EQ(WarningCounts()[0].first_message, stepper.stiffness_warnings()[0]);
+  EXPECT_EQ(WarningCounts()[0].count, 2);
   const Eigen::Vector3d from = kAxis - Eigen::Vector3d(0, kTibiaRadius + kTipRadius + 2, 0);
   const Eigen::Vector3d to = kAxis - Eigen::Vector3d(0, kTibiaRadius + kTipRadius - 0.9, 0);
   const HapticRecord r = Press(&stepper, &device, from, to, 300, 300);

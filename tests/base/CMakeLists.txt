@@ -1,0 +1,1 @@
+superz_add_tests(superz::base)
