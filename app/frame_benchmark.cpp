@@ -37,7 +37,7 @@ std::vector<Eigen::Isometry3d> ProbePoses(const SceneModel& scene, int frames,
     const Trajectory trajectory = ReadTrajectory(device->trajectory.string());
     for (int k = 0; k < frames; ++k) {
       const double t = trajectory.start_time() + trajectory.duration() * k / (frames - 1);
-      const TrajectorySample s = trajectory.Evaluate(t);
+      const TrajectorySample s = trajectory.SampleAt(t);
       Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
       X_WP.linear() = s.R_WD.normalized().toRotationMatrix();
       X_WP.translation() = s.p_WD;

@@ -100,7 +100,7 @@ Trajectory SlideOverSphere(const SceneModel& scene) {
     const double a = 40 * kPi / 180 * std::sin(2 * kPi * s.t / 6.0);
     s.p_WD = centre + (radius + kTip - kDepth) * Eigen::Vector3d(std::sin(a), -std::cos(a), 0);
     s.R_WD = Eigen::Quaterniond(0.923879533, 0.382683432, 0, 0);
-    slide.Append(s, false, false);
+    slide.AddSample(s, false, false);
   }
   return slide;
 }
@@ -132,7 +132,7 @@ struct Rig {
   // One haptic step at step index k along the trajectory (wrapped), the hand on its pose.
   HapticRecord Step(long k) {
     const double t = trajectory.start_time() + double(k) * kT;
-    const TrajectorySample s = trajectory.Evaluate(t);
+    const TrajectorySample s = trajectory.SampleAt(t);
     device.SetHandTarget(s.p_WD, s.R_WD);
     return stepper.Step(device, t, kT);
   }

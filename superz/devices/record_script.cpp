@@ -40,7 +40,7 @@ Trajectory RecordScript(const WaypointScript& script, const DevicePreset& preset
   const long steps = std::lround((script.end_time() - t0) * options.haptic_rate);
   auto hand_at = [&](long k) {
     const double t = t0 + double(k) / options.haptic_rate;
-    HandPose pose = script.Evaluate(t);
+    HandPose pose = script.PoseAt(t);
     pose.p_W += tremor.position(t - t0);
     pose.v_W += tremor.velocity(t - t0);
     return pose;
@@ -55,7 +55,7 @@ Trajectory RecordScript(const WaypointScript& script, const DevicePreset& preset
     s.t = t0 + double(k / every) / options.rate;
     s.p_WD = device.position();
     s.R_WD = device.rotation();
-    trajectory.Append(s, false, false);
+    trajectory.AddSample(s, false, false);
   };
   record(0);
   for (long k = 0; k < steps; ++k) {

@@ -31,7 +31,7 @@ Eigen::Quaterniond SlerpShortArc(const Eigen::Quaterniond& a, const Eigen::Quate
   return q;
 }
 
-void Trajectory::Append(const TrajectorySample& s, bool with_buttons, bool with_force) {
+void Trajectory::AddSample(const TrajectorySample& s, bool with_buttons, bool with_force) {
   t.push_back(s.t);
   p_WD.push_back(s.p_WD);
   R_WD.push_back(s.R_WD);
@@ -39,7 +39,7 @@ void Trajectory::Append(const TrajectorySample& s, bool with_buttons, bool with_
   if (with_force) f_W.push_back(s.f_W);
 }
 
-TrajectorySample Trajectory::sample(std::size_t i) const {
+TrajectorySample Trajectory::StoredSample(std::size_t i) const {
   TrajectorySample s;
   s.t = t[i];
   s.p_WD = p_WD[i];
@@ -49,13 +49,13 @@ TrajectorySample Trajectory::sample(std::size_t i) const {
   return s;
 }
 
-TrajectorySample Trajectory::Evaluate(double time) const {
-  SUPERZ_DCHECK(!t.empty(), "Evaluate on an empty trajectory");
-  if (!(time > t.front())) return sample(0);  // also NaN
-  if (time >= t.back()) return sample(t.size() - 1);
+TrajectorySample Trajectory::SampleAt(double time) const {
+  SUPERZ_DCHECK(!t.empty(), "SampleAt on an empty trajectory");
+  if (!(time > t.front())) return StoredSample(0);  // also NaN
+  if (time >= t.back()) return StoredSample(t.size() - 1);
   // i: last sample with t[i] <= time < t[i + 1].
   const std::size_t i = std::size_t(std::upper_bound(t.begin(), t.end(), time) - t.begin()) - 1;
-  if (time == t[i]) return sample(i);
+  if (time == t[i]) return StoredSample(i);
   const double u = (time - t[i]) / (t[i + 1] - t[i]);
   TrajectorySample s;
   s.t = time;

@@ -34,14 +34,17 @@ struct Trajectory {
   double end_time() const { return t.empty() ? 0 : t.back(); }
   double duration() const { return end_time() - start_time(); }
 
-  void Append(const TrajectorySample& sample, bool with_buttons, bool with_force);
-  TrajectorySample sample(std::size_t i) const;
+  /** Appends the sample at the end (callers keep times increasing); its buttons and force are kept
+   * only where with_buttons / with_force (a trajectory has those columns for all or none). */
+  void AddSample(const TrajectorySample& sample, bool with_buttons, bool with_force);
+  /** The i-th stored sample as it is (no interpolation); i < size(). */
+  TrajectorySample StoredSample(std::size_t i) const;
 
   /** The pose at time t (s), clamped to [start_time, end_time]: exactly the stored sample at a
    * sample's time, else position and force linear and rotation slerp (short arc, unit) between
    * the neighbours; buttons are those of the sample at or before t. O(log n), no allocation.
    * Requires a non-empty trajectory. */
-  TrajectorySample Evaluate(double t) const;
+  TrajectorySample SampleAt(double t) const;
 };
 
 /** Spherical linear interpolation from a to b by u in [0, 1] along the shorter arc, normalised. */

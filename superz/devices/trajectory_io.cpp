@@ -254,7 +254,7 @@ Trajectory ParseRows(const std::vector<TextLine>& lines, std::size_t first_row,
       }
     }
     s.f_W = Eigen::Vector3d(values[kFx], values[kFy], values[kFz]);
-    trajectory.Append(s, layout.has_buttons, layout.has_force);
+    trajectory.AddSample(s, layout.has_buttons, layout.has_force);
     previous_line = line.number;
   }
   return trajectory;
@@ -342,8 +342,8 @@ std::string FormatTrajectoryCsv(const Trajectory& trajectory) {
   std::string text = TrajectoryCsvHeader(trajectory.has_buttons(), trajectory.has_force());
   std::array<char, kMaxCsvRowChars> row;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
-    const std::size_t n = FormatTrajectoryCsvRow(trajectory.sample(i), trajectory.has_buttons(),
-                                                 trajectory.has_force(), row.data());
+    const std::size_t n = FormatTrajectoryCsvRow(
+        trajectory.StoredSample(i), trajectory.has_buttons(), trajectory.has_force(), row.data());
     text.append(row.data(), n);
   }
   return text;

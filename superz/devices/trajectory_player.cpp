@@ -31,7 +31,7 @@ TrajectoryPlayer::TrajectoryPlayer(Trajectory trajectory, const PlayerOptions& o
       speed_(options.speed),
       loop_(options.loop),
       playhead_(NonEmpty(trajectory_).start_time()),
-      target_(trajectory_.Evaluate(playhead_)),
+      target_(trajectory_.SampleAt(playhead_)),
       dynamics_(MakeDynamicsParams(options.device)) {
   dynamics_.Reset(target_.p_WD, target_.R_WD);
   Sense(&mutable_state());
@@ -56,7 +56,7 @@ bool TrajectoryPlayer::finished() const {
 void TrajectoryPlayer::Seek(double t) {
   if (!std::isfinite(t)) return;
   playhead_ = Wrap(t);
-  target_ = trajectory_.Evaluate(playhead_);
+  target_ = trajectory_.SampleAt(playhead_);
   dynamics_.Reset(target_.p_WD, target_.R_WD);
   Sense(&mutable_state());
   ResetVelocityWindow();
@@ -82,7 +82,7 @@ bool TrajectoryPlayer::DoStep(double T, const Eigen::Vector3d& f_W, const Eigen:
   const bool wrapped = next != advanced && loop_;
   const Eigen::Vector3d previous = target_.p_WD;
   playhead_ = next;
-  target_ = trajectory_.Evaluate(playhead_);
+  target_ = trajectory_.SampleAt(playhead_);
   if (mode_ == ReplayMode::kDynamic) {
     // The hand moves as the trajectory does over this tick (no velocity across a loop's jump).
     const Eigen::Vector3d v =

@@ -46,7 +46,7 @@ bool TrajectoryRecorder::WriteAll(const char* data, std::size_t size) {
   return true;
 }
 
-void TrajectoryRecorder::Append(const TrajectorySample& sample) {
+void TrajectoryRecorder::Record(const TrajectorySample& sample) {
   const bool finite = std::isfinite(sample.t) && sample.p_WD.allFinite() &&
                       sample.R_WD.coeffs().allFinite() && sample.R_WD.squaredNorm() > 0 &&
                       (!options_.with_force || sample.f_W.allFinite());
@@ -59,7 +59,7 @@ void TrajectoryRecorder::Append(const TrajectorySample& sample) {
   used_ += FormatTrajectoryCsvRow(row, options_.with_buttons, options_.with_force,
                                   buffer_.data() + used_);
   ++buffered_rows_;
-  ++rows_appended_;
+  ++rows_recorded_;
   has_last_time_ = true;
   last_time_ = sample.t;
   if (buffered_rows_ == options_.block_rows) Flush();

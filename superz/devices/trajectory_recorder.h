@@ -19,7 +19,7 @@ struct RecorderOptions {
 };
 
 /** Writes the header at once, then whole blocks of rows, each with a single write(2) of complete
- * lines: at every moment the file is valid CSV ending in a complete row. Append never throws and
+ * lines: at every moment the file is valid CSV ending in a complete row. Record never throws and
  * allocates nothing (the block buffer is sized up front); samples with a non-finite value or a
  * time not after the previous one are dropped and counted, so the file always reads back. */
 class TrajectoryRecorder {
@@ -30,14 +30,14 @@ class TrajectoryRecorder {
   TrajectoryRecorder(const TrajectoryRecorder&) = delete;
   TrajectoryRecorder& operator=(const TrajectoryRecorder&) = delete;
 
-  void Append(const TrajectorySample& sample);
+  void Record(const TrajectorySample& sample);
   /** Writes the rows still buffered (a partial block). Returns false on a write error. */
   bool Flush();
-  /** Flushes and closes; later appends are dropped. */
+  /** Flushes and closes; later records are dropped. */
   void Close();
 
   const std::string& path() const { return path_; }
-  std::uint64_t rows_appended() const { return rows_appended_; }  // accepted rows
+  std::uint64_t rows_recorded() const { return rows_recorded_; }  // accepted rows
   std::uint64_t rows_written() const { return rows_written_; }    // rows in the file
   std::uint64_t dropped() const { return dropped_; }
   std::uint64_t write_errors() const { return write_errors_; }
@@ -53,7 +53,7 @@ class TrajectoryRecorder {
   std::size_t buffered_rows_ = 0;
   bool has_last_time_ = false;
   double last_time_ = 0;
-  std::uint64_t rows_appended_ = 0;
+  std::uint64_t rows_recorded_ = 0;
   std::uint64_t rows_written_ = 0;
   std::uint64_t dropped_ = 0;
   std::uint64_t write_errors_ = 0;

@@ -31,8 +31,8 @@ void ExpectFieldCount(const std::vector<TextField>& fields, std::size_t n, const
 
 }  // namespace
 
-HandPose WaypointScript::Evaluate(double t) const {
-  SUPERZ_DCHECK(!waypoints.empty(), "Evaluate on an empty script");
+HandPose WaypointScript::PoseAt(double t) const {
+  SUPERZ_DCHECK(!waypoints.empty(), "PoseAt on an empty script");
   HandPose pose;
   if (!(t > waypoints.front().t)) {
     pose.p_W = waypoints.front().p_W;

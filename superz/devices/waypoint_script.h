@@ -50,7 +50,7 @@ struct WaypointScript {
   double start_time() const { return waypoints.front().t; }
   double end_time() const { return waypoints.back().t; }
   /** The minimum-jerk hand pose at time t (s), clamped to the script's time range. */
-  HandPose Evaluate(double t) const;
+  HandPose PoseAt(double t) const;
   /** The middle of the waypoints' bounding box, or the centre statement when given. */
   Eigen::Vector3d WorkspaceCentre() const;
 };

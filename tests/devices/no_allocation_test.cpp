@@ -1,4 +1,4 @@
-// The servo tick of every device, and a recorder's Append, allocate nothing: this executable
+// The servo tick of every device, and a recorder's Record, allocate nothing: this executable
 // replaces the global operator new with one that counts.
 
 #include <gtest/gtest.h>
@@ -111,7 +111,7 @@ TEST(NoAllocation, PlayerStepBothModes) {
     TrajectorySample s;
     s.t = 0.01 * i;
     s.p_WD = Vector3d(i, 0, 0);
-    trajectory.Append(s, true, true);
+    trajectory.AddSample(s, true, true);
   }
   for (ReplayMode mode : {ReplayMode::kKinematic, ReplayMode::kDynamic}) {
     PlayerOptions options;
@@ -130,7 +130,7 @@ TEST(NoAllocation, PlayerStepBothModes) {
   }
 }
 
-TEST(NoAllocation, NullDeviceAndRecorderAppend) {
+TEST(NoAllocation, NullDeviceAndRecorderRecord) {
   NullDevice null_device;
   null_device.Open();
   const std::string path = (std::filesystem::temp_directory_path() /
@@ -147,7 +147,7 @@ TEST(NoAllocation, NullDeviceAndRecorderAppend) {
         TrajectorySample s;
         s.t = null_device.time();
         s.p_WD = null_device.position();
-        recorder.Append(s);
+        recorder.Record(s);
       }
     });
     EXPECT_EQ(n, 0);

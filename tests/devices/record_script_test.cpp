@@ -55,7 +55,7 @@ TEST(RecordScript, FollowsTheScriptAtTheRate) {
   double max_error = 0;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     max_error =
-        std::max(max_error, (trajectory.p_WD[i] - script.Evaluate(trajectory.t[i]).p_W).norm());
+        std::max(max_error, (trajectory.p_WD[i] - script.PoseAt(trajectory.t[i]).p_W).norm());
     EXPECT_NEAR(trajectory.R_WD[i].angularDistance(script.waypoints[0].R_W), 0, 1e-9);
   }
   // Lag b·v/k at the 37.5 mm/s peak, plus tremor and encoder steps (under 0.6 mm), plus the

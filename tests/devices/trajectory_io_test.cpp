@@ -74,7 +74,7 @@ TEST_F(TrajectoryIo, CsvRoundTripIsStableAtNineDigits) {
     s.R_WD = Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d(1, 2, 3).normalized()));
     s.buttons = std::uint32_t(i % 3);
     s.f_W = Eigen::Vector3d(0.1 * i, 0, -0.2);
-    trajectory.Append(s, true, true);
+    trajectory.AddSample(s, true, true);
   }
   const std::string text = FormatTrajectoryCsv(trajectory);
   const std::string path = Write("round.csv", text);

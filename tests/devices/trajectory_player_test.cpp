@@ -24,7 +24,7 @@ Trajectory Ramp() {
     s.p_WD = Vector3d(20.0 * s.t, 5, -3);
     s.R_WD = Quaterniond(Eigen::AngleAxisd(0.1 * s.t, Vector3d::UnitY()));
     s.buttons = i >= 10 ? 1u : 0u;
-    trajectory.Append(s, true, false);
+    trajectory.AddSample(s, true, false);
   }
   return trajectory;
 }
@@ -150,7 +150,7 @@ Trajectory WithNanSample() {
     TrajectorySample s;
     s.t = 0.1 * i;
     s.p_WD = Vector3d(i == 5 ? std::nan("") : 1.0 * i, 0, 0);
-    trajectory.Append(s, false, false);
+    trajectory.AddSample(s, false, false);
   }
   return trajectory;
 }

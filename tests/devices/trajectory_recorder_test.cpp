@@ -62,7 +62,7 @@ TEST_F(TrajectoryRecorderTest, RoundTrip) {
   options.with_force = true;
   {
     TrajectoryRecorder recorder(Path("r.csv"), options);
-    for (int i = 0; i < 100; ++i) recorder.Append(Row(i));
+    for (int i = 0; i < 100; ++i) recorder.Record(Row(i));
     EXPECT_EQ(recorder.rows_written(), 96u);  // six full blocks so far
   }
   const Trajectory back = ReadTrajectory(Path("r.csv"));
@@ -81,15 +81,15 @@ TEST_F(TrajectoryRecorderTest, RoundTrip) {
 
 TEST_F(TrajectoryRecorderTest, DropsRowsThatWouldNotReadBack) {
   TrajectoryRecorder recorder(Path("d.csv"));
-  recorder.Append(Row(1));
-  recorder.Append(Row(1));  // same time
-  recorder.Append(Row(0));  // earlier
+  recorder.Record(Row(1));
+  recorder.Record(Row(1));  // same time
+  recorder.Record(Row(0));  // earlier
   TrajectorySample bad = Row(2);
   bad.p_WD.y() = std::nan("");
-  recorder.Append(bad);
-  recorder.Append(Row(3));
+  recorder.Record(bad);
+  recorder.Record(Row(3));
   recorder.Close();
-  recorder.Append(Row(4));  // after close
+  recorder.Record(Row(4));  // after close
   EXPECT_EQ(recorder.dropped(), 4u);
   EXPECT_EQ(ReadTrajectory(Path("d.csv")).size(), 2u);
 }
@@ -124,7 +124,7 @@ TEST_F(TrajectoryRecorderTest, SigkillLosesAtMostTheLastBlock) {
     options.with_buttons = true;
     TrajectoryRecorder recorder(path, options);
     for (std::uint64_t i = 0;; ++i) {
-      recorder.Append(Row(i));
+      recorder.Record(Row(i));
       appended->store(i + 1, std::memory_order_release);
       if (i % 8 == 0) ::usleep(50);  // record at a steady pace, like a servo loop
     }
@@ -146,7 +146,7 @@ TEST_F(TrajectoryRecorderTest, SigkillLosesAtMostTheLastBlock) {
   // The file reads back with no error, holds whole blocks, and misses at most one block.
   const Trajectory back = ReadTrajectory(path);
   EXPECT_EQ(back.size() % kBlock, 0u);
-  EXPECT_LE(back.size(), rows_appended + 1);  // +1: killed between Append and the publication
+  EXPECT_LE(back.size(), rows_appended + 1);  // +1: killed between Record and the publication
   EXPECT_GE(back.size() + kBlock, rows_appended);
   for (std::size_t i = 0; i < back.size(); ++i) {
     ASSERT_NEAR((back.p_WD[i] - Row(i).p_WD).norm(), 0, 1e-6) << i;

@@ -20,26 +20,26 @@ Trajectory ThreeSamples() {
   s.R_WD = Quaterniond::Identity();
   s.buttons = 0;
   s.f_W = Vector3d(0, 0, 0);
-  trajectory.Append(s, true, true);
+  trajectory.AddSample(s, true, true);
   s.t = 0.5;
   s.p_WD = Vector3d(10, -4, 2);
   s.R_WD = Quaterniond(AngleAxisd(1.0, Vector3d::UnitZ()));
   s.buttons = 1;
   s.f_W = Vector3d(1, 0, 0);
-  trajectory.Append(s, true, true);
+  trajectory.AddSample(s, true, true);
   s.t = 1.25;
   s.p_WD = Vector3d(10, 6, 2);
   s.R_WD = Quaterniond(AngleAxisd(0.4, Vector3d(1, 1, 0).normalized()));
   s.buttons = 3;
   s.f_W = Vector3d(1, 3, 0);
-  trajectory.Append(s, true, true);
+  trajectory.AddSample(s, true, true);
   return trajectory;
 }
 
 TEST(Trajectory, ExactAtSamples) {
   const Trajectory trajectory = ThreeSamples();
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
-    const TrajectorySample s = trajectory.Evaluate(trajectory.t[i]);
+    const TrajectorySample s = trajectory.SampleAt(trajectory.t[i]);
     EXPECT_EQ(s.t, trajectory.t[i]);
     EXPECT_EQ(s.p_WD, trajectory.p_WD[i]);
     EXPECT_EQ(s.R_WD.coeffs(), trajectory.R_WD[i].coeffs());
@@ -52,22 +52,22 @@ TEST(Trajectory, LinearBetweenSamples) {
   const Trajectory trajectory = ThreeSamples();
   for (double u : {0.1, 0.25, 0.5, 0.9}) {
     const double t = 0.5 + u * 0.75;
-    const TrajectorySample s = trajectory.Evaluate(t);
+    const TrajectorySample s = trajectory.SampleAt(t);
     const Vector3d expected = trajectory.p_WD[1] + u * (trajectory.p_WD[2] - trajectory.p_WD[1]);
     EXPECT_NEAR((s.p_WD - expected).norm(), 0, 1e-12) << u;
     EXPECT_NEAR((s.f_W - Vector3d(1, 3 * u, 0)).norm(), 0, 1e-12) << u;
     EXPECT_EQ(s.buttons, 1u);  // held from the sample before
   }
   // Halfway between samples 0 and 1, rotation about z by half the angle.
-  const TrajectorySample mid = trajectory.Evaluate(0.25);
+  const TrajectorySample mid = trajectory.SampleAt(0.25);
   EXPECT_NEAR(mid.R_WD.angularDistance(Quaterniond(AngleAxisd(0.5, Vector3d::UnitZ()))), 0, 1e-12);
 }
 
 TEST(Trajectory, ClampsOutsideItsTimeRange) {
   const Trajectory trajectory = ThreeSamples();
-  EXPECT_EQ(trajectory.Evaluate(-3).p_WD, trajectory.p_WD.front());
-  EXPECT_EQ(trajectory.Evaluate(99).p_WD, trajectory.p_WD.back());
-  EXPECT_EQ(trajectory.Evaluate(std::nan("")).p_WD, trajectory.p_WD.front());
+  EXPECT_EQ(trajectory.SampleAt(-3).p_WD, trajectory.p_WD.front());
+  EXPECT_EQ(trajectory.SampleAt(99).p_WD, trajectory.p_WD.back());
+  EXPECT_EQ(trajectory.SampleAt(std::nan("")).p_WD, trajectory.p_WD.front());
   EXPECT_DOUBLE_EQ(trajectory.duration(), 1.25);
 }
 

@@ -52,24 +52,24 @@ TEST(WaypointScript, MinimumJerkBetweenWaypoints) {
   const WaypointScript script = ParseWaypointScript("0 0 0 0\n2 10 -4 0\n3 10 -4 0\n", "s");
   // At rest and exact at each waypoint.
   for (double t : {0.0, 2.0, 3.0}) {
-    const HandPose pose = script.Evaluate(t);
+    const HandPose pose = script.PoseAt(t);
     EXPECT_EQ(pose.v_W, Vector3d::Zero()) << t;
   }
-  EXPECT_EQ(script.Evaluate(2.0).p_W, Vector3d(10, -4, 0));
+  EXPECT_EQ(script.PoseAt(2.0).p_W, Vector3d(10, -4, 0));
   // Symmetric: halfway in time is halfway in space, at the peak speed 1.875 · distance / time.
-  const HandPose mid = script.Evaluate(1.0);
+  const HandPose mid = script.PoseAt(1.0);
   EXPECT_NEAR((mid.p_W - Vector3d(5, -2, 0)).norm(), 0, 1e-12);
   EXPECT_NEAR(mid.v_W.norm(), 1.875 * std::sqrt(116.0) / 2.0, 1e-9);
   // s(0.25) = 10/64 − 15/256 + 6/1024.
   const double s = 10.0 / 64 - 15.0 / 256 + 6.0 / 1024;
-  EXPECT_NEAR(script.Evaluate(0.5).p_W.x(), 10 * s, 1e-12);
+  EXPECT_NEAR(script.PoseAt(0.5).p_W.x(), 10 * s, 1e-12);
   // The speed is the derivative of the position.
   const double h = 1e-6;
-  const Vector3d numeric = (script.Evaluate(0.7 + h).p_W - script.Evaluate(0.7 - h).p_W) / (2 * h);
-  EXPECT_NEAR((numeric - script.Evaluate(0.7).v_W).norm(), 0, 1e-6);
+  const Vector3d numeric = (script.PoseAt(0.7 + h).p_W - script.PoseAt(0.7 - h).p_W) / (2 * h);
+  EXPECT_NEAR((numeric - script.PoseAt(0.7).v_W).norm(), 0, 1e-6);
   // Hold, then clamped after the end.
-  EXPECT_EQ(script.Evaluate(2.5).p_W, Vector3d(10, -4, 0));
-  EXPECT_EQ(script.Evaluate(9.0).p_W, Vector3d(10, -4, 0));
+  EXPECT_EQ(script.PoseAt(2.5).p_W, Vector3d(10, -4, 0));
+  EXPECT_EQ(script.PoseAt(9.0).p_W, Vector3d(10, -4, 0));
   EXPECT_EQ(script.WorkspaceCentre(), Vector3d(5, -2, 0));
 }
 

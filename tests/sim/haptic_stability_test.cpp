@@ -105,9 +105,9 @@ TouchReplay Touches(int touches, double depth, double press) {
     replay.ends.push_back(t);
   }
   for (int i = 0; i * kT <= t; ++i) {
-    const HandPose pose = script.Evaluate(i * kT);
-    replay.trajectory.Append(TrajectorySample{i * kT, pose.p_W, pose.R_W, 0, Vector3d::Zero()},
-                             false, false);
+    const HandPose pose = script.PoseAt(i * kT);
+    replay.trajectory.AddSample(TrajectorySample{i * kT, pose.p_W, pose.R_W, 0, Vector3d::Zero()},
+                                false, false);
   }
   return replay;
 }
