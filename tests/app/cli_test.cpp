@@ -16,7 +16,9 @@
 
 #include "superz/geometry/volume_io.h"
 #include "superz/render/deep_exr.h"
-#include "tests/sim/csv_table.h"
+#include "tests/support/csv_table.h"
+#include "tests/support/read_file.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -33,20 +35,7 @@ int Superz(std::vector<std::string> args) {
   return RunCli(int(argv.size()), argv.data());
 }
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("superz_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+std::string Read(const fs::path& p) { return testing::ReadFile(p); }
 
 TEST(Cli, UnknownCommandAndOptionFail) {
   ::testing::internal::CaptureStderr();
@@ -66,7 +55,7 @@ TEST(Cli, EveryCommandHasHelp) {
 }
 
 TEST(Cli, InfoListsLabelsOfAVolume) {
-  const fs::path dir = TempDir("info");
+  const testing::TempDir dir("cli");
   GridGeometry g;
   g.dims = {4, 3, 2};
   g.spacing = {0.5, 0.5, 2.0};
@@ -89,7 +78,7 @@ TEST(Cli, InfoOfAMissingFileFailsWithItsName) {
 }
 
 TEST(Cli, RenderWritesTheImageAndStats) {
-  const fs::path dir = TempDir("render");
+  const testing::TempDir dir("cli");
   std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
                                    "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n";
   ::testing::internal::CaptureStdout();
@@ -102,7 +91,7 @@ TEST(Cli, RenderWritesTheImageAndStats) {
 }
 
 TEST(Cli, RenderWritesDeepBufferAndMeasuresItAgainstTheReference) {
-  const fs::path dir = TempDir("render_reference");
+  const testing::TempDir dir("cli");
   std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
                                    "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n"
                                    "[probe]\nmesh = \"sphere\"\nposition = [12, 12, 12]\n";
@@ -122,7 +111,7 @@ TEST(Cli, RenderWritesDeepBufferAndMeasuresItAgainstTheReference) {
 }
 
 TEST(Cli, RecordRegeneratesACommittedTrajectoryBitForBit) {
-  const fs::path dir = TempDir("record");
+  const testing::TempDir dir("cli");
   ::testing::internal::CaptureStdout();
   EXPECT_EQ(Superz({"record", (kSource / "scenes/default.toml").string(), "--script",
                     (kSource / "scenes/trajectories/approach.waypoints").string(), "--out",
@@ -149,7 +138,7 @@ std::string WithoutTimings(const std::string& csv) {
 // Two `superz run` processes on the same scene and trajectory (dynamic replay: the hand, the
 // device's dynamics and the proxies all in the loop) write the same forces to the last bit.
 TEST(Cli, RunIsBitIdenticalAcrossTwoProcesses) {
-  const fs::path dir = TempDir("two_processes");
+  const testing::TempDir dir("cli");
   const std::string run = std::string(SUPERZ_BINARY_DIR) + "/bin/superz run " +
                           (kSource / "scenes/default.toml").string() +
                           " --no-frames --set device.trajectory=trajectories/press_hard.csv"

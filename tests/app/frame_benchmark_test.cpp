@@ -1,5 +1,6 @@
 #include "app/frame_benchmark.h"
-#include "tests/sim/small_knee_scene.h"
+#include "tests/support/small_knee_scene.h"
+#include "tests/support/temp_dir.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>
@@ -46,10 +47,7 @@ class FrameBenchmarkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     if (!kHasOsMesa) return;
-    dir_ = new fs::path(fs::temp_directory_path() /
-                        ("superz_frame_benchmark_test_" + std::to_string(::getpid())));
-    fs::remove_all(*dir_);
-    fs::create_directories(*dir_);
+    dir_ = new testing::TempDir("frame_benchmark_test");
     std::ofstream(*dir_ / "probe.csv") << kTrajectory;
     std::ofstream(*dir_ / "scene.toml") << kVolume << kProbeAndDevice;
     std::ofstream(*dir_ / "bare.toml") << kVolume;
@@ -62,7 +60,6 @@ class FrameBenchmarkTest : public ::testing::Test {
     delete first_;
     delete second_;
     delete scene_;
-    fs::remove_all(*dir_);
     delete dir_;
   }
   void SetUp() override {
@@ -75,12 +72,12 @@ class FrameBenchmarkTest : public ::testing::Test {
         9;  // medians of a few tens of µs: enough repeats to be steady on a busy host
     return o;
   }
-  static fs::path* dir_;
+  static testing::TempDir* dir_;
   static SceneModel* scene_;
   static FrameBenchmark* first_;
   static FrameBenchmark* second_;
 };
-fs::path* FrameBenchmarkTest::dir_ = nullptr;
+testing::TempDir* FrameBenchmarkTest::dir_ = nullptr;
 SceneModel* FrameBenchmarkTest::scene_ = nullptr;
 FrameBenchmark* FrameBenchmarkTest::first_ = nullptr;
 FrameBenchmark* FrameBenchmarkTest::second_ = nullptr;

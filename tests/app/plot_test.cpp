@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "superz/base/check.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -154,8 +155,8 @@ TEST(RenderPlot, LogAxisSpacesDecadesEquallyAndSkipsNonPositive) {
 }
 
 TEST(WritePlot, WritesAReadablePng) {
-  const auto file = std::filesystem::temp_directory_path() /
-                    ("superz_plot_test_" + std::to_string(::getpid()) + ".png");
+  const testing::TempDir dir;
+  const auto file = dir / "plot.png";
   PlotSpec spec;
   spec.width = 300;
   spec.height = 200;
@@ -164,7 +165,6 @@ TEST(WritePlot, WritesAReadablePng) {
   const Image back = ReadImage(file);
   EXPECT_EQ(back.width, 300);
   EXPECT_EQ(back.height, 200);
-  std::filesystem::remove(file);
 }
 
 TEST(PlotColor, NeighboursDiffer) {

@@ -1,5 +1,7 @@
 #include "app/report.h"
-#include "tests/sim/small_knee_scene.h"
+#include "tests/support/read_file.h"
+#include "tests/support/small_knee_scene.h"
+#include "tests/support/temp_dir.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>
@@ -26,10 +28,7 @@ const std::string kScene = testing::SmallKneeScene(48);
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() /
-                        ("superz_report_test_" + std::to_string(::getpid())));
-    fs::remove_all(*dir_);
-    fs::create_directories(*dir_);
+    dir_ = new testing::TempDir("report_test");
     std::ofstream(*dir_ / "scene.toml") << kScene;
     scene_ = new SceneModel(LoadScene(ParseSceneFile(*dir_ / "scene.toml")));
     ReportOptions options;
@@ -40,7 +39,6 @@ class ReportTest : public ::testing::Test {
   static void TearDownTestSuite() {
     delete rows_;
     delete scene_;
-    fs::remove_all(*dir_);
     delete dir_;
   }
   static const ReportRow& Row(SegmentCriterion c, double delta, CompositeMode mode, double t) {
@@ -49,17 +47,12 @@ class ReportTest : public ::testing::Test {
     ADD_FAILURE() << "no row for delta " << delta << " t " << t;
     return rows_->front();
   }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  static fs::path* dir_;
+  static std::string Read(const fs::path& p) { return testing::ReadFile(p); }
+  static testing::TempDir* dir_;
   static SceneModel* scene_;
   static std::vector<ReportRow>* rows_;
 };
-fs::path* ReportTest::dir_ = nullptr;
+testing::TempDir* ReportTest::dir_ = nullptr;
 SceneModel* ReportTest::scene_ = nullptr;
 std::vector<ReportRow>* ReportTest::rows_ = nullptr;
 

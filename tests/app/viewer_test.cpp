@@ -20,6 +20,8 @@
 #include "superz/render/camera.h"
 #include "superz/render/gl_context.h"
 #include "superz/sim/scene.h"
+#include "tests/support/small_knee_scene.h"
+#include "tests/support/temp_dir.h"
 
 extern char** environ;
 
@@ -96,11 +98,7 @@ class XvfbDisplay : public ::testing::Environment {
 const auto* const kDisplay = ::testing::AddGlobalTestEnvironment(new XvfbDisplay);
 
 // The knee at 48^3 seen from the front at 64 × 64, a blue probe in front of it descending.
-constexpr const char* kScene = R"(
-[volume]
-phantom = "knee"
-size = [48, 48, 48]
-
+const std::string kScene = testing::SmallKneeScene(64) + R"(
 [[material]]
 name = "femur"
 label = 1
@@ -118,16 +116,6 @@ name = "skin"
 label = 6
 color = [0.90, 0.65, 0.55]
 opacity = 0.04
-
-[camera]
-from = [23.5, -100.0, 23.5]
-at = [23.5, 23.5, 23.5]
-view_width = 60.0
-
-[render]
-width = 64
-height = 64
-step = 1.0
 
 [probe]
 mesh = "probe"
@@ -151,19 +139,12 @@ class ViewerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!XvfbDisplay::skip_reason().empty()) GTEST_SKIP() << XvfbDisplay::skip_reason();
-    dir_ = fs::temp_directory_path() /
-           ("superz_viewer_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "probe.csv") << kTrajectory;
-    std::ofstream(dir_ / "scene.toml") << kScene;
-    scene_ = std::make_unique<SceneModel>(LoadScene(ParseSceneFile(dir_ / "scene.toml")));
+    dir_ = std::make_unique<testing::TempDir>("viewer");
+    std::ofstream(*dir_ / "probe.csv") << kTrajectory;
+    std::ofstream(*dir_ / "scene.toml") << kScene;
+    scene_ = std::make_unique<SceneModel>(LoadScene(ParseSceneFile(*dir_ / "scene.toml")));
   }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
-  }
+  void TearDown() override { dir_.reset(); }
 
   // The largest difference, in 8-bit sRGB steps, between the window's pixels and the frame
   // renderer's image encoded as the PNG writer does.
@@ -176,14 +157,14 @@ class ViewerTest : public ::testing::Test {
     return worst;
   }
 
-  fs::path dir_;
+  std::unique_ptr<testing::TempDir> dir_;  // none when skipped
   std::unique_ptr<SceneModel> scene_;
 };
 
 TEST_F(ViewerTest, ScreenshotIsTheFrameRenderersImageWithTheProbe) {
   ViewerOptions options;
   options.frames = 3;
-  options.screenshot = dir_ / "v.png";
+  options.screenshot = *dir_ / "v.png";
   Viewer viewer(*scene_, options);
   ASSERT_TRUE(viewer.frames().has_geometry());  // the OSMesa rasterizer lives in this process
   EXPECT_EQ(viewer.Run(), 0);
@@ -276,8 +257,8 @@ TEST_F(ViewerTest, VirtualDeviceFollowsTheDragAndTheScroll) {
   // it, so the drag alone moves it.
   for (std::size_t at = 0; (at = text.find("opacity = 0.", at)) != std::string::npos; ++at)
     text.insert(text.find('\n', at) + 1, "haptics = { stiffness = 0.0 }\n");
-  std::ofstream(dir_ / "virtual.toml") << text;
-  const SceneModel scene = LoadScene(ParseSceneFile(dir_ / "virtual.toml"));
+  std::ofstream(*dir_ / "virtual.toml") << text;
+  const SceneModel scene = LoadScene(ParseSceneFile(*dir_ / "virtual.toml"));
   ViewerOptions options;
   options.frames = 1000;
   options.scale = 2;  // window pixels are half image pixels
@@ -315,9 +296,9 @@ TEST_F(ViewerTest, VirtualDeviceFollowsTheDragAndTheScroll) {
 }
 
 TEST_F(ViewerTest, ViewCommandWritesTheScreenshot) {
-  const fs::path png = dir_ / "cmd.png";
+  const fs::path png = *dir_ / "cmd.png";
   EXPECT_EQ(
-      ViewCommand({(dir_ / "scene.toml").string(), "--frames", "2", "--screenshot", png.string()}),
+      ViewCommand({(*dir_ / "scene.toml").string(), "--frames", "2", "--screenshot", png.string()}),
       0);
   ASSERT_TRUE(fs::exists(png));
   const Image image = ReadImage(png);
@@ -326,7 +307,7 @@ TEST_F(ViewerTest, ViewCommandWritesTheScreenshot) {
   EXPECT_EQ(GlContext::contexts_alive(), 0);  // the rasterizer's context went with the viewer
 
   try {
-    ViewCommand({(dir_ / "scene.toml").string(), "--screenshot", png.string()});
+    ViewCommand({(*dir_ / "scene.toml").string(), "--screenshot", png.string()});
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("--screenshot"));

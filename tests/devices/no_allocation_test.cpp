@@ -18,6 +18,7 @@
 #include "superz/devices/trajectory_recorder.h"
 #include "superz/devices/virtual_device.h"
 #include "tests/allocation_counter.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -133,9 +134,8 @@ TEST(NoAllocation, PlayerStepBothModes) {
 TEST(NoAllocation, NullDeviceAndRecorderRecord) {
   NullDevice null_device;
   null_device.Open();
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("superz_noalloc_" + std::to_string(::getpid()) + ".csv"))
-                               .string();
+  const testing::TempDir dir;
+  const std::string path = (dir / "recorded.csv").string();
   {
     RecorderOptions options;
     options.block_rows = 64;
@@ -153,7 +153,6 @@ TEST(NoAllocation, NullDeviceAndRecorderRecord) {
     EXPECT_EQ(n, 0);
     EXPECT_EQ(recorder.rows_written(), 960u);
   }
-  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "superz/base/check.h"
 #include "superz/devices/hand_tremor.h"
 #include "superz/devices/trajectory_io.h"
+#include "tests/support/read_file.h"
 
 namespace superz {
 namespace {
@@ -28,12 +29,7 @@ const char* kScript =
     "1   60 20 40\n"
     "1.4 60 20 40\n";
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
 
 TEST(RecordScript, SameInputsGiveTheSameBytes) {
   const WaypointScript script = ParseWaypointScript(kScript, "s");
@@ -107,7 +103,7 @@ TEST(CommittedTrajectories, RegenerateBitForBit) {
     const fs::path csv = fs::path(entry.path()).replace_extension(".csv");
     SCOPED_TRACE(entry.path().filename().string());
     ASSERT_TRUE(fs::exists(csv)) << csv << " is not committed";
-    const std::string committed = ReadText(csv);
+    const std::string committed = ReadFile(csv);
     const Trajectory trajectory = RecordScript(ReadWaypointScript(entry.path().string()));
     EXPECT_TRUE(FormatTrajectoryCsv(trajectory) == committed)
         << csv << " differs from what its script records; regenerate it (README.md there)";

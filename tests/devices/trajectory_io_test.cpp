@@ -8,6 +8,7 @@
 
 #include "superz/base/check.h"
 #include "superz/base/warnings.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -17,15 +18,6 @@ namespace fs = std::filesystem;
 
 class TrajectoryIo : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("superz_trajectory_io_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
     std::ofstream(path, std::ios::binary) << text;
@@ -44,7 +36,7 @@ class TrajectoryIo : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  testing::TempDir dir_;
 };
 
 const char* kHeader = "t,x,y,z,qw,qx,qy,qz\n";

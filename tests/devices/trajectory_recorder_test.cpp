@@ -17,6 +17,8 @@
 
 #include "superz/base/check.h"
 #include "superz/devices/trajectory_io.h"
+#include "tests/support/read_file.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -26,15 +28,8 @@ using Eigen::Vector3d;
 
 class TrajectoryRecorderTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("superz_recorder_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  testing::TempDir dir_;
 };
 
 // Row i of a deterministic recording.
@@ -48,12 +43,7 @@ TrajectorySample Row(std::uint64_t i) {
   return s;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
 
 TEST_F(TrajectoryRecorderTest, RoundTrip) {
   RecorderOptions options;
@@ -96,7 +86,7 @@ TEST_F(TrajectoryRecorderTest, DropsRowsThatWouldNotReadBack) {
 
 TEST_F(TrajectoryRecorderTest, HeaderAloneAfterOpen) {
   TrajectoryRecorder recorder(Path("h.csv"));
-  EXPECT_EQ(ReadText(Path("h.csv")), "t,x,y,z,qw,qx,qy,qz\n");
+  EXPECT_EQ(ReadFile(Path("h.csv")), "t,x,y,z,qw,qx,qy,qz\n");
 }
 
 TEST_F(TrajectoryRecorderTest, UnwritablePathIsNamed) {
@@ -152,7 +142,7 @@ TEST_F(TrajectoryRecorderTest, SigkillLosesAtMostTheLastBlock) {
     ASSERT_NEAR((back.p_WD[i] - Row(i).p_WD).norm(), 0, 1e-6) << i;
     ASSERT_EQ(back.buttons[i], Row(i).buttons) << i;
   }
-  const std::string text = ReadText(path);
+  const std::string text = ReadFile(path);
   ASSERT_FALSE(text.empty());
   EXPECT_EQ(text.back(), '\n');
 }

@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "superz/base/check.h"
-#include "tests/geometry/temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {

@@ -10,11 +10,13 @@
 
 #include "superz/base/check.h"
 #include "superz/geometry/volume_io.h"
-#include "tests/geometry/temp_dir.h"
+#include "tests/support/read_file.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
 
+using superz::testing::ReadFile;
 using superz::testing::TempDir;
 using ::testing::HasSubstr;
 
@@ -24,11 +26,6 @@ GridGeometry SmallGrid() {
   g.spacing = Eigen::Vector3d(0.5, 1.25, 2.0);
   g.origin = Eigen::Vector3d(-10.0, 3.5, 7.25);
   return g;
-}
-
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 void ExpectSameGeometry(const GridGeometry& a, const GridGeometry& b) {
@@ -200,7 +197,7 @@ TEST(NiftiIo, RejectsMissingFile) {
 TEST(NiftiIo, RejectsWrongMagic) {
   TempDir dir;
   SaveNifti(dir / "m.nii", TestLabels(8));
-  std::string bytes = ReadAll(dir / "m.nii");
+  std::string bytes = ReadFile(dir / "m.nii");
   std::memcpy(&bytes[344], "xy1\0", 4);
   superz::testing::WriteBytes(dir / "m.nii", bytes);
   try {
@@ -217,7 +214,7 @@ TEST(NiftiIo, RejectsWrongMagic) {
 TEST(NiftiIo, RejectsTruncatedData) {
   TempDir dir;
   SaveNifti(dir / "t.nii", TestLabels(16));
-  std::string bytes = ReadAll(dir / "t.nii");
+  std::string bytes = ReadFile(dir / "t.nii");
   bytes.resize(bytes.size() - 10);
   superz::testing::WriteBytes(dir / "t.nii", bytes);
   EXPECT_THAT([&] { LoadLabelVolume(dir / "t.nii"); },
@@ -225,7 +222,7 @@ TEST(NiftiIo, RejectsTruncatedData) {
                   HasSubstr("t.nii: data: found 462 bytes in the file, expected 472 bytes")));
   // Compressed: a gzip stream cut short.
   SaveNifti(dir / "t.nii.gz", TestLabels(16));
-  std::string packed = ReadAll(dir / "t.nii.gz");
+  std::string packed = ReadFile(dir / "t.nii.gz");
   packed.resize(packed.size() / 2 + 200);
   superz::testing::WriteBytes(dir / "t.nii.gz", packed);
   EXPECT_THAT([&] { LoadLabelVolume(dir / "t.nii.gz"); },
@@ -254,7 +251,7 @@ TEST(NiftiIo, RejectsUnsupportedVoxelType) {
 TEST(NiftiIo, RejectsBadSpacing) {
   TempDir dir;
   SaveNifti(dir / "p.nii", TestLabels(8));
-  const std::string good = ReadAll(dir / "p.nii");
+  const std::string good = ReadFile(dir / "p.nii");
   // pixdim[] is a float[8] at byte 76 of the NIfTI-1 header.
   std::string bytes = good;
   const float zero = 0.0f, nan = std::nanf("");

@@ -3,7 +3,7 @@
 
 #include "superz/base/check.h"
 #include "superz/geometry/volume_io.h"
-#include "tests/geometry/temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "superz/base/check.h"
-#include "tests/geometry/temp_dir.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {

@@ -6,10 +6,11 @@
 #include <cstdlib>
 #include <new>
 
-#include "render_test_scenes.h"
 #include "superz/render/compositor.h"
 #include "superz/render/superz_builder.h"
 #include "tests/allocation_counter.h"
+#include "tests/support/analytic_volumes.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {

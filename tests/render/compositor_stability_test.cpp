@@ -5,10 +5,11 @@
 #include <cmath>
 #include <limits>
 
-#include "render_test_scenes.h"
 #include "superz/render/compositor.h"
 #include "superz/render/reference_renderer.h"
 #include "superz/render/superz_builder.h"
+#include "tests/support/analytic_volumes.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {

@@ -6,11 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render_test_scenes.h"
 #include "superz/base/check.h"
 #include "superz/render/lane_lists.h"
 #include "superz/render/reference_renderer.h"
 #include "superz/render/superz_builder.h"
+#include "tests/support/analytic_volumes.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {

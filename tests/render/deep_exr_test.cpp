@@ -6,21 +6,19 @@
 
 #include <filesystem>
 
-#include "render_test_scenes.h"
 #include "superz/base/check.h"
 #include "superz/render/compositor.h"
 #include "superz/render/superz_builder.h"
+#include "tests/support/analytic_volumes.h"
+#include "tests/support/temp_dir.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::filesystem::path TempDir() {
-  auto d = std::filesystem::temp_directory_path() / ("superz_deep_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d;
-}
+const testing::TempDir& TempDir() { return testing::ProgramTempDir(); }
 
 TEST(DeepExr, RoundTripIsExact) {
   std::vector<RenderMaterial> mats = testing::TwoBalls();

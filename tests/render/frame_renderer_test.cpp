@@ -16,7 +16,8 @@
 #include "superz/render/mesh_reference.h"
 #include "superz/render/superz_builder.h"
 #include "tests/allocation_counter.h"
-#include "tests/render/test_volumes.h"
+#include "tests/support/analytic_volumes.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {
@@ -24,16 +25,7 @@ namespace {
 using ::testing::HasSubstr;
 
 struct Scene {
-  Camera camera{[] {
-    CameraSpec s;
-    s.from = {0, -100, 0};
-    s.at = {0, 0, 0};
-    s.up = {0, 0, 1};
-    s.view_width = 40;
-    s.width = 80;
-    s.height = 64;
-    return s;
-  }()};
+  Camera camera{testing::FrontSpec(40, 80, 64)};
   RenderSettings settings;
   std::vector<RenderMaterial> materials;
   SuperZBuffer buffer;

@@ -7,18 +7,14 @@
 
 #include "superz/base/check.h"
 #include "superz/render/image.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::filesystem::path TempDir() {
-  auto d =
-      std::filesystem::temp_directory_path() / ("superz_image_io_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d;
-}
+const testing::TempDir& TempDir() { return testing::ProgramTempDir(); }
 
 Image Gradient() {
   Image im(7, 5);

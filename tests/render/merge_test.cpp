@@ -12,7 +12,8 @@
 #include "superz/render/compositor.h"
 #include "superz/render/mesh_reference.h"
 #include "superz/render/superz_builder.h"
-#include "tests/render/test_volumes.h"
+#include "tests/support/analytic_volumes.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {
@@ -210,16 +211,7 @@ TEST(Merge, LeavesPixelsOutsideTheRectangleAndRejectsBadInput) {
 // A sphere interpenetrating a translucent bone: the merge against the per-sample reference with
 // exact ray-mesh hits.
 struct SphereInBone {
-  Camera camera{[] {
-    CameraSpec s;
-    s.from = {0, -100, 0};
-    s.at = {0, 0, 0};
-    s.up = {0, 0, 1};
-    s.view_width = 36;
-    s.width = 64;
-    s.height = 64;
-    return s;
-  }()};
+  Camera camera{testing::FrontSpec(36, 64, 64)};
   RenderSettings settings;
   std::vector<RenderMaterial> materials;
   std::vector<GeometryObject> objects;

@@ -9,20 +9,15 @@
 #include "superz/geometry/mesh.h"
 #include "superz/render/rasterizer.h"
 #include "superz/render/reference_renderer.h"
-#include "tests/render/test_volumes.h"
+#include "tests/support/analytic_volumes.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {
 
 CameraSpec Spec(int size) {
-  CameraSpec s;
-  s.from = {0, -100, 0};
-  s.at = {0, 0, 0};
-  s.up = {0, 0, 1};
-  s.view_width = 40;
+  CameraSpec s = testing::FrontSpec(40, size, size);
   s.far = 300;
-  s.width = size;
-  s.height = size;
   return s;
 }
 

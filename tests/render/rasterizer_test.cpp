@@ -13,6 +13,7 @@
 #include "superz/render/camera.h"
 #include "superz/render/gl_context.h"
 #include "superz/render/volume_geometry.h"
+#include "tests/support/test_cameras.h"
 
 namespace superz {
 namespace {
@@ -20,15 +21,9 @@ namespace {
 using ::testing::HasSubstr;
 
 CameraSpec OrthoSpec() {
-  CameraSpec s;
-  s.from = {0, -100, 0};
-  s.at = {0, 0, 0};
-  s.up = {0, 0, 1};
-  s.view_width = 40;
+  CameraSpec s = testing::FrontSpec(40, 64, 48);
   s.near = 0;
   s.far = 300;
-  s.width = 64;
-  s.height = 48;
   return s;
 }
 

@@ -18,7 +18,9 @@
 #include "superz/sim/haptic_step.h"
 #include "superz/sim/scene.h"
 #include "superz/sim/simulation.h"
-#include "tests/sim/csv_table.h"
+#include "tests/support/csv_table.h"
+#include "tests/support/read_file.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -27,12 +29,7 @@ namespace fs = std::filesystem;
 
 constexpr int kTibia = 1, kSkin = 5;  // material ids of scenes/default.toml
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadFile;
 
 // One step of haptics.csv, the fields these tests read.
 struct Step {
@@ -69,15 +66,15 @@ Scenario RunScenario(const std::string& name, const std::string& trajectory,
   Scenario s;
   s.scene = std::make_unique<SceneModel>(LoadScene(
       ParseSceneFile(fs::path(SUPERZ_SOURCE_DIR) / "scenes" / "default.toml", overrides)));
-  const fs::path out = fs::temp_directory_path() / ("superz_scenario_" + name);
-  fs::remove_all(out);
+  const testing::TempDir dir("scenario_" + name);
+  const fs::path out = dir / "out";
   Simulation(*s.scene).Run({out, false, std::nullopt});
-  s.summary = nlohmann::json::parse(Read(out / "summary.json"));
+  s.summary = nlohmann::json::parse(ReadFile(out / "summary.json"));
   s.tip_radius =
       ContactSpheresAlongAxis(*s.scene->probe_mesh, s.scene->description.probe->contact_spheres)
           .front()
           .radius;
-  const testing::CsvTable csv = testing::ParseCsv(Read(out / "haptics.csv"));
+  const testing::CsvTable csv = testing::ParseCsv(ReadFile(out / "haptics.csv"));
   const auto column = [&](const char* n) { return csv.Column(n); };
   const std::size_t x = column("x"), px = column("proxy_x"), contact = column("contact"),
                     material = column("material"), pen = column("penetration"), nx = column("nx"),

@@ -9,7 +9,7 @@
 #include "superz/base/warnings.h"
 #include "superz/render/superz_builder.h"
 #include "superz/sim/scene.h"
-#include "tests/sim/small_knee_scene.h"
+#include "tests/support/small_knee_scene.h"
 
 namespace superz {
 namespace {

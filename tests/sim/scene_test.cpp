@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -171,15 +172,13 @@ TEST(SceneParser, TransferMaterialNeedsItsScalarVolume) {
 }
 
 TEST(SceneParser, TransferIntensitiesMustIncrease) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("superz_scene_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const testing::TempDir dir;
   std::ofstream(dir / "t1.nii") << "x";
   const std::string text =
       "[volume]\nphantom = \"knee\"\nscalar = { t1 = \"t1.nii\" }\n[[material]]\nname = "
       "\"t1\"\nscalar = \"t1\"\ntransfer = [[100, 0], [50, 0.5]]\n";
   try {
-    ParseSceneText(text, "scene.toml", dir);
+    ParseSceneText(text, "scene.toml", dir.path());
     FAIL() << "expected an error";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("material[0].transfer: intensities must increase"));

@@ -1,6 +1,8 @@
 #include "superz/sim/simulation.h"
-#include "tests/sim/csv_table.h"
-#include "tests/sim/small_knee_scene.h"
+#include "tests/support/csv_table.h"
+#include "tests/support/read_file.h"
+#include "tests/support/small_knee_scene.h"
+#include "tests/support/temp_dir.h"
 
 #include <gtest/gtest.h>
 
@@ -31,24 +33,12 @@ constexpr const char* kTrajectory =
 
 class SimulationTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("superz_sim_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "probe.csv") << kTrajectory;
-  }
+  void SetUp() override { std::ofstream(dir_ / "probe.csv") << kTrajectory; }
   SceneModel Load(const std::string& extra) {
-    return LoadScene(ParseSceneText(std::string(kVolume) + extra, "test.toml", dir_));
+    return LoadScene(ParseSceneText(std::string(kVolume) + extra, "test.toml", dir_.path()));
   }
-  static std::string Read(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  fs::path dir_;
+  static std::string Read(const fs::path& p) { return testing::ReadFile(p); }
+  testing::TempDir dir_{"sim"};
 };
 
 using testing::CsvTable;
@@ -179,7 +169,8 @@ TEST_F(SimulationTest, AFileVolumeIsComparedWithItsLabelsIsosurface) {
   std::string text = testing::SmallKneeScene(48);
   text.replace(text.find("phantom = \"knee\""), 16, "file = \"knee.nii.gz\"");
   text.replace(text.find("size = [48, 48, 48]"), 19, "");
-  const SceneModel scene = LoadScene(ParseSceneText(text + kProbeAndDevice, "test.toml", dir_));
+  const SceneModel scene =
+      LoadScene(ParseSceneText(text + kProbeAndDevice, "test.toml", dir_.path()));
   Simulation sim(scene);
   sim.Run({dir_ / "out", false, std::nullopt});
   const auto summary = nlohmann::json::parse(Read(dir_ / "out" / "summary.json"));
