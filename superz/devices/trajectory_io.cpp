@@ -3,11 +3,13 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "superz/base/source_location.h"
 #include "superz/base/text_fields.h"
+#include "superz/base/warnings.h"
+#include "superz/devices/unit_rotation.h"
 
 namespace superz {
 namespace {
@@ -252,7 +254,7 @@ Trajectory ParseRows(const std::vector<TextLine>& lines, std::size_t first_row,
       }
     }
     s.f_W = Eigen::Vector3d(values[kFx], values[kFy], values[kFz]);
-    trajectory.Append(s, layout.has_buttons, layout.has_force);
+    trajectory.AddSample(s, layout.has_buttons, layout.has_force);
     previous_line = line.number;
   }
   return trajectory;
@@ -290,9 +292,9 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
     throw InputError(FileLocation(name, head.number + 1, 1) +
                      "no samples after the header; expected at least one row");
   }
-  if (!warnings) {
-    for (const std::string& w : local_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  // Unasked-for warnings go to the channel: the first of this file shown, the rest counted.
+  if (!warnings)
+    for (const std::string& w : local_warnings) Warn("devices.rotation_normalised:" + name, w);
   return trajectory;
 }
 
@@ -340,8 +342,8 @@ std::string FormatTrajectoryCsv(const Trajectory& trajectory) {
   std::string text = TrajectoryCsvHeader(trajectory.has_buttons(), trajectory.has_force());
   std::array<char, kMaxCsvRowChars> row;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
-    const std::size_t n = FormatTrajectoryCsvRow(trajectory.sample(i), trajectory.has_buttons(),
-                                                 trajectory.has_force(), row.data());
+    const std::size_t n = FormatTrajectoryCsvRow(
+        trajectory.StoredSample(i), trajectory.has_buttons(), trajectory.has_force(), row.data());
     text.append(row.data(), n);
   }
   return text;

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <cstdio>
 
 #include "superz/base/check.h"
+#include "superz/base/source_location.h"
 #include "superz/base/text_fields.h"
+#include "superz/base/warnings.h"
 #include "superz/devices/trajectory.h"
 #include "superz/devices/trajectory_io.h"
+#include "superz/devices/unit_rotation.h"
 
 namespace superz {
 namespace {
@@ -29,8 +31,8 @@ void ExpectFieldCount(const std::vector<TextField>& fields, std::size_t n, const
 
 }  // namespace
 
-HandPose WaypointScript::Evaluate(double t) const {
-  SUPERZ_DCHECK(!waypoints.empty(), "Evaluate on an empty script");
+HandPose WaypointScript::PoseAt(double t) const {
+  SUPERZ_DCHECK(!waypoints.empty(), "PoseAt on an empty script");
   HandPose pose;
   if (!(t > waypoints.front().t)) {
     pose.p_W = waypoints.front().p_W;
@@ -155,9 +157,9 @@ WaypointScript ParseWaypointScript(std::string_view text, const std::string& nam
     throw InputError(FileLocation(name, 1, 1) +
                      "no waypoints; expected lines 'T X Y Z [QW QX QY QZ]'");
   }
-  if (!warnings) {
-    for (const std::string& w : local_warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  }
+  // Unasked-for warnings go to the channel: the first of this file shown, the rest counted.
+  if (!warnings)
+    for (const std::string& w : local_warnings) Warn("devices.rotation_normalised:" + name, w);
   return script;
 }
 

@@ -50,14 +50,16 @@ struct WaypointScript {
   double start_time() const { return waypoints.front().t; }
   double end_time() const { return waypoints.back().t; }
   /** The minimum-jerk hand pose at time t (s), clamped to the script's time range. */
-  HandPose Evaluate(double t) const;
+  HandPose PoseAt(double t) const;
   /** The middle of the waypoints' bounding box, or the centre statement when given. */
   Eigen::Vector3d WorkspaceCentre() const;
 };
 
 /** Throws InputError naming file:line:column, the value found and what was expected: unknown
  * statements, wrong field counts, non-numbers, NaN/Inf, times that do not increase, non-unit
- * quaternions, a non-positive rate, a negative tremor, or no waypoint at all. */
+ * quaternions, a non-positive rate, a negative tremor, or no waypoint at all. Nearly unit
+ * quaternions are normalised with a warning, appended to *warnings or, when it is null, reported
+ * through the warning channel (base/warnings.h). */
 WaypointScript ParseWaypointScript(std::string_view text, const std::string& name,
                                    std::vector<std::string>* warnings = nullptr);
 WaypointScript ReadWaypointScript(const std::string& path,

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "superz/sim/sim_state.h"
 
@@ -14,9 +13,6 @@ Simulation::Simulation(const SceneModel& scene)
 RunSummary Simulation::Run(const RunOptions& options) const {
   const SimSettings& sim = runtime_.scene().description.sim;
   SimState state(runtime_);
-  if (const HapticStepper* stepper = state.stepper())
-    for (const std::string& w : stepper->stiffness_warnings())
-      std::fprintf(stderr, "superz run: warning: %s\n", w.c_str());
   RunOutputs outputs(runtime_, options.out_dir, options.write_frames);
 
   const double duration =

@@ -1,4 +1,4 @@
-// The servo tick of every device, and a recorder's Append, allocate nothing: this executable
+// The servo tick of every device, and a recorder's Record, allocate nothing: this executable
 // replaces the global operator new with one that counts.
 
 #include <gtest/gtest.h>
@@ -18,6 +18,7 @@
 #include "superz/devices/trajectory_recorder.h"
 #include "superz/devices/virtual_device.h"
 #include "tests/allocation_counter.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -111,7 +112,7 @@ TEST(NoAllocation, PlayerStepBothModes) {
     TrajectorySample s;
     s.t = 0.01 * i;
     s.p_WD = Vector3d(i, 0, 0);
-    trajectory.Append(s, true, true);
+    trajectory.AddSample(s, true, true);
   }
   for (ReplayMode mode : {ReplayMode::kKinematic, ReplayMode::kDynamic}) {
     PlayerOptions options;
@@ -130,12 +131,11 @@ TEST(NoAllocation, PlayerStepBothModes) {
   }
 }
 
-TEST(NoAllocation, NullDeviceAndRecorderAppend) {
+TEST(NoAllocation, NullDeviceAndRecorderRecord) {
   NullDevice null_device;
   null_device.Open();
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("superz_noalloc_" + std::to_string(::getpid()) + ".csv"))
-                               .string();
+  const testing::TempDir dir;
+  const std::string path = (dir / "recorded.csv").string();
   {
     RecorderOptions options;
     options.block_rows = 64;
@@ -147,13 +147,12 @@ TEST(NoAllocation, NullDeviceAndRecorderAppend) {
         TrajectorySample s;
         s.t = null_device.time();
         s.p_WD = null_device.position();
-        recorder.Append(s);
+        recorder.Record(s);
       }
     });
     EXPECT_EQ(n, 0);
     EXPECT_EQ(recorder.rows_written(), 960u);
   }
-  std::filesystem::remove(path);
 }
 
 }  // namespace

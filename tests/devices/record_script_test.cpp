@@ -12,6 +12,7 @@
 #include "superz/base/check.h"
 #include "superz/devices/hand_tremor.h"
 #include "superz/devices/trajectory_io.h"
+#include "tests/support/read_file.h"
 
 namespace superz {
 namespace {
@@ -28,12 +29,7 @@ const char* kScript =
     "1   60 20 40\n"
     "1.4 60 20 40\n";
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadFile;
 
 TEST(RecordScript, SameInputsGiveTheSameBytes) {
   const WaypointScript script = ParseWaypointScript(kScript, "s");
@@ -55,7 +51,7 @@ TEST(RecordScript, FollowsTheScriptAtTheRate) {
   double max_error = 0;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     max_error =
-        std::max(max_error, (trajectory.p_WD[i] - script.Evaluate(trajectory.t[i]).p_W).norm());
+        std::max(max_error, (trajectory.p_WD[i] - script.PoseAt(trajectory.t[i]).p_W).norm());
     EXPECT_NEAR(trajectory.R_WD[i].angularDistance(script.waypoints[0].R_W), 0, 1e-9);
   }
   // Lag b·v/k at the 37.5 mm/s peak, plus tremor and encoder steps (under 0.6 mm), plus the
@@ -107,7 +103,7 @@ TEST(CommittedTrajectories, RegenerateBitForBit) {
     const fs::path csv = fs::path(entry.path()).replace_extension(".csv");
     SCOPED_TRACE(entry.path().filename().string());
     ASSERT_TRUE(fs::exists(csv)) << csv << " is not committed";
-    const std::string committed = ReadText(csv);
+    const std::string committed = ReadFile(csv);
     const Trajectory trajectory = RecordScript(ReadWaypointScript(entry.path().string()));
     EXPECT_TRUE(FormatTrajectoryCsv(trajectory) == committed)
         << csv << " differs from what its script records; regenerate it (README.md there)";

@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "superz/base/warnings.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
@@ -16,15 +18,6 @@ namespace fs = std::filesystem;
 
 class TrajectoryIo : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("superz_trajectory_io_" +
-            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
     std::ofstream(path, std::ios::binary) << text;
@@ -43,7 +36,7 @@ class TrajectoryIo : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  testing::TempDir dir_;
 };
 
 const char* kHeader = "t,x,y,z,qw,qx,qy,qz\n";
@@ -73,7 +66,7 @@ TEST_F(TrajectoryIo, CsvRoundTripIsStableAtNineDigits) {
     s.R_WD = Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d(1, 2, 3).normalized()));
     s.buttons = std::uint32_t(i % 3);
     s.f_W = Eigen::Vector3d(0.1 * i, 0, -0.2);
-    trajectory.Append(s, true, true);
+    trajectory.AddSample(s, true, true);
   }
   const std::string text = FormatTrajectoryCsv(trajectory);
   const std::string path = Write("round.csv", text);
@@ -185,6 +178,17 @@ TEST_F(TrajectoryIo, QuaternionNormTolerance) {
               HasSubstr("has norm 0, expected 1"));
   EXPECT_THAT(ErrorOf("axis.txt", "TIME POSITION ORIENTATION\n0 0 0 0 0 0 2 0.5\n"),
               HasSubstr("axis.txt:2:9: ORIENTATION axis has norm 2, expected 1"));
+}
+
+TEST_F(TrajectoryIo, WithoutAListWarningsGoToTheChannelOncePerFile) {
+  ResetWarnings();
+  std::vector<std::string> delivered;
+  ScopedWarningSink sink{[&](std::string_view, std::string_view m) { delivered.emplace_back(m); }};
+  ParseTrajectory(std::string(kHeader) + "0,0,0,0,1.004,0,0,0\n1,0,0,0,1.003,0,0,0\n", "two.csv");
+  ASSERT_EQ(delivered.size(), 1u);
+  EXPECT_THAT(delivered[0], HasSubstr("two.csv:2:9: quaternion (qw,qx,qy,qz) has norm 1.004"));
+  EXPECT_EQ(WarningCountOf("devices.rotation_normalised:two.csv"), 2);
+  ResetWarnings();
 }
 
 TEST_F(TrajectoryIo, MissingFile) {

@@ -9,12 +9,11 @@
 
 #include "superz/render/gl_context.h"
 #include "superz/sim/sim_state.h"
-#include "tests/sim/small_knee_scene.h"
+#include "tests/support/small_knee_scene.h"
+#include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
-
-namespace fs = std::filesystem;
 
 // Down into the knee's front over 0.3 s, so that the proxies meet the skin.
 constexpr const char* kTrajectory =
@@ -24,20 +23,12 @@ constexpr const char* kTrajectory =
 
 class SceneRuntimeTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("superz_runtime_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "probe.csv") << kTrajectory;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { std::ofstream(dir_ / "probe.csv") << kTrajectory; }
   SceneModel Load(const std::string& extra) {
     return LoadScene(
-        ParseSceneText(testing::SmallKneeScene(32) + extra, "runtime_test.toml", dir_));
+        ParseSceneText(testing::SmallKneeScene(32) + extra, "runtime_test.toml", dir_.path()));
   }
-  fs::path dir_;
+  testing::TempDir dir_;
 };
 
 constexpr const char* kDevice = R"(
