@@ -28,8 +28,8 @@
 #include "bench/bench_flags.h"
 #include "superz/geometry/phantom.h"
 #include "superz/render/compositor.h"
-#include "superz/render/lane_lists.h"
-#include "superz/render/lane_opacities.h"
+#include "superz/render/internal/lane_lists.h"
+#include "superz/render/internal/lane_opacities.h"
 #include "superz/render/reference_renderer.h"
 #include "superz/render/superz_builder.h"
 

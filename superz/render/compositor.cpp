@@ -9,8 +9,10 @@
 #include <optional>
 
 #include "superz/base/check.h"
-#include "superz/render/lane_opacities.h"
-#include "superz/render/worker_pool.h"
+#include "superz/render/internal/lane_composite.h"
+#include "superz/render/internal/lane_lists.h"
+#include "superz/render/internal/lane_opacities.h"
+#include "superz/render/internal/worker_pool.h"
 
 namespace superz {
 namespace {
@@ -41,32 +43,6 @@ void Grow(std::vector<T>& v, std::size_t n) {
 }
 
 }  // namespace
-
-MaterialLook LookOf(const RenderMaterial& material) {
-  MaterialLook look;
-  look.color = material.color;
-  look.transparency = material.transparency;
-  return look;
-}
-
-std::vector<MaterialLook> LooksOf(const std::vector<RenderMaterial>& materials) {
-  std::vector<MaterialLook> looks;
-  looks.reserve(materials.size());
-  for (const RenderMaterial& m : materials) looks.push_back(LookOf(m));
-  return looks;
-}
-
-void ValidateLooks(std::span<const MaterialLook> looks) {
-  for (std::size_t i = 0; i < looks.size(); ++i) {
-    const double t = looks[i].transparency;
-    if (!(t >= 0.0 && t <= 1.0)) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "material %zu: transparency got %g, expected a value in [0, 1]", i, t);
-      throw InputError(buf);
-    }
-  }
-}
 
 void PixelScratch::Reserve(std::size_t n_segments, std::size_t n_fragments) {
   Grow(fragments, n_fragments);
@@ -194,9 +170,37 @@ std::string CompositeStats::ToString() const {
          (composed_blocks > 0 ? ", " + std::to_string(composed_blocks) + " blocks composed" : "");
 }
 
-LaneLists& Compositor::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                             std::span<const MaterialLook> looks, CompositeStats* stats,
-                             int threads) {
+struct Compositor::State {
+  // The mode's layout of `buffer`, its exact-mode opacities at the transparencies of `looks`
+  // (none: as they are, composed again on up to `threads` threads); says in `stats` what it made
+  // (laid_out_rows, composed_blocks).
+  LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode,
+                   std::span<const MaterialLook> looks, CompositeStats* stats = nullptr,
+                   int threads = 1);
+
+  // Layouts of the last buffer per mode, kept while its revision holds, redone only in the rows of
+  // its sub-object updates and, in exact mode, recomposed only where a transparency changes.
+  // CompositeParallel shares one among its workers; one that is shared is never changed in place.
+  std::shared_ptr<LaneLists> lanes_[2];  // [exact, paper]
+  std::vector<float> transparency_;      // the looks' transparencies, per material
+  LaneLooks looks_;
+  PixelScratch scratch_;
+  std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
+};
+
+Compositor::Compositor() : state_(std::make_unique<State>()) {}
+Compositor::~Compositor() = default;
+Compositor::Compositor(const Compositor& other) : state_(std::make_unique<State>(*other.state_)) {}
+Compositor::Compositor(Compositor&&) noexcept = default;
+Compositor& Compositor::operator=(const Compositor& other) {
+  if (this != &other) *state_ = *other.state_;
+  return *this;
+}
+Compositor& Compositor::operator=(Compositor&&) noexcept = default;
+
+LaneLists& Compositor::State::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
+                                    std::span<const MaterialLook> looks, CompositeStats* stats,
+                                    int threads) {
   const bool exact = mode == CompositeMode::kExact;
   std::shared_ptr<LaneLists>& lanes = lanes_[exact ? 0 : 1];
   // Other workers may still read a shared layout (CompositeParallel): it is copied before it
@@ -270,11 +274,11 @@ void Compositor::Reserve(const SuperZBuffer& buffer, CompositeMode mode,
   std::size_t longest = 0;
   for (std::size_t p = 0; p + 1 < buffer.offset.size(); ++p)
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
-  if (looked_.capacity() < longest) looked_.reserve(longest);
-  scratch_.Reserve(longest, max_fragments);
-  const int materials = Lanes(buffer, mode, {}).num_materials;
-  transparency_.reserve(std::max<std::size_t>(buffer.material_rects.size(), materials));
-  looks_.Set({}, mode, materials);
+  if (state_->looked_.capacity() < longest) state_->looked_.reserve(longest);
+  state_->scratch_.Reserve(longest, max_fragments);
+  const int materials = state_->Lanes(buffer, mode, {}).num_materials;
+  state_->transparency_.reserve(std::max<std::size_t>(buffer.material_rects.size(), materials));
+  state_->looks_.Set({}, mode, materials);
 }
 
 CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
@@ -295,12 +299,12 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
     throw InputError("render.early_termination: expected a value in [0, 1]");
   ValidateLooks(looks);
   CompositeStats stats;
-  const LaneLists& lanes = Lanes(buffer, settings.mode, looks, &stats);
+  const LaneLists& lanes = state_->Lanes(buffer, settings.mode, looks, &stats);
   if (looks.size() < std::size_t(lanes.num_materials))
     throw InputError("compositor: got " + std::to_string(looks.size()) +
                      " material looks, the buffer has " + std::to_string(lanes.num_materials) +
                      " materials");
-  looks_.Set(looks, settings.mode, lanes.num_materials);
+  state_->looks_.Set(looks, settings.mode, lanes.num_materials);
 
   stats.mode = settings.mode;
   stats.tidied_buffer = stats.laid_out_rows > 0 && settings.mode == CompositeMode::kExact;
@@ -315,7 +319,7 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   // Rounded down so that et > 0 never stops at T = 1 (nothing composited yet).
   const float t_stop = std::min(float(1.0 - et), et > 0.0 ? std::nextafter(1.0f, 0.0f) : 1.0f);
   stats.tidied_pixels =
-      CompositeLanes(lanes, looks_, stats.rect, settings.background, t_stop, image);
+      CompositeLanes(lanes, state_->looks_, stats.rect, settings.background, t_stop, image);
   return stats;
 }
 
@@ -334,8 +338,9 @@ PixelRgba Compositor::CompositePixelWithFragments(const SuperZBuffer& buffer,
                      ") is outside the " + std::to_string(buffer.width) + "x" +
                      std::to_string(buffer.height) + " buffer");
   ValidateLooks(looks);
-  LookSegments(buffer, looks, x, y, looked_);
-  return CompositeExactPixel(looked_, fragments, settings.early_termination, scratch_);
+  LookSegments(buffer, looks, x, y, state_->looked_);
+  return CompositeExactPixel(state_->looked_, fragments, settings.early_termination,
+                             state_->scratch_);
 }
 
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
@@ -351,12 +356,12 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   // revision 0, which each worker lays out for itself, of every layout they may share.
   const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
   for (std::size_t i = 1; i < workers.size(); ++i)
-    if (buffer.revision == 0 || workers[i].lanes_[m] == workers[0].lanes_[m])
-      workers[i].lanes_[m].reset();
+    if (buffer.revision == 0 || workers[i].state_->lanes_[m] == workers[0].state_->lanes_[m])
+      workers[i].state_->lanes_[m].reset();
   CompositeStats first;        // what the first worker made for all of them
   if (buffer.revision != 0) {  // laid out and composed once, then shared: the workers only read it
     ValidateLooks(looks);
-    const LaneLists& lanes = workers[0].Lanes(buffer, settings.mode, looks, &first, n);
+    const LaneLists& lanes = workers[0].state_->Lanes(buffer, settings.mode, looks, &first, n);
     // A worker is worth its start only with enough items of the rectangle's block rows.
     std::size_t items = 0;
     for (int y = rect.y0; y < rect.y1; ++y) {
@@ -366,7 +371,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     }
     if (min_items_per_worker > 0)
       n = int(std::clamp<std::size_t>(items / min_items_per_worker, 1, std::size_t(n)));
-    for (int i = 1; i < n; ++i) workers[i].lanes_[m] = workers[0].lanes_[m];
+    for (int i = 1; i < n; ++i) workers[i].state_->lanes_[m] = workers[0].state_->lanes_[m];
   }
   std::vector<CompositeStats> stats(n);
   std::vector<std::exception_ptr> errors(n);

@@ -30,25 +30,12 @@
 #include <vector>
 
 #include "superz/render/image.h"
-#include "superz/render/lane_composite.h"
-#include "superz/render/lane_lists.h"
-#include "superz/render/material.h"
+#include "superz/render/material_look.h"
 #include "superz/render/pixel_rect.h"
 #include "superz/render/render_settings.h"
 #include "superz/render/superz_buffer.h"
 
 namespace superz {
-
-/** How a material looks at composite time (index = SuperZBuffer::material). Segment colour
- * (premultiplied, before transparency) = color·shade_diffuse + specular_color·shade_specular. */
-struct MaterialLook {
-  Eigen::Vector3f color{0.8f, 0.8f, 0.8f};           // linear RGB
-  Eigen::Vector3f specular_color{1.0f, 1.0f, 1.0f};  // linear RGB of highlights
-  double transparency = 1.0;                         // t in [0, 1]: 0 hides, 1 as classified
-};
-
-MaterialLook LookOf(const RenderMaterial& material);
-std::vector<MaterialLook> LooksOf(const std::vector<RenderMaterial>& materials);
 
 /** A volume segment ready for exact compositing: depth interval (mm), optical depth after the
  * transparency (τ' = t·τ, may be +inf) and its unpremultiplied colour k = c'/a' (which t does not
@@ -140,25 +127,21 @@ class Compositor {
    * this buffer revision. */
   void Reserve(const SuperZBuffer& buffer, CompositeMode mode, std::size_t max_fragments = 0);
 
+  Compositor();
+  ~Compositor();
+  Compositor(const Compositor& other);
+  Compositor(Compositor&&) noexcept;
+  Compositor& operator=(const Compositor& other);
+  Compositor& operator=(Compositor&&) noexcept;
+
  private:
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>, std::size_t);
-  // The mode's layout of `buffer`, its exact-mode opacities at the transparencies of `looks` (none:
-  // as they are, composed again on up to `threads` threads); says in `stats` what it made
-  // (laid_out_rows, composed_blocks).
-  LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                   std::span<const MaterialLook> looks, CompositeStats* stats = nullptr,
-                   int threads = 1);
-
-  // Layouts of the last buffer per mode, kept while its revision holds, redone only in the rows of
-  // its sub-object updates and, in exact mode, recomposed only where a transparency changes.
-  // CompositeParallel shares one among its workers; one that is shared is never changed in place.
-  std::shared_ptr<LaneLists> lanes_[2];  // [exact, paper]
-  std::vector<float> transparency_;      // the looks' transparencies, per material
-  LaneLooks looks_;
-  PixelScratch scratch_;
-  std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
+  // The lane layouts, the looks as lane tables and the scratch space (render/internal/): no lane
+  // type shows here.
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 /** Composites `rect` with one thread per Compositor in `workers` (rows split into bands;
@@ -176,8 +159,5 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
  * the screen rectangles of the materials whose look differs. */
 PixelRect ChangedRect(const SuperZBuffer& buffer, std::span<const MaterialLook> before,
                       std::span<const MaterialLook> after);
-
-/** Throws InputError naming material i when a transparency is outside [0, 1] or NaN. */
-void ValidateLooks(std::span<const MaterialLook> looks);
 
 }  // namespace superz

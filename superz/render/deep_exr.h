@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <span>
 
-#include "superz/render/compositor.h"
+#include "superz/render/material_look.h"
 #include "superz/render/superz_buffer.h"
 
 namespace superz {

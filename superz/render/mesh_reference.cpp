@@ -12,7 +12,7 @@
 
 #include "superz/base/check.h"
 #include "superz/render/classification.h"
-#include "superz/render/ray_samples.h"
+#include "superz/render/internal/ray_samples.h"
 
 namespace superz {
 namespace {

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "superz/render/camera.h"
-#include "superz/render/compositor.h"
 #include "superz/render/image.h"
 #include "superz/render/material.h"
+#include "superz/render/material_look.h"
 #include "superz/render/reference_renderer.h"
 #include "superz/render/render_settings.h"
 #include "superz/render/volume_geometry.h"

@@ -5,8 +5,8 @@
 
 #include <span>
 
-#include "superz/render/compositor.h"
 #include "superz/render/image.h"
+#include "superz/render/material_look.h"
 #include "superz/render/superz_buffer.h"
 
 namespace superz {

@@ -9,8 +9,8 @@
 
 #include "superz/base/check.h"
 #include "superz/render/classification.h"
-#include "superz/render/parallel_rows.h"
-#include "superz/render/ray_samples.h"
+#include "superz/render/internal/parallel_rows.h"
+#include "superz/render/internal/ray_samples.h"
 
 namespace superz {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Ground truth (DESIGN.md §4-5): the full per-sample ray cast of all shown materials on the same
-// sample grid as the builder (render/ray_samples.h), composited front to back sample by sample
-// with the transparency semantics of either mode:
+// sample grid as the builder (render/internal/ray_samples.h), composited front to back sample by
+// sample with the transparency semantics of either mode:
 //  - kPaper: α → t·α, colour → t·α·c; materials at one sample in index order.
 //  - kExact: α → 1 − (1 − α)^t; materials present at one sample merged as coincident deep samples
 //    (optical depths add, colour is the optical-depth-weighted mean).
@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "superz/render/camera.h"
-#include "superz/render/compositor.h"
 #include "superz/render/image.h"
 #include "superz/render/material.h"
+#include "superz/render/material_look.h"
 #include "superz/render/render_settings.h"
 #include "superz/render/superz_builder.h"
 

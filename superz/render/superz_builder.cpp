@@ -12,9 +12,9 @@
 
 #include "superz/base/check.h"
 #include "superz/render/classification.h"
-#include "superz/render/csr_splice.h"
-#include "superz/render/parallel_rows.h"
-#include "superz/render/ray_samples.h"
+#include "superz/render/internal/csr_splice.h"
+#include "superz/render/internal/parallel_rows.h"
+#include "superz/render/internal/ray_samples.h"
 
 namespace superz {
 namespace {

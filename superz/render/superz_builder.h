@@ -1,8 +1,8 @@
 #pragma once
 // Builds super-z lists (DESIGN.md §4): ray-casts each shown material once per pixel on the global
-// sample grid (render/ray_samples.h), cuts its samples into segments by the δ criterion, and stores
-// every pixel's segments sorted by z_front in a SuperZBuffer. Also re-casts one material into an
-// existing buffer (sub-object update) without touching the others.
+// sample grid (render/internal/ray_samples.h), cuts its samples into segments by the δ criterion,
+// and stores every pixel's segments sorted by z_front in a SuperZBuffer. Also re-casts one material
+// into an existing buffer (sub-object update) without touching the others.
 
 #include <Eigen/Geometry>
 #include <cstddef>

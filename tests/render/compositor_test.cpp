@@ -8,7 +8,7 @@
 
 #include "render_test_scenes.h"
 #include "superz/base/check.h"
-#include "superz/render/lane_lists.h"
+#include "superz/render/internal/lane_lists.h"
 #include "superz/render/reference_renderer.h"
 #include "superz/render/superz_builder.h"
 

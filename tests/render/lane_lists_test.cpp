@@ -1,4 +1,4 @@
-#include "superz/render/lane_lists.h"
+#include "superz/render/internal/lane_lists.h"
 
 #include <gtest/gtest.h>
 

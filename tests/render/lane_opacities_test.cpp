@@ -1,4 +1,4 @@
-#include "superz/render/lane_opacities.h"
+#include "superz/render/internal/lane_opacities.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "superz/render/tidy_lists.h"
+#include "superz/render/internal/tidy_lists.h"
 
 #include <gtest/gtest.h>
 

@@ -18,9 +18,9 @@
 #include <span>
 #include <vector>
 
+#include "superz/render/internal/tidy_lists.h"
 #include "superz/render/render_settings.h"
 #include "superz/render/superz_buffer.h"
-#include "superz/render/tidy_lists.h"
 
 namespace superz {
 

@@ -20,7 +20,7 @@
 #include <cstdint>
 #include <span>
 
-#include "superz/render/lane_lists.h"
+#include "superz/render/internal/lane_lists.h"
 
 namespace superz {
 

@@ -1,4 +1,4 @@
-#include "superz/render/worker_pool.h"
+#include "superz/render/internal/worker_pool.h"
 
 #include <algorithm>
 #include <chrono>

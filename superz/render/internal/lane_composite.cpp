@@ -1,12 +1,12 @@
-#include "superz/render/lane_composite.h"
+#include "superz/render/internal/lane_composite.h"
 
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
 
-#include "superz/render/compositor.h"
-#include "superz/render/lane_vector.h"
-#include "superz/render/opacity_math.h"
+#include "superz/render/internal/lane_vector.h"
+#include "superz/render/internal/opacity_math.h"
+#include "superz/render/material_look.h"
 
 #if defined(__SSE2__)
 #include <immintrin.h>

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "superz/render/image.h"
-#include "superz/render/lane_lists.h"
+#include "superz/render/internal/lane_lists.h"
 #include "superz/render/pixel_rect.h"
 #include "superz/render/render_settings.h"
 

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <cstring>
 
-#include "superz/render/lane_lists.h"
-#include "superz/render/opacity_math.h"
+#include "superz/render/internal/lane_lists.h"
+#include "superz/render/internal/opacity_math.h"
 
 #if defined(__SSE2__)
 #include <immintrin.h>

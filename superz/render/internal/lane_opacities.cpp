@@ -1,4 +1,4 @@
-#include "superz/render/lane_opacities.h"
+#include "superz/render/internal/lane_opacities.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "superz/base/check.h"
-#include "superz/render/lane_vector.h"
-#include "superz/render/opacity_math.h"
-#include "superz/render/worker_pool.h"
+#include "superz/render/internal/lane_vector.h"
+#include "superz/render/internal/opacity_math.h"
+#include "superz/render/internal/worker_pool.h"
 
 namespace superz {
 namespace {

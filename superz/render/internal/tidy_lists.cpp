@@ -1,4 +1,4 @@
-#include "superz/render/tidy_lists.h"
+#include "superz/render/internal/tidy_lists.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <string>
 
 #include "superz/base/check.h"
-#include "superz/render/opacity_math.h"
+#include "superz/render/internal/opacity_math.h"
 
 namespace superz {
 namespace {

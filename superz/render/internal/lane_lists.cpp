@@ -1,4 +1,4 @@
-#include "superz/render/lane_lists.h"
+#include "superz/render/internal/lane_lists.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <string>
 
 #include "superz/base/check.h"
-#include "superz/render/csr_splice.h"
-#include "superz/render/lane_opacities.h"
-#include "superz/render/opacity_math.h"
+#include "superz/render/internal/csr_splice.h"
+#include "superz/render/internal/lane_opacities.h"
+#include "superz/render/internal/opacity_math.h"
 
 namespace superz {
 namespace {
