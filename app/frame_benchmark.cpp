@@ -109,9 +109,9 @@ FrameBenchmark RunFrameBenchmark(const SceneModel& scene, const BenchOptions& op
 
   // The scene's objects (probe first, then static surfaces); a scene without a probe gets the
   // built-in one, swept across the volume.
-  std::vector<GeometryObject> objects = SceneGeometry(scene);
+  std::vector<MeshObject> objects = SceneGeometry(scene);
   if (!scene.description.probe) {
-    GeometryObject probe;
+    MeshObject probe;
     probe.name = "probe";
     probe.mesh = std::make_shared<const Mesh>(MakeProbeMesh());
     probe.moving = true;

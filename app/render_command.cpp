@@ -81,7 +81,7 @@ int RenderCommand(const Args& raw_args) {
   const BuildStats build = builder.last_stats();
 
   // The first frame of a frame renderer is the full composite, merged with the probe if any.
-  std::vector<GeometryObject> objects = SceneGeometry(scene);
+  std::vector<MeshObject> objects = SceneGeometry(scene);
   FrameRenderer frames(camera, settings, buffer, looks, objects);
   const auto composite_start = Clock::now();
   const FrameStats& frame =
@@ -114,7 +114,7 @@ int RenderCommand(const Args& raw_args) {
     } else {
       const MeshReference meshes(camera, settings.light_direction, objects);
       std::vector<Eigen::Isometry3d> X_WB;
-      for (const GeometryObject& o : objects) X_WB.push_back(o.X_WB);
+      for (const MeshObject& o : objects) X_WB.push_back(o.X_WB);
       ref = RenderReferenceWithGeometry(camera, settings, materials, looks, settings.mode, meshes,
                                         X_WB, {}, PixelRect::Full(camera.width(), camera.height()));
     }

@@ -38,7 +38,7 @@ struct BenchScene {
   RenderSettings settings;
   Phantom phantom;
   std::vector<RenderMaterial> materials;
-  std::vector<GeometryObject> objects;
+  std::vector<MeshObject> objects;
 
   explicit BenchScene(int size, int voxels = 128)
       : camera([&] {
@@ -75,7 +75,7 @@ struct BenchScene {
         }
       materials.push_back(m);
     }
-    GeometryObject probe;
+    MeshObject probe;
     probe.name = "probe";
     probe.mesh = std::make_shared<Mesh>(MakeProbeMesh());
     probe.material.color = {0.2f, 0.4f, 0.9f};
@@ -112,22 +112,23 @@ void FrameReport(int size) {
   Compositor compositor;
   Image full;
   compositor.Composite(buffer, looks, scene.settings, full);
-  const CompositeMode merges[2] = {CompositeMode::kExact, CompositeMode::kPaper};
-  std::unique_ptr<FrameRenderer> frames[2];
+  const MergeMethod merges[2] = {MergeMethod::kExact, MergeMethod::kPaper};
+  std::unique_ptr<FrameRenderer> renderers[2];
   FrameStats first[2];
   for (int m = 0; m < 2; ++m) {
     RenderSettings settings = scene.settings;
     settings.merge = merges[m];
-    frames[m] =
+    renderers[m] =
         std::make_unique<FrameRenderer>(scene.camera, settings, buffer, looks, scene.objects);
-    first[m] = frames[m]->RenderFrame(ProbePose(0));
-    for (int f = 1; f <= 10; ++f) frames[m]->RenderFrame(ProbePose(-f));  // warm up (JIT, caches)
+    first[m] = renderers[m]->RenderFrame(ProbePose(0));
+    for (int f = 1; f <= 10; ++f)
+      renderers[m]->RenderFrame(ProbePose(-f));  // warm up (JIT, caches)
   }
   std::vector<double> raster[2], merged[2], total[2], pixels, fragments, recomposite;
   const int n = g_smoke ? 5 : 400;
   for (int f = 1; f <= n; ++f) {
     for (int m = 0; m < 2; ++m) {
-      const FrameStats& s = frames[m]->RenderFrame(ProbePose(f));
+      const FrameStats& s = renderers[m]->RenderFrame(ProbePose(f));
       raster[m].push_back(s.rasterize_seconds);
       merged[m].push_back(s.merge_seconds);
       total[m].push_back(s.total_seconds);
@@ -211,12 +212,12 @@ void ErrorReport() {
         RenderReferenceWithGeometry(scene.camera, scene.settings, scene.materials, looks,
                                     scene.settings.mode, no_meshes, {}, ref_options, probe_rect);
     std::printf("  t %.1f volume alone %.4f |", values[ti], probe_error(volume, volume_ref));
-    for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
+    for (MergeMethod merge : {MergeMethod::kExact, MergeMethod::kPaper}) {
       std::printf(" %s:", ToString(merge).c_str());
       for (double g : values) {
         RenderSettings settings = scene.settings;
         settings.merge = merge;
-        std::vector<GeometryObject> objects = scene.objects;
+        std::vector<MeshObject> objects = scene.objects;
         objects[0].material.opacity = g;
         Rasterizer raster(scene.camera, settings.light_direction, objects);
         FragmentLayers f;
@@ -241,12 +242,12 @@ void BM_RectFrame(benchmark::State& state) {
   BenchScene scene(size);
   const SuperZBuffer buffer =
       SuperZBuilder(scene.camera, scene.settings, {.threads = 2}).Build(scene.materials);
-  FrameRenderer frames(scene.camera, scene.settings, buffer, LooksOf(scene.materials),
-                       scene.objects);
-  frames.RenderFrame(ProbePose(0));
+  FrameRenderer renderer(scene.camera, scene.settings, buffer, LooksOf(scene.materials),
+                         scene.objects);
+  renderer.RenderFrame(ProbePose(0));
   int f = 1;
   double pixels = 0;
-  for (auto _ : state) pixels += double(frames.RenderFrame(ProbePose(f++)).pixels);
+  for (auto _ : state) pixels += double(renderer.RenderFrame(ProbePose(f++)).pixels);
   state.counters["pixels/frame"] = pixels / double(state.iterations());
   state.counters["frames/s"] =
       benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);

@@ -174,18 +174,16 @@ struct Compositor::State {
   // The mode's layout of `buffer`, its exact-mode opacities at the transparencies of `looks`
   // (none: as they are, composed again on up to `threads` threads); says in `stats` what it made
   // (laid_out_rows, composed_blocks).
-  LaneLists& Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                   std::span<const MaterialLook> looks, CompositeStats* stats = nullptr,
-                   int threads = 1);
+  LaneLists& Layout(const SuperZBuffer& buffer, CompositeMode mode,
+                    std::span<const MaterialLook> looks, CompositeStats* stats = nullptr,
+                    int threads = 1);
 
   // Layouts of the last buffer per mode, kept while its revision holds, redone only in the rows of
   // its sub-object updates and, in exact mode, recomposed only where a transparency changes.
   // CompositeParallel shares one among its workers; one that is shared is never changed in place.
-  std::shared_ptr<LaneLists> lanes_[2];  // [exact, paper]
-  std::vector<float> transparency_;      // the looks' transparencies, per material
+  std::shared_ptr<LaneLists> layouts_[2];  // [exact, paper]
+  std::vector<float> transparency_;        // the looks' transparencies, per material
   LaneLooks looks_;
-  PixelScratch scratch_;
-  std::vector<LookedSegment> looked_;  // one pixel's segments with looks applied
 };
 
 Compositor::Compositor() : state_(std::make_unique<State>()) {}
@@ -198,11 +196,11 @@ Compositor& Compositor::operator=(const Compositor& other) {
 }
 Compositor& Compositor::operator=(Compositor&&) noexcept = default;
 
-LaneLists& Compositor::State::Lanes(const SuperZBuffer& buffer, CompositeMode mode,
-                                    std::span<const MaterialLook> looks, CompositeStats* stats,
-                                    int threads) {
+LaneLists& Compositor::State::Layout(const SuperZBuffer& buffer, CompositeMode mode,
+                                     std::span<const MaterialLook> looks, CompositeStats* stats,
+                                     int threads) {
   const bool exact = mode == CompositeMode::kExact;
-  std::shared_ptr<LaneLists>& lanes = lanes_[exact ? 0 : 1];
+  std::shared_ptr<LaneLists>& lanes = layouts_[exact ? 0 : 1];
   // Other workers may still read a shared layout (CompositeParallel): it is copied before it
   // changes, never changed in place.
   auto own = [&lanes]() -> LaneLists& {
@@ -269,14 +267,8 @@ void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const Materi
   }
 }
 
-void Compositor::Reserve(const SuperZBuffer& buffer, CompositeMode mode,
-                         std::size_t max_fragments) {
-  std::size_t longest = 0;
-  for (std::size_t p = 0; p + 1 < buffer.offset.size(); ++p)
-    longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
-  if (state_->looked_.capacity() < longest) state_->looked_.reserve(longest);
-  state_->scratch_.Reserve(longest, max_fragments);
-  const int materials = state_->Lanes(buffer, mode, {}).num_materials;
+void Compositor::Reserve(const SuperZBuffer& buffer, CompositeMode mode) {
+  const int materials = state_->Layout(buffer, mode, {}).num_materials;
   state_->transparency_.reserve(std::max<std::size_t>(buffer.material_rects.size(), materials));
   state_->looks_.Set({}, mode, materials);
 }
@@ -299,7 +291,7 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
     throw InputError("render.early_termination: expected a value in [0, 1]");
   ValidateLooks(looks);
   CompositeStats stats;
-  const LaneLists& lanes = state_->Lanes(buffer, settings.mode, looks, &stats);
+  const LaneLists& lanes = state_->Layout(buffer, settings.mode, looks, &stats);
   if (looks.size() < std::size_t(lanes.num_materials))
     throw InputError("compositor: got " + std::to_string(looks.size()) +
                      " material looks, the buffer has " + std::to_string(lanes.num_materials) +
@@ -329,20 +321,6 @@ CompositeStats Compositor::Composite(const SuperZBuffer& buffer,
   return Composite(buffer, looks, settings, PixelRect::Full(buffer.width, buffer.height), image);
 }
 
-PixelRgba Compositor::CompositePixelWithFragments(const SuperZBuffer& buffer,
-                                                  std::span<const MaterialLook> looks,
-                                                  const RenderSettings& settings, int x, int y,
-                                                  std::span<const Fragment> fragments) {
-  if (x < 0 || y < 0 || x >= buffer.width || y >= buffer.height)
-    throw InputError("compositor: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
-                     ") is outside the " + std::to_string(buffer.width) + "x" +
-                     std::to_string(buffer.height) + " buffer");
-  ValidateLooks(looks);
-  LookSegments(buffer, looks, x, y, state_->looked_);
-  return CompositeExactPixel(state_->looked_, fragments, settings.early_termination,
-                             state_->scratch_);
-}
-
 CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                                  const RenderSettings& settings, PixelRect rect, Image& image,
                                  std::span<Compositor> workers, std::size_t min_items_per_worker) {
@@ -356,12 +334,12 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
   // revision 0, which each worker lays out for itself, of every layout they may share.
   const int m = settings.mode == CompositeMode::kExact ? 0 : 1;
   for (std::size_t i = 1; i < workers.size(); ++i)
-    if (buffer.revision == 0 || workers[i].state_->lanes_[m] == workers[0].state_->lanes_[m])
-      workers[i].state_->lanes_[m].reset();
+    if (buffer.revision == 0 || workers[i].state_->layouts_[m] == workers[0].state_->layouts_[m])
+      workers[i].state_->layouts_[m].reset();
   CompositeStats first;        // what the first worker made for all of them
   if (buffer.revision != 0) {  // laid out and composed once, then shared: the workers only read it
     ValidateLooks(looks);
-    const LaneLists& lanes = workers[0].state_->Lanes(buffer, settings.mode, looks, &first, n);
+    const LaneLists& lanes = workers[0].state_->Layout(buffer, settings.mode, looks, &first, n);
     // A worker is worth its start only with enough items of the rectangle's block rows.
     std::size_t items = 0;
     for (int y = rect.y0; y < rect.y1; ++y) {
@@ -371,7 +349,7 @@ CompositeStats CompositeParallel(const SuperZBuffer& buffer, std::span<const Mat
     }
     if (min_items_per_worker > 0)
       n = int(std::clamp<std::size_t>(items / min_items_per_worker, 1, std::size_t(n)));
-    for (int i = 1; i < n; ++i) workers[i].state_->lanes_[m] = workers[0].state_->lanes_[m];
+    for (int i = 1; i < n; ++i) workers[i].state_->layouts_[m] = workers[0].state_->layouts_[m];
   }
   std::vector<CompositeStats> stats(n);
   std::vector<std::exception_ptr> errors(n);

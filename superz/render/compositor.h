@@ -10,10 +10,10 @@
 // Front to back in transmittance form: C ← C + T·c_k, T ← T·(1 − a_k), stopping at
 // 1 − T >= early_termination. Composite() works in float on a layout of the buffer made once per
 // revision (LaneLists: eight pixels at once, one a SIMD lane). In exact mode its pieces carry
-// their opacities at the looks' transparencies composed per group (lane_opacities.h), composed
-// again only in the blocks of a material whose transparency changes, so compositing needs no exp;
-// early termination may stop inside a group (within 1 − early_termination). CompositeExactPixel()
-// works in double. τ = +inf (fully opaque) is handled exactly.
+// their opacities at the looks' transparencies composed per group (internal/lane_opacities.h),
+// composed again only in the blocks of a material whose transparency changes, so compositing needs
+// no exp; early termination may stop inside a group (within 1 − early_termination).
+// CompositeExactPixel() works in double. τ = +inf (fully opaque) is handled exactly.
 //
 // The output Image holds, per pixel, rgb = C + (1 − A)·background and alpha = A (linear; with the
 // default black background rgb is premultiplied by alpha).
@@ -111,21 +111,15 @@ class Compositor {
   CompositeStats Composite(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                            const RenderSettings& settings, Image& image);
 
-  /** One pixel in exact mode with extra fragments (see CompositeExactPixel); no background. */
-  PixelRgba CompositePixelWithFragments(const SuperZBuffer& buffer,
-                                        std::span<const MaterialLook> looks,
-                                        const RenderSettings& settings, int x, int y,
-                                        std::span<const Fragment> fragments);
-
   /** The segments of pixel (x, y) with the looks applied (t = 0 segments dropped), into `out`
    * (cleared first). Throws InputError as Composite. */
   static void LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks, int x,
                            int y, std::vector<LookedSegment>& out);
 
   /** Makes the mode's look-independent data of the buffer (exact: its tidy; paper: its segment
-   * opacities) and grows the scratch space, so that no later call in that mode allocates for
+   * opacities) and the looks' lane tables, so that no later call in that mode allocates for
    * this buffer revision. */
-  void Reserve(const SuperZBuffer& buffer, CompositeMode mode, std::size_t max_fragments = 0);
+  void Reserve(const SuperZBuffer& buffer, CompositeMode mode);
 
   Compositor();
   ~Compositor();
@@ -138,7 +132,7 @@ class Compositor {
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>, std::size_t);
-  // The lane layouts, the looks as lane tables and the scratch space (render/internal/): no lane
+  // The lane layouts and the looks as lane tables (render/internal/): no lane
   // type shows here.
   struct State;
   std::unique_ptr<State> state_;

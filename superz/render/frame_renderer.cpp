@@ -24,8 +24,7 @@ std::string FrameStats::ToString() const {
 
 FrameRenderer::FrameRenderer(const Camera& camera, const RenderSettings& settings,
                              const SuperZBuffer& buffer, std::vector<MaterialLook> looks,
-                             std::vector<GeometryObject> objects,
-                             const FrameRendererOptions& options)
+                             std::vector<MeshObject> objects, const FrameRendererOptions& options)
     : camera_(camera),
       settings_(settings),
       buffer_(buffer),
@@ -42,7 +41,7 @@ FrameRenderer::FrameRenderer(const Camera& camera, const RenderSettings& setting
                      " material looks for a buffer of " +
                      std::to_string(buffer.material_rects.size()) + " materials");
   ValidateLooks(looks_);
-  for (const GeometryObject& o : objects_) {
+  for (const MeshObject& o : objects_) {
     poses_.push_back(o.X_WB);
     num_moving_ += o.moving;
   }
@@ -50,7 +49,7 @@ FrameRenderer::FrameRenderer(const Camera& camera, const RenderSettings& setting
   if (!objects_.empty())
     rasterizer_ = std::make_unique<Rasterizer>(camera, settings.light_direction, objects_,
                                                options.rasterizer);
-  compositor_.Reserve(buffer, settings.mode, std::size_t(options.rasterizer.max_layers));
+  compositor_.Reserve(buffer, settings.mode);
 }
 
 FrameRenderer::~FrameRenderer() = default;
@@ -125,7 +124,7 @@ void FrameRenderer::SetLooks(std::vector<MaterialLook> looks) {
   looks_ = std::move(looks);
 }
 
-void FrameRenderer::SetObjectMaterial(int i, const GeometryMaterial& material) {
+void FrameRenderer::SetObjectMaterial(int i, const MeshMaterial& material) {
   objects_.at(std::size_t(i)).material = material;
   if (rasterizer_) rasterizer_->SetMaterial(i, material);
   Invalidate(PixelRect::Full(camera_.width(), camera_.height()));
@@ -135,7 +134,7 @@ void FrameRenderer::BufferChanged(const PixelRect& rect) {
   merger_.SetBuffer(buffer_);
   compositor_.Reserve(buffer_, settings_.mode);
   // The paper planes may have moved: its merge must redo the whole image.
-  Invalidate(settings_.merge == CompositeMode::kPaper && rasterizer_
+  Invalidate(settings_.merge == MergeMethod::kPaper && rasterizer_
                  ? PixelRect::Full(camera_.width(), camera_.height())
                  : rect);
 }

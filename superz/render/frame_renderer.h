@@ -5,8 +5,8 @@
 // A scene without geometry makes no GL context: frames then only re-composite what was
 // invalidated (looks changed, buffer re-cast).
 //
-//   FrameRenderer frames(camera, settings, buffer, LooksOf(materials), {probe});
-//   for (...) { const FrameStats& s = frames.RenderFrame(X_WP); show(frames.image()); }
+//   FrameRenderer renderer(camera, settings, buffer, LooksOf(materials), {probe});
+//   for (...) { const FrameStats& s = renderer.RenderFrame(X_WP); show(renderer.image()); }
 
 #include <Eigen/Geometry>
 #include <memory>
@@ -18,23 +18,23 @@
 #include "superz/render/compositor.h"
 #include "superz/render/image.h"
 #include "superz/render/merge.h"
+#include "superz/render/mesh_object.h"
 #include "superz/render/pixel_rect.h"
 #include "superz/render/rasterizer.h"
 #include "superz/render/render_settings.h"
 #include "superz/render/superz_buffer.h"
-#include "superz/render/volume_geometry.h"
 
 namespace superz {
 
 /** Counters and timings of one frame. */
 struct FrameStats {
-  long frame = 0;                               // 0: the first, full frame
-  CompositeMode merge = CompositeMode::kExact;  // which merge produced the pixels
-  PixelRect rect;                               // dirty rectangle re-composited
-  std::size_t pixels = 0;                       // pixels touched (rect area)
-  std::size_t segments = 0;                     // segments of the touched pixels
-  std::size_t fragments = 0;                    // fragments merged
-  int layers = 0;                               // rasterized layers
+  long frame = 0;                           // 0: the first, full frame
+  MergeMethod merge = MergeMethod::kExact;  // which merge produced the pixels
+  PixelRect rect;                           // dirty rectangle re-composited
+  std::size_t pixels = 0;                   // pixels touched (rect area)
+  std::size_t segments = 0;                 // segments of the touched pixels
+  std::size_t fragments = 0;                // fragments merged
+  int layers = 0;                           // rasterized layers
   double rasterize_seconds = 0;
   double merge_seconds = 0;
   double total_seconds = 0;
@@ -52,7 +52,7 @@ class FrameRenderer {
    * Creates a GL context only when `objects` is not empty. Throws InputError for a buffer of
    * another size than the camera, too few looks, or bad objects (see Rasterizer). */
   FrameRenderer(const Camera& camera, const RenderSettings& settings, const SuperZBuffer& buffer,
-                std::vector<MaterialLook> looks, std::vector<GeometryObject> objects,
+                std::vector<MaterialLook> looks, std::vector<MeshObject> objects,
                 const FrameRendererOptions& options = {});
   ~FrameRenderer();
   FrameRenderer(const FrameRenderer&) = delete;
@@ -75,7 +75,7 @@ class FrameRenderer {
   /** New material looks: the next frame also re-composites the changed materials' rectangles. */
   void SetLooks(std::vector<MaterialLook> looks);
   /** A new look for object i: the next frame renders the whole image. */
-  void SetObjectMaterial(int i, const GeometryMaterial& material);
+  void SetObjectMaterial(int i, const MeshMaterial& material);
   /** The buffer changed (re-cast, spliced) inside `rect`: re-merged next frame. */
   void BufferChanged(const PixelRect& rect);
   /** The next frame also re-composites `rect`. */
@@ -88,7 +88,7 @@ class FrameRenderer {
   RenderSettings settings_;
   const SuperZBuffer& buffer_;
   std::vector<MaterialLook> looks_;
-  std::vector<GeometryObject> objects_;
+  std::vector<MeshObject> objects_;
   std::vector<Eigen::Isometry3d> poses_;  // (num objects) this frame
   int num_moving_ = 0;
   std::unique_ptr<Rasterizer> rasterizer_;  // null: no geometry, no GL context

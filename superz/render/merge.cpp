@@ -160,7 +160,7 @@ MergeStats Merger::Merge(const SuperZBuffer& buffer, std::span<const MaterialLoo
       }
       stats.fragments += fragments_.size();
       PixelRgba acc;
-      if (settings.merge == CompositeMode::kPaper) {
+      if (settings.merge == MergeMethod::kPaper) {
         acc = PaperPixel(buffer, looks, settings.mode, p, int(fragments_.size()), et);
       } else {
         if (settings.mode == CompositeMode::kExact) {

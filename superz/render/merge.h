@@ -29,12 +29,12 @@ namespace superz {
 
 /** Work counters of one merge. */
 struct MergeStats {
-  CompositeMode merge = CompositeMode::kExact;  // which merge produced the pixels
-  CompositeMode mode = CompositeMode::kExact;   // transparency semantics of the segments
-  PixelRect rect;                               // pixels written
-  std::size_t pixels = 0;                       // rect.area()
-  std::size_t segments = 0;                     // segments of the pixels in rect
-  std::size_t fragments = 0;                    // fragments composited
+  MergeMethod merge = MergeMethod::kExact;     // which merge produced the pixels
+  CompositeMode mode = CompositeMode::kExact;  // transparency semantics of the segments
+  PixelRect rect;                              // pixels written
+  std::size_t pixels = 0;                      // rect.area()
+  std::size_t segments = 0;                    // segments of the pixels in rect
+  std::size_t fragments = 0;                   // fragments composited
   std::string ToString() const;
 };
 

@@ -35,19 +35,19 @@ K::Point_3 ToCgal(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 struct MeshReference::Impl {
   Camera camera;
   Eigen::Vector3d light_direction_W;
-  std::vector<GeometryObject> objects;
+  std::vector<MeshObject> objects;
   std::vector<ObjectTree> trees;
   explicit Impl(const Camera& c) : camera(c) {}
 };
 
 MeshReference::MeshReference(const Camera& camera, const Eigen::Vector3d& light_direction_W,
-                             std::vector<GeometryObject> objects)
+                             std::vector<MeshObject> objects)
     : impl_(std::make_unique<Impl>(camera)) {
   impl_->light_direction_W = light_direction_W;
   impl_->objects = std::move(objects);
   impl_->trees.resize(impl_->objects.size());
   for (std::size_t i = 0; i < impl_->objects.size(); ++i) {
-    const GeometryObject& o = impl_->objects[i];
+    const MeshObject& o = impl_->objects[i];
     if (!o.mesh)
       throw InputError("mesh reference: object " + std::to_string(i) + " ('" + o.name +
                        "') has no mesh");
@@ -65,7 +65,7 @@ MeshReference::~MeshReference() = default;
 
 int MeshReference::num_objects() const { return int(impl_->objects.size()); }
 
-void MeshReference::SetMaterial(int i, const GeometryMaterial& material) {
+void MeshReference::SetMaterial(int i, const MeshMaterial& material) {
   impl_->objects.at(i).material = material;
 }
 

@@ -12,9 +12,9 @@
 #include "superz/render/image.h"
 #include "superz/render/material.h"
 #include "superz/render/material_look.h"
+#include "superz/render/mesh_object.h"
 #include "superz/render/reference_renderer.h"
 #include "superz/render/render_settings.h"
-#include "superz/render/volume_geometry.h"
 
 namespace superz {
 
@@ -29,13 +29,13 @@ class MeshReference {
  public:
   /** Builds one AABB tree per object, in the object's own frame (poses change nothing). */
   MeshReference(const Camera& camera, const Eigen::Vector3d& light_direction_W,
-                std::vector<GeometryObject> objects);
+                std::vector<MeshObject> objects);
   ~MeshReference();
   MeshReference(const MeshReference&) = delete;
   MeshReference& operator=(const MeshReference&) = delete;
 
   int num_objects() const;
-  void SetMaterial(int i, const GeometryMaterial& material);
+  void SetMaterial(int i, const MeshMaterial& material);
 
   /** Every crossing of pixel (i, j)'s centre ray with the objects posed at X_WB (one per object),
    * between the near and far planes, sorted by depth. Wireframe objects are hit as surfaces. */

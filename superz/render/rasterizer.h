@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "superz/render/camera.h"
+#include "superz/render/mesh_object.h"
 #include "superz/render/pixel_rect.h"
-#include "superz/render/volume_geometry.h"
 
 namespace superz {
 
@@ -49,16 +49,16 @@ class Rasterizer {
    * mesh or with opacity outside [0, 1] or max_layers < 1. light_direction_W: the direction the
    * light travels. */
   Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direction_W,
-             std::vector<GeometryObject> objects, const RasterizerOptions& options = {});
+             std::vector<MeshObject> objects, const RasterizerOptions& options = {});
   ~Rasterizer();
   Rasterizer(const Rasterizer&) = delete;
   Rasterizer& operator=(const Rasterizer&) = delete;
 
   const Camera& camera() const;
   int num_objects() const;
-  const GeometryObject& object(int i) const;
+  const MeshObject& object(int i) const;
   /** Changes an object's look (opacity, colour, wireframe) for the next rasterization. */
-  void SetMaterial(int i, const GeometryMaterial& material);
+  void SetMaterial(int i, const MeshMaterial& material);
   /** Layers the next rasterization peels: 1 when every object is opaque, else max_layers. */
   int layers_needed() const;
 

@@ -5,10 +5,10 @@ namespace superz {
 
 struct Rasterizer::Impl {
   Camera camera;
-  std::vector<GeometryObject> objects;
+  std::vector<MeshObject> objects;
 };
 
-Rasterizer::Rasterizer(const Camera&, const Eigen::Vector3d&, std::vector<GeometryObject>,
+Rasterizer::Rasterizer(const Camera&, const Eigen::Vector3d&, std::vector<MeshObject>,
                        const RasterizerOptions&) {
   throw NotCompiledError(
       "superz was built without OSMesa (SUPERZ_WITH_OSMESA=OFF): cannot rasterize geometry");
@@ -16,8 +16,8 @@ Rasterizer::Rasterizer(const Camera&, const Eigen::Vector3d&, std::vector<Geomet
 Rasterizer::~Rasterizer() = default;
 const Camera& Rasterizer::camera() const { return impl_->camera; }
 int Rasterizer::num_objects() const { return 0; }
-const GeometryObject& Rasterizer::object(int i) const { return impl_->objects.at(i); }
-void Rasterizer::SetMaterial(int, const GeometryMaterial&) {}
+const MeshObject& Rasterizer::object(int i) const { return impl_->objects.at(i); }
+void Rasterizer::SetMaterial(int, const MeshMaterial&) {}
 int Rasterizer::layers_needed() const { return 1; }
 void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d>, const PixelRect&, FragmentLayers*) {}
 

@@ -89,7 +89,7 @@ struct GpuMesh {
 struct Rasterizer::Impl {
   Camera camera;
   Eigen::Vector3d light_direction_W;
-  std::vector<GeometryObject> objects;
+  std::vector<MeshObject> objects;
   RasterizerOptions options;
   std::unique_ptr<GlContext> context;
   GLuint program = 0;
@@ -105,7 +105,7 @@ struct Rasterizer::Impl {
 };
 
 Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direction_W,
-                       std::vector<GeometryObject> objects, const RasterizerOptions& options)
+                       std::vector<MeshObject> objects, const RasterizerOptions& options)
     : impl_(std::make_unique<Impl>(camera)) {
   Impl& m = *impl_;
   if (options.max_layers < 1)
@@ -153,7 +153,7 @@ Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direct
   m.u_previous = loc("previous_depth");
 
   // Meshes: interleaved position + normal, uint32 triangles.
-  for (const GeometryObject& object : m.objects) {
+  for (const MeshObject& object : m.objects) {
     const Mesh& mesh = *object.mesh;
     std::vector<float> vertices;
     vertices.reserve(mesh.num_vertices() * 6);
@@ -260,9 +260,9 @@ Rasterizer::~Rasterizer() {
 
 const Camera& Rasterizer::camera() const { return impl_->camera; }
 int Rasterizer::num_objects() const { return int(impl_->objects.size()); }
-const GeometryObject& Rasterizer::object(int i) const { return impl_->objects.at(i); }
+const MeshObject& Rasterizer::object(int i) const { return impl_->objects.at(i); }
 
-void Rasterizer::SetMaterial(int i, const GeometryMaterial& material) {
+void Rasterizer::SetMaterial(int i, const MeshMaterial& material) {
   if (!(material.opacity >= 0.0 && material.opacity <= 1.0))
     throw InputError("rasterizer: object '" + impl_->objects.at(i).name +
                      "' opacity must be in [0, 1]; got " + std::to_string(material.opacity));
@@ -270,7 +270,7 @@ void Rasterizer::SetMaterial(int i, const GeometryMaterial& material) {
 }
 
 int Rasterizer::layers_needed() const {
-  for (const GeometryObject& o : impl_->objects)
+  for (const MeshObject& o : impl_->objects)
     if (o.material.opacity < 1.0) return impl_->options.max_layers;
   return 1;
 }
@@ -305,7 +305,7 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
   const GLsizei ww = rect.width(), wh = rect.height();
   glScissor(wx, wy, ww, wh);
   const bool any_wire = [&] {
-    for (const GeometryObject& o : m.objects)
+    for (const MeshObject& o : m.objects)
       if (o.material.wireframe) return true;
     return false;
   }();
@@ -321,7 +321,7 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
     glClearBufferfv(GL_COLOR, 1, none);
     glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
     for (std::size_t i = 0; i < m.objects.size(); ++i) {
-      const GeometryObject& o = m.objects[i];
+      const MeshObject& o = m.objects[i];
       const Eigen::Matrix4f model = X_WB[i].matrix().cast<float>();
       glUniformMatrix4fv(m.u_model, 1, GL_FALSE, model.data());
       const Eigen::Vector3f c = o.material.color;

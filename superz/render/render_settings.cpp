@@ -12,6 +12,8 @@ std::string ToString(CompositeMode mode) {
   return mode == CompositeMode::kPaper ? "paper" : "exact";
 }
 
+std::string ToString(MergeMethod merge) { return merge == MergeMethod::kPaper ? "paper" : "exact"; }
+
 SegmentCriterion ParseSegmentCriterion(const std::string& name) {
   if (name == "linear") return SegmentCriterion::kLinear;
   if (name == "optical") return SegmentCriterion::kOptical;
@@ -22,6 +24,12 @@ CompositeMode ParseCompositeMode(const std::string& name) {
   if (name == "paper") return CompositeMode::kPaper;
   if (name == "exact") return CompositeMode::kExact;
   throw InputError("mode: got \"" + name + "\", expected \"paper\" or \"exact\"");
+}
+
+MergeMethod ParseMergeMethod(const std::string& name) {
+  if (name == "paper") return MergeMethod::kPaper;
+  if (name == "exact") return MergeMethod::kExact;
+  throw InputError("merge: got \"" + name + "\", expected \"paper\" or \"exact\"");
 }
 
 }  // namespace superz

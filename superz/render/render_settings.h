@@ -17,13 +17,19 @@ enum class CompositeMode {
   kExact,  // τ → t·τ, overlaps tidied as OpenEXR deep images
 };
 
+/** How rasterized geometry is merged with the super-z lists (DESIGN.md §6). */
+enum class MergeMethod {
+  kPaper,  // the depth planes of the paper's Fig. 24: per slab, geometry around whole segments
+  kExact,  // each fragment a point sample in the pixel's list, splitting the segment around it
+};
+
 struct RenderSettings {
-  double step = 0.5;        // mm along the ray
+  double step = 0.5;         // mm along the ray
   double alpha_min = 0.005;  // samples below belong to no segment
   double delta = 1.0;        // opacity threshold δ in [0, 1]
   SegmentCriterion criterion = SegmentCriterion::kLinear;
   CompositeMode mode = CompositeMode::kExact;
-  CompositeMode merge = CompositeMode::kExact;  // volume-geometry merge (kPaper: Fig. 24 planes)
+  MergeMethod merge = MergeMethod::kExact;           // volume-geometry merge
   Eigen::Vector3d light_direction{-0.3, 1.0, -0.5};  // direction the light travels, W
   Eigen::Vector3f background{0.0f, 0.0f, 0.0f};      // linear RGB behind everything
   double early_termination = 0.999;                  // stop compositing at this opacity
@@ -31,8 +37,11 @@ struct RenderSettings {
 
 std::string ToString(SegmentCriterion criterion);
 std::string ToString(CompositeMode mode);
-/** "linear" | "optical"; "paper" | "exact". Throw InputError naming the value and the choices. */
+std::string ToString(MergeMethod merge);
+/** "linear" | "optical"; "paper" | "exact"; "paper" | "exact". Throw InputError naming the value
+ * and the choices. */
 SegmentCriterion ParseSegmentCriterion(const std::string& name);
 CompositeMode ParseCompositeMode(const std::string& name);
+MergeMethod ParseMergeMethod(const std::string& name);
 
 }  // namespace superz

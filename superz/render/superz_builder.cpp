@@ -22,13 +22,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // One segment while building (the buffer stores the same fields as arrays).
-struct SegRec {
+struct SuperZSegment {
   float z_front, z_back, tau, shade_diffuse, shade_specular;
   std::uint16_t material, count;
 };
-static_assert(sizeof(SegRec) == 24);
+static_assert(sizeof(SuperZSegment) == 24);
 
-bool SegLess(const SegRec& a, const SegRec& b) {
+bool SegmentBefore(const SuperZSegment& a, const SuperZSegment& b) {
   return a.z_front < b.z_front || (a.z_front == b.z_front && a.material < b.material);
 }
 
@@ -42,7 +42,7 @@ bool Similar(double a, double b, double delta, SegmentCriterion criterion) {
 
 // Casts one material along one ray and appends its segments (sorted by z_front) to `out`.
 void CastRay(const MaterialClassifier& cls, std::uint16_t m, const Ray& ray, double s_max,
-             const RenderSettings& st, std::vector<SegRec>& out, std::size_t& samples) {
+             const RenderSettings& st, std::vector<SuperZSegment>& out, std::size_t& samples) {
   const SampleRange range = RaySampleRange(ray, cls.bounds(), st.step, s_max);
   if (range.empty()) return;
   bool open = false;
@@ -96,12 +96,12 @@ void CheckMaterials(const std::vector<RenderMaterial>& materials) {
 // Per-row cast output: segments of the row's pixels, pixel by pixel, and each pixel's count.
 struct RowOut {
   std::vector<std::uint32_t> counts;  // (row pixels)
-  std::vector<SegRec> segs;
+  std::vector<SuperZSegment> segs;
   std::size_t samples = 0, rays = 0;
 };
 
 // Appends pixel segments to the SoA buffer.
-void Append(SuperZBuffer& b, const SegRec& s) {
+void AppendSegment(SuperZBuffer& b, const SuperZSegment& s) {
   b.z_front.push_back(s.z_front);
   b.z_back.push_back(s.z_back);
   b.tau.push_back(s.tau);
@@ -111,7 +111,7 @@ void Append(SuperZBuffer& b, const SegRec& s) {
   b.count.push_back(s.count);
 }
 
-SegRec Get(const SuperZBuffer& b, std::size_t i) {
+SuperZSegment SegmentAt(const SuperZBuffer& b, std::size_t i) {
   return {b.z_front[i],        b.z_back[i],   b.tau[i],  b.shade_diffuse[i],
           b.shade_specular[i], b.material[i], b.count[i]};
 }
@@ -196,7 +196,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
       [&](int y) {
         RowOut& row = rows[y];
         row.counts.assign(W, 0);
-        std::vector<SegRec> pixel;
+        std::vector<SuperZSegment> pixel;
         for (int x = 0; x < W; ++x) {
           const Ray ray = camera_.PixelCentreRay(x, y);
           const double s_max = RayFarDistance(camera_, ray);
@@ -207,7 +207,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
             CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, pixel, row.samples);
           }
           // Each material's run is sorted; a stable sort keeps ties in material order.
-          std::stable_sort(pixel.begin(), pixel.end(), SegLess);
+          std::stable_sort(pixel.begin(), pixel.end(), SegmentBefore);
           row.counts[x] = std::uint32_t(pixel.size());
           row.segs.insert(row.segs.end(), pixel.begin(), pixel.end());
         }
@@ -236,15 +236,15 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
     std::size_t j = 0;
     for (int x = 0; x < W; ++x, ++p) {
       for (std::uint32_t c = 0; c < r.counts[x]; ++c, ++j) {
-        const SegRec& s = r.segs[j];
-        Append(b, s);
+        const SuperZSegment& s = r.segs[j];
+        AppendSegment(b, s);
         PixelRect& rect = b.material_rects[s.material];
         rect = rect.Union({x, y, x + 1, y + 1});
       }
       i += r.counts[x];
       b.offset[p + 1] = std::uint32_t(i);
     }
-    std::vector<SegRec>().swap(rows[y].segs);
+    std::vector<SuperZSegment>().swap(rows[y].segs);
   }
   stats_.segments = total;
   stats_.recast_rect = PixelRect::Full(W, H);
@@ -316,8 +316,8 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   band.offset.reserve(p1 - p0 + 1);
   band.offset.assign(1, 0);
   PixelRect m_rect;  // where m's segments are afterwards
-  auto add = [&](const SegRec& s, int x, int y) {
-    Append(band, s);
+  auto add = [&](const SuperZSegment& s, int x, int y) {
+    AppendSegment(band, s);
     if (s.material == m) m_rect = m_rect.Union({x, y, x + 1, y + 1});
   };
   for (int y = y0; y < y1; ++y) {
@@ -326,7 +326,7 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
       const std::size_t p = std::size_t(y) * W + x;
       const std::size_t b0 = buffer.offset[p], b1 = buffer.offset[p + 1];
       if (!rect.Contains(x, y)) {
-        for (std::size_t i = b0; i < b1; ++i) add(Get(buffer, i), x, y);
+        for (std::size_t i = b0; i < b1; ++i) add(SegmentAt(buffer, i), x, y);
       } else {
         const RowOut& r = rows[y];
         const std::size_t n_new = r.counts[x - rect.x0];
@@ -336,11 +336,11 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
             ++i;
             continue;
           }
-          if (k < n_new && (i >= b1 || SegLess(r.segs[j + k], Get(buffer, i)))) {
+          if (k < n_new && (i >= b1 || SegmentBefore(r.segs[j + k], SegmentAt(buffer, i)))) {
             add(r.segs[j + k], x, y);
             ++k;
           } else {
-            add(Get(buffer, i), x, y);
+            add(SegmentAt(buffer, i), x, y);
             ++i;
           }
         }

@@ -164,7 +164,7 @@ void ParseRender(TomlReader& root, SceneDescription& scene) {
       t->Fail("mode", e.what());
     }
     try {
-      r.merge = ParseCompositeMode(t->String("merge", ToString(r.merge)));
+      r.merge = ParseMergeMethod(t->String("merge", ToString(r.merge)));
     } catch (const InputError& e) {
       t->Fail("merge", e.what());
     }

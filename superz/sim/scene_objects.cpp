@@ -6,10 +6,10 @@
 
 namespace superz {
 
-std::vector<GeometryObject> SceneGeometry(const SceneModel& scene) {
-  std::vector<GeometryObject> objects;
+std::vector<MeshObject> SceneGeometry(const SceneModel& scene) {
+  std::vector<MeshObject> objects;
   if (const auto& probe = scene.description.probe) {
-    GeometryObject o;
+    MeshObject o;
     o.name = "probe";
     o.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
     o.material.color = probe->color;
@@ -20,7 +20,7 @@ std::vector<GeometryObject> SceneGeometry(const SceneModel& scene) {
   }
   for (std::size_t i = 0; i < scene.description.surfaces.size(); ++i) {
     const SurfaceSpec& surface = scene.description.surfaces[i];
-    GeometryObject o;
+    MeshObject o;
     o.name = surface.name;
     o.mesh = std::make_shared<const Mesh>(scene.surface_meshes[i]);
     o.material.color = surface.color;

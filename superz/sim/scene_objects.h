@@ -5,14 +5,14 @@
 #include <vector>
 
 #include "superz/devices/haptic_device.h"
-#include "superz/render/volume_geometry.h"
+#include "superz/render/mesh_object.h"
 #include "superz/sim/scene.h"
 
 namespace superz {
 
 /** The scene's polygonal objects: the probe first (moving, at its scene pose until a device moves
  * it) when the scene has one, then the static [[surface]] models. None: no GL context is made. */
-std::vector<GeometryObject> SceneGeometry(const SceneModel& scene);
+std::vector<MeshObject> SceneGeometry(const SceneModel& scene);
 
 /** The scene's device, or null when it has none (no haptic loop). A trajectory device replays its
  * file (kinematic or dynamic); `duration` (s), when given, receives the trajectory's length (0 for

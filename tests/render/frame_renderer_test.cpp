@@ -38,7 +38,7 @@ struct Scene {
   std::vector<RenderMaterial> materials;
   SuperZBuffer buffer;
 
-  explicit Scene(CompositeMode merge) {
+  explicit Scene(MergeMethod merge) {
     settings.merge = merge;
     materials = {
         testing::BoneMaterial(testing::BoneField({0, 0, 0}, 6, 12, 40, {-20, -20, -20}), 0.4)};
@@ -46,8 +46,8 @@ struct Scene {
   }
 };
 
-GeometryObject Probe(double opacity) {
-  GeometryObject o;
+MeshObject Probe(double opacity) {
+  MeshObject o;
   o.name = "probe";
   o.mesh = std::make_shared<Mesh>(MakeProbeMesh());
   o.material.opacity = opacity;
@@ -63,7 +63,7 @@ Eigen::Isometry3d ProbePose(double x, double y, double z) {
 bool BitEqual(const float* a, const float* b) { return std::memcmp(a, b, 4 * sizeof(float)) == 0; }
 
 TEST(FrameRenderer, NoGeometryMakesNoGlContext) {
-  Scene scene(CompositeMode::kExact);
+  Scene scene(MergeMethod::kExact);
   const int before = GlContext::contexts_created();
   FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials), {});
   EXPECT_FALSE(frames.has_geometry());
@@ -85,7 +85,7 @@ TEST(FrameRenderer, NoGeometryMakesNoGlContext) {
 
 #ifndef SUPERZ_HAS_OSMESA
 TEST(FrameRenderer, GeometryWithoutOsmesaFailsClearly) {
-  Scene scene(CompositeMode::kExact);
+  Scene scene(MergeMethod::kExact);
   EXPECT_THAT(
       [&] {
         FrameRenderer f(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
@@ -94,20 +94,20 @@ TEST(FrameRenderer, GeometryWithoutOsmesaFailsClearly) {
       ::testing::ThrowsMessage<NotCompiledError>(HasSubstr("without OSMesa")));
 }
 #else
-class FrameRendererMoving : public ::testing::TestWithParam<std::tuple<CompositeMode, double> > {};
+class FrameRendererMoving : public ::testing::TestWithParam<std::tuple<MergeMethod, double> > {};
 
 TEST_P(FrameRendererMoving, DirtyRectangleFrameEqualsAFullFrame) {
   const auto [merge, opacity] = GetParam();
   Scene scene(merge);
   // A static surface model too: the probe passes over it.
-  GeometryObject plate;
+  MeshObject plate;
   plate.name = "plate";
   plate.moving = false;
   plate.mesh = std::make_shared<Mesh>(MakeSphereMesh(4, 200));
   plate.X_WB = Eigen::Translation3d(-8, -12, -6) * Eigen::Isometry3d::Identity();
   plate.material.color = {0.9f, 0.2f, 0.2f};
   plate.material.opacity = 0.7;
-  const std::vector<GeometryObject> objects = {Probe(opacity), plate};
+  const std::vector<MeshObject> objects = {Probe(opacity), plate};
   const int before = GlContext::contexts_created();
   FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
                        objects);
@@ -145,12 +145,12 @@ TEST_P(FrameRendererMoving, DirtyRectangleFrameEqualsAFullFrame) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Merges, FrameRendererMoving,
-                         ::testing::Combine(::testing::Values(CompositeMode::kExact,
-                                                              CompositeMode::kPaper),
+                         ::testing::Combine(::testing::Values(MergeMethod::kExact,
+                                                              MergeMethod::kPaper),
                                             ::testing::Values(1.0, 0.5)));
 
 TEST(FrameRenderer, MovedProbeLeavesNoTrail) {
-  Scene scene(CompositeMode::kExact);
+  Scene scene(MergeMethod::kExact);
   FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
                        {Probe(1.0)});
   frames.RenderFrame(ProbePose(0, -10, 0));
@@ -166,8 +166,8 @@ TEST(FrameRenderer, MovedProbeLeavesNoTrail) {
 }
 
 TEST(FrameRenderer, FramesAfterTheFirstAllocateNothing) {
-  Scene scene(CompositeMode::kExact);
-  for (CompositeMode merge : {CompositeMode::kExact, CompositeMode::kPaper}) {
+  Scene scene(MergeMethod::kExact);
+  for (MergeMethod merge : {MergeMethod::kExact, MergeMethod::kPaper}) {
     scene.settings.merge = merge;
     const long at_start = superz::testing::Allocations();
     FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
@@ -183,7 +183,7 @@ TEST(FrameRenderer, FramesAfterTheFirstAllocateNothing) {
 
 // The paper's Fig. 17e/f: a label replaced by its surface model, semi-transparent over a bone.
 TEST(FrameRenderer, LabelReplacedBySurfaceModelMatchesTheReference) {
-  Scene scene(CompositeMode::kExact);
+  Scene scene(MergeMethod::kExact);
   GridGeometry g;
   g.dims = Eigen::Vector3i::Constant(40);
   g.origin = Eigen::Vector3d::Constant(-19.5);
@@ -195,7 +195,7 @@ TEST(FrameRenderer, LabelReplacedBySurfaceModelMatchesTheReference) {
   const LabelVolume skin(g, std::move(labels), 8);
   SurfaceOptions options;
   options.target_triangles = 3000;
-  GeometryObject surface;
+  MeshObject surface;
   surface.name = "skin";
   surface.moving = false;
   surface.mesh = std::make_shared<Mesh>(ExtractLabelSurface(skin, 6, options));
@@ -226,7 +226,7 @@ TEST(FrameRenderer, LabelReplacedBySurfaceModelMatchesTheReference) {
 }
 
 TEST(FrameRenderer, RejectsBadPosesAndSizes) {
-  Scene scene(CompositeMode::kExact);
+  Scene scene(MergeMethod::kExact);
   FrameRenderer frames(scene.camera, scene.settings, scene.buffer, LooksOf(scene.materials),
                        {Probe(1.0)});
   EXPECT_THAT([&] { frames.RenderFrame(); },

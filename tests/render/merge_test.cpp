@@ -95,7 +95,7 @@ TEST(Merge, ExactSplitsASegmentAtAFragmentPaperPutsItBehind) {
   Merger merger(buffer);
   RenderSettings settings;
   Image image(1, 1);
-  settings.merge = CompositeMode::kExact;
+  settings.merge = MergeMethod::kExact;
   const MergeStats stats = merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
   EXPECT_EQ(stats.fragments, 1u);
   EXPECT_EQ(stats.segments, 1u);
@@ -105,7 +105,7 @@ TEST(Merge, ExactSplitsASegmentAtAFragmentPaperPutsItBehind) {
   exact.Over(0, 0.5, 0, 0.5);
   exact.Over(half, 0, 0, half);
   ExpectPixel(image, 0, exact, "exact");
-  settings.merge = CompositeMode::kPaper;
+  settings.merge = MergeMethod::kPaper;
   merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
   Acc paper;
   paper.Over(0.5, 0, 0, 0.5);
@@ -125,14 +125,14 @@ TEST(Merge, PaperPlanesAndTheOverlappingHull) {
   const FragmentLayers f = Fragments(3, 0, {11.0f}, 0.5f);
   RenderSettings settings;
   Image image(3, 1);
-  settings.merge = CompositeMode::kPaper;
+  settings.merge = MergeMethod::kPaper;
   merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
   Acc paper;
   paper.Over(0.5, 0, 0, 0.5);
   paper.Over(0, 0, 0.4, 0.4);
   paper.Over(0, 0.5, 0, 0.5);
   ExpectPixel(image, 0, paper, "paper");
-  settings.merge = CompositeMode::kExact;
+  settings.merge = MergeMethod::kExact;
   merger.Merge(buffer, RedBlue(), settings, f, {0, 0, 1, 1}, image);
   Acc exact;
   exact.Over(0.5, 0, 0, 0.5);
@@ -141,7 +141,7 @@ TEST(Merge, PaperPlanesAndTheOverlappingHull) {
   ExpectPixel(image, 0, exact, "exact");
   // A fragment in front of the hull of its slab goes first in both.
   const FragmentLayers front = Fragments(3, 0, {7.0f}, 0.5f);
-  settings.merge = CompositeMode::kPaper;
+  settings.merge = MergeMethod::kPaper;
   merger.Merge(buffer, RedBlue(), settings, front, {0, 0, 1, 1}, image);
   Acc first;
   first.Over(0, 0.5, 0, 0.5);
@@ -167,7 +167,7 @@ TEST(Merge, TransparencyFollowsTheCompositeMode) {
   Merger merger(buffer);
   Compositor compositor;
   for (CompositeMode mode : {CompositeMode::kPaper, CompositeMode::kExact})
-    for (CompositeMode merge : {CompositeMode::kPaper, CompositeMode::kExact}) {
+    for (MergeMethod merge : {MergeMethod::kPaper, MergeMethod::kExact}) {
       RenderSettings settings;
       settings.mode = mode;
       settings.merge = merge;
@@ -222,14 +222,14 @@ struct SphereInBone {
   }()};
   RenderSettings settings;
   std::vector<RenderMaterial> materials;
-  std::vector<GeometryObject> objects;
+  std::vector<MeshObject> objects;
   Eigen::Isometry3d X_WB{Eigen::Translation3d(2, -4, 3)};
 
   SphereInBone(double bone_opacity, double sphere_opacity, double delta) {
     settings.delta = delta;
     materials = {testing::BoneMaterial(testing::BoneField({0, 0, 0}, 6, 11, 40, {-20, -20, -20}),
                                        bone_opacity)};
-    GeometryObject sphere;
+    MeshObject sphere;
     sphere.name = "sphere";
     sphere.mesh = std::make_shared<Mesh>(MakeSphereMesh(6, 1200));
     sphere.material.opacity = sphere_opacity;
@@ -238,7 +238,7 @@ struct SphereInBone {
 
   // Mean absolute error (all channels) and mean opacity error of the merge against the reference.
   int pixels_off = 0;  // pixels of the last Error() whose summed channel error exceeds 1e-4
-  std::pair<double, double> Error(CompositeMode merge) {
+  std::pair<double, double> Error(MergeMethod merge) {
     settings.merge = merge;
     SuperZBuilder builder(camera, settings, {.threads = 2});
     const SuperZBuffer buffer = builder.Build(materials);
@@ -271,7 +271,7 @@ struct SphereInBone {
 
 TEST(Merge, ExactSphereInBoneMatchesTheReference) {
   SphereInBone scene(0.3, 1.0, 1.0);
-  const auto [mae, alpha_error] = scene.Error(CompositeMode::kExact);
+  const auto [mae, alpha_error] = scene.Error(MergeMethod::kExact);
   EXPECT_LE(mae, 1e-3);
   EXPECT_LE(alpha_error, 1e-3);
   std::cout << "exact MAE " << mae << "\n";
@@ -279,7 +279,7 @@ TEST(Merge, ExactSphereInBoneMatchesTheReference) {
   // few silhouette pixels where the rasterizer's sub-pixel snapping and the exact ray disagree
   // about a grazing ray.
   SphereInBone fine(0.3, 1.0, 0.0);
-  EXPECT_LE(fine.Error(CompositeMode::kExact).first, 2e-4);
+  EXPECT_LE(fine.Error(MergeMethod::kExact).first, 2e-4);
   EXPECT_LE(fine.pixels_off, 3);
 }
 
@@ -303,7 +303,7 @@ TEST(Merge, SphereInPhantomBarMatchesTheReference) {
       Eigen::Translation3d(C + Eigen::Vector3d(1, -5.76, 4)) * Eigen::Isometry3d::Identity();
   for (double opacity : {1.0, 0.5}) {
     scene.objects[0].material.opacity = opacity;
-    const auto [mae, alpha_error] = scene.Error(CompositeMode::kExact);
+    const auto [mae, alpha_error] = scene.Error(MergeMethod::kExact);
     EXPECT_LE(mae, 1e-3) << "probe opacity " << opacity;
     std::cout << "phantom bar, probe opacity " << opacity << ": exact MAE " << mae << "\n";
   }
@@ -311,11 +311,11 @@ TEST(Merge, SphereInPhantomBarMatchesTheReference) {
 
 TEST(Merge, TranslucentSphereWithLayersMatchesTheReference) {
   SphereInBone scene(0.3, 0.5, 1.0);
-  const auto [mae, alpha_error] = scene.Error(CompositeMode::kExact);
+  const auto [mae, alpha_error] = scene.Error(MergeMethod::kExact);
   EXPECT_LE(mae, 1e-3);
   // The paper's merge puts fragments inside a segment behind it: its colours err, much more
   // (opacity alone does not depend on the order).
-  const auto [paper_mae, paper_alpha] = scene.Error(CompositeMode::kPaper);
+  const auto [paper_mae, paper_alpha] = scene.Error(MergeMethod::kPaper);
   EXPECT_GT(paper_mae, 1.5 * mae);
   EXPECT_LE(paper_alpha, 1e-3);
   std::cout << "exact MAE " << mae << ", paper MAE " << paper_mae << "\n";

@@ -26,8 +26,8 @@ CameraSpec Spec(int size) {
   return s;
 }
 
-GeometryObject Sphere(double radius, double opacity) {
-  GeometryObject o;
+MeshObject Sphere(double radius, double opacity) {
+  MeshObject o;
   o.name = "sphere";
   o.mesh = std::make_shared<Mesh>(MakeSphereMesh(radius, 1200));
   o.material.opacity = opacity;
@@ -107,7 +107,7 @@ TEST(MeshReference, RasterizedFragmentsMatchExactHits) {
     spec.near = 20;
     const Camera camera(spec);
     const Eigen::Vector3d light(-0.3, 1, -0.5);
-    const std::vector<GeometryObject> objects = {Sphere(9, 0.4)};
+    const std::vector<MeshObject> objects = {Sphere(9, 0.4)};
     Rasterizer raster(camera, light, objects);
     MeshReference ref(camera, light, objects);
     const Eigen::Isometry3d X_WB = Eigen::Translation3d(1, 3, -2) *

@@ -12,7 +12,7 @@
 #include "superz/geometry/mesh.h"
 #include "superz/render/camera.h"
 #include "superz/render/gl_context.h"
-#include "superz/render/volume_geometry.h"
+#include "superz/render/mesh_object.h"
 
 namespace superz {
 namespace {
@@ -41,8 +41,8 @@ CameraSpec PerspectiveSpec() {
   return s;
 }
 
-GeometryObject Sphere(double radius, double opacity) {
-  GeometryObject o;
+MeshObject Sphere(double radius, double opacity) {
+  MeshObject o;
   o.name = "sphere";
   o.mesh = std::make_shared<Mesh>(MakeSphereMesh(radius, 1200));
   o.material.opacity = opacity;
@@ -147,7 +147,7 @@ TEST(Rasterizer, OpaqueIsOneLayerWithShadedColour) {
   raster.Rasterize(std::span(&X_WB, 1), PixelRect::Full(64, 48), &f);
   EXPECT_EQ(f.layers, 1);
   // Centre pixel: normal towards the eye and the light: ambient + diffuse + specular.
-  const GeometryMaterial& m = raster.object(0).material;
+  const MeshMaterial& m = raster.object(0).material;
   const Eigen::Vector4f expected =
       ShadeSurface(m, Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 1, 0), light);
   const float* c = &f.rgba[4 * f.Index(0, 32, 24)];
@@ -184,9 +184,9 @@ TEST(Rasterizer, ScissoredRectangleEqualsFullImageInside) {
 
 TEST(Rasterizer, WireframeCoversPartOfTheFilledSphere) {
   const Camera camera(OrthoSpec());
-  GeometryObject solid = Sphere(10, 1.0);
+  MeshObject solid = Sphere(10, 1.0);
   solid.mesh = std::make_shared<Mesh>(MakeSphereMesh(10, 60));  // coarse: lines far apart
-  GeometryObject wire = solid;
+  MeshObject wire = solid;
   wire.material.wireframe = true;
   Rasterizer raster(camera, {0, 1, 0}, {solid});
   Rasterizer wired(camera, {0, 1, 0}, {wire});
@@ -211,7 +211,7 @@ TEST(Rasterizer, WireframeCoversPartOfTheFilledSphere) {
 
 TEST(Rasterizer, SeveralObjectsOccludeByDepth) {
   const Camera camera(OrthoSpec());
-  GeometryObject near = Sphere(5, 1.0), far = Sphere(5, 1.0);
+  MeshObject near = Sphere(5, 1.0), far = Sphere(5, 1.0);
   far.material.color = {1, 0, 0};
   Rasterizer raster(camera, {0, 1, 0}, {near, far});
   const Eigen::Isometry3d poses[2] = {Eigen::Isometry3d(Eigen::Translation3d(0, -20, 0)),
@@ -220,7 +220,7 @@ TEST(Rasterizer, SeveralObjectsOccludeByDepth) {
   raster.Rasterize(poses, PixelRect::Full(64, 48), &f);
   EXPECT_NEAR(f.depth[f.Index(0, 32, 24)], 75.0, 0.2);  // the nearer sphere wins
   raster.SetMaterial(0, [] {
-    GeometryMaterial m;
+    MeshMaterial m;
     m.opacity = 0.5;
     return m;
   }());
@@ -241,13 +241,13 @@ TEST(Rasterizer, CountsItsContextAndRejectsBadInput) {
     EXPECT_EQ(GlContext::contexts_created(), before + 1);
     EXPECT_GE(GlContext::contexts_alive(), 1);
   }
-  GeometryObject bad = Sphere(3, 1.5);
+  MeshObject bad = Sphere(3, 1.5);
   EXPECT_THAT(
       [&] {
         Rasterizer r(Camera(OrthoSpec()), {0, 1, 0}, {bad});
       },
       ::testing::ThrowsMessage<InputError>(HasSubstr("opacity must be in [0, 1]; got 1.5")));
-  GeometryObject empty;
+  MeshObject empty;
   empty.name = "nothing";
   EXPECT_THAT(
       [&] {

@@ -18,7 +18,7 @@ namespace {
 using namespace lane_vector;
 
 // The state of eight pixels: colour and transmittance.
-struct Lanes {
+struct BlockAccum {
   Float8 r = {}, g = {}, b = {};
   Float8 T = Float8{} + 1.0f;
 };
@@ -50,10 +50,10 @@ template <bool kOneTable>
 // looks' transparencies (LaneLists::opacity) composite one at a time, C ← C + T·a'·k,
 // T ← T·(1 − a'). `grouped` gets the lanes that reached a group (kGroups: the block has some).
 template <bool kGroups, bool kOneTable>
-[[gnu::always_inline]] inline Lanes ExactBlock(const LaneLists& L, const LaneLooks& looks,
-                                               std::size_t s0, std::size_t s1, float t_stop,
-                                               Int8& grouped) {
-  Lanes px;
+[[gnu::always_inline]] inline BlockAccum ExactBlock(const LaneLists& L, const LaneLooks& looks,
+                                                    std::size_t s0, std::size_t s1, float t_stop,
+                                                    Int8& grouped) {
+  BlockAccum px;
   Int8 live = Int8{} - 1;
   for (std::size_t s = s0; s < s1; ++s) {
     const Step st = Load(L, s * kLanes);
@@ -75,9 +75,9 @@ template <bool kGroups, bool kOneTable>
 
 // Paper mode (Eqs. 9-11): segments in z_front order, a → t·a and c → t·c (the tables hold t·c).
 template <bool kOneTable>
-[[gnu::always_inline]] inline Lanes PaperBlock(const LaneLists& L, const LaneLooks& looks,
-                                               std::size_t s0, std::size_t s1, float t_stop) {
-  Lanes px;
+[[gnu::always_inline]] inline BlockAccum PaperBlock(const LaneLists& L, const LaneLooks& looks,
+                                                    std::size_t s0, std::size_t s1, float t_stop) {
+  BlockAccum px;
   Int8 live = Int8{} - 1;
   for (std::size_t s = s0; s < s1; ++s) {
     const Step st = Load(L, s * kLanes);
@@ -102,7 +102,7 @@ struct BlockPixels {
 
 // The lanes' colour over the background: rgb = C + T·bg, alpha = 1 − T, transposed from one
 // channel a vector to one pixel each four lanes.
-[[gnu::always_inline]] inline BlockPixels Over(const Lanes& px, const Float8 bg[3]) {
+[[gnu::always_inline]] inline BlockPixels Over(const BlockAccum& px, const Float8 bg[3]) {
   const Float8 R = px.r + px.T * bg[0], G = px.g + px.T * bg[1], B = px.b + px.T * bg[2];
   const Float8 A = 1.0f - px.T;
   const Int8 lo_pairs = {0, 8, 1, 9, 4, 12, 5, 13}, hi_pairs = {2, 10, 3, 11, 6, 14, 7, 15};
@@ -161,7 +161,7 @@ template <bool kExact, bool kOneTable, bool kStream>
                                                PixelRect rect, const Float8 bg[3], float t_stop,
                                                Image& image) {
   std::size_t grouped_pixels = 0;
-  const BlockPixels empty = Over(Lanes{}, bg);
+  const BlockPixels empty = Over(BlockAccum{}, bg);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const std::size_t row = std::size_t(y) * L.blocks_per_row;
     for (int bx = rect.x0 / kLanes; bx * kLanes < rect.x1; ++bx) {
@@ -175,9 +175,9 @@ template <bool kExact, bool kOneTable, bool kStream>
       }
       if constexpr (kExact) {
         Int8 grouped = {};
-        const Lanes px = L.block_kind[b] & LaneLists::kHasGroups
-                             ? ExactBlock<true, kOneTable>(L, looks, s0, s1, t_stop, grouped)
-                             : ExactBlock<false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
+        const BlockAccum px = L.block_kind[b] & LaneLists::kHasGroups
+                                  ? ExactBlock<true, kOneTable>(L, looks, s0, s1, t_stop, grouped)
+                                  : ExactBlock<false, kOneTable>(L, looks, s0, s1, t_stop, grouped);
         Store<kStream>(Over(px, bg), out, lo, hi);
         grouped_pixels += CountLanes(grouped, lo, hi);
       } else {

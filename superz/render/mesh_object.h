@@ -17,7 +17,7 @@
 namespace superz {
 
 /** How a polygonal object looks. */
-struct GeometryMaterial {
+struct MeshMaterial {
   Eigen::Vector3f color{0.2f, 0.4f, 0.9f};  // linear RGB
   double opacity = 1.0;                     // per fragment (a surface), in [0, 1]
   Shading shading;
@@ -25,10 +25,10 @@ struct GeometryMaterial {
 };
 
 /** One object: a mesh in its own frame B, posed in W by X_WB per frame. */
-struct GeometryObject {
+struct MeshObject {
   std::string name;                  // e.g. "probe", "skin"
   std::shared_ptr<const Mesh> mesh;  // vertices in B, mm
-  GeometryMaterial material;
+  MeshMaterial material;
   bool moving = true;  // false: a static surface model, always at X_WB below
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // pose of a static object (and the
                                                            // first pose of a moving one)
@@ -38,7 +38,7 @@ struct GeometryObject {
  * normals, ambient + diffuse·max(0, n·l) times the colour plus specular·max(0, n·h)^shininess,
  * all times the opacity. n_W: surface normal (any length); view_W: unit direction from the eye
  * to the point; light_direction_W: the direction the light travels. */
-Eigen::Vector4f ShadeSurface(const GeometryMaterial& material, Eigen::Vector3d n_W,
+Eigen::Vector4f ShadeSurface(const MeshMaterial& material, Eigen::Vector3d n_W,
                              const Eigen::Vector3d& view_W,
                              const Eigen::Vector3d& light_direction_W);
 

@@ -1,11 +1,11 @@
-#include "superz/render/volume_geometry.h"
+#include "superz/render/mesh_object.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace superz {
 
-Eigen::Vector4f ShadeSurface(const GeometryMaterial& material, Eigen::Vector3d n_W,
+Eigen::Vector4f ShadeSurface(const MeshMaterial& material, Eigen::Vector3d n_W,
                              const Eigen::Vector3d& view_W,
                              const Eigen::Vector3d& light_direction_W) {
   const double n_len = n_W.norm();
