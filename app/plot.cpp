@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "superz/base/check.h"
+#include "superz/render/srgb.h"
 
 namespace superz {
 namespace {
@@ -84,17 +85,12 @@ const Glyph& GlyphOf(char c) {
   return kFont[0];
 }
 
-float SrgbToLinear(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
 void SetPixel(Image& image, int x, int y, const Eigen::Vector3f& srgb) {
   if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
   float* p = image.pixel(x, y);
-  p[0] = SrgbToLinear(srgb.x());
-  p[1] = SrgbToLinear(srgb.y());
-  p[2] = SrgbToLinear(srgb.z());
+  p[0] = float(SrgbToLinear(srgb.x()));
+  p[1] = float(SrgbToLinear(srgb.y()));
+  p[2] = float(SrgbToLinear(srgb.z()));
   p[3] = 1.0f;
 }
 

@@ -93,7 +93,4 @@ class Viewer {
   std::unique_ptr<Impl> impl_;
 };
 
-/** 8-bit sRGB of a linear value, as the PNG writer rounds it (clamped to [0, 1]). */
-std::uint8_t LinearToSrgb8(float linear);
-
 }  // namespace superz

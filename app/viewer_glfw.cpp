@@ -18,6 +18,7 @@
 #include "app/viewer.h"
 #include "superz/base/check.h"
 #include "superz/devices/virtual_device.h"
+#include "superz/render/srgb.h"
 #include "superz/render/superz_builder.h"
 #include "superz/sim/haptic_step.h"
 #include "superz/sim/output_image.h"
@@ -480,10 +481,7 @@ void Viewer::WriteScreenshot(const std::filesystem::path& path) {
   const std::vector<std::uint8_t> rgba = ReadFramebuffer(&w, &h);
   // Back to linear so that the image writer's sRGB encoding gives these bytes again.
   float linear[256];
-  for (int i = 0; i < 256; ++i) {
-    const double v = i / 255.0;
-    linear[i] = float(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-  }
+  for (int i = 0; i < 256; ++i) linear[i] = float(Srgb8ToLinear(std::uint8_t(i)));
   Image image(w, h);
   for (std::size_t i = 0; i < rgba.size(); i += 4) {
     for (int c = 0; c < 3; ++c) image.rgba[i + c] = linear[rgba[i + c]];

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "superz/base/check.h"
+#include "superz/render/material_look.h"
 
 namespace superz {
 namespace {
@@ -43,9 +44,7 @@ void ValidateMaterial(const RenderMaterial& m, int index) {
   const std::string who = "material " + std::to_string(index) + " (\"" + m.name + "\")";
   if (!InUnit(m.opacity))
     throw InputError(who + ": opacity got " + Num(m.opacity) + ", expected a value in [0, 1]");
-  if (!InUnit(m.transparency))
-    throw InputError(who + ": transparency got " + Num(m.transparency) +
-                     ", expected a value in [0, 1]");
+  CheckTransparency(m.transparency, std::size_t(index), m.name);
   if (m.shown() && !m.field)
     throw InputError(who + ": has no field (occupancy or intensity volume)");
 }

@@ -255,14 +255,15 @@ void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const Materi
     if (!(l.transparency > 0.0)) continue;
     const double tau = buffer.tau[i], a0 = AlphaOf(tau);
     if (!(a0 > 0)) continue;
-    const double sd = buffer.shade_diffuse[i], ss = buffer.shade_specular[i];
+    const Eigen::Vector3d k =
+        ShadedColor(l, buffer.shade_diffuse[i], buffer.shade_specular[i]) / a0;
     LookedSegment s;
     s.z_front = buffer.z_front[i];
     s.z_back = buffer.z_back[i];
     s.tau = l.transparency * tau;
-    s.r = float((l.color.x() * sd + l.specular_color.x() * ss) / a0);
-    s.g = float((l.color.y() * sd + l.specular_color.y() * ss) / a0);
-    s.b = float((l.color.z() * sd + l.specular_color.z() * ss) / a0);
+    s.r = float(k.x());
+    s.g = float(k.y());
+    s.b = float(k.z());
     out.push_back(s);
   }
 }

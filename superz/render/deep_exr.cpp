@@ -95,18 +95,16 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
     if (m >= looks.size())
       throw InputError(path.string() + ": segment of material " + std::to_string(m) +
                        " has no look");
-    const MaterialLook& L = looks[m];
-    const double tau = buffer.tau[i], a0 = -std::expm1(-tau);
-    const double a = L.transparency > 0 ? -std::expm1(-L.transparency * tau) : 0.0;
-    const double sd = buffer.shade_diffuse[i], ss = buffer.shade_specular[i];
-    const double f = a0 > 0 ? a / a0 : 0.0;  // premultiplied colour c' = c·a'/a
+    // Exact-mode looks: A = 1 − e^(−tτ), premultiplied colour c' = c·A/a.
+    const Eigen::Vector4d c = LookedSegmentRgba(looks[m], CompositeMode::kExact, buffer.tau[i],
+                                                buffer.shade_diffuse[i], buffer.shade_specular[i]);
     DeepRec& r = recs[i];
     r.z = buffer.z_front[i];
     r.zback = buffer.z_back[i];
-    r.r = float(f * (L.color.x() * sd + L.specular_color.x() * ss));
-    r.g = float(f * (L.color.y() * sd + L.specular_color.y() * ss));
-    r.b = float(f * (L.color.z() * sd + L.specular_color.z() * ss));
-    r.a = float(a);
+    r.r = float(c.x());
+    r.g = float(c.y());
+    r.b = float(c.z());
+    r.a = float(c.w());
     r.tau = buffer.tau[i];
     r.diffuse = buffer.shade_diffuse[i];
     r.specular = buffer.shade_specular[i];
@@ -216,13 +214,8 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
       const int x = int(p % W), y = int(p / W);
       for (std::uint32_t k = b.offset[p]; k < b.offset[p + 1]; ++k) {
         const DeepRec& r = recs[k];
-        b.z_front.push_back(r.z);
-        b.z_back.push_back(r.zback);
-        b.tau.push_back(r.tau);
-        b.shade_diffuse.push_back(r.diffuse);
-        b.shade_specular.push_back(r.specular);
-        b.material.push_back(std::uint16_t(r.material));
-        b.count.push_back(std::uint16_t(std::min(r.count, 65535u)));
+        b.AppendSegment({r.z, r.zback, r.tau, r.diffuse, r.specular, std::uint16_t(r.material),
+                         std::uint16_t(std::min(r.count, 65535u))});
         PixelRect& rect = b.material_rects[r.material];
         rect = rect.Union({x, y, x + 1, y + 1});
       }

@@ -17,6 +17,7 @@
 
 #include "superz/base/check.h"
 #include "superz/render/image.h"
+#include "superz/render/srgb.h"
 
 namespace superz {
 namespace {
@@ -25,13 +26,6 @@ std::string Lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
-
-double ToSrgb(double v) {
-  v = std::clamp(v, 0.0, 1.0);
-  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
-}
-
-double FromSrgb(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
 
 struct FileCloser {
   void operator()(std::FILE* f) const {
@@ -65,7 +59,7 @@ void WritePng(const std::filesystem::path& path, const Image& im) {
       // PNG holds straight alpha: un-premultiply.
       for (int c = 0; c < 3; ++c) {
         const double v = a > 0 ? p[c] / a : 0.0;
-        row[x * 4 + c] = png_byte(std::lround(255.0 * ToSrgb(v)));
+        row[x * 4 + c] = LinearToSrgb8(v);
       }
       row[x * 4 + 3] = png_byte(std::lround(255.0 * a));
     }
@@ -105,7 +99,7 @@ Image ReadPng(const std::filesystem::path& path) {
     for (int x = 0; x < w; ++x) {
       float* p = im.pixel(x, y);
       const double a = row[x * 4 + 3] / 255.0;
-      for (int c = 0; c < 3; ++c) p[c] = float(FromSrgb(row[x * 4 + c] / 255.0) * a);
+      for (int c = 0; c < 3; ++c) p[c] = float(Srgb8ToLinear(row[x * 4 + c]) * a);
       p[3] = float(a);
     }
   }

@@ -1,6 +1,8 @@
 #include "superz/render/material_look.h"
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "superz/base/check.h"
 
@@ -20,16 +22,29 @@ std::vector<MaterialLook> LooksOf(const std::vector<RenderMaterial>& materials) 
   return looks;
 }
 
+Eigen::Vector4d LookedSegmentRgba(const MaterialLook& look, CompositeMode mode, double tau,
+                                  double diffuse, double specular) {
+  const double t = look.transparency;
+  if (!(t > 0)) return Eigen::Vector4d::Zero();
+  const Eigen::Vector3d c = ShadedColor(look, diffuse, specular);
+  const double a0 = -std::expm1(-tau);
+  if (mode == CompositeMode::kPaper) return {t * c.x(), t * c.y(), t * c.z(), t * a0};
+  if (!(a0 > 0)) return Eigen::Vector4d::Zero();
+  const double a = -std::expm1(-t * tau), f = a / a0;  // c' = c·a'/a
+  return {c.x() * f, c.y() * f, c.z() * f, a};
+}
+
+void CheckTransparency(double transparency, std::size_t material, std::string_view name) {
+  if (transparency >= 0.0 && transparency <= 1.0) return;  // false for NaN
+  char value[32];
+  std::snprintf(value, sizeof value, "%g", transparency);
+  std::string who = "material " + std::to_string(material);
+  if (!name.empty()) who += " (\"" + std::string(name) + "\")";
+  throw InputError(who + ": transparency got " + value + ", expected a value in [0, 1]");
+}
+
 void ValidateLooks(std::span<const MaterialLook> looks) {
-  for (std::size_t i = 0; i < looks.size(); ++i) {
-    const double t = looks[i].transparency;
-    if (!(t >= 0.0 && t <= 1.0)) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "material %zu: transparency got %g, expected a value in [0, 1]", i, t);
-      throw InputError(buf);
-    }
-  }
+  for (std::size_t i = 0; i < looks.size(); ++i) CheckTransparency(looks[i].transparency, i);
 }
 
 }  // namespace superz

@@ -1,12 +1,16 @@
 #pragma once
 // How a material looks at composite time: what a colour or transparency change gives the
-// compositor, the merge, the deep EXR writer and the reference renderer, without a re-cast.
+// compositor, the merge, the deep EXR writer and the reference renderer, without a re-cast. A
+// segment's (or a sample's) colour under a look and the check of a transparency are here, once.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "superz/render/material.h"
+#include "superz/render/render_settings.h"
 
 namespace superz {
 
@@ -21,7 +25,24 @@ struct MaterialLook {
 MaterialLook LookOf(const RenderMaterial& material);
 std::vector<MaterialLook> LooksOf(const std::vector<RenderMaterial>& materials);
 
-/** Throws InputError naming material i when a transparency is outside [0, 1] or NaN. */
+/** The premultiplied colour, before transparency, of a segment or sample with shades `diffuse`
+ * and `specular` (SuperZBuffer::shade_diffuse, shade_specular) under `look`:
+ * color·diffuse + specular_color·specular. */
+inline Eigen::Vector3d ShadedColor(const MaterialLook& look, double diffuse, double specular) {
+  return look.color.cast<double>() * diffuse + look.specular_color.cast<double>() * specular;
+}
+
+/** Premultiplied RGBA of a segment of optical depth `tau` (may be +inf) and shades `diffuse`,
+ * `specular` under `look`, with its transparency t applied as `mode` composites it: kPaper
+ * a → t·a, c → t·c (Eq. 11); kExact τ → t·τ, c → c·a'/a. Zero for t = 0. */
+Eigen::Vector4d LookedSegmentRgba(const MaterialLook& look, CompositeMode mode, double tau,
+                                  double diffuse, double specular);
+
+/** Throws InputError when `transparency` is outside [0, 1] or NaN: "material 2 (\"bone\"):
+ * transparency got 1.5, expected a value in [0, 1]" (without a name: "material 2: …"). */
+void CheckTransparency(double transparency, std::size_t material, std::string_view name = {});
+
+/** CheckTransparency for each look, material i the i-th. */
 void ValidateLooks(std::span<const MaterialLook> looks);
 
 }  // namespace superz

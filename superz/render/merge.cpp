@@ -9,8 +9,6 @@
 namespace superz {
 namespace {
 
-inline double AlphaOfTau(double tau) { return -std::expm1(-tau); }
-
 inline void Over(PixelRgba& acc, double a, double r, double g, double b) {
   const double w = 1.0 - acc.a;
   acc.r += w * r;
@@ -23,17 +21,9 @@ inline void Over(PixelRgba& acc, double a, double r, double g, double b) {
 // composites it in `mode`.
 inline PixelRgba SegmentRgba(const SuperZBuffer& buf, std::span<const MaterialLook> looks,
                              CompositeMode mode, std::uint32_t i) {
-  const MaterialLook& l = looks[buf.material[i]];
-  const double sd = buf.shade_diffuse[i], ss = buf.shade_specular[i], t = l.transparency;
-  double r = l.color.x() * sd + l.specular_color.x() * ss;
-  double g = l.color.y() * sd + l.specular_color.y() * ss;
-  double b = l.color.z() * sd + l.specular_color.z() * ss;
-  const double a0 = AlphaOfTau(buf.tau[i]);
-  if (mode == CompositeMode::kPaper) return {t * r, t * g, t * b, t * a0};
-  if (t == 1.0) return {r, g, b, a0};
-  if (!(a0 > 0)) return {};
-  const double a = AlphaOfTau(t * buf.tau[i]), f = a / a0;
-  return {r * f, g * f, b * f, a};
+  const Eigen::Vector4d c = LookedSegmentRgba(looks[buf.material[i]], mode, buf.tau[i],
+                                              buf.shade_diffuse[i], buf.shade_specular[i]);
+  return {c.x(), c.y(), c.z(), c.w()};
 }
 
 }  // namespace

@@ -87,9 +87,8 @@ Image ReferenceRenderer::Render(const std::vector<RenderMaterial>& materials,
           act[i].cls->Shade(p, ray.direction, s);
           const MaterialLook& L = act[i].look;
           const double t = L.transparency;
-          const double cr = L.color.x() * s.diffuse + L.specular_color.x() * s.specular;
-          const double cg = L.color.y() * s.diffuse + L.specular_color.y() * s.specular;
-          const double cb = L.color.z() * s.diffuse + L.specular_color.z() * s.specular;
+          const Eigen::Vector3d c = ShadedColor(L, s.diffuse, s.specular);
+          const double cr = c.x(), cg = c.y(), cb = c.z();
           if (mode == CompositeMode::kPaper) {
             const double ta = t * a;
             over(ta, ta * cr, ta * cg, ta * cb);

@@ -11,6 +11,27 @@
 
 namespace superz {
 
+/** One segment, its fields side by side (the buffer holds each as an array). */
+struct SuperZSegment {
+  float z_front = 0, z_back = 0, tau = 0, shade_diffuse = 0, shade_specular = 0;
+  std::uint16_t material = 0, count = 0;
+};
+
+/** Calls f(x.z_front...), f(x.z_back...), …, f(x.count...) over the per-segment fields of every
+ * argument (of a SuperZBuffer its arrays, of a SuperZSegment its values), in that order: the one
+ * place that lists them, for code that treats every field alike (append, reserve, splice, copy).
+ */
+template <typename F, typename... Segments>
+void ForEachSegmentField(F&& f, Segments&&... x) {
+  f(x.z_front...);
+  f(x.z_back...);
+  f(x.tau...);
+  f(x.shade_diffuse...);
+  f(x.shade_specular...);
+  f(x.material...);
+  f(x.count...);
+}
+
 struct SuperZBuffer {
   int width = 0;
   int height = 0;
@@ -47,6 +68,21 @@ struct SuperZBuffer {
   /** The pixels that may differ from revision `from`: the union of the edits from it to
    * `revision` (empty when `from` is `revision`), or nullopt when the edits do not lead there. */
   std::optional<PixelRect> ChangedSince(std::uint64_t from) const;
+
+  /** Appends one segment to the per-segment arrays (the offsets are the caller's). */
+  void AppendSegment(const SuperZSegment& s) {
+    ForEachSegmentField([](auto& array, auto value) { array.push_back(value); }, *this, s);
+  }
+  /** Segment i's fields. */
+  SuperZSegment segment(std::size_t i) const {
+    SuperZSegment s;
+    ForEachSegmentField([i](auto& value, const auto& array) { value = array[i]; }, s, *this);
+    return s;
+  }
+  /** Reserves room for n segments in each per-segment array. */
+  void ReserveSegments(std::size_t n) {
+    ForEachSegmentField([n](auto& array) { array.reserve(n); }, *this);
+  }
 
   std::size_t num_pixels() const { return std::size_t(width) * std::size_t(height); }
   std::size_t num_segments() const { return z_front.size(); }

@@ -21,11 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One segment while building (the buffer stores the same fields as arrays).
-struct SuperZSegment {
-  float z_front, z_back, tau, shade_diffuse, shade_specular;
-  std::uint16_t material, count;
-};
 static_assert(sizeof(SuperZSegment) == 24);
 
 bool SegmentBefore(const SuperZSegment& a, const SuperZSegment& b) {
@@ -99,32 +94,6 @@ struct RowOut {
   std::vector<SuperZSegment> segs;
   std::size_t samples = 0, rays = 0;
 };
-
-// Appends pixel segments to the SoA buffer.
-void AppendSegment(SuperZBuffer& b, const SuperZSegment& s) {
-  b.z_front.push_back(s.z_front);
-  b.z_back.push_back(s.z_back);
-  b.tau.push_back(s.tau);
-  b.shade_diffuse.push_back(s.shade_diffuse);
-  b.shade_specular.push_back(s.shade_specular);
-  b.material.push_back(s.material);
-  b.count.push_back(s.count);
-}
-
-SuperZSegment SegmentAt(const SuperZBuffer& b, std::size_t i) {
-  return {b.z_front[i],        b.z_back[i],   b.tau[i],  b.shade_diffuse[i],
-          b.shade_specular[i], b.material[i], b.count[i]};
-}
-
-void Reserve(SuperZBuffer& b, std::size_t n) {
-  b.z_front.reserve(n);
-  b.z_back.reserve(n);
-  b.tau.reserve(n);
-  b.shade_diffuse.reserve(n);
-  b.shade_specular.reserve(n);
-  b.material.reserve(n);
-  b.count.reserve(n);
-}
 
 void CheckSegmentTotal(std::size_t total) {
   if (total >= std::numeric_limits<std::uint32_t>::max())
@@ -227,7 +196,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
     stats_.rays += r.rays;
   }
   CheckSegmentTotal(total);
-  Reserve(b, total);
+  b.ReserveSegments(total);
   b.offset.resize(b.num_pixels() + 1);
   std::size_t p = 0, i = 0;
   b.offset[0] = 0;
@@ -237,7 +206,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
     for (int x = 0; x < W; ++x, ++p) {
       for (std::uint32_t c = 0; c < r.counts[x]; ++c, ++j) {
         const SuperZSegment& s = r.segs[j];
-        AppendSegment(b, s);
+        b.AppendSegment(s);
         PixelRect& rect = b.material_rects[s.material];
         rect = rect.Union({x, y, x + 1, y + 1});
       }
@@ -312,12 +281,12 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   std::size_t recast = 0;
   for (const RowOut& r : rows) recast += r.segs.size();
   SuperZBuffer band;
-  Reserve(band, last - first + recast);
+  band.ReserveSegments(last - first + recast);
   band.offset.reserve(p1 - p0 + 1);
   band.offset.assign(1, 0);
   PixelRect m_rect;  // where m's segments are afterwards
   auto add = [&](const SuperZSegment& s, int x, int y) {
-    AppendSegment(band, s);
+    band.AppendSegment(s);
     if (s.material == m) m_rect = m_rect.Union({x, y, x + 1, y + 1});
   };
   for (int y = y0; y < y1; ++y) {
@@ -326,7 +295,7 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
       const std::size_t p = std::size_t(y) * W + x;
       const std::size_t b0 = buffer.offset[p], b1 = buffer.offset[p + 1];
       if (!rect.Contains(x, y)) {
-        for (std::size_t i = b0; i < b1; ++i) add(SegmentAt(buffer, i), x, y);
+        for (std::size_t i = b0; i < b1; ++i) add(buffer.segment(i), x, y);
       } else {
         const RowOut& r = rows[y];
         const std::size_t n_new = r.counts[x - rect.x0];
@@ -336,11 +305,11 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
             ++i;
             continue;
           }
-          if (k < n_new && (i >= b1 || SegmentBefore(r.segs[j + k], SegmentAt(buffer, i)))) {
+          if (k < n_new && (i >= b1 || SegmentBefore(r.segs[j + k], buffer.segment(i)))) {
             add(r.segs[j + k], x, y);
             ++k;
           } else {
-            add(SegmentAt(buffer, i), x, y);
+            add(buffer.segment(i), x, y);
             ++i;
           }
         }
@@ -366,20 +335,9 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   }
   // Room first, so that the splices cannot fail half-way and leave the buffer broken.
   const std::size_t n = band.num_segments();
-  ReserveSplice(buffer.z_front, first, last, n);
-  ReserveSplice(buffer.z_back, first, last, n);
-  ReserveSplice(buffer.tau, first, last, n);
-  ReserveSplice(buffer.shade_diffuse, first, last, n);
-  ReserveSplice(buffer.shade_specular, first, last, n);
-  ReserveSplice(buffer.material, first, last, n);
-  ReserveSplice(buffer.count, first, last, n);
-  Splice(buffer.z_front, first, last, band.z_front);
-  Splice(buffer.z_back, first, last, band.z_back);
-  Splice(buffer.tau, first, last, band.tau);
-  Splice(buffer.shade_diffuse, first, last, band.shade_diffuse);
-  Splice(buffer.shade_specular, first, last, band.shade_specular);
-  Splice(buffer.material, first, last, band.material);
-  Splice(buffer.count, first, last, band.count);
+  ForEachSegmentField([&](auto& array) { ReserveSplice(array, first, last, n); }, buffer);
+  ForEachSegmentField([&](auto& array, const auto& with) { Splice(array, first, last, with); },
+                      buffer, band);
   SpliceOffsets(buffer.offset, p0, p1, band.offset);
   buffer.material_rects[index] = m_rect;
   for (const RowOut& r : rows) {

@@ -19,6 +19,7 @@
 #include "superz/base/check.h"
 #include "superz/render/camera.h"
 #include "superz/render/gl_context.h"
+#include "superz/render/srgb.h"
 #include "superz/sim/scene.h"
 
 extern char** environ;

@@ -86,7 +86,7 @@ TEST(LaneOpacities, TransparenciesOutsideZeroToOneAreRejected) {
     const std::vector<float> t = {1.0f, bad, 0.5f};
     EXPECT_THAT([&] { SetTransparencies(l, t); },
                 ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
-                    "material 1 has transparency " + std::string(std::isnan(bad) ? "nan" : ""))));
+                    "material 1: transparency got " + std::string(std::isnan(bad) ? "nan" : ""))));
     EXPECT_EQ(l.opacity, before);
     EXPECT_EQ(l.opacity_t, std::vector<float>(3, 1.0f));
     LaneLists fresh;

@@ -29,16 +29,9 @@ inline SuperZBuffer BufferOfLists(int width, int height,
   b.height = height;
   b.offset = {0};
   for (const std::vector<ListSegment>& list : lists) {
-    for (const ListSegment& s : list) {
-      b.z_front.push_back(s.z_front);
-      b.z_back.push_back(s.z_back);
-      b.tau.push_back(s.tau);
-      b.shade_diffuse.push_back(s.diffuse);
-      b.shade_specular.push_back(s.specular);
-      b.material.push_back(s.material);
-      b.count.push_back(1);
-    }
-    b.offset.push_back(std::uint32_t(b.z_front.size()));
+    for (const ListSegment& s : list)
+      b.AppendSegment({s.z_front, s.z_back, s.tau, s.diffuse, s.specular, s.material, 1});
+    b.offset.push_back(std::uint32_t(b.num_segments()));
   }
   b.material_rects.assign(materials, PixelRect{0, 0, width, height});
   return b;

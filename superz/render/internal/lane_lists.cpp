@@ -31,6 +31,7 @@ struct RowLists {
 inline float FlushSubnormal(float v) {
   return std::fabs(v) < std::numeric_limits<float>::min() ? 0.0f : v;
 }
+inline std::uint16_t FlushSubnormal(std::uint16_t m) { return m; }  // a material index
 
 void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
   for (int x0 = 0; x0 < out.width; x0 += kLanes) {
@@ -49,20 +50,15 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
     // Padding items are all zero: no optical depth, no opacity, no colour.
     const std::size_t base = std::size_t(first) * kLanes,
                       items = base + std::size_t(steps) * kLanes;
-    out.value.resize(items, 0.0f);
-    out.diffuse.resize(items, 0.0f);
-    out.specular.resize(items, 0.0f);
-    out.material.resize(items, 0);
+    ForEachItemField([items](auto& array) { array.resize(items, 0); }, out);
     if (exact) out.opacity.resize(items, 0.0f);
     std::uint8_t kind = 0;
     std::uint64_t materials = 0;
     for (int k = 0; k < n; ++k) {
       std::size_t dst = base + k;
       for (std::uint32_t i = row.offset[x0 + k]; i < row.offset[x0 + k + 1]; ++i, dst += kLanes) {
-        out.value[dst] = FlushSubnormal(row.value[i]);
-        out.diffuse[dst] = FlushSubnormal(row.diffuse[i]);
-        out.specular[dst] = FlushSubnormal(row.specular[i]);
-        out.material[dst] = row.material[i];
+        ForEachItemField([&](auto& to, const auto* from) { to[dst] = FlushSubnormal(from[i]); },
+                         out, row);
         materials |= LaneLists::MaterialBit(row.material[i] & LaneLists::kMaterialMask);
         if (exact && (row.material[i] & LaneLists::kGroupContinues)) kind |= LaneLists::kHasGroups;
         if (exact && row.value[i] < 0.0f) kind |= LaneLists::kHasInfinite;
@@ -110,8 +106,8 @@ void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows,
   out.block_kind.reserve(blocks);
   out.block_materials.clear();
   out.block_materials.reserve(blocks);
-  for (auto* v : {&out.value, &out.opacity, &out.diffuse, &out.specular}) v->clear();
-  out.material.clear();
+  ForEachItemField([](auto& array) { array.clear(); }, out);
+  out.opacity.clear();
 }
 
 // Appends rows [y0, y1) of `buffer` (exact mode tidies them a band at a time).
@@ -169,8 +165,7 @@ void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out,
                  std::span<const float> transparency) {
   Begin(buffer, mode, buffer.height, transparency, out);
   const std::size_t guess = buffer.num_segments() + buffer.num_segments() / 4;
-  for (auto* v : {&out.value, &out.diffuse, &out.specular}) v->reserve(guess);
-  out.material.reserve(guess);
+  ForEachItemField([guess](auto& array) { array.reserve(guess); }, out);
   AppendRows(buffer, 0, buffer.height, out);
   out.revision = buffer.revision;
 }
@@ -207,17 +202,13 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
   const std::size_t i0 = std::size_t(lanes.block_step[b0]) * kLanes,
                     i1 = std::size_t(lanes.block_step[b1]) * kLanes;
   // Room first, so that the splices cannot fail half-way.
-  ReserveSplice(lanes.value, i0, i1, rows.value.size());
-  ReserveSplice(lanes.diffuse, i0, i1, rows.diffuse.size());
-  ReserveSplice(lanes.specular, i0, i1, rows.specular.size());
-  ReserveSplice(lanes.material, i0, i1, rows.material.size());
-  if (lanes.mode == CompositeMode::kExact)
-    ReserveSplice(lanes.opacity, i0, i1, rows.opacity.size());
-  Splice(lanes.value, i0, i1, rows.value);
-  Splice(lanes.diffuse, i0, i1, rows.diffuse);
-  Splice(lanes.specular, i0, i1, rows.specular);
-  Splice(lanes.material, i0, i1, rows.material);
-  if (lanes.mode == CompositeMode::kExact) Splice(lanes.opacity, i0, i1, rows.opacity);
+  const bool exact = lanes.mode == CompositeMode::kExact;
+  auto reserve = [&](auto& array, const auto& with) { ReserveSplice(array, i0, i1, with.size()); };
+  auto splice = [&](auto& array, const auto& with) { Splice(array, i0, i1, with); };
+  ForEachItemField(reserve, lanes, rows);
+  if (exact) reserve(lanes.opacity, rows.opacity);
+  ForEachItemField(splice, lanes, rows);
+  if (exact) splice(lanes.opacity, rows.opacity);
   SpliceOffsets(lanes.block_step, b0, b1, rows.block_step);
   SpliceOffsets(lanes.pixel_offset, p0, p1, rows.pixel_offset);
   // The same blocks: their per-block entries are overwritten.

@@ -67,6 +67,17 @@ struct LaneLists {
   std::size_t bytes() const;
 };
 
+/** Calls f(x.value...), f(x.diffuse...), f(x.specular...), f(x.material...) over the item fields of
+ * every argument (LaneLists, or lists with fields of those names), in that order: the one place
+ * that lists them, for code that treats every field alike. Exact mode's `opacity` is apart. */
+template <typename F, typename... Items>
+void ForEachItemField(F&& f, Items&&... x) {
+  f(x.value...);
+  f(x.diffuse...);
+  f(x.specular...);
+  f(x.material...);
+}
+
 /** Lays out `buffer` for `mode` into `out`, reusing its capacity. Exact mode tidies it (TidyRows,
  * a few rows at a time so that the pieces are never all held twice) and composes the pieces'
  * opacities at `transparency` (one per material; missing ones are 1). Throws InputError as

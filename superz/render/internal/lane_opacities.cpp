@@ -11,6 +11,7 @@
 #include "superz/render/internal/lane_vector.h"
 #include "superz/render/internal/opacity_math.h"
 #include "superz/render/internal/worker_pool.h"
+#include "superz/render/material_look.h"
 
 namespace superz {
 namespace {
@@ -246,14 +247,7 @@ std::uint64_t ChangedTransparencies(const LaneLists& lanes, std::span<const floa
 }
 
 void CheckTransparencies(std::span<const float> transparency) {
-  for (std::size_t m = 0; m < transparency.size(); ++m)
-    if (!(transparency[m] >= 0.0f && transparency[m] <= 1.0f)) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "lane layout: material %zu has transparency %g, expected a value in [0, 1]", m,
-                    double(transparency[m]));
-      throw InputError(buf);
-    }
+  for (std::size_t m = 0; m < transparency.size(); ++m) CheckTransparency(transparency[m], m);
 }
 
 namespace {
