@@ -109,9 +109,9 @@ BenchReplay RunBenchReplay(const SceneModel& scene, const BenchOptions& options)
 
   // The scene's objects (probe first, then static surfaces); a scene without a probe gets the
   // built-in one, swept across the volume.
-  std::vector<GeometryObject> objects = runtime.objects();
+  std::vector<MeshObject> objects = runtime.objects();
   if (!scene.description.probe) {
-    GeometryObject probe;
+    MeshObject probe;
     probe.name = "probe";
     probe.mesh = std::make_shared<const Mesh>(MakeProbeMesh());
     probe.moving = true;

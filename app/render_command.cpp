@@ -78,7 +78,7 @@ int RenderCommand(const Args& raw_args) {
   const std::vector<MaterialLook>& looks = runtime.looks();
   const SuperZBuffer& buffer = runtime.buffer();
   const BuildStats& build = runtime.build_stats();
-  const std::vector<GeometryObject>& objects = runtime.objects();
+  const std::vector<MeshObject>& objects = runtime.objects();
 
   // The first frame of a frame renderer is the full composite, merged with the probe if any.
   SimState state(runtime);
@@ -113,7 +113,7 @@ int RenderCommand(const Args& raw_args) {
     } else {
       const MeshReference meshes(camera, settings.light_direction, objects);
       std::vector<Eigen::Isometry3d> X_WB;
-      for (const GeometryObject& o : objects) X_WB.push_back(o.X_WB);
+      for (const MeshObject& o : objects) X_WB.push_back(o.X_WB);
       ref = RenderReferenceWithGeometry(camera, settings, materials, looks, settings.mode, meshes,
                                         X_WB, {}, PixelRect::Full(camera.width(), camera.height()));
     }

@@ -7,10 +7,10 @@
 namespace superz {
 namespace {
 
-std::vector<GeometryObject> SceneObjects(const SceneModel& scene) {
-  std::vector<GeometryObject> objects;
+std::vector<MeshObject> SceneObjects(const SceneModel& scene) {
+  std::vector<MeshObject> objects;
   if (const auto& probe = scene.description.probe) {
-    GeometryObject o;
+    MeshObject o;
     o.name = "probe";
     o.mesh = std::make_shared<const Mesh>(*scene.probe_mesh);
     o.material.color = probe->color;
@@ -21,7 +21,7 @@ std::vector<GeometryObject> SceneObjects(const SceneModel& scene) {
   }
   for (std::size_t i = 0; i < scene.description.surfaces.size(); ++i) {
     const SurfaceSpec& surface = scene.description.surfaces[i];
-    GeometryObject o;
+    MeshObject o;
     o.name = surface.name;
     o.mesh = std::make_shared<const Mesh>(scene.surface_meshes[i]);
     o.material.color = surface.color;

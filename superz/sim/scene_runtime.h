@@ -23,10 +23,10 @@
 
 #include "superz/devices/haptic_device.h"
 #include "superz/render/camera.h"
-#include "superz/render/compositor.h"
+#include "superz/render/material_look.h"
+#include "superz/render/mesh_object.h"
 #include "superz/render/superz_buffer.h"
 #include "superz/render/superz_builder.h"
-#include "superz/render/volume_geometry.h"
 #include "superz/sim/list_contact.h"
 #include "superz/sim/scene.h"
 
@@ -62,7 +62,7 @@ class SceneRuntime {
   const BuildStats& build_stats() const { return build_stats_; }
   /** The polygonal objects: the probe first (moving, at its scene pose) when the scene has one,
    * then the static [[surface]] models. None: no GL context is made. */
-  const std::vector<GeometryObject>& objects() const { return objects_; }
+  const std::vector<MeshObject>& objects() const { return objects_; }
   /** The lists' contact runs (ends on each material's isosurface); null without haptics. */
   const std::shared_ptr<const ListContact>& contact() const { return contact_; }
   bool has_haptics() const { return contact_ != nullptr; }
@@ -84,7 +84,7 @@ class SceneRuntime {
   std::vector<MaterialLook> looks_;
   SuperZBuffer buffer_;
   BuildStats build_stats_;
-  std::vector<GeometryObject> objects_;
+  std::vector<MeshObject> objects_;
   std::shared_ptr<const ListContact> contact_;
 };
 

@@ -19,6 +19,7 @@
 #include "superz/base/check.h"
 #include "superz/render/camera.h"
 #include "superz/render/gl_context.h"
+#include "superz/render/srgb.h"
 #include "superz/sim/scene.h"
 #include "tests/support/small_knee_scene.h"
 #include "tests/support/temp_dir.h"

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "superz/base/check.h"
-#include "superz/render/lane_lists.h"
+#include "superz/render/internal/lane_lists.h"
 #include "superz/render/reference_renderer.h"
 #include "superz/render/superz_builder.h"
 #include "tests/support/analytic_volumes.h"
