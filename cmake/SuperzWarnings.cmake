@@ -1,9 +1,11 @@
 # Compiler warnings and build flavours, applied through one INTERFACE target.
 add_library(superz_warnings INTERFACE)
-# -Wno-restrict: GCC 12 reports `"literal" + std::string` falsely (GCC bug 105329).
 # -Wno-missing-field-initializers: designated initializers that leave members at their defaults
 # are how parameter structs are meant to be used.
-target_compile_options(superz_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+# GCC only: -Wshadow=local (Clang has no local-only form); -Wno-restrict, as GCC 12 reports
+# `"literal" + std::string` falsely (GCC bug 105329).
+target_compile_options(superz_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
                        -Wno-unused-parameter -Wno-missing-field-initializers
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(SUPERZ_WARNINGS_AS_ERRORS)

@@ -7,11 +7,9 @@ if(SUPERZ_WITH_OSMESA)
   target_link_libraries(superz_render PRIVATE PkgConfig::OSMESA)
   target_compile_definitions(superz_render PUBLIC SUPERZ_HAS_OSMESA=1)
 endif()
-# The kernels over lane layouts (compositing, composing opacities) fuse multiply-adds where the target has them (their x86-64-v3 clone).
-# Their 32-byte vectors never cross a non-inlined call, so GCC's note on the AVX calling
-# convention (which its diagnostic pragma does not silence) says nothing here.
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU")
-  set_source_files_properties(lane_composite.cpp lane_opacities.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
-elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  set_source_files_properties(lane_composite.cpp lane_opacities.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=fast)
-endif()
+# The kernels over lane layouts (compositing, composing opacities) fuse multiply-adds where the
+# target has them (their x86-64-v3 clone). Their 32-byte vectors never cross a non-inlined call, so
+# the compilers' note on the AVX calling convention (-Wpsabi, which GCC's diagnostic pragma does not
+# silence; Clang from 14 has it too) says nothing here.
+set_source_files_properties(lane_composite.cpp lane_opacities.cpp PROPERTIES
+                            COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")

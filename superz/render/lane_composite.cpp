@@ -105,17 +105,19 @@ struct BlockPixels {
 [[gnu::always_inline]] inline BlockPixels Over(const Lanes& px, const Float8 bg[3]) {
   const Float8 R = px.r + px.T * bg[0], G = px.g + px.T * bg[1], B = px.b + px.T * bg[2];
   const Float8 A = 1.0f - px.T;
-  const Int8 lo_pairs = {0, 8, 1, 9, 4, 12, 5, 13}, hi_pairs = {2, 10, 3, 11, 6, 14, 7, 15};
-  const Float8 rg0 = __builtin_shuffle(R, G, lo_pairs), rg1 = __builtin_shuffle(R, G, hi_pairs);
-  const Float8 ba0 = __builtin_shuffle(B, A, lo_pairs), ba1 = __builtin_shuffle(B, A, hi_pairs);
-  const Int8 lo_quads = {0, 1, 8, 9, 4, 5, 12, 13}, hi_quads = {2, 3, 10, 11, 6, 7, 14, 15};
-  const Float8 p04 = __builtin_shuffle(rg0, ba0, lo_quads);
-  const Float8 p15 = __builtin_shuffle(rg0, ba0, hi_quads);
-  const Float8 p26 = __builtin_shuffle(rg1, ba1, lo_quads);
-  const Float8 p37 = __builtin_shuffle(rg1, ba1, hi_quads);
-  const Int8 low = {0, 1, 2, 3, 8, 9, 10, 11}, high = {4, 5, 6, 7, 12, 13, 14, 15};
-  return {{__builtin_shuffle(p04, p15, low), __builtin_shuffle(p26, p37, low),
-           __builtin_shuffle(p04, p15, high), __builtin_shuffle(p26, p37, high)}};
+  // Constant lane indices (both GCC and Clang): 0..7 the first vector, 8..15 the second.
+  const Float8 rg0 = __builtin_shufflevector(R, G, 0, 8, 1, 9, 4, 12, 5, 13);
+  const Float8 rg1 = __builtin_shufflevector(R, G, 2, 10, 3, 11, 6, 14, 7, 15);
+  const Float8 ba0 = __builtin_shufflevector(B, A, 0, 8, 1, 9, 4, 12, 5, 13);
+  const Float8 ba1 = __builtin_shufflevector(B, A, 2, 10, 3, 11, 6, 14, 7, 15);
+  const Float8 p04 = __builtin_shufflevector(rg0, ba0, 0, 1, 8, 9, 4, 5, 12, 13);
+  const Float8 p15 = __builtin_shufflevector(rg0, ba0, 2, 3, 10, 11, 6, 7, 14, 15);
+  const Float8 p26 = __builtin_shufflevector(rg1, ba1, 0, 1, 8, 9, 4, 5, 12, 13);
+  const Float8 p37 = __builtin_shufflevector(rg1, ba1, 2, 3, 10, 11, 6, 7, 14, 15);
+  return {{__builtin_shufflevector(p04, p15, 0, 1, 2, 3, 8, 9, 10, 11),
+           __builtin_shufflevector(p26, p37, 0, 1, 2, 3, 8, 9, 10, 11),
+           __builtin_shufflevector(p04, p15, 4, 5, 6, 7, 12, 13, 14, 15),
+           __builtin_shufflevector(p26, p37, 4, 5, 6, 7, 12, 13, 14, 15)}};
 }
 
 // A whole block with stores that bypass the cache (where the target has them): for images larger

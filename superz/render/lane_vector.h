@@ -44,14 +44,30 @@ using U64x4 = std::uint64_t __attribute__((vector_size(32)));
   return v;
 }
 
-// Lane k gets entry idx[k] of the tables (a permute a table of eight).
+// Lane k gets entry idx[k] of the tables (a permute a table of eight): entry idx[k] mod 8 of
+// table idx[k] / 8, clamped to the tables there are.
 template <bool kOneTable>
 [[gnu::always_inline]] inline Float8 Lookup(const float* table, int tables, Int8 idx) {
+#if defined(__clang__)
+  // Clang's shuffles take constant indices only: the same entries, read lane by lane.
+  Float8 v = {};
+  for (int lane = 0; lane < kLanes; ++lane) {
+    int k = 0;
+    if constexpr (!kOneTable) {
+      k = idx[lane] >> 3;
+      k = k < tables ? k : tables - 1;
+      k = k > 0 ? k : 0;
+    }
+    v[lane] = table[kLanes * k + (idx[lane] & (kLanes - 1))];
+  }
+  return v;
+#else
   Float8 v = __builtin_shuffle(Table(table, 0), idx);
   if constexpr (!kOneTable)
     for (int k = 1; k < tables; ++k)
       v = Select(idx >= kLanes * k, __builtin_shuffle(Table(table, k), idx), v);
   return v;
+#endif
 }
 
 [[gnu::always_inline]] inline Float8 LoadFloats(const float* p) {
@@ -78,10 +94,8 @@ template <bool kOneTable>
 // sanitizer's runtime is up.
 #if defined(__SANITIZE_THREAD__)
 #define SUPERZ_AVX2_CLONE
-#elif defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#elif defined(__x86_64__) && defined(__GNUC__)  // GCC, and Clang from 14
 #define SUPERZ_AVX2_CLONE __attribute__((target_clones("arch=x86-64-v3", "default")))
-#elif defined(__x86_64__) && defined(__clang__)
-#define SUPERZ_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
 #else
 #define SUPERZ_AVX2_CLONE
 #endif
