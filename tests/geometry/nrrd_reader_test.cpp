@@ -72,7 +72,9 @@ TEST(NrrdReader, ReadsGzipEncoding) {
   std::vector<std::int16_t> values(10 * 10 * 10);
   for (std::size_t n = 0; n < values.size(); ++n) values[n] = std::int16_t(n);
   Nrrd* nrrd = nrrdNew();
-  ASSERT_EQ(nrrdWrap_va(nrrd, values.data(), nrrdTypeShort, 3, 10, 10, 10), 0);
+  // nrrdWrap_va reads its sizes as size_t varargs: int literals leave their upper halves to chance.
+  ASSERT_EQ(nrrdWrap_va(nrrd, values.data(), nrrdTypeShort, 3, std::size_t{10}, std::size_t{10},
+                        std::size_t{10}), 0);
   NrrdIoState* nio = nrrdIoStateNew();
   nio->encoding = nrrdEncodingGzip;
   ASSERT_EQ(nrrdSave((dir / "g.nrrd").c_str(), nrrd, nio), 0);
