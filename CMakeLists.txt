@@ -17,8 +17,11 @@ option(SUPERZ_BUILD_TESTS "GoogleTest suites in tests/" ${PROJECT_IS_TOP_LEVEL})
 option(SUPERZ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SUPERZ_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SUPERZ_NATIVE "Optimise for this machine's CPU (-march=native); not portable" OFF)
+option(SUPERZ_INSTALL "Install rules and the superz package (find_package(superz))"
+       ${PROJECT_IS_TOP_LEVEL})
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(SuperzDependencies)
 include(SuperzWarnings)
 
@@ -28,6 +31,9 @@ add_subdirectory(superz/render)
 add_subdirectory(superz/devices)
 add_subdirectory(superz/sim)
 add_subdirectory(app)
+if(SUPERZ_INSTALL)
+  include(SuperzInstall)
+endif()
 
 if(SUPERZ_BUILD_TESTS)
   enable_testing()

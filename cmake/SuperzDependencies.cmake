@@ -9,24 +9,13 @@ find_package(PNG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
-# niftilib: Debian 12's NIFTIConfig.cmake names files under /usr/lib that the package does not
-# ship, so the libraries are found directly.
-find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
-find_library(NIFTI_NIFTI2_LIBRARY NAMES nifti2 REQUIRED)
-find_library(NIFTI_NIFTIIO_LIBRARY NAMES niftiio REQUIRED)
-find_library(NIFTI_ZNZ_LIBRARY NAMES znz REQUIRED)
-add_library(superz_nifti INTERFACE)
-target_include_directories(superz_nifti SYSTEM INTERFACE ${NIFTI_INCLUDE_DIR})
-target_link_libraries(superz_nifti INTERFACE ${NIFTI_NIFTI2_LIBRARY} ${NIFTI_NIFTIIO_LIBRARY}
-                      ${NIFTI_ZNZ_LIBRARY} ZLIB::ZLIB m)
+# niftilib and Teem: the imported targets superz_nifti and superz_teem (as the installed
+# package finds them too).
+include(superzHelperTargets)
+if(SUPERZ_HELPERS_MISSING)
+  message(FATAL_ERROR "superz needs ${SUPERZ_HELPERS_MISSING}")
+endif()
 find_package(PkgConfig REQUIRED)
-
-# Teem (NRRD): Debian's TeemConfig.cmake points at /usr/lib; find the library directly.
-find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)
-find_library(TEEM_LIBRARY NAMES teem REQUIRED)
-add_library(superz_teem INTERFACE)
-target_include_directories(superz_teem SYSTEM INTERFACE ${TEEM_INCLUDE_DIR})
-target_link_libraries(superz_teem INTERFACE ${TEEM_LIBRARY})
 
 if(SUPERZ_WITH_OSMESA)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)

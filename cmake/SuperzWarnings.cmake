@@ -20,15 +20,19 @@ if(SUPERZ_SANITIZE)
   target_link_options(superz_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# superz_add_library(NAME FOLDER [OPTIONAL_STUBS ...]) collects FOLDER/*.cpp into superz_NAME
-# with alias superz::NAME.
+# superz_add_library(NAME) collects this folder's *.cpp into superz_NAME with alias superz::NAME
+# (exported as superz::NAME). Its headers are included as "superz/<folder>/<name>.h": from the
+# repository root in the build, from the installed include/ by a consumer. The warnings are the
+# build's own and never reach a consumer.
 function(superz_add_library name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   list(FILTER sources EXCLUDE REGEX "(_osmesa|_no_osmesa|_glfw|_no_glfw|main)\\.cpp$")
   add_library(superz_${name} STATIC ${sources})
   add_library(superz::${name} ALIAS superz_${name})
-  target_include_directories(superz_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(superz_${name} PRIVATE superz_warnings)
+  set_target_properties(superz_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(superz_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(superz_${name} PRIVATE $<BUILD_INTERFACE:superz_warnings>)
 endfunction()
 
 # superz_add_optional_sources(TARGET SUFFIX ENABLED): FOLDER/*_SUFFIX.cpp when ENABLED, else the
