@@ -1,9 +1,11 @@
 # Compiler warnings and build flavours, applied through one INTERFACE target.
 add_library(superz_warnings INTERFACE)
-# -Wno-restrict: GCC 12 reports `"literal" + std::string` falsely (GCC bug 105329).
 # -Wno-missing-field-initializers: designated initializers that leave members at their defaults
 # are how parameter structs are meant to be used.
-target_compile_options(superz_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+# GCC only: -Wshadow=local (Clang has no local-only form); -Wno-restrict, as GCC 12 reports
+# `"literal" + std::string` falsely (GCC bug 105329).
+target_compile_options(superz_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
                        -Wno-unused-parameter -Wno-missing-field-initializers
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(SUPERZ_WARNINGS_AS_ERRORS)
@@ -19,15 +21,20 @@ if(SUPERZ_SANITIZE)
 endif()
 
 # superz_add_library(NAME) collects this folder's *.cpp and internal/*.cpp into superz_NAME with
-# alias superz::NAME.
+# alias superz::NAME (exported as superz::NAME). Its public headers are included as
+# "superz/<folder>/<name>.h": from the repository root in the build, from the installed include/
+# by a consumer; internal/ is neither installed nor included from outside the library. The
+# warnings are the build's own and never reach a consumer.
 function(superz_add_library name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
        ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cpp)
   list(FILTER sources EXCLUDE REGEX "(_osmesa|_no_osmesa|_glfw|_no_glfw|main)\\.cpp$")
   add_library(superz_${name} STATIC ${sources})
   add_library(superz::${name} ALIAS superz_${name})
-  target_include_directories(superz_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(superz_${name} PRIVATE superz_warnings)
+  set_target_properties(superz_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(superz_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(superz_${name} PRIVATE $<BUILD_INTERFACE:superz_warnings>)
 endfunction()
 
 # superz_add_optional_sources(TARGET SUFFIX ENABLED): FOLDER/*_SUFFIX.cpp when ENABLED, else the
