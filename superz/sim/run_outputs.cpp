@@ -184,6 +184,11 @@ RunSummary RunOutputs::Finish(const SimState& state) {
       [&](const char* name, std::uint64_t value) { counters[name] = value; });
   counters["errors"] = summary.device_counters.errors();
   j["device_counters"] = counters;
+  summary.warnings = WarningCounts();
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const WarningCount& w : summary.warnings)
+    warnings.push_back({{"key", w.key}, {"message", w.first_message}, {"count", w.count}});
+  j["warnings"] = warnings;
   std::ofstream(out_dir_ / "summary.json") << j.dump(2) << "\n";
   return summary;
 }

@@ -4,7 +4,8 @@
 //   haptics.csv    a row per haptic step (pose, proxy, contact, forces, timings) with the lists'
 //                  own answer at the tip against the scene's contact ground truth
 //   frames/        frame_NNNNN.png per frame (optional), last_frame.png beside
-//   summary.json   percentiles of it all, list sizes, ground truth errors, device counters
+//   summary.json   percentiles of it all, list sizes, ground truth errors, device counters, and
+//                  every warning's key, first message and count
 // The tip's list query and its ground truth are measured here, off the haptic clock.
 
 #include <cstdint>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <vector>
 
+#include "superz/base/warnings.h"
 #include "superz/devices/haptic_device.h"
 #include "superz/render/frame_renderer.h"
 #include "superz/sim/contact_ground_truth.h"
@@ -35,6 +37,8 @@ struct RunSummary {
   double passivity_min_energy = 0;  // N·mm, the observer's minimum
   std::uint64_t passivity_acted_steps = 0;
   DeviceCounters device_counters;
+  /** The warning channel's keys and counts when the run ended (loading the scene included). */
+  std::vector<WarningCount> warnings;
 };
 
 class RunOutputs {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "superz/base/warnings.h"
 #include "superz/geometry/phantom.h"
 #include "superz/geometry/volume_io.h"
 #include "superz/render/gl_context.h"
@@ -201,6 +202,24 @@ TEST_F(SimulationTest, AnInjectedStallMissesADeadlineEachTickItHoldsUp) {
       for (int k = 0; k < 3; ++k) EXPECT_EQ(std::stod(row[fx + std::size_t(k)]), 0.0);
     }
   }
+}
+
+TEST_F(SimulationTest, TheSummaryCountsTheRunsWarnings) {
+  ResetWarnings();
+  ScopedWarningSink quiet([](std::string_view, std::string_view) {});
+  const SceneModel scene = Load(std::string(kProbeAndDevice) +
+                                "[[material]]\nname = \"tibia\"\nlabel = 2\n"
+                                "haptics = { stiffness = 50.0 }\n");
+  const RunSummary s = Simulation(scene).Run({dir_ / "out", false, std::nullopt});
+  const auto summary = nlohmann::json::parse(Read(dir_ / "out" / "summary.json"));
+  ASSERT_EQ(summary["warnings"].size(), 1u) << summary["warnings"].dump();
+  const auto& w = summary["warnings"][0];
+  EXPECT_EQ(w["key"], "sim.stiffness_above_device:tibia:touch");
+  EXPECT_NE(w["message"].get<std::string>().find("stiffness 50"), std::string::npos);
+  EXPECT_EQ(w["count"], 1);
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_EQ(s.warnings[0].key, w["key"]);
+  ResetWarnings();
 }
 
 TEST_F(SimulationTest, DurationOverridesTheTrajectoryLength) {
