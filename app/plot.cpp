@@ -73,7 +73,7 @@ constexpr Glyph kFont[] = {
     {' ', {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}},
     {'?', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x00, 0x04}},
 };
-constexpr int kCellWidth = 6;   // glyph + one column of space
+constexpr int kCellWidth = 6;  // glyph + one column of space
 
 const Glyph& GlyphOf(char c) {
   if (c >= 'a' && c <= 'z') c = char(c - 'a' + 'A');

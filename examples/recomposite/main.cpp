@@ -31,8 +31,8 @@ int main(int argc, char** argv) try {
   const superz::Phantom phantom = superz::MakePhantom(spec);
 
   // One render material per phantom material: its occupancy, a colour, an opacity per mm.
-  const Eigen::Vector3f colours[] = {{0.95f, 0.85f, 0.60f}, {0.55f, 0.75f, 0.95f},
-                                     {0.90f, 0.50f, 0.45f}};
+  const Eigen::Vector3f colours[] = {
+      {0.95f, 0.85f, 0.60f}, {0.55f, 0.75f, 0.95f}, {0.90f, 0.50f, 0.45f}};
   const double opacities[] = {0.5, 0.3, 0.15};
   std::vector<superz::RenderMaterial> materials;
   for (std::size_t m = 0; m < phantom.materials.size(); ++m) {
@@ -71,14 +71,16 @@ int main(int argc, char** argv) try {
   std::vector<superz::MaterialLook> after = before;
   after.back().transparency = 0.1;
   const superz::PixelRect changed = superz::ChangedRect(buffer, before, after);
-  const superz::CompositeStats stats = compositor.Composite(buffer, after, settings, changed, image);
+  const superz::CompositeStats stats =
+      compositor.Composite(buffer, after, settings, changed, image);
   superz::WriteImage(out / "after.png", image);
 
-  std::printf("built the lists in %.2f s; '%s' transparency %.1f -> %.1f; re-composited %s (%ld "
-              "of %d pixels): %s\n",
-              builder.last_stats().seconds, materials.back().name.c_str(), before.back().transparency,
-              after.back().transparency, changed.ToString().c_str(), changed.area(),
-              camera.width() * camera.height(), stats.ToString().c_str());
+  std::printf(
+      "built the lists in %.2f s; '%s' transparency %.1f -> %.1f; re-composited %s (%ld "
+      "of %d pixels): %s\n",
+      builder.last_stats().seconds, materials.back().name.c_str(), before.back().transparency,
+      after.back().transparency, changed.ToString().c_str(), changed.area(),
+      camera.width() * camera.height(), stats.ToString().c_str());
   std::printf("wrote %s and %s\n", (out / "before.png").c_str(), (out / "after.png").c_str());
   return changed.empty() ? 1 : 0;
 } catch (const std::exception& e) {

@@ -25,8 +25,8 @@ class NotCompiledError : public std::runtime_error {
 
 }  // namespace superz
 
-#define SUPERZ_CHECK(cond, ...)                                                           \
-  do {                                                                                    \
+#define SUPERZ_CHECK(cond, ...)                                                              \
+  do {                                                                                       \
     if (!(cond)) ::superz::CheckFailed(#cond, __FILE__, __LINE__, std::string{__VA_ARGS__}); \
   } while (false)
 

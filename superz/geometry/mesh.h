@@ -30,8 +30,8 @@ class Mesh {
 
 /** How a mesh is shaped as a surface. */
 struct MeshTopology {
-  bool manifold = true;    // every edge has one or two faces, every vertex one fan
-  bool closed = true;      // no boundary edges
+  bool manifold = true;  // every edge has one or two faces, every vertex one fan
+  bool closed = true;    // no boundary edges
   int boundary_edges = 0;
   int non_manifold_edges = 0;
   int non_manifold_vertices = 0;
@@ -46,7 +46,7 @@ Mesh LoadMesh(const std::filesystem::path& path);
  * is at the origin of the probe frame P and the shaft runs along +z. About 1160 triangles with the
  * defaults. */
 struct ProbeShape {
-  double radius = 1.5;  // mm, shaft and tip
+  double radius = 1.5;   // mm, shaft and tip
   double length = 40.0;  // mm, shaft from tip centre to the back cap
   int segments = 24;     // around the axis
   int shaft_rings = 12;  // along the shaft

@@ -55,7 +55,9 @@ class Camera {
   /** The world point at image point (px, py) and depth z. */
   Eigen::Vector3d Unproject(double px, double py, double depth) const;
   /** Depth of a world point, mm from the near plane. */
-  double Depth(const Eigen::Vector3d& p_W) const { return (p_W - spec_.from).dot(forward_) - spec_.near; }
+  double Depth(const Eigen::Vector3d& p_W) const {
+    return (p_W - spec_.from).dot(forward_) - spec_.near;
+  }
 
   /** OpenGL matrices for the same camera: eye space looks down -z, clip space maps the image so
    * that window pixel (i, row height-1-j) is image pixel (i, j), and near/far are spec near/far. */
@@ -69,7 +71,7 @@ class Camera {
  private:
   CameraSpec spec_;
   Eigen::Vector3d forward_, right_, up_;
-  double half_width_ = 0;   // mm at unit distance (perspective: tan(fov/2)) or mm (ortho)
+  double half_width_ = 0;  // mm at unit distance (perspective: tan(fov/2)) or mm (ortho)
   double half_height_ = 0;
 };
 

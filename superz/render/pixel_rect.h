@@ -27,8 +27,8 @@ struct PixelRect {
   }
   bool operator==(const PixelRect&) const = default;
   std::string ToString() const {
-    return "[" + std::to_string(x0) + "," + std::to_string(x1) + ")x[" + std::to_string(y0) +
-           "," + std::to_string(y1) + ")";
+    return "[" + std::to_string(x0) + "," + std::to_string(x1) + ")x[" + std::to_string(y0) + "," +
+           std::to_string(y1) + ")";
   }
 };
 

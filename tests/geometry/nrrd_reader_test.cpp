@@ -74,7 +74,8 @@ TEST(NrrdReader, ReadsGzipEncoding) {
   Nrrd* nrrd = nrrdNew();
   // nrrdWrap_va reads its sizes as size_t varargs: int literals leave their upper halves to chance.
   ASSERT_EQ(nrrdWrap_va(nrrd, values.data(), nrrdTypeShort, 3, std::size_t{10}, std::size_t{10},
-                        std::size_t{10}), 0);
+                        std::size_t{10}),
+            0);
   NrrdIoState* nio = nrrdIoStateNew();
   nio->encoding = nrrdEncodingGzip;
   ASSERT_EQ(nrrdSave((dir / "g.nrrd").c_str(), nrrd, nio), 0);
