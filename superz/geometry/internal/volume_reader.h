@@ -1,6 +1,6 @@
 #pragma once
 // What every volume-file reader hands back before conversion to labels or scalars: the header's
-// geometry, the voxel type and the voxels as native-endian bytes. Callers
+// geometry, the voxel type and the voxels as native-endian bytes. Other libraries and consumers
 // use superz/geometry/volume_io.h.
 
 #include <cstddef>
