@@ -1,6 +1,5 @@
 #include "superz/render/material_look.h"
 
-#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -20,18 +19,6 @@ std::vector<MaterialLook> LooksOf(const std::vector<RenderMaterial>& materials) 
   looks.reserve(materials.size());
   for (const RenderMaterial& m : materials) looks.push_back(LookOf(m));
   return looks;
-}
-
-Eigen::Vector4d LookedSegmentRgba(const MaterialLook& look, CompositeMode mode, double tau,
-                                  double diffuse, double specular) {
-  const double t = look.transparency;
-  if (!(t > 0)) return Eigen::Vector4d::Zero();
-  const Eigen::Vector3d c = ShadedColor(look, diffuse, specular);
-  const double a0 = -std::expm1(-tau);
-  if (mode == CompositeMode::kPaper) return {t * c.x(), t * c.y(), t * c.z(), t * a0};
-  if (!(a0 > 0)) return Eigen::Vector4d::Zero();
-  const double a = -std::expm1(-t * tau), f = a / a0;  // c' = c·a'/a
-  return {c.x() * f, c.y() * f, c.z() * f, a};
 }
 
 void CheckTransparency(double transparency, std::size_t material, std::string_view name) {

@@ -4,6 +4,7 @@
 // segment's (or a sample's) colour under a look and the check of a transparency are here, once.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <string_view>
@@ -34,9 +35,20 @@ inline Eigen::Vector3d ShadedColor(const MaterialLook& look, double diffuse, dou
 
 /** Premultiplied RGBA of a segment of optical depth `tau` (may be +inf) and shades `diffuse`,
  * `specular` under `look`, with its transparency t applied as `mode` composites it: kPaper
- * a → t·a, c → t·c (Eq. 11); kExact τ → t·τ, c → c·a'/a. Zero for t = 0. */
-Eigen::Vector4d LookedSegmentRgba(const MaterialLook& look, CompositeMode mode, double tau,
-                                  double diffuse, double specular);
+ * a → t·a, c → t·c (Eq. 11); kExact τ → t·τ, c → c·a'/a. Zero for t = 0. Inline: the merge calls
+ * it for every segment of every pixel of a frame's rectangle. */
+inline Eigen::Vector4d LookedSegmentRgba(const MaterialLook& look, CompositeMode mode, double tau,
+                                         double diffuse, double specular) {
+  const double t = look.transparency;
+  if (!(t > 0)) return Eigen::Vector4d::Zero();
+  const Eigen::Vector3d c = ShadedColor(look, diffuse, specular);
+  const double a0 = -std::expm1(-tau);
+  if (mode == CompositeMode::kPaper) return {t * c.x(), t * c.y(), t * c.z(), t * a0};
+  if (!(a0 > 0)) return Eigen::Vector4d::Zero();
+  if (t == 1.0) return {c.x(), c.y(), c.z(), a0};      // a' = a: no second exponential
+  const double a = -std::expm1(-t * tau), f = a / a0;  // c' = c·a'/a
+  return {c.x() * f, c.y() * f, c.z() * f, a};
+}
 
 /** Throws InputError when `transparency` is outside [0, 1] or NaN: "material 2 (\"bone\"):
  * transparency got 1.5, expected a value in [0, 1]" (without a name: "material 2: …"). */

@@ -4,7 +4,7 @@
 // render materials and their looks, the super-z buffer of the one cast, the scene's polygonal
 // objects, the lists' contact runs); a SimState made from it holds everything a run changes (the
 // frame renderer's image, the device, the proxies, the clocks). One runtime may serve several
-// states: a restart is a new state, with no re-cast.
+// states; neither a new state nor SimState::Restart casts again.
 //
 //   const SceneRuntime runtime(scene, {.build = {.progress = StderrProgress()}});
 //   SimState state(runtime);
