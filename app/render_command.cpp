@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -95,6 +96,13 @@ int RenderCommand(const Args& raw_args) {
   std::printf("superz render: build %.3f s, composite%s %.4f s (%s mode) -> %s\n", build.seconds,
               frames.has_geometry() ? " + probe" : "", composite_seconds,
               ToString(settings.mode).c_str(), cl.Value("--out")->c_str());
+  const double grid_samples = double(build.samples + build.uniform_samples + build.skipped_samples);
+  std::printf(
+      "superz render: cast %zu rays, %.1f M grid samples: %.0f%% classified one by one, %.0f%% in "
+      "uniform cells, %.0f%% skipped as empty\n",
+      build.rays, grid_samples * 1e-6, 100.0 * double(build.samples) / std::max(1.0, grid_samples),
+      100.0 * double(build.uniform_samples) / std::max(1.0, grid_samples),
+      100.0 * double(build.skipped_samples) / std::max(1.0, grid_samples));
 
   if (const auto deep = cl.Value("--deep")) {
     WriteDeepExr(*deep, buffer, looks);
@@ -147,6 +155,11 @@ int RenderCommand(const Args& raw_args) {
                   {"max_segments", lists.max_segments},
                   {"bytes", lists.bytes},
                   {"bytes_per_pixel", lists.bytes_per_pixel}};
+    j["build"] = {{"rays", build.rays},
+                  {"samples", build.samples},
+                  {"uniform_samples", build.uniform_samples},
+                  {"skipped_samples", build.skipped_samples},
+                  {"segments", build.segments}};
     j["timings"] = {{"build_seconds", build.seconds},
                     {"composite_seconds", composite_seconds},
                     {"rasterize_seconds", frame.rasterize_seconds}};

@@ -1,6 +1,7 @@
 # One Google Benchmark program per *_bench.cpp; each also runs once as a ctest smoke test. Most
 # measure the renderer alone; <name>_libraries lists what a benchmark links instead.
 set(haptic_bench_libraries superz::sim)
+set(cast_bench_libraries superz::sim)
 file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(source ${benches})
   get_filename_component(name ${source} NAME_WE)

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "bench/bench_flags.h"
+#include "bench/read_bandwidth.h"
 #include "superz/geometry/phantom.h"
 #include "superz/render/compositor.h"
 #include "superz/render/internal/lane_lists.h"
@@ -83,32 +84,6 @@ Scene MakeScene(PhantomKind kind, int voxels, int pixels) {
     s.materials.push_back(std::move(r));
   }
   return s;
-}
-
-// Sequential read bandwidth with `threads` threads, bytes/s (best of a few passes over 256 MiB).
-double ReadBandwidth(int threads) {
-  const std::size_t n = (g_smoke ? 8u : 64u) << 20;  // floats
-  std::vector<float> data(n, 1.0f);
-  double best = 0;
-  std::vector<float> sums(threads);
-  for (int pass = 0; pass < (g_smoke ? 1 : 5); ++pass) {
-    const auto t0 = Clock::now();
-    auto part = [&](int t) {
-      float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-      const std::size_t lo = n / threads * t / 8 * 8, hi = n / threads * (t + 1) / 8 * 8;
-      for (std::size_t i = lo; i < hi; i += 8)
-        for (int k = 0; k < 8; ++k) acc[k] += data[i + k];
-      sums[t] = std::accumulate(acc, acc + 8, 0.0f);
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(part, t);
-    part(0);
-    for (auto& t : pool) t.join();
-    const double s = Seconds(t0);
-    benchmark::DoNotOptimize(sums.data());
-    best = std::max(best, double(n * sizeof(float)) / s);
-  }
-  return best;
 }
 
 struct ListStats {
@@ -423,7 +398,8 @@ int main(int argc, char** argv) {
   int n = int(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  const double bandwidth = superz::ReadBandwidth(1), bandwidth2 = superz::ReadBandwidth(2);
+  const double bandwidth = superz::ReadBandwidth(1, superz::g_smoke),
+               bandwidth2 = superz::ReadBandwidth(2, superz::g_smoke);
   for (const superz::Config& cfg : superz::Configs()) {
     if (superz::g_no_report) break;
     const superz::Scene scene = superz::MakeScene(cfg.kind, cfg.voxels, cfg.pixels);

@@ -73,9 +73,16 @@ class ScalarVolume {
   float at(int i, int j, int k) const { return values_[geometry_.Index(i, j, k)]; }
 
   /** Trilinear interpolation at a world point, mm. */
-  float Sample(const Eigen::Vector3d& p_W) const;
-  /** Gradient of the trilinear field by central differences, per mm. */
-  Eigen::Vector3d Gradient(const Eigen::Vector3d& p_W) const;
+  float Sample(const Eigen::Vector3d& p_W) const { return SampleIndex(geometry_.ToIndex(p_W)); }
+  /** Trilinear interpolation at continuous index coordinates (voxel centres at integers): what a
+   * ray stepping through the grid in index space calls, without the world-to-index division. */
+  float SampleIndex(const Eigen::Vector3d& q) const;
+  /** Gradient of the trilinear field by central differences half a voxel either side, per mm. */
+  Eigen::Vector3d Gradient(const Eigen::Vector3d& p_W) const {
+    return GradientIndex(geometry_.ToIndex(p_W));
+  }
+  /** The same gradient at continuous index coordinates, per mm. */
+  Eigen::Vector3d GradientIndex(const Eigen::Vector3d& q) const;
   /** Smallest and largest value held. */
   std::pair<float, float> Range() const;
 

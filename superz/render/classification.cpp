@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "superz/base/check.h"
@@ -21,9 +22,14 @@ std::string Num(double v) {
 }  // namespace
 
 double StepCorrectedAlpha(double alpha0, double exponent) {
-  if (alpha0 <= 0.0) return 0.0;
-  if (alpha0 >= 1.0) return 1.0;
-  return -std::expm1(exponent * std::log1p(-alpha0));
+  return StepCorrectedOpacity(alpha0, exponent).alpha;
+}
+
+MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent) {
+  if (!(alpha0 > 0.0)) return {0.0, 0.0};
+  if (alpha0 >= 1.0) return {1.0, std::numeric_limits<double>::infinity()};
+  const double depth = -exponent * std::log1p(-alpha0);
+  return {-std::expm1(-depth), depth};
 }
 
 void ValidateRenderSettings(const RenderSettings& s) {
@@ -89,22 +95,37 @@ MaterialClassifier::MaterialClassifier(const RenderMaterial& material,
   opacity_ = material.opacity;
   shading_ = material.shading;
   transfer_ = material.is_transfer();
+  full_ = StepCorrectedOpacity(opacity_, step_exponent_);
 }
 
 double MaterialClassifier::Alpha(const Eigen::Vector3d& p_W) const {
-  const double v = field_->Sample(p_W);
-  double a0;
-  if (transfer_) {
-    a0 = material_->transfer.Opacity(float(v));
-  } else {
-    a0 = opacity_ * std::clamp(v, 0.0, 1.0);
-  }
+  return AlphaOfValue(field_->Sample(p_W));
+}
+
+MaterialClassifier::Opacity MaterialClassifier::OpacityOfValue(double v) const {
+  if (transfer_) return StepCorrectedOpacity(material_->transfer.Opacity(float(v)), step_exponent_);
+  if (v >= 1.0) return full_;  // the interior: no log1p/expm1 per sample
+  if (!(v > 0.0)) return {};
+  return StepCorrectedOpacity(opacity_ * v, step_exponent_);
+}
+
+double MaterialClassifier::MaxAlphaOver(float lo, float hi) const {
+  if (!transfer_) return AlphaOfValue(hi);  // non-decreasing in v
+  const TransferFunction& tf = material_->transfer;
+  float a0 = std::max(tf.Opacity(lo), tf.Opacity(hi));
+  for (const auto& [v, a] : tf.points)
+    if (v > lo && v < hi) a0 = std::max(a0, a);  // piecewise linear: extremes at the knots
   return StepCorrectedAlpha(a0, step_exponent_);
 }
 
 void MaterialClassifier::Shade(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction,
                                SampleClass& sample) const {
-  const Eigen::Vector3d grad = field_->Gradient(p_W);
+  ShadeFromGradient(field_->Gradient(p_W), ray_direction, sample);
+}
+
+void MaterialClassifier::ShadeFromGradient(const Eigen::Vector3d& grad,
+                                           const Eigen::Vector3d& ray_direction,
+                                           SampleClass& sample) const {
   const double norm = grad.norm();
   sample.diffuse = shading_.ambient;
   sample.specular = 0.0;

@@ -37,6 +37,24 @@ class MaterialClassifier {
   /** Alpha and shade together. */
   SampleClass Classify(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction) const;
 
+  /** Opacity over one step of a sample whose field value is v: Alpha(p) = AlphaOfValue(field at
+   * p). */
+  double AlphaOfValue(double v) const { return OpacityOfValue(v).alpha; }
+  /** The same opacity with its optical depth −ln(1 − α) (inf for α = 1), which the step
+   * correction computes on the way, so the cast need not take a log per sample. */
+  struct Opacity {
+    double alpha = 0.0;
+    double depth = 0.0;
+  };
+  Opacity OpacityOfValue(double v) const;
+  /** The largest AlphaOfValue(v) for v in [lo, hi]: what empty-space skipping compares with the
+   * threshold (trilinear values lie between their eight voxels' smallest and largest). */
+  double MaxAlphaOver(float lo, float hi) const;
+  /** Shade terms from the field's gradient `grad` (per mm) at the sample. */
+  void ShadeFromGradient(const Eigen::Vector3d& grad, const Eigen::Vector3d& ray_direction,
+                         SampleClass& sample) const;
+  const ScalarVolume& field() const { return *field_; }
+
   /** World box outside which the material is empty, mm: the non-zero voxels' centres ± one voxel
    * (trilinear sampling reaches that far) for a label material, the whole grid ± one voxel for a
    * transfer-function material (outside it no sample is taken). Empty for an empty field. */
@@ -50,12 +68,15 @@ class MaterialClassifier {
   Eigen::Vector3d to_light_;  // unit, towards the light
   double step_exponent_;      // step / 1 mm
   double opacity_;
+  Opacity full_;  // OpacityOfValue(1) of a label material: every interior sample
   Shading shading_;
   bool transfer_;
 };
 
 /** Step correction α = 1 − (1 − α₀)^exponent, stable for small α₀ and exact for α₀ = 1. */
 double StepCorrectedAlpha(double alpha0, double exponent);
+/** The same with its optical depth −ln(1 − α) = −exponent·ln(1 − α₀) (inf for α₀ = 1). */
+MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent);
 
 /** Throws InputError naming the field when settings are out of range: step not positive and
  * finite, alpha_min, delta or early_termination outside [0, 1] or NaN. */

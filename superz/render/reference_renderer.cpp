@@ -9,6 +9,7 @@
 
 #include "superz/base/check.h"
 #include "superz/render/classification.h"
+#include "superz/render/internal/material_sampler.h"
 #include "superz/render/internal/parallel_rows.h"
 #include "superz/render/internal/ray_samples.h"
 
@@ -36,34 +37,42 @@ Image ReferenceRenderer::Render(const std::vector<RenderMaterial>& materials,
   if (looks.size() < materials.size())
     throw InputError("reference: got " + std::to_string(looks.size()) + " looks for " +
                      std::to_string(materials.size()) + " materials");
+  const double alpha_min = options_.apply_alpha_min ? settings_.alpha_min : 0.0;
   struct Active {
-    std::unique_ptr<MaterialClassifier> cls;
+    std::unique_ptr<MaterialSampler> sampler;
     MaterialLook look;
   };
-  std::vector<Active> act;
+  std::vector<std::size_t> visible;
   for (std::size_t m = 0; m < materials.size(); ++m) {
     ValidateMaterial(materials[m], int(m));
-    if (!materials[m].shown() || !(looks[m].transparency > 0)) continue;
-    act.push_back({std::make_unique<MaterialClassifier>(materials[m], settings_), looks[m]});
+    if (materials[m].shown() && looks[m].transparency > 0) visible.push_back(m);
   }
+  // Each sampler builds its empty-space grid from a pass over its field: on both cores.
+  std::vector<Active> act(visible.size());
+  ParallelRows(0, int(visible.size()), ResolveThreads(options_.threads), [&](int i) {
+    const std::size_t m = visible[std::size_t(i)];
+    act[std::size_t(i)] = {std::make_unique<MaterialSampler>(materials[m], settings_, alpha_min),
+                           looks[m]};
+  });
   const int W = camera_.width(), H = camera_.height();
   Image image(W, H);
-  const double alpha_min = options_.apply_alpha_min ? settings_.alpha_min : 0.0;
   const double et = settings_.early_termination, step = settings_.step;
   std::atomic<std::size_t> samples{0};
 
   ParallelRows(0, H, ResolveThreads(options_.threads), [&](int y) {
-    std::vector<SampleRange> ranges(act.size());
+    std::vector<MaterialRayCursor> cursors;
+    cursors.reserve(act.size());
     std::size_t n_samples = 0;
     for (int x = 0; x < W; ++x) {
       const Ray ray = camera_.PixelCentreRay(x, y);
       const double s_max = RayFarDistance(camera_, ray);
       long k_lo = std::numeric_limits<long>::max(), k_hi = -1;
+      cursors.clear();
       for (std::size_t i = 0; i < act.size(); ++i) {
-        ranges[i] = RaySampleRange(ray, act[i].cls->bounds(), step, s_max);
-        if (ranges[i].empty()) continue;
-        k_lo = std::min(k_lo, ranges[i].k0);
-        k_hi = std::max(k_hi, ranges[i].k1);
+        const SampleRange& r = cursors.emplace_back(*act[i].sampler, ray, step, s_max).range();
+        if (r.empty()) continue;
+        k_lo = std::min(k_lo, r.k0);
+        k_hi = std::max(k_hi, r.k1);
       }
       double A = 0, R = 0, G = 0, B = 0;
       auto over = [&](double a, double r, double g, double b) {
@@ -74,17 +83,18 @@ Image ReferenceRenderer::Render(const std::vector<RenderMaterial>& materials,
         A += w * a;
       };
       for (long k = k_lo; k <= k_hi && A < et; ++k) {
-        const Eigen::Vector3d p = ray.origin + (double(k) * step) * ray.direction;
         // Exact mode: coincident materials merged by optical depth.
         double sum_tau = 0, tr = 0, tg = 0, tb = 0, inf_n = 0, ir = 0, ig = 0, ib = 0;
         for (std::size_t i = 0; i < act.size(); ++i) {
-          if (k < ranges[i].k0 || k > ranges[i].k1) continue;
-          const double a = act[i].cls->Alpha(p);
+          MaterialRayCursor& cursor = cursors[i];
+          if (k < cursor.range().k0 || k > cursor.range().k1) continue;
+          if (cursor.NextCandidate(k) != k) continue;  // in an empty macro cell
+          const double a = cursor.OpacityAt(k).alpha;
           ++n_samples;
           if (a <= 0.0 || a < alpha_min) continue;
           SampleClass s;
           s.alpha = a;
-          act[i].cls->Shade(p, ray.direction, s);
+          cursor.Shade(k, s);
           const MaterialLook& L = act[i].look;
           const double t = L.transparency;
           const Eigen::Vector3d c = ShadedColor(L, s.diffuse, s.specular);

@@ -13,6 +13,7 @@
 #include "superz/base/check.h"
 #include "superz/render/classification.h"
 #include "superz/render/internal/csr_splice.h"
+#include "superz/render/internal/material_sampler.h"
 #include "superz/render/internal/parallel_rows.h"
 #include "superz/render/internal/ray_samples.h"
 
@@ -35,10 +36,18 @@ bool Similar(double a, double b, double delta, SegmentCriterion criterion) {
   return std::abs(lb - la) < delta;
 }
 
+// What the cast of one row counts.
+struct CastCounts {
+  std::size_t samples = 0;  // classified one by one
+  std::size_t uniform = 0;  // in uniform macro cells: classified once per run
+  std::size_t skipped = 0;  // in empty macro cells: jumped over
+};
+
 // Casts one material along one ray and appends its segments (sorted by z_front) to `out`.
-void CastRay(const MaterialClassifier& cls, std::uint16_t m, const Ray& ray, double s_max,
-             const RenderSettings& st, std::vector<SuperZSegment>& out, std::size_t& samples) {
-  const SampleRange range = RaySampleRange(ray, cls.bounds(), st.step, s_max);
+void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, double s_max,
+             const RenderSettings& st, std::vector<SuperZSegment>& out, CastCounts& counts) {
+  MaterialRayCursor cursor(sampler, ray, st.step, s_max);
+  const SampleRange& range = cursor.range();
   if (range.empty()) return;
   bool open = false;
   double prev = 0, acc_a = 0, tau = 0, sd = 0, ss = 0;
@@ -49,14 +58,8 @@ void CastRay(const MaterialClassifier& cls, std::uint16_t m, const Ray& ray, dou
                    float(sd), float(ss), m, std::uint16_t(n)});
     open = false;
   };
-  for (long k = range.k0; k <= range.k1; ++k) {
-    const Eigen::Vector3d p = ray.origin + (double(k) * st.step) * ray.direction;
-    const double a = cls.Alpha(p);
-    ++samples;
-    if (a <= 0.0 || a < st.alpha_min) {
-      close(k);
-      continue;
-    }
+  // Sample k of opacity a joins the open segment or starts one.
+  auto enter = [&](long k, double a) {
     if (open && (!Similar(prev, a, st.delta, st.criterion) || n == 65535)) close(k);
     if (!open) {
       open = true;
@@ -64,17 +67,58 @@ void CastRay(const MaterialClassifier& cls, std::uint16_t m, const Ray& ray, dou
       n = 0;
       acc_a = tau = sd = ss = 0;
     }
-    SampleClass s;
-    s.alpha = a;
-    cls.Shade(p, ray.direction, s);
-    // Front-to-back accumulation within the segment (Eqs. 1-2), restarted at its first sample.
-    const double w = (1.0 - acc_a) * a;
+  };
+  // Front-to-back accumulation within the segment (Eqs. 1-2), restarted at its first sample:
+  // `count` samples of one opacity and shade, in closed form.
+  auto accumulate = [&](const MaterialClassifier::Opacity& o, const SampleClass& s, long count) {
+    const double keep = count == 1 ? 1.0 - o.alpha : std::exp(-double(count) * o.depth);
+    const double w = (1.0 - acc_a) * (1.0 - keep);
     sd += w * s.diffuse;
     ss += w * s.specular;
     acc_a += w;
-    tau += a >= 1.0 ? std::numeric_limits<double>::infinity() : -std::log1p(-a);
-    ++n;
-    prev = a;
+    tau += double(count) * o.depth;
+    n += count;
+    prev = o.alpha;
+  };
+  for (long k = range.k0; k <= range.k1;) {
+    const long next = cursor.NextCandidate(k);
+    if (next != k) {  // [k, next) all below alpha_min: they close a segment as empty samples do
+      close(k);
+      counts.skipped += std::size_t(next - k);
+      k = next;
+      continue;
+    }
+    float v;
+    const long run_end = cursor.UniformRun(k, v);
+    if (run_end > k) {  // a run of equal samples (the grid marked it so only if a >= alpha_min)
+      const MaterialClassifier::Opacity o = sampler.classifier().OpacityOfValue(v);
+      SampleClass s;
+      s.alpha = o.alpha;
+      sampler.classifier().ShadeFromGradient(Eigen::Vector3d::Zero(), ray.direction, s);
+      const bool joins_itself = Similar(o.alpha, o.alpha, st.delta, st.criterion);  // not at δ = 0
+      for (long j = k; j < run_end;) {
+        enter(j, o.alpha);
+        const long count = joins_itself ? std::min(run_end - j, 65535 - n) : 1;
+        accumulate(o, s, count);
+        j += count;
+      }
+      counts.uniform += std::size_t(run_end - k);
+      k = run_end;
+      continue;
+    }
+    const MaterialClassifier::Opacity o = cursor.OpacityAt(k);
+    ++counts.samples;
+    if (o.alpha <= 0.0 || o.alpha < st.alpha_min) {
+      close(k);
+      ++k;
+      continue;
+    }
+    enter(k, o.alpha);
+    SampleClass s;
+    s.alpha = o.alpha;
+    cursor.Shade(k, s);
+    accumulate(o, s, 1);
+    ++k;
   }
   close(range.k1 + 1);
 }
@@ -92,8 +136,22 @@ void CheckMaterials(const std::vector<RenderMaterial>& materials) {
 struct RowOut {
   std::vector<std::uint32_t> counts;  // (row pixels)
   std::vector<SuperZSegment> segs;
-  std::size_t samples = 0, rays = 0;
+  CastCounts cast;
+  std::size_t rays = 0;
 };
+
+// A sampler for every shown material (null for hidden ones), built on both cores: each builds its
+// empty-space grid from a pass over its field.
+std::vector<std::unique_ptr<MaterialSampler>> Samplers(const std::vector<RenderMaterial>& materials,
+                                                       const RenderSettings& settings,
+                                                       int threads) {
+  std::vector<std::unique_ptr<MaterialSampler>> samplers(materials.size());
+  ParallelRows(0, int(materials.size()), threads, [&](int m) {
+    if (materials[m].shown())
+      samplers[m] = std::make_unique<MaterialSampler>(materials[m], settings, settings.alpha_min);
+  });
+  return samplers;
+}
 
 void CheckSegmentTotal(std::size_t total) {
   if (total >= std::numeric_limits<std::uint32_t>::max())
@@ -154,10 +212,8 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   const auto start = Clock::now();
   CheckMaterials(materials);
   const int W = camera_.width(), H = camera_.height();
-  std::vector<std::unique_ptr<MaterialClassifier>> cls(materials.size());
-  for (std::size_t m = 0; m < materials.size(); ++m)
-    if (materials[m].shown())
-      cls[m] = std::make_unique<MaterialClassifier>(materials[m], settings_);
+  const std::vector<std::unique_ptr<MaterialSampler>> cls =
+      Samplers(materials, settings_, ThreadCount(options_));
 
   std::vector<RowOut> rows(H);
   ParallelRows(
@@ -173,7 +229,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
           for (std::size_t m = 0; m < cls.size(); ++m) {
             if (!cls[m]) continue;
             ++row.rays;
-            CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, pixel, row.samples);
+            CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, pixel, row.cast);
           }
           // Each material's run is sorted; a stable sort keeps ties in material order.
           std::stable_sort(pixel.begin(), pixel.end(), SegmentBefore);
@@ -192,7 +248,9 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   stats_ = {};
   for (const RowOut& r : rows) {
     total += r.segs.size();
-    stats_.samples += r.samples;
+    stats_.samples += r.cast.samples;
+    stats_.uniform_samples += r.cast.uniform;
+    stats_.skipped_samples += r.cast.skipped;
     stats_.rays += r.rays;
   }
   CheckSegmentTotal(total);
@@ -237,8 +295,8 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   if (buffer.material_rects.size() < materials.size())
     buffer.material_rects.resize(materials.size(), PixelRect{});
   const RenderMaterial& mat = materials[index];
-  std::unique_ptr<MaterialClassifier> cls;
-  if (mat.shown()) cls = std::make_unique<MaterialClassifier>(mat, settings_);
+  std::unique_ptr<MaterialSampler> cls;
+  if (mat.shown()) cls = std::make_unique<MaterialSampler>(mat, settings_, settings_.alpha_min);
 
   PixelRect rect;
   if (region_W) {
@@ -264,7 +322,7 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
             if (cls) {
               const Ray ray = camera_.PixelCentreRay(x, y);
               ++row.rays;
-              CastRay(*cls, m, ray, RayFarDistance(camera_, ray), settings_, row.segs, row.samples);
+              CastRay(*cls, m, ray, RayFarDistance(camera_, ray), settings_, row.segs, row.cast);
             }
             row.counts[x - rect.x0] = std::uint32_t(row.segs.size() - before);
           }
@@ -341,7 +399,9 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   SpliceOffsets(buffer.offset, p0, p1, band.offset);
   buffer.material_rects[index] = m_rect;
   for (const RowOut& r : rows) {
-    stats_.samples += r.samples;
+    stats_.samples += r.cast.samples;
+    stats_.uniform_samples += r.cast.uniform;
+    stats_.skipped_samples += r.cast.skipped;
     stats_.rays += r.rays;
   }
   const std::uint64_t from = buffer.revision;

@@ -1,0 +1,85 @@
+#include "superz/render/internal/macro_cell_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "superz/geometry/volume.h"
+#include "superz/render/classification.h"
+
+namespace superz {
+namespace {
+
+// Voxels a cell's samples may read along one axis: trilinear reads floor(q) and floor(q) + 1 for
+// q in [c·C − 1, (c + 1)·C − 1), so voxels c·C − 1 .. (c + 1)·C − 1; the gradient's probes at
+// q ± 0.5 one more either side.
+int FirstVoxel(long c) { return int(c * MacroCellGrid::kCell - 2); }
+int LastVoxel(long c) { return int((c + 1) * MacroCellGrid::kCell); }
+
+using Range = std::pair<float, float>;  // smallest, largest
+
+// Min and max along one axis of a 3-D array of ranges (`at(i)`: element i), from `dims` to cell
+// resolution on `axis`. Voxels outside [0, n) hold `outside`.
+template <class At>
+std::vector<Range> ReduceAxis(const At& at, Eigen::Vector3i& dims, int axis, int cells,
+                              float outside) {
+  Eigen::Vector3i out_dims = dims;
+  out_dims[axis] = cells;
+  const int n = dims[axis];
+  std::size_t stride = 1;
+  for (int a = 0; a < axis; ++a) stride *= std::size_t(dims[a]);
+  std::vector<Range> out(std::size_t(out_dims.prod()));
+  const std::size_t outer = std::size_t(dims.prod()) / (stride * std::size_t(n));
+  for (std::size_t o = 0; o < outer; ++o)
+    for (std::size_t s = 0; s < stride; ++s)
+      for (int c = 0; c < cells; ++c) {
+        const int v0 = FirstVoxel(c), v1 = LastVoxel(c);
+        float lo = outside, hi = outside;
+        bool any = v0 < 0 || v1 >= n;  // the cell reads outside the grid
+        for (int v = std::max(v0, 0); v <= std::min(v1, n - 1); ++v) {
+          const auto [a, b] = at((o * std::size_t(n) + std::size_t(v)) * stride + s);
+          lo = any ? std::min(lo, a) : a;
+          hi = any ? std::max(hi, b) : b;
+          any = true;
+        }
+        out[(o * std::size_t(cells) + std::size_t(c)) * stride + s] = {lo, hi};
+      }
+  dims = out_dims;
+  return out;
+}
+
+}  // namespace
+
+MacroCellGrid::MacroCellGrid(const MaterialClassifier& classifier, double threshold) {
+  const ScalarVolume& field = classifier.field();
+  const GridGeometry& g = field.geometry();
+  if (g.num_voxels() == 0) return;
+  for (int a = 0; a < 3; ++a) cells_[a] = (g.dims[a] + 1) / kCell + 1;  // covers q up to n
+  const std::vector<float>& v = field.values();
+  Eigen::Vector3i dims = g.dims;
+  std::vector<Range> range = ReduceAxis(
+      [&](std::size_t i) {
+        return Range{v[i], v[i]};
+      },
+      dims, 0, cells_[0], field.outside());
+  for (int a = 1; a < 3; ++a) {
+    const std::vector<Range> in = std::move(range);
+    range = ReduceAxis([&](std::size_t i) { return in[i]; }, dims, a, cells_[a], field.outside());
+  }
+  kind_.resize(range.size());
+  value_.resize(range.size());
+  for (std::size_t c = 0; c < range.size(); ++c) {
+    const auto [lo, hi] = range[c];
+    const double a = classifier.MaxAlphaOver(lo, hi);
+    kind_[c] = !(a > 0.0) || a < threshold ? CellKind::kEmpty
+               : lo == hi                  ? CellKind::kUniform
+                                           : CellKind::kMixed;
+    value_[c] = lo;
+  }
+}
+
+std::size_t MacroCellGrid::CountOf(CellKind kind) const {
+  return std::size_t(std::count(kind_.begin(), kind_.end(), kind));
+}
+
+}  // namespace superz

@@ -1,0 +1,44 @@
+#include "superz/render/internal/material_sampler.h"
+
+#include <algorithm>
+
+namespace superz {
+
+MaterialRayCursor::MaterialRayCursor(const MaterialSampler& sampler, const Ray& ray, double step,
+                                     double s_max)
+    : sampler_(&sampler),
+      field_(&sampler.classifier().field()),
+      direction_(ray.direction),
+      range_(RaySampleRange(ray, sampler.bounds(), step, s_max)) {
+  const GridGeometry& g = field_->geometry();
+  q0_ = g.ToIndex(ray.origin);
+  dq_ = (step * ray.direction).cwiseQuotient(g.spacing);
+  for (int a = 0; a < 3; ++a)
+    inv_dq_[a] = dq_[a] != 0.0 ? 1.0 / dq_[a] : std::numeric_limits<double>::infinity();
+  known_end_ = range_.k0;
+}
+
+void MaterialRayCursor::LearnCell(long k) {
+  const MacroCellGrid& grid = sampler_->grid();
+  const Eigen::Vector3d q = IndexPoint(k);
+  Eigen::Vector3d low;
+  const long cell = grid.Locate(q, low);
+  if (cell < 0) {  // outside the grid: classify the sample itself
+    known_end_ = k + 1;
+    known_kind_ = CellKind::kMixed;
+    return;
+  }
+  // Where the ray leaves the cell, in units of k: the nearest exit face over the three axes.
+  double t_exit = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (dq_[a] == 0.0) continue;
+    const double face = dq_[a] > 0.0 ? low[a] + MacroCellGrid::kCell : low[a];
+    t_exit = std::min(t_exit, (face - q0_[a]) * inv_dq_[a]);
+  }
+  const double end = std::ceil(t_exit);
+  known_end_ = !(end <= double(range_.k1)) ? range_.k1 + 1 : std::max(k + 1, long(end));  // NaN too
+  known_kind_ = grid.kind(cell);
+  known_value_ = grid.uniform_value(cell);
+}
+
+}  // namespace superz
