@@ -1,4 +1,6 @@
 #include <cstdio>
+#include <filesystem>
+#include <string>
 
 #include "app/bench_replay.h"
 #include "app/command_line.h"
@@ -12,7 +14,7 @@ namespace {
 constexpr const char* kUsage =
     R"(usage: superz bench SCENE [--baseline FILE.json] [--update-baseline] [--frames N]
                     [--set KEY=VALUE]... [--counter-tolerance X] [--ratio-tolerance X]
-                    [--machine TEXT]
+                    [--machine TEXT] [--json FILE.json]
 
 Frame-time regression check (DESIGN.md §10). Replays the scene's probe through the frame
 renderer for N frames (default 120; the scene's trajectory spread over its whole length, the
@@ -28,17 +30,29 @@ the baseline.
   --baseline FILE.json  compare with this baseline (bench/baselines/default.json)
   --update-baseline     write the run's counters and ratios to --baseline instead
   --machine TEXT        where the baseline was made, stored in it
+  --json FILE.json      also write the run's times (median, p99, ...), ratios and counters
 OSMesa's llvmpipe rasterizes on the calling thread (LP_NUM_THREADS=0 unless set).
 )";
+
+// A file the run will write: its folder must exist, and it must not be a folder itself.
+void CheckWritableFile(const std::filesystem::path& file, const std::string& flag) {
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : ".";
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file.string() + ": " + flag + ": found a folder, expected a file name");
+  if (!std::filesystem::is_directory(folder, ec))
+    throw InputError(file.string() + ": " + flag + ": the folder '" + folder.string() +
+                     "' does not exist, expected an existing folder");
+}
 
 }  // namespace
 
 int BenchCommand(const Args& args) {
   if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(
-      args,
-      {"--baseline", "--frames", "--set", "--counter-tolerance", "--ratio-tolerance", "--machine"},
-      {"--update-baseline"});
+  const CommandLine cl(args,
+                       {"--baseline", "--frames", "--set", "--counter-tolerance",
+                        "--ratio-tolerance", "--machine", "--json"},
+                       {"--update-baseline"});
   if (cl.positionals().size() != 1) {
     std::fputs(kUsage, stderr);
     return 2;
@@ -53,12 +67,18 @@ int BenchCommand(const Args& args) {
   BenchBaseline baseline;
   const bool compare = baseline_file && !cl.Switch("--update-baseline");
   if (compare) baseline = ReadBaseline(*baseline_file);
+  const auto json_file = cl.Value("--json");
+  if (json_file) CheckWritableFile(*json_file, "--json");
 
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
   BenchOptions options;
   options.frames = int(cl.Integer("--frames", 2, 1000000).value_or(options.frames));
   const BenchReplay result = RunBenchReplay(scene, options);
   std::fputs(FormatBenchTable(result, compare ? &baseline : nullptr, tolerances).c_str(), stdout);
+  if (json_file) {
+    WriteBenchJson(*json_file, result);
+    std::printf("superz bench: wrote %s\n", json_file->c_str());
+  }
 
   if (cl.Switch("--update-baseline")) {
     WriteBaseline(*baseline_file, BaselineOf(result, cl.Value("--machine").value_or("")));

@@ -98,6 +98,7 @@ BenchReplay RunBenchReplay(const SceneModel& scene, const BenchOptions& options)
   r.width = camera.width();
   r.height = camera.height();
   r.frames = options.frames;
+  r.build_threads = options.build_threads;
   std::vector<double> recast_ms{runtime.build_stats().seconds * 1e3};
   r.lists = MeasureLists(buffer);
 
@@ -247,6 +248,31 @@ BenchBaseline ReadBaseline(const std::filesystem::path& file) {
   if (j.contains("machine") && j["machine"].is_string())
     b.machine = j["machine"].get<std::string>();
   return b;
+}
+
+void WriteBenchJson(const std::filesystem::path& file, const BenchReplay& r) {
+  auto percentiles = [](const Percentiles& p) {
+    return nlohmann::json{
+        {"count", p.count}, {"mean", p.mean}, {"median", p.median}, {"p99", p.p99}, {"max", p.max}};
+  };
+  nlohmann::json j;
+  j["scene"] = r.scene;
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["frames"] = r.frames;
+  j["probe_path"] = ToString(r.probe_path);
+  j["full_recast_threads"] = r.build_threads;
+  j["times_ms"] = {{"frame_rasterize", percentiles(r.rasterize_ms)},
+                   {"frame_merge", percentiles(r.merge_ms)},
+                   {"frame_total", percentiles(r.total_ms)},
+                   {"full_composite", r.full_composite_ms},
+                   {"full_recast", r.full_recast_ms}};
+  j["ratios"] = r.ratios;
+  j["counters"] = r.counters;
+  std::ofstream out(file);
+  out << j.dump(2) << "\n";
+  out.flush();
+  if (!out) throw InputError(file.string() + ": cannot write the bench JSON");
 }
 
 std::string BenchRegression::ToString() const {

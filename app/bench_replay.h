@@ -36,6 +36,7 @@ struct BenchReplay {
   std::string scene;  // file name
   int width = 0, height = 0;
   int frames = 0;
+  int build_threads = 0;  // of the timed full re-cast
   BenchProbePath probe_path = BenchProbePath::kTrajectory;
   Percentiles rasterize_ms, merge_ms, total_ms;  // per frame, frames 1..N-1 (dirty rectangles)
   double full_composite_ms = 0;                  // whole image, one thread, median
@@ -86,6 +87,12 @@ struct BenchRegression {
 std::vector<BenchRegression> CompareToBaseline(const BenchReplay& result,
                                                const BenchBaseline& baseline,
                                                const BenchTolerances& tolerances = {});
+
+/** The run as JSON (`superz bench --json`): scene, width, height, frames, probe_path,
+ * full_recast_threads, times_ms {frame_rasterize, frame_merge, frame_total: {count, mean, median,
+ * p99, max}; full_composite, full_recast}, ratios and counters as in the baseline. Throws
+ * InputError naming the file when it cannot be written. */
+void WriteBenchJson(const std::filesystem::path& file, const BenchReplay& result);
 
 /** A text table of times, ratios and counters, with the baseline's values when given. */
 std::string FormatBenchTable(const BenchReplay& result, const BenchBaseline* baseline,

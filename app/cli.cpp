@@ -22,6 +22,7 @@ usage: superz COMMAND [ARGS]   (superz COMMAND --help for each)
   report SCENE --out DIR    error against run time sweeps
   bench SCENE               frame-time regression check against a baseline
   view SCENE                interactive window (--frames N --screenshot FILE for headless use)
+  export SCENE --out DIR    the scene's volumes (NIfTI), probe (OBJ) and scene.json for a peer
 )";
 
 struct Command {
@@ -31,7 +32,7 @@ struct Command {
 constexpr Command kCommands[] = {
     {"info", InfoCommand},     {"render", RenderCommand}, {"run", RunCommand},
     {"record", RecordCommand}, {"report", ReportCommand}, {"bench", BenchCommand},
-    {"view", ViewCommand},
+    {"view", ViewCommand},     {"export", ExportCommand},
 };
 
 }  // namespace

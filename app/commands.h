@@ -16,6 +16,7 @@ int RecordCommand(const Args& args);
 int ReportCommand(const Args& args);
 int BenchCommand(const Args& args);
 int ViewCommand(const Args& args);
+int ExportCommand(const Args& args);
 
 /** True when args ask for help; prints `usage` to stdout then. */
 bool WantsHelp(const Args& args, const char* usage);

@@ -41,6 +41,9 @@ MeshTopology AnalyseTopology(const Mesh& mesh);
 /** Loads OBJ, OFF, STL or PLY; throws InputError naming the file for an unreadable, empty or
  * non-manifold mesh. */
 Mesh LoadMesh(const std::filesystem::path& path);
+/** Writes Wavefront OBJ (positions and triangles, in the mesh's own frame and units); throws
+ * InputError naming the file for another extension or a file that cannot be written. */
+void SaveMesh(const std::filesystem::path& path, const Mesh& mesh);
 
 /** The paper's probe (Fig. 18): a cylindrical shaft capped by a hemispherical tip. The tip centre
  * is at the origin of the probe frame P and the shaft runs along +z. About 1160 triangles with the

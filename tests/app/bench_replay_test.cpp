@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "app/commands.h"
 #include "superz/base/check.h"
@@ -197,6 +198,49 @@ TEST_F(BenchReplayTest, CommandUpdatesThenChecksTheBaseline) {
             0);
   // Another frame count changes every per-frame counter: a regression, exit status 1.
   EXPECT_EQ(BenchCommand({scene, "--frames", "10", "--baseline", file}), 1);
+}
+
+TEST_F(BenchReplayTest, JsonCarriesTheRunsTimesRatiosAndCounters) {
+  const fs::path file = *dir_ / "run.json";
+  WriteBenchJson(file, *first_);
+  nlohmann::json j;
+  std::ifstream(file) >> j;
+  EXPECT_EQ(j["scene"], "scene.toml");
+  EXPECT_EQ(j["width"], 64);
+  EXPECT_EQ(j["frames"], first_->frames);
+  EXPECT_EQ(j["probe_path"], "trajectory");
+  EXPECT_EQ(j["full_recast_threads"], Options().build_threads);
+  EXPECT_EQ(j["times_ms"]["frame_total"]["median"].get<double>(), first_->total_ms.median);
+  EXPECT_EQ(j["times_ms"]["frame_total"]["p99"].get<double>(), first_->total_ms.p99);
+  EXPECT_EQ(j["times_ms"]["frame_total"]["count"], first_->frames - 1);
+  EXPECT_EQ(j["times_ms"]["full_composite"].get<double>(), first_->full_composite_ms);
+  EXPECT_EQ(j["times_ms"]["full_recast"].get<double>(), first_->full_recast_ms);
+  EXPECT_EQ(j["counters"]["pixels"].get<double>(), first_->counters.at("pixels"));
+  EXPECT_EQ(j["ratios"]["full_composite_over_frame"].get<double>(),
+            first_->ratios.at("full_composite_over_frame"));
+}
+
+TEST_F(BenchReplayTest, CommandWritesJsonAndChecksItsPathFirst) {
+  const std::string scene = (*dir_ / "scene.toml").string();
+  const fs::path file = *dir_ / "command_run.json";
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(BenchCommand({scene, "--frames", "4", "--json", file.string()}), 0);
+  EXPECT_THAT(::testing::internal::GetCapturedStdout(), HasSubstr("wrote " + file.string()));
+  nlohmann::json j;
+  std::ifstream(file) >> j;
+  EXPECT_EQ(j["frames"], 4);
+  EXPECT_THAT(
+      [&] {
+        BenchCommand({scene, "--json", (*dir_ / "no" / "run.json").string()});
+      },
+      ::testing::ThrowsMessage<InputError>(HasSubstr(
+          "no/run.json: --json: the folder '" + (*dir_ / "no").string() + "' does not exist")));
+  EXPECT_THAT(
+      [&] {
+        BenchCommand({scene, "--json", dir_->path().string()});
+      },
+      ::testing::ThrowsMessage<InputError>(
+          HasSubstr("--json: found a folder, expected a file name")));
 }
 
 }  // namespace

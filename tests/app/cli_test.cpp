@@ -47,7 +47,8 @@ TEST(Cli, UnknownCommandAndOptionFail) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* command : {"info", "render", "run", "record", "report", "bench", "view"}) {
+  for (const char* command :
+       {"info", "render", "run", "record", "report", "bench", "view", "export"}) {
     ::testing::internal::CaptureStdout();
     EXPECT_EQ(Superz({command, "--help"}), 0) << command;
     EXPECT_THAT(::testing::internal::GetCapturedStdout(), HasSubstr("usage: superz")) << command;

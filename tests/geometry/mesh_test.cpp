@@ -249,5 +249,28 @@ TEST(LoadMesh, RejectsBadFiles) {
                             "vertex(es), expected a manifold mesh")));
 }
 
+TEST(SaveMesh, ObjReadsBackTheSameFloatsAndTriangles) {
+  TempDir dir;
+  const Mesh probe = MakeProbeMesh();
+  SaveMesh(dir / "probe.obj", probe);
+  const Mesh back = LoadMesh(dir / "probe.obj");
+  ASSERT_EQ(back.num_vertices(), probe.num_vertices());
+  ASSERT_EQ(back.num_triangles(), probe.num_triangles());
+  for (std::size_t i = 0; i < probe.num_vertices(); ++i)
+    EXPECT_EQ(back.positions()[i], probe.positions()[i]) << "vertex " << i;
+  for (std::size_t i = 0; i < probe.num_triangles(); ++i)
+    EXPECT_EQ(back.triangles()[i], probe.triangles()[i]) << "triangle " << i;
+}
+
+TEST(SaveMesh, RejectsOtherExtensionsAndMissingFolders) {
+  TempDir dir;
+  EXPECT_THAT(
+      [&] { SaveMesh(dir / "probe.ply", MakeProbeMesh()); },
+      ThrowsMessage<InputError>(HasSubstr("probe.ply: extension: found '.ply', expected .obj")));
+  EXPECT_THAT([&] { SaveMesh(dir / "no" / "probe.obj", MakeProbeMesh()); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("no/probe.obj: file: cannot be written, expected a writable path")));
+}
+
 }  // namespace
 }  // namespace superz
