@@ -16,3 +16,12 @@ foreach(source ${benches})
     add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0 --superz_smoke)
   endif()
 endforeach()
+
+# The peer comparison (bench/peers/vtk_peer.py) on a tiny scene; skipped without a Python that
+# imports vtk or without xvfb-run, so CI does not depend on them.
+if(SUPERZ_BUILD_TESTS)
+  add_test(NAME peers_vtk_smoke
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/peers/smoke_test.sh $<TARGET_FILE:superz>
+                   ${PROJECT_SOURCE_DIR}/scenes/solids.toml)
+  set_tests_properties(peers_vtk_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
