@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "superz/base/check.h"
@@ -39,7 +42,19 @@ constexpr const char* kLabelOccupancy =
     "analytic anti-aliased occupancy, from which labels.nii.gz takes each voxel's largest)";
 
 Json Vector(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
-Json Vector(const Eigen::Vector3f& v) { return Vector(Eigen::Vector3d(v.cast<double>())); }
+// A float as the shortest decimal that reads back as the same float (0.95f is 0.95, not
+// 0.949999988): what the scene file said.
+double Decimal(float x) {
+  char text[32];
+  for (int digits = 1;; ++digits) {  // max_digits10 digits always read back
+    std::snprintf(text, sizeof text, "%.*g", digits, x);
+    if (std::strtof(text, nullptr) == x || digits >= std::numeric_limits<float>::max_digits10)
+      return std::strtod(text, nullptr);
+  }
+}
+Json Vector(const Eigen::Vector3f& v) {
+  return Json::array({Decimal(v.x()), Decimal(v.y()), Decimal(v.z())});
+}
 
 Json Grid(const GridGeometry& g) {
   const Eigen::AlignedBox3d bounds = g.Bounds();
@@ -182,13 +197,14 @@ std::vector<fs::path> ExportScene(const SceneModel& scene,
                {"triangles", probe_mesh.num_triangles()}};
   if (const auto& probe = d.probe) {
     mesh["source"] = "the scene's probe";
-    j["probe"] = {{"mesh", probe->mesh},
-                  {"mesh_file", probe->mesh_file.string()},
-                  {"color", Vector(probe->color)},
-                  {"opacity", probe->opacity},
-                  {"X_WP", RowMajor(probe->X_WP.matrix())},
-                  {"moved_by", d.device ? "the scene's device (" + ToString(d.device->kind) + ")"
-                                        : std::string("nothing: fixed at X_WP")}};
+    j["probe"] = {
+        {"mesh", probe->mesh},
+        {"mesh_file", probe->mesh_file.empty() ? Json() : Json(probe->mesh_file.string())},
+        {"color", Vector(probe->color)},
+        {"opacity", probe->opacity},
+        {"X_WP", RowMajor(probe->X_WP.matrix())},
+        {"moved_by", d.device ? "the scene's device (" + ToString(d.device->kind) + ")"
+                              : std::string("nothing: fixed at X_WP")}};
   } else {
     mesh["source"] = "built-in probe (the scene has none; superz bench sweeps this one)";
     j["probe"] = nullptr;

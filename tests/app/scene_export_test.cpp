@@ -97,12 +97,13 @@ TEST(ExportScene, PhantomVoxelsCameraMaterialsAndOverridesReachThePeer) {
   EXPECT_EQ(femur["label"], 1);
   EXPECT_TRUE(femur["scalar"].is_null());
   EXPECT_EQ(femur["opacity"].get<double>(), 0.25);  // the --set override
-  EXPECT_NEAR(femur["color"][0].get<double>(), 0.9, 1e-6);
+  EXPECT_EQ(femur["color"][0].get<double>(), 0.9);  // as the scene file says, not 0.899999976
   EXPECT_EQ(femur["shading"]["shininess"].get<double>(), 20.0);
   EXPECT_EQ(j["materials"][1]["transparency"].get<double>(), 0.5);
 
   ASSERT_FALSE(j["probe"].is_null());
   EXPECT_EQ(j["probe"]["mesh"], "probe");
+  EXPECT_TRUE(j["probe"]["mesh_file"].is_null());  // built in, no file
   EXPECT_EQ(j["probe"]["X_WP"][0][3].get<double>(), 20.0);
   EXPECT_EQ(j["probe"]["X_WP"][2][3].get<double>(), 30.0);
   const Mesh probe = LoadMesh(out / j["probe_mesh"]["file"].get<std::string>());
