@@ -91,7 +91,6 @@ def label_volume(export_dir, volume):
     placed.SetInputConnection(reader.GetOutputPort())
     placed.SetOutputOrigin(*volume["origin"])
     placed.Update()
-    placed.reader = reader  # Python must hold the reader too: a port does not hold its filter
     return placed
 
 
