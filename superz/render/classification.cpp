@@ -120,11 +120,11 @@ double MaterialClassifier::MaxAlphaOver(float lo, float hi) const {
 
 void MaterialClassifier::Shade(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction,
                                SampleClass& sample) const {
-  ShadeFromGradient(field_->Gradient(p_W), ray_direction, sample);
+  ShadeFromGradient(field_->Gradient(p_W), HalfVector(ray_direction), sample);
 }
 
 void MaterialClassifier::ShadeFromGradient(const Eigen::Vector3d& grad,
-                                           const Eigen::Vector3d& ray_direction,
+                                           const Eigen::Vector3d& half_vector,
                                            SampleClass& sample) const {
   const double norm = grad.norm();
   sample.diffuse = shading_.ambient;
@@ -134,8 +134,7 @@ void MaterialClassifier::ShadeFromGradient(const Eigen::Vector3d& grad,
   const Eigen::Vector3d n = -grad / norm;
   const double nl = n.dot(to_light_);
   if (nl > 0.0) sample.diffuse += shading_.diffuse * nl;
-  const Eigen::Vector3d h = (to_light_ - ray_direction).normalized();
-  const double nh = n.dot(h);
+  const double nh = n.dot(half_vector);
   if (nh > 0.0 && shading_.specular > 0.0)
     sample.specular = shading_.specular * std::pow(nh, shading_.shininess);
 }

@@ -50,8 +50,14 @@ class MaterialClassifier {
   /** The largest AlphaOfValue(v) for v in [lo, hi]: what empty-space skipping compares with the
    * threshold (trilinear values lie between their eight voxels' smallest and largest). */
   double MaxAlphaOver(float lo, float hi) const;
-  /** Shade terms from the field's gradient `grad` (per mm) at the sample. */
-  void ShadeFromGradient(const Eigen::Vector3d& grad, const Eigen::Vector3d& ray_direction,
+  /** Blinn's half vector between the light and the eye for a ray along `ray_direction`: one per
+   * ray, not per sample. */
+  Eigen::Vector3d HalfVector(const Eigen::Vector3d& ray_direction) const {
+    return (to_light_ - ray_direction).normalized();
+  }
+  /** Shade terms from the field's gradient `grad` (per mm) at the sample, with the ray's
+   * HalfVector. */
+  void ShadeFromGradient(const Eigen::Vector3d& grad, const Eigen::Vector3d& half_vector,
                          SampleClass& sample) const;
   const ScalarVolume& field() const { return *field_; }
 

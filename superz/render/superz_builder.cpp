@@ -94,7 +94,7 @@ void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, do
       const MaterialClassifier::Opacity o = sampler.classifier().OpacityOfValue(v);
       SampleClass s;
       s.alpha = o.alpha;
-      sampler.classifier().ShadeFromGradient(Eigen::Vector3d::Zero(), ray.direction, s);
+      sampler.classifier().ShadeFromGradient(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), s);
       const bool joins_itself = Similar(o.alpha, o.alpha, st.delta, st.criterion);  // not at δ = 0
       for (long j = k; j < run_end;) {
         enter(j, o.alpha);

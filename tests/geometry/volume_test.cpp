@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 namespace superz {
 namespace {
@@ -67,6 +68,36 @@ TEST(ScalarVolume, GradientOfLinearFieldPerMm) {
   EXPECT_NEAR(grad.x(), 4.0, 1e-4);
   EXPECT_NEAR(grad.y(), -3.0, 1e-4);
   EXPECT_NEAR(grad.z(), 0.25, 1e-4);
+}
+
+TEST(ScalarVolume, GradientIsTheCentralDifferenceOfTheTrilinearField) {
+  // A random field on an anisotropic grid: the gradient's shared-neighbourhood evaluation must
+  // equal its definition, (S(q + ½e_a) − S(q − ½e_a)) / spacing_a with S the trilinear sample, at
+  // points inside, next to the faces (where it falls back to six samples) and outside.
+  GridGeometry g;
+  g.dims = {9, 7, 6};
+  g.spacing = {0.5, 1.0, 2.0};
+  g.origin = {-3, 1, 2};
+  std::vector<float> values(g.num_voxels());
+  std::uint32_t state = 12345;
+  for (float& v : values) v = float((state = state * 1664525u + 1013904223u) >> 8) / float(1 << 24);
+  const ScalarVolume field(g, values, 0.25f);
+  for (int t = 0; t < 4000; ++t) {
+    Eigen::Vector3d q;
+    for (int a = 0; a < 3; ++a)
+      q[a] = -1.5 + (g.dims[a] + 2.0) * double((state = state * 1664525u + 1013904223u) >> 8) /
+                        double(1 << 24);
+    const Eigen::Vector3d grad = field.GradientIndex(q);
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3d h = Eigen::Vector3d::Zero();
+      h[a] = 0.5;
+      const double expected =
+          (double(field.SampleIndex(q + h)) - double(field.SampleIndex(q - h))) / g.spacing[a];
+      ASSERT_NEAR(grad[a], expected, 1e-6) << "axis " << a << " at " << q.transpose();
+    }
+    // The world-space call is the same field.
+    EXPECT_NEAR((field.Gradient(g.origin + g.spacing.cwiseProduct(q)) - grad).norm(), 0.0, 1e-6);
+  }
 }
 
 TEST(ScalarVolume, RangeHoldsExtremes) {

@@ -8,7 +8,7 @@ MaterialRayCursor::MaterialRayCursor(const MaterialSampler& sampler, const Ray& 
                                      double s_max)
     : sampler_(&sampler),
       field_(&sampler.classifier().field()),
-      direction_(ray.direction),
+      half_vector_(sampler.classifier().HalfVector(ray.direction)),
       range_(RaySampleRange(ray, sampler.bounds(), step, s_max)) {
   const GridGeometry& g = field_->geometry();
   q0_ = g.ToIndex(ray.origin);

@@ -67,7 +67,7 @@ class MaterialRayCursor {
   }
   /** Shade terms at sample k. */
   void Shade(long k, SampleClass& sample) const {
-    sampler_->classifier().ShadeFromGradient(field_->GradientIndex(IndexPoint(k)), direction_,
+    sampler_->classifier().ShadeFromGradient(field_->GradientIndex(IndexPoint(k)), half_vector_,
                                              sample);
   }
 
@@ -78,9 +78,9 @@ class MaterialRayCursor {
 
   const MaterialSampler* sampler_;
   const ScalarVolume* field_;
-  Eigen::Vector3d direction_;  // the ray's, W
-  Eigen::Vector3d q0_, dq_;    // index space: sample 0 and one step
-  Eigen::Vector3d inv_dq_;     // 1 / dq (inf on an axis the ray does not move along)
+  Eigen::Vector3d half_vector_;  // the shading's, for this ray
+  Eigen::Vector3d q0_, dq_;      // index space: sample 0 and one step
+  Eigen::Vector3d inv_dq_;       // 1 / dq (inf on an axis the ray does not move along)
   SampleRange range_;
   // The cell last learnt: samples before known_end_ (from the last query on) are of its kind.
   long known_end_ = std::numeric_limits<long>::min();
