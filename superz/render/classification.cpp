@@ -96,6 +96,8 @@ MaterialClassifier::MaterialClassifier(const RenderMaterial& material,
   shading_ = material.shading;
   transfer_ = material.is_transfer();
   full_ = StepCorrectedOpacity(opacity_, step_exponent_);
+  const double whole = std::round(shading_.shininess);
+  integer_shininess_ = whole == shading_.shininess && whole <= 1024 ? int(whole) : -1;
 }
 
 double MaterialClassifier::Alpha(const Eigen::Vector3d& p_W) const {
@@ -135,8 +137,17 @@ void MaterialClassifier::ShadeFromGradient(const Eigen::Vector3d& grad,
   const double nl = n.dot(to_light_);
   if (nl > 0.0) sample.diffuse += shading_.diffuse * nl;
   const double nh = n.dot(half_vector);
-  if (nh > 0.0 && shading_.specular > 0.0)
-    sample.specular = shading_.specular * std::pow(nh, shading_.shininess);
+  if (nh > 0.0 && shading_.specular > 0.0) sample.specular = shading_.specular * SpecularPower(nh);
+}
+
+double MaterialClassifier::SpecularPower(double nh) const {
+  if (integer_shininess_ < 0) return std::pow(nh, shading_.shininess);
+  // An integer exponent (the usual 20) by squaring: a few multiplies instead of a log and an exp
+  // for every shaded sample.
+  double result = 1.0, base = nh;
+  for (int e = integer_shininess_; e > 0; e >>= 1, base *= base)
+    if (e & 1) result *= base;
+  return result;
 }
 
 SampleClass MaterialClassifier::Classify(const Eigen::Vector3d& p_W,

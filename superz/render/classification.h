@@ -68,6 +68,8 @@ class MaterialClassifier {
   const RenderMaterial& material() const { return *material_; }
 
  private:
+  double SpecularPower(double nh) const;  // nh^shininess
+
   const RenderMaterial* material_;
   const ScalarVolume* field_;
   Eigen::AlignedBox3d bounds_;
@@ -76,6 +78,7 @@ class MaterialClassifier {
   double opacity_;
   Opacity full_;  // OpacityOfValue(1) of a label material: every interior sample
   Shading shading_;
+  int integer_shininess_;  // shininess when a whole number up to 1024, else −1
   bool transfer_;
 };
 

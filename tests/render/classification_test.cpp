@@ -96,5 +96,27 @@ TEST(Classification, RejectsMissingField) {
   }
 }
 
+TEST(Classification, SpecularIsPhongsPowerForWholeAndFractionalShininess) {
+  // A linear ramp along x: the normal is −x everywhere, so n·h follows the half vector alone.
+  const auto field = testing::Sampled(testing::Cube(8, 1.0, {0, 0, 0}),
+                                      [](const Eigen::Vector3d& p) { return 0.1 * p.x(); });
+  for (const double shininess : {20.0, 7.5, 1.0, 0.0, 64.0}) {
+    RenderMaterial m = testing::Material("ramp", field, {1, 1, 1}, 0.5);
+    m.shading.shininess = shininess;
+    RenderSettings st;
+    st.light_direction = Eigen::Vector3d(0.6, -0.8, 0.0);  // a highlight near the normal
+    const MaterialClassifier cls(m, st);
+    for (const Eigen::Vector3d& dir :
+         {Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0.3, 0.9, 0.1).normalized()}) {
+      SampleClass s;
+      cls.Shade({3.3, 4.1, 2.7}, dir, s);
+      const Eigen::Vector3d n(-1, 0, 0), h = (-st.light_direction - dir).normalized();
+      const double expected = m.shading.specular * std::pow(std::max(0.0, n.dot(h)), shininess);
+      ASSERT_GT(expected, 1e-6);  // a highlight to compare
+      EXPECT_NEAR(s.specular, expected, 1e-12 + 1e-12 * expected) << shininess;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace superz
