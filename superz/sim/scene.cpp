@@ -14,6 +14,9 @@ namespace superz {
 namespace {
 
 constexpr int kMaxImageSide = 8192;
+// The built-in probe's size (mm): from a fine needle to a thick tool, thin enough to rasterize.
+constexpr double kMinProbeRadius = 0.1, kMaxProbeRadius = 50.0;
+constexpr double kMinProbeLength = 1.0, kMaxProbeLength = 500.0;
 
 std::filesystem::path ResolveExisting(TomlReader& t, const std::string& key,
                                       const std::filesystem::path& base, const std::string& what) {
@@ -187,6 +190,14 @@ std::optional<ProbeSpec> ParseProbe(TomlReader& root, const std::filesystem::pat
   p.mesh = t->String("mesh", p.mesh);
   if (p.mesh != "probe" && p.mesh != "sphere")
     p.mesh_file = ResolveExisting(*t, "mesh", base, "mesh file");
+  if (p.mesh == "probe") {
+    p.shape.radius = t->NumberIn("radius", p.shape.radius, kMinProbeRadius, kMaxProbeRadius);
+    p.shape.length = t->NumberIn("length", p.shape.length, kMinProbeLength, kMaxProbeLength);
+  } else {
+    // The other meshes have their own sizes: a key that would change nothing is a mistake.
+    for (const char* key : {"radius", "length"})
+      if (t->Has(key)) t->Fail(key, "only for mesh = \"probe\"; got mesh = \"" + p.mesh + "\"");
+  }
   p.color = t->Vector3("color", p.color.cast<double>()).cast<float>();
   p.opacity = t->NumberIn("opacity", p.opacity, 0, 1);
   p.contact_spheres = int(t->Integer("contact_spheres", p.contact_spheres, 1, 256));

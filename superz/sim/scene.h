@@ -53,6 +53,7 @@ struct VolumeSource {
 struct ProbeSpec {
   std::string mesh = "probe";       // "probe", "sphere", or a file
   std::filesystem::path mesh_file;  // absolute, when mesh names a file
+  ProbeShape shape;                 // mesh = "probe": its radius and length (mm) from the scene
   Eigen::Vector3f color{0.2f, 0.4f, 0.9f};
   double opacity = 1.0;
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  // pose when no device drives it

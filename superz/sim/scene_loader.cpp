@@ -99,7 +99,7 @@ SceneModel LoadScene(const SceneDescription& description) {
 
   if (const auto& probe = description.probe) {
     if (probe->mesh == "probe")
-      model.probe_mesh = MakeProbeMesh();
+      model.probe_mesh = MakeProbeMesh(probe->shape);
     else if (probe->mesh == "sphere")
       model.probe_mesh = MakeSphereMesh(5.0);
     else

@@ -103,6 +103,37 @@ TEST(SceneParser, ProbeContactSpheresAndAStall) {
               HasSubstr("unknown key 'sim.stall.for'"));
 }
 
+TEST(SceneParser, ProbeRadiusAndLengthShapeTheBuiltInProbe) {
+  const SceneDescription s = ParseSceneText(
+      kScene + std::string("[probe]\nradius = 2.5\nlength = 45\n"), "scene.toml", ".");
+  ASSERT_TRUE(s.probe.has_value());
+  EXPECT_DOUBLE_EQ(s.probe->shape.radius, 2.5);
+  EXPECT_DOUBLE_EQ(s.probe->shape.length, 45.0);
+  const SceneDescription d = ParseSceneText(kScene + std::string("[probe]\n"), "scene.toml", ".");
+  EXPECT_DOUBLE_EQ(d.probe->shape.radius, ProbeShape{}.radius);
+  EXPECT_DOUBLE_EQ(d.probe->shape.length, ProbeShape{}.length);
+  // The mesh has the size asked for: a 5 mm tip sphere, 45 mm of shaft behind its centre.
+  const SceneModel model = LoadScene(s);
+  const Eigen::AlignedBox3f box = model.probe_mesh->Bounds();
+  EXPECT_NEAR(box.sizes().x(), 5.0, 1e-3);
+  EXPECT_NEAR(box.min().z(), -2.5, 1e-3);
+  EXPECT_NEAR(box.max().z(), 45.0, 1e-3);
+}
+
+TEST(SceneParser, ProbeRadiusAndLengthOutOfRangeOrForAnotherMesh) {
+  // [probe] starts on line 17 of the text, so its n-th key is on line 17 + n.
+  EXPECT_THAT(ErrorOf(kScene + std::string("[probe]\nradius = 0\n")),
+              HasSubstr("scene.toml:18:10: probe.radius: expected a number in [0.1, 50], got 0"));
+  EXPECT_THAT(
+      ErrorOf(kScene + std::string("[probe]\nlength = 1e4\n")),
+      HasSubstr("scene.toml:18:10: probe.length: expected a number in [1, 500], got 10000"));
+  EXPECT_THAT(ErrorOf(kScene + std::string("[probe]\nradius = \"thin\"\n")),
+              HasSubstr("probe.radius: expected a number"));
+  EXPECT_THAT(ErrorOf(kScene + std::string("[probe]\nmesh = \"sphere\"\nlength = 30\n")),
+              HasSubstr("scene.toml:19:10: probe.length: only for mesh = \"probe\"; got mesh = "
+                        "\"sphere\""));
+}
+
 TEST(SceneParser, NanIsRejected) {
   std::string text = kScene;
   text.replace(text.find("delta = 0.5"), 11, "delta = nan");
