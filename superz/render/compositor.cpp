@@ -242,6 +242,13 @@ LaneLists& Compositor::State::Layout(const SuperZBuffer& buffer, CompositeMode m
   return *lanes;
 }
 
+const LaneLists& Compositor::exact_lanes() const {
+  SUPERZ_CHECK(state_->layouts_[0] != nullptr, "Compositor: no exact-mode layout yet");
+  return *state_->layouts_[0];
+}
+
+const LaneLooks& Compositor::lane_looks() const { return state_->looks_; }
+
 void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                               int x, int y, std::vector<LookedSegment>& out) {
   out.clear();

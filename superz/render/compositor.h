@@ -37,6 +37,10 @@
 
 namespace superz {
 
+struct LaneLists;  // render/internal/: the layouts and looks tables a Compositor keeps
+struct LaneLooks;
+class Merger;
+
 /** A volume segment ready for exact compositing: depth interval (mm), optical depth after the
  * transparency (τ' = t·τ, may be +inf) and its unpremultiplied colour k = c'/a' (which t does not
  * change). Its premultiplied colour is (1 − e^(−τ'))·k. */
@@ -132,6 +136,11 @@ class Compositor {
   friend CompositeStats CompositeParallel(const SuperZBuffer&, std::span<const MaterialLook>,
                                           const RenderSettings&, PixelRect, Image&,
                                           std::span<Compositor>, std::size_t);
+  // The merge composites its rectangle here first, then merges the fragments of its pixels into
+  // the pieces of the layout and looks tables that this Compositor just used (exact mode).
+  friend class Merger;
+  const LaneLists& exact_lanes() const;
+  const LaneLooks& lane_looks() const;
   // The lane layouts and the looks as lane tables (render/internal/): no lane
   // type shows here.
   struct State;

@@ -49,7 +49,8 @@ FrameRenderer::FrameRenderer(const Camera& camera, const RenderSettings& setting
   if (!objects_.empty())
     rasterizer_ = std::make_unique<Rasterizer>(camera, settings.light_direction, objects_,
                                                options.rasterizer);
-  compositor_.Reserve(buffer, settings.mode);
+  // With geometry the merger composites (its own compositor): one layout of the buffer, not two.
+  if (!rasterizer_) compositor_.Reserve(buffer, settings.mode);
 }
 
 FrameRenderer::~FrameRenderer() = default;
@@ -132,7 +133,7 @@ void FrameRenderer::SetObjectMaterial(int i, const MeshMaterial& material) {
 
 void FrameRenderer::BufferChanged(const PixelRect& rect) {
   merger_.SetBuffer(buffer_);
-  compositor_.Reserve(buffer_, settings_.mode);
+  if (!rasterizer_) compositor_.Reserve(buffer_, settings_.mode);
   // The paper planes may have moved: its merge must redo the whole image.
   Invalidate(settings_.merge == MergeMethod::kPaper && rasterizer_
                  ? PixelRect::Full(camera_.width(), camera_.height())

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "superz/base/check.h"
+#include "superz/render/internal/lane_merge.h"
 
 namespace superz {
 namespace {
@@ -108,6 +109,50 @@ PixelRgba Merger::PaperPixel(const SuperZBuffer& buf, std::span<const MaterialLo
   return acc;
 }
 
+std::size_t Merger::GatherFragments(const FragmentLayers& frags, int x, int y) {
+  // Peeled layers are in depth order, and a pixel covered in a layer is in all before it.
+  fragments_.clear();
+  if (!frags.rect.Contains(x, y)) return 0;
+  for (int l = 0; l < frags.layers; ++l) {
+    const std::size_t q = frags.Index(l, x, y);
+    const float d = frags.depth[q];
+    if (!(d < FragmentLayers::kNone)) break;
+    const float* c = &frags.rgba[4 * q];
+    fragments_.push_back({d, c[0], c[1], c[2], c[3]});
+  }
+  return fragments_.size();
+}
+
+void Merger::MergeExactOnLanes(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                               const RenderSettings& settings, const FragmentLayers& frags,
+                               MergeStats& stats, Image& image) {
+  compositor_.Composite(buffer, looks, settings, stats.rect, image);
+  const LaneLists& lanes = compositor_.exact_lanes();
+  const LaneLooks& lane_looks = compositor_.lane_looks();
+  const double et = settings.early_termination;
+  // The compositor's stopping point, so that both stop alike.
+  const float t_stop = std::min(float(1.0 - et), et > 0.0 ? std::nextafter(1.0f, 0.0f) : 1.0f);
+  const PixelRect r = frags.layers > 0 ? frags.rect.Intersect(stats.rect) : PixelRect{};
+  for (int y = r.y0; y < r.y1; ++y) {
+    const float* first_depth = &frags.depth[frags.Index(0, r.x0, y)];
+    for (int x = r.x0; x < r.x1; ++x) {
+      if (!(first_depth[x - r.x0] < FragmentLayers::kNone)) continue;  // composited already
+      stats.fragments += GatherFragments(frags, x, y);
+      float* out = image.pixel(x, y);
+      if (MergeLanePixel(buffer, lanes, lane_looks, x, y, fragments_, settings.background, t_stop,
+                         out))
+        continue;
+      Compositor::LookSegments(buffer, looks, x, y, looked_);
+      const PixelRgba acc = CompositeExactPixel(looked_, fragments_, et, scratch_);
+      const double w = 1.0 - acc.a;
+      out[0] = float(acc.r + w * settings.background.x());
+      out[1] = float(acc.g + w * settings.background.y());
+      out[2] = float(acc.b + w * settings.background.z());
+      out[3] = float(acc.a);
+    }
+  }
+}
+
 MergeStats Merger::Merge(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                          const RenderSettings& settings, const FragmentLayers& frags,
                          PixelRect rect, Image& image) {
@@ -127,49 +172,41 @@ MergeStats Merger::Merge(const SuperZBuffer& buffer, std::span<const MaterialLoo
   stats.rect = rect.Intersect(PixelRect::Full(buffer.width, buffer.height));
   stats.pixels = std::size_t(stats.rect.area());
   const double et = settings.early_termination;
-  const PixelRect& fr = frags.rect;
   const std::size_t max_fragments = std::size_t(frags.layers);
   if (fragments_.capacity() < max_fragments) {
     fragments_.reserve(max_fragments);
     scratch_.Reserve(looked_.capacity(), max_fragments);
   }
   for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
+    const std::size_t row = std::size_t(y) * buffer.width;
+    stats.segments += buffer.offset[row + stats.rect.x1] - buffer.offset[row + stats.rect.x0];
+  }
+  if (settings.merge == MergeMethod::kExact && settings.mode == CompositeMode::kExact) {
+    MergeExactOnLanes(buffer, looks, settings, frags, stats, image);
+    return stats;
+  }
+  for (int y = stats.rect.y0; y < stats.rect.y1; ++y) {
     for (int x = stats.rect.x0; x < stats.rect.x1; ++x) {
       const std::size_t p = std::size_t(y) * buffer.width + x;
-      stats.segments += buffer.offset[p + 1] - buffer.offset[p];
-      // This pixel's fragments, front to back (peeled layers are in depth order).
-      fragments_.clear();
-      if (fr.Contains(x, y)) {
-        for (int l = 0; l < frags.layers; ++l) {
-          const std::size_t q = frags.Index(l, x, y);
-          const float d = frags.depth[q];
-          if (!(d < FragmentLayers::kNone)) break;
-          const float* c = &frags.rgba[4 * q];
-          fragments_.push_back({d, c[0], c[1], c[2], c[3]});
-        }
-      }
-      stats.fragments += fragments_.size();
+      stats.fragments += GatherFragments(frags, x, y);
       PixelRgba acc;
       if (settings.merge == MergeMethod::kPaper) {
         acc = PaperPixel(buffer, looks, settings.mode, p, int(fragments_.size()), et);
       } else {
-        if (settings.mode == CompositeMode::kExact) {
-          Compositor::LookSegments(buffer, looks, x, y, looked_);
-        } else {
-          // The paper's transparency a → t·a as an optical depth, colour k = c/a unchanged.
-          looked_.clear();
-          for (std::uint32_t i = buffer.offset[p]; i < buffer.offset[p + 1]; ++i) {
-            const PixelRgba s = SegmentRgba(buffer, looks, CompositeMode::kPaper, i);
-            if (!(s.a > 0)) continue;
-            LookedSegment ls;
-            ls.z_front = buffer.z_front[i];
-            ls.z_back = buffer.z_back[i];
-            ls.tau = s.a >= 1.0 ? std::numeric_limits<double>::infinity() : -std::log1p(-s.a);
-            ls.r = float(s.r / s.a);
-            ls.g = float(s.g / s.a);
-            ls.b = float(s.b / s.a);
-            looked_.push_back(ls);
-          }
+        // Exact merge of paper-mode segments: the paper's transparency a → t·a as an optical
+        // depth, colour k = c/a unchanged (exact mode's segments are merged above).
+        looked_.clear();
+        for (std::uint32_t i = buffer.offset[p]; i < buffer.offset[p + 1]; ++i) {
+          const PixelRgba s = SegmentRgba(buffer, looks, CompositeMode::kPaper, i);
+          if (!(s.a > 0)) continue;
+          LookedSegment ls;
+          ls.z_front = buffer.z_front[i];
+          ls.z_back = buffer.z_back[i];
+          ls.tau = s.a >= 1.0 ? std::numeric_limits<double>::infinity() : -std::log1p(-s.a);
+          ls.r = float(s.r / s.a);
+          ls.g = float(s.g / s.a);
+          ls.b = float(s.b / s.a);
+          looked_.push_back(ls);
         }
         acc = CompositeExactPixel(looked_, fragments_, et, scratch_);
       }

@@ -12,6 +12,10 @@
 //    binned into the slabs, which gives the same pixels.)
 // Segment transparency follows settings.mode as the compositor applies it (kPaper: a → t·a,
 // c → t·c; kExact: τ → t·τ). Output pixels: rgb = C + (1 − A)·background, alpha = A.
+// In kExact merge and mode (the per-frame case) the rectangle is composited by a Compositor first,
+// which leaves the pixels without fragments as they should be; only the pixels with fragments are
+// merged again, in float on its lane layout where their segments do not overlap
+// (internal/lane_merge.h), else in double by CompositeExactPixel.
 
 #include <cstddef>
 #include <span>
@@ -60,6 +64,11 @@ class Merger {
   const std::vector<float>& planes() const { return planes_; }
 
  private:
+  // Pixel (x, y)'s fragments into fragments_, front to back; returns how many.
+  std::size_t GatherFragments(const FragmentLayers& fragments, int x, int y);
+  void MergeExactOnLanes(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                         const RenderSettings& settings, const FragmentLayers& fragments,
+                         MergeStats& stats, Image& image);
   PixelRgba PaperPixel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                        CompositeMode mode, std::size_t p, int nf, double early_termination);
 
@@ -67,6 +76,7 @@ class Merger {
   std::vector<LookedSegment> looked_;  // one pixel's segments with their looks
   std::vector<Fragment> fragments_;    // one pixel's fragments, front to back
   PixelScratch scratch_;
+  Compositor compositor_;  // the exact merge's composite of its rectangle, and its lane layout
 };
 
 }  // namespace superz
