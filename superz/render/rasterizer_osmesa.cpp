@@ -2,9 +2,11 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "superz/base/check.h"
 #include "superz/render/gl_context.h"
@@ -82,7 +84,28 @@ GLuint CompileShader(GLenum kind, const char* source) {
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei indices = 0;
+  bool closed_outward = false;  // back faces never show when it is the nearest surface
 };
+
+// A closed mesh wound consistently with its normals out (Mesh's CCW convention): each directed
+// edge once, its reverse once, and a positive volume. Only such a mesh may drop its back faces.
+bool ClosedOutward(const Mesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(mesh.num_triangles() * 3);
+  double volume6 = 0;
+  for (const Eigen::Vector3i& t : mesh.triangles()) {
+    for (int k = 0; k < 3; ++k) edges.emplace_back(t[k], t[(k + 1) % 3]);
+    const Eigen::Vector3d a = mesh.positions()[t.x()].cast<double>(),
+                          b = mesh.positions()[t.y()].cast<double>(),
+                          c = mesh.positions()[t.z()].cast<double>();
+    volume6 += a.dot(b.cross(c));
+  }
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+  for (const auto& [a, b] : edges)
+    if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(b, a))) return false;
+  return volume6 > 0;
+}
 
 }  // namespace
 
@@ -184,6 +207,7 @@ Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direct
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                           reinterpret_cast<const void*>(3 * sizeof(float)));
     g.indices = GLsizei(indices.size());
+    g.closed_outward = ClosedOutward(mesh);
     m.meshes.push_back(g);
   }
   glBindVertexArray(0);
@@ -221,7 +245,17 @@ Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direct
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
+  // A mirroring camera turns outward triangles clockwise on the screen.
+  const Eigen::Matrix4d view = camera.ViewMatrix(), projection = camera.ProjectionMatrix();
+  const bool mirrored =
+      (projection(0, 0) * projection(1, 1) < 0) != (view.topLeftCorner<3, 3>().determinant() < 0);
+  glFrontFace(mirrored ? GL_CW : GL_CCW);
+  glCullFace(GL_BACK);
   glEnable(GL_SCISSOR_TEST);
+  // One clear fills both colour attachments and the z-buffer: the linear depth gets "none"; the
+  // colour's value does not matter, as pixels without a fragment are written as zero.
+  glClearColor(kClearDepth, 0, 0, 0);
+  glClearDepth(1.0);
   glUseProgram(m.program);
   const Eigen::Matrix4f vp = (camera.ProjectionMatrix() * camera.ViewMatrix()).cast<float>();
   glUniformMatrix4fv(m.u_view_projection, 1, GL_FALSE, vp.data());
@@ -240,6 +274,16 @@ Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direct
   const std::size_t area = std::size_t(w) * std::size_t(h);
   m.scratch_rgba.resize(area * 4);
   m.scratch_depth.resize(area);
+
+  // llvmpipe compiles a shader variant the first time it meets a state, such as the clear of a
+  // rectangle smaller than the image (a quad): a frame's worth of milliseconds, done here rather
+  // than in the first frame that moves.
+  if (w > 1 || h > 1) {
+    std::vector<Eigen::Isometry3d> poses;
+    for (const MeshObject& o : m.objects) poses.push_back(o.X_WB);
+    FragmentLayers warm_up;
+    Rasterize(poses, PixelRect{0, 0, 1, 1}, &warm_up);
+  }
 }
 
 Rasterizer::~Rasterizer() {
@@ -289,8 +333,11 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
   out->layers = 0;
   out->fragments = 0;
   if (out->depth.capacity() < std::size_t(W) * H * std::size_t(layers)) {
-    out->depth.reserve(std::size_t(W) * H * std::size_t(m.options.max_layers));
-    out->rgba.reserve(std::size_t(W) * H * 4 * std::size_t(m.options.max_layers));
+    // Every page written once now, so that no later frame faults on its first touch.
+    out->depth.reserve(std::size_t(W) * H * std::size_t(layers));
+    out->rgba.reserve(std::size_t(W) * H * 4 * std::size_t(layers));
+    out->depth.resize(out->depth.capacity());
+    out->rgba.resize(out->rgba.capacity());
   }
   out->depth.resize(area * std::size_t(layers));
   out->rgba.resize(area * 4 * std::size_t(layers));
@@ -315,13 +362,15 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, m.linear_depth_tex[(layer + 1) % 2]);
     glUniform1i(m.u_peel, layer > 0 ? 1 : 0);
-    const GLfloat zero[4] = {0, 0, 0, 0};
-    const GLfloat none[4] = {kClearDepth, 0, 0, 0};
-    glClearBufferfv(GL_COLOR, 0, zero);
-    glClearBufferfv(GL_COLOR, 1, none);
-    glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     for (std::size_t i = 0; i < m.objects.size(); ++i) {
       const MeshObject& o = m.objects[i];
+      // With one layer only the nearest surface counts, which on a closed mesh faces the eye:
+      // dropping the back faces halves llvmpipe's triangles and changes no pixel.
+      if (layers == 1 && m.meshes[i].closed_outward && !o.material.wireframe)
+        glEnable(GL_CULL_FACE);
+      else
+        glDisable(GL_CULL_FACE);
       const Eigen::Matrix4f model = X_WB[i].matrix().cast<float>();
       glUniformMatrix4fv(m.u_model, 1, GL_FALSE, model.data());
       const Eigen::Vector3f c = o.material.color;
