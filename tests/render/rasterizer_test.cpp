@@ -177,6 +177,79 @@ TEST(Rasterizer, ScissoredRectangleEqualsFullImageInside) {
   EXPECT_EQ(part.layers, 0);
 }
 
+// The frames' case: the probe's own screen rectangle (partly off the image for some poses),
+// rasterized alone, equals the full image there bit for bit, and holds all of its fragments.
+TEST(Rasterizer, ProbeRectangleEqualsTheFullImageAtEveryPose) {
+  MeshObject probe;
+  probe.name = "probe";
+  probe.mesh = std::make_shared<Mesh>(MakeProbeMesh({.radius = 2.5, .length = 45.0}));
+  const Eigen::AngleAxisd tilt(0.25 * M_PI, Eigen::Vector3d::UnitX());
+  const Eigen::AngleAxisd side(0.4 * M_PI, Eigen::Vector3d::UnitY());
+  const Eigen::Isometry3d poses[] = {
+      Eigen::Translation3d(0, 0, -10) * tilt,        // inside, shaft leaving at the top
+      Eigen::Translation3d(-18, 5, 0) * side,        // across the left edge
+      Eigen::Translation3d(15, -20, 14) * tilt,      // near the eye, off the top right
+      Eigen::Translation3d(3, 10, -2) * side * tilt  // oblique
+  };
+  int compared = 0;
+  for (const CameraSpec& spec : {OrthoSpec(), PerspectiveSpec()}) {
+    const Camera camera(spec);
+    for (const double opacity : {1.0, 0.6}) {
+      probe.material.opacity = opacity;
+      Rasterizer raster(camera, {-0.3, 1, -0.5}, {probe});
+      for (const Eigen::Isometry3d& X_WP : poses) {
+        FragmentLayers full, part;
+        raster.Rasterize(std::span(&X_WP, 1), PixelRect::Full(spec.width, spec.height), &full);
+        const PixelRect rect = ScreenRect(camera, *probe.mesh, X_WP);
+        raster.Rasterize(std::span(&X_WP, 1), rect, &part);
+        ASSERT_EQ(part.rect, rect);
+        EXPECT_EQ(part.layers, full.layers);
+        EXPECT_EQ(part.fragments, full.fragments) << "every fragment inside the rectangle";
+        for (int l = 0; l < part.layers; ++l)
+          for (int y = rect.y0; y < rect.y1; ++y)
+            for (int x = rect.x0; x < rect.x1; ++x) {
+              ASSERT_EQ(part.depth[part.Index(l, x, y)], full.depth[full.Index(l, x, y)])
+                  << l << ": " << x << "," << y;
+              for (int k = 0; k < 4; ++k)
+                ASSERT_EQ(part.rgba[4 * part.Index(l, x, y) + k],
+                          full.rgba[4 * full.Index(l, x, y) + k]);
+            }
+        compared += part.fragments > 0;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 16) << "every pose shows some of the probe";
+}
+
+// An opaque closed mesh drops its back faces (one layer): its nearest surface is the first layer
+// of the same mesh peeled with every face.
+TEST(Rasterizer, CulledOpaqueProbeIsTheFirstPeeledLayer) {
+  MeshObject probe;
+  probe.name = "probe";
+  probe.mesh = std::make_shared<Mesh>(MakeProbeMesh({.radius = 2.5, .length = 45.0}));
+  const Eigen::Isometry3d X_WP =
+      Eigen::Translation3d(2, 0, -12) * Eigen::AngleAxisd(0.3 * M_PI, Eigen::Vector3d::UnitX());
+  for (const CameraSpec& spec : {OrthoSpec(), PerspectiveSpec()}) {
+    const Camera camera(spec);
+    Rasterizer opaque(camera, {-0.3, 1, -0.5}, {probe});
+    MeshObject translucent = probe;
+    translucent.material.opacity = 0.5;
+    Rasterizer peeled(camera, {-0.3, 1, -0.5}, {translucent});
+    FragmentLayers culled, all;
+    const PixelRect full = PixelRect::Full(spec.width, spec.height);
+    opaque.Rasterize(std::span(&X_WP, 1), full, &culled);
+    peeled.Rasterize(std::span(&X_WP, 1), full, &all);
+    ASSERT_EQ(culled.layers, 1);
+    ASSERT_GE(all.layers, 2);
+    int differ = 0;
+    for (int y = 0; y < spec.height; ++y)
+      for (int x = 0; x < spec.width; ++x)
+        differ += culled.depth[culled.Index(0, x, y)] != all.depth[all.Index(0, x, y)];
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(culled.fragments, 100);
+  }
+}
+
 TEST(Rasterizer, WireframeCoversPartOfTheFilledSphere) {
   const Camera camera(OrthoSpec());
   MeshObject solid = Sphere(10, 1.0);
