@@ -114,6 +114,64 @@ TEST(Merge, ExactSplitsASegmentAtAFragmentPaperPutsItBehind) {
   ExpectPixel(image, 0, paper, "paper: the segment is a surface at its z_front");
 }
 
+// The exact merge walks the lane layout's pieces in float where a pixel's segments do not
+// overlap, and falls back to CompositeExactPixel (double) where they do: both agree with the
+// double primitive on every case of a fragment against a segment.
+TEST(Merge, ExactOnLanesEqualsTheDoublePrimitive) {
+  const double inf_alpha = 1.0;  // τ = +inf
+  const std::vector<std::vector<Seg>> lists = {
+      {{20, 21, 0.5, 0.5f}},                                // a fragment inside
+      {{20, 21, 0.5, 0.5f}},                                // at z_front: in front of it
+      {{20, 21, 0.5, 0.5f}},                                // at z_back: behind it
+      {{20, 21, 0.5, 0.5f}, {22, 24, 0.7, 0.3f, 1}},        // two fragments in two segments
+      {{20, 24, 0.9, 0.8f}},                                // two fragments in one segment
+      {{20, 21, inf_alpha, 0.9f}, {22, 23, 0.4, 0.2f, 1}},  // inside a fully opaque segment
+      {{20, 21, 0.5, 0.5f, 1}, {21, 22, 0.6, 0.4f}},        // hidden material split, touching
+      {{20, 22, 0.5, 0.5f}, {21, 23, 0.6, 0.1f, 1}},        // overlapping: the double path
+      {{19, 19, 0.3, 0.2f}, {20, 21, 0.5, 0.5f}},           // a point segment at a fragment
+      {{30, 31, 0.5, 0.5f}},                                // the fragment in front of all
+      {}};                                                  // fragments only
+  const std::vector<std::vector<float>> depths = {
+      {20.25f}, {20.0f}, {21.0f},         {20.5f, 23.5f}, {21.0f, 22.5f}, {20.5f},
+      {20.5f},  {21.5f}, {19.0f, 20.75f}, {10.0f},        {5.0f, 6.0f}};
+  const SuperZBuffer buffer = MakeBuffer(lists);
+  const int width = buffer.width;
+  FragmentLayers f;
+  f.rect = PixelRect::Full(width, 1);
+  f.layers = 2;
+  f.depth.assign(std::size_t(width) * 2, FragmentLayers::kNone);
+  f.rgba.assign(f.depth.size() * 4, 0.0f);
+  for (int x = 0; x < width; ++x)
+    for (std::size_t l = 0; l < depths[x].size(); ++l) {
+      const std::size_t q = f.Index(int(l), x, 0);
+      f.depth[q] = depths[x][l];
+      f.rgba[4 * q + 1] = 0.4f;  // green, α 0.4
+      f.rgba[4 * q + 3] = 0.4f;
+    }
+  std::vector<MaterialLook> looks = RedBlue();
+  for (const double t : {1.0, 0.5, 0.0}) {
+    looks[1].transparency = t;
+    RenderSettings settings;
+    Merger merger(buffer);
+    Image image(width, 1);
+    const MergeStats stats = merger.Merge(buffer, looks, settings, f, f.rect, image);
+    EXPECT_EQ(stats.fragments, 15u);
+    PixelScratch scratch;
+    std::vector<LookedSegment> looked;
+    for (int x = 0; x < width; ++x) {
+      Compositor::LookSegments(buffer, looks, x, 0, looked);
+      std::vector<Fragment> frags;
+      for (float d : depths[x]) frags.push_back({d, 0, 0.4f, 0, 0.4f});
+      const PixelRgba e = CompositeExactPixel(looked, frags, settings.early_termination, scratch);
+      const float* p = image.pixel(x, 0);
+      EXPECT_NEAR(p[0], e.r, 2e-6) << "pixel " << x << ", t " << t;
+      EXPECT_NEAR(p[1], e.g, 2e-6) << "pixel " << x << ", t " << t;
+      EXPECT_NEAR(p[2], e.b, 2e-6) << "pixel " << x << ", t " << t;
+      EXPECT_NEAR(p[3], e.a, 2e-6) << "pixel " << x << ", t " << t;
+    }
+  }
+}
+
 TEST(Merge, PaperPlanesAndTheOverlappingHull) {
   // Pixel 0's two segments share one slab of the planes {0, 2, 5, 30, 40, inf}: the paper
   // composites both before a fragment that lies between them (Fig. 26b); exact does not.
