@@ -17,7 +17,7 @@ namespace {
 
 constexpr float kClearDepth = 1e30f;  // "no fragment" in the linear-depth attachment
 
-const char* kVertexShader = R"(#version 330 core
+const char* kVertexShader = R"(
 layout(location = 0) in vec3 p_B;
 layout(location = 1) in vec3 n_B;
 uniform mat4 X_WB;
@@ -32,8 +32,10 @@ void main() {
 }
 )";
 
-// The same shading as ShadeSurface() in volume_geometry.cpp.
-const char* kFragmentShader = R"(#version 330 core
+// The same shading as ShadeSurface() in volume_geometry.cpp. Compiled twice: without PEEL for the
+// nearest layer, which then neither samples nor discards, so that llvmpipe tests depth before
+// shading (half the raster time of a frame), and with PEEL for the layers behind it.
+const char* kFragmentShader = R"(
 in vec3 p_W;
 in vec3 n_W;
 uniform vec3 eye;
@@ -44,17 +46,16 @@ uniform vec3 to_light;
 uniform vec3 color;
 uniform float opacity;
 uniform vec4 shading;  // ambient, diffuse, specular, shininess
-uniform int peel;
 uniform float peel_epsilon;
 uniform sampler2D previous_depth;
 layout(location = 0) out vec4 out_rgba;
 layout(location = 1) out float out_depth;
 void main() {
   float depth = dot(p_W - eye, forward) - near_mm;
-  if (peel != 0) {
-    float previous = texelFetch(previous_depth, ivec2(gl_FragCoord.xy), 0).r;
-    if (depth <= previous + peel_epsilon) discard;
-  }
+#ifdef PEEL
+  float previous = texelFetch(previous_depth, ivec2(gl_FragCoord.xy), 0).r;
+  if (depth <= previous + peel_epsilon) discard;
+#endif
   vec3 v = perspective != 0 ? normalize(p_W - eye) : forward;
   float len = length(n_W);
   vec3 n = len > 0.0 ? n_W / len : -v;
@@ -67,9 +68,10 @@ void main() {
 }
 )";
 
-GLuint CompileShader(GLenum kind, const char* source) {
+GLuint CompileShader(GLenum kind, const char* source, const char* defines = "") {
   const GLuint shader = glCreateShader(kind);
-  glShaderSource(shader, 1, &source, nullptr);
+  const char* sources[] = {"#version 330 core\n", defines, source};
+  glShaderSource(shader, 3, sources, nullptr);
   glCompileShader(shader);
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -107,6 +109,49 @@ bool ClosedOutward(const Mesh& mesh) {
   return volume6 > 0;
 }
 
+// A linked shader program and the locations of the uniforms that change per object.
+struct Program {
+  GLuint id = 0;
+  GLint model = -1, color = -1, opacity = -1, shading = -1;
+};
+
+// Compiles and links the program (defines: "" or "#define PEEL\n") and sets the uniforms that
+// stay for the camera and the light.
+Program MakeProgram(const char* defines, const Camera& camera, const Eigen::Vector3d& light_W,
+                    double peel_epsilon) {
+  Program p;
+  p.id = glCreateProgram();
+  const GLuint vs = CompileShader(GL_VERTEX_SHADER, kVertexShader);
+  const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, kFragmentShader, defines);
+  glAttachShader(p.id, vs);
+  glAttachShader(p.id, fs);
+  glLinkProgram(p.id);
+  GLint ok = 0;
+  glGetProgramiv(p.id, GL_LINK_STATUS, &ok);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  if (!ok) throw std::runtime_error("rasterizer: shader program does not link");
+  auto loc = [&](const char* name) { return glGetUniformLocation(p.id, name); };
+  p.model = loc("X_WB");
+  p.color = loc("color");
+  p.opacity = loc("opacity");
+  p.shading = loc("shading");
+  glUseProgram(p.id);
+  const Eigen::Matrix4f vp = (camera.ProjectionMatrix() * camera.ViewMatrix()).cast<float>();
+  glUniformMatrix4fv(loc("view_projection"), 1, GL_FALSE, vp.data());
+  const Eigen::Vector3f eye = camera.spec().from.cast<float>();
+  const Eigen::Vector3f fwd = camera.forward().cast<float>();
+  const Eigen::Vector3f to_light = (-light_W.normalized()).cast<float>();
+  glUniform3fv(loc("eye"), 1, eye.data());
+  glUniform3fv(loc("forward"), 1, fwd.data());
+  glUniform1f(loc("near_mm"), float(camera.spec().near));
+  glUniform1i(loc("perspective"), camera.spec().projection == Projection::kPerspective ? 1 : 0);
+  glUniform3fv(loc("to_light"), 1, to_light.data());
+  glUniform1f(loc("peel_epsilon"), float(peel_epsilon));
+  glUniform1i(loc("previous_depth"), 0);
+  return p;
+}
+
 }  // namespace
 
 struct Rasterizer::Impl {
@@ -115,13 +160,9 @@ struct Rasterizer::Impl {
   std::vector<MeshObject> objects;
   RasterizerOptions options;
   std::unique_ptr<GlContext> context;
-  GLuint program = 0;
+  Program nearest, peel;  // the first layer; the layers behind it
   std::vector<GpuMesh> meshes;
   GLuint fbo = 0, color_tex = 0, depth_rb = 0, linear_depth_tex[2] = {0, 0};
-  // Uniform locations.
-  GLint u_model = -1, u_view_projection = -1, u_eye = -1, u_forward = -1, u_near = -1,
-        u_perspective = -1, u_to_light = -1, u_color = -1, u_opacity = -1, u_shading = -1,
-        u_peel = -1, u_peel_epsilon = -1, u_previous = -1;
   std::vector<float> scratch_rgba, scratch_depth;  // (rect area × 4), (rect area), bottom-up
 
   explicit Impl(const Camera& c) : camera(c) {}
@@ -149,31 +190,8 @@ Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direct
   const int w = camera.width(), h = camera.height();
   m.context = std::make_unique<GlContext>(w, h);
 
-  m.program = glCreateProgram();
-  const GLuint vs = CompileShader(GL_VERTEX_SHADER, kVertexShader);
-  const GLuint fs = CompileShader(GL_FRAGMENT_SHADER, kFragmentShader);
-  glAttachShader(m.program, vs);
-  glAttachShader(m.program, fs);
-  glLinkProgram(m.program);
-  GLint ok = 0;
-  glGetProgramiv(m.program, GL_LINK_STATUS, &ok);
-  if (!ok) throw std::runtime_error("rasterizer: shader program does not link");
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  auto loc = [&](const char* name) { return glGetUniformLocation(m.program, name); };
-  m.u_model = loc("X_WB");
-  m.u_view_projection = loc("view_projection");
-  m.u_eye = loc("eye");
-  m.u_forward = loc("forward");
-  m.u_near = loc("near_mm");
-  m.u_perspective = loc("perspective");
-  m.u_to_light = loc("to_light");
-  m.u_color = loc("color");
-  m.u_opacity = loc("opacity");
-  m.u_shading = loc("shading");
-  m.u_peel = loc("peel");
-  m.u_peel_epsilon = loc("peel_epsilon");
-  m.u_previous = loc("previous_depth");
+  m.nearest = MakeProgram("", camera, light_direction_W, options.peel_epsilon);
+  m.peel = MakeProgram("#define PEEL\n", camera, light_direction_W, options.peel_epsilon);
 
   // Meshes: interleaved position + normal, uint32 triangles.
   for (const MeshObject& object : m.objects) {
@@ -256,19 +274,6 @@ Rasterizer::Rasterizer(const Camera& camera, const Eigen::Vector3d& light_direct
   // colour's value does not matter, as pixels without a fragment are written as zero.
   glClearColor(kClearDepth, 0, 0, 0);
   glClearDepth(1.0);
-  glUseProgram(m.program);
-  const Eigen::Matrix4f vp = (camera.ProjectionMatrix() * camera.ViewMatrix()).cast<float>();
-  glUniformMatrix4fv(m.u_view_projection, 1, GL_FALSE, vp.data());
-  const Eigen::Vector3f eye = camera.spec().from.cast<float>();
-  const Eigen::Vector3f fwd = camera.forward().cast<float>();
-  const Eigen::Vector3f to_light = (-light_direction_W.normalized()).cast<float>();
-  glUniform3fv(m.u_eye, 1, eye.data());
-  glUniform3fv(m.u_forward, 1, fwd.data());
-  glUniform1f(m.u_near, float(camera.spec().near));
-  glUniform1i(m.u_perspective, camera.spec().projection == Projection::kPerspective ? 1 : 0);
-  glUniform3fv(m.u_to_light, 1, to_light.data());
-  glUniform1f(m.u_peel_epsilon, float(options.peel_epsilon));
-  glUniform1i(m.u_previous, 0);
 
   // Storage for the largest rectangle, so that no frame allocates.
   const std::size_t area = std::size_t(w) * std::size_t(h);
@@ -299,7 +304,8 @@ Rasterizer::~Rasterizer() {
   glDeleteRenderbuffers(1, &m.depth_rb);
   glDeleteTextures(1, &m.color_tex);
   glDeleteTextures(2, m.linear_depth_tex);
-  glDeleteProgram(m.program);
+  glDeleteProgram(m.nearest.id);
+  glDeleteProgram(m.peel.id);
 }
 
 const Camera& Rasterizer::camera() const { return impl_->camera; }
@@ -345,7 +351,6 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
 
   m.context->MakeCurrent();
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-  glUseProgram(m.program);
   glViewport(0, 0, W, H);  // the camera's projection spans the whole image
   // Window rows count from the bottom: image row y is window row H - 1 - y.
   const GLint wx = rect.x0, wy = H - rect.y1;
@@ -361,7 +366,8 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
                            m.linear_depth_tex[layer % 2], 0);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, m.linear_depth_tex[(layer + 1) % 2]);
-    glUniform1i(m.u_peel, layer > 0 ? 1 : 0);
+    const Program& program = layer > 0 ? m.peel : m.nearest;
+    glUseProgram(program.id);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     for (std::size_t i = 0; i < m.objects.size(); ++i) {
       const MeshObject& o = m.objects[i];
@@ -372,12 +378,12 @@ void Rasterizer::Rasterize(std::span<const Eigen::Isometry3d> X_WB, const PixelR
       else
         glDisable(GL_CULL_FACE);
       const Eigen::Matrix4f model = X_WB[i].matrix().cast<float>();
-      glUniformMatrix4fv(m.u_model, 1, GL_FALSE, model.data());
+      glUniformMatrix4fv(program.model, 1, GL_FALSE, model.data());
       const Eigen::Vector3f c = o.material.color;
-      glUniform3fv(m.u_color, 1, c.data());
-      glUniform1f(m.u_opacity, float(o.material.opacity));
+      glUniform3fv(program.color, 1, c.data());
+      glUniform1f(program.opacity, float(o.material.opacity));
       const Shading& s = o.material.shading;
-      glUniform4f(m.u_shading, float(s.ambient), float(s.diffuse), float(s.specular),
+      glUniform4f(program.shading, float(s.ambient), float(s.diffuse), float(s.specular),
                   float(s.shininess));
       if (any_wire) glPolygonMode(GL_FRONT_AND_BACK, o.material.wireframe ? GL_LINE : GL_FILL);
       glBindVertexArray(m.meshes[i].vao);
