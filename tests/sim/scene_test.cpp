@@ -254,5 +254,22 @@ TEST(SceneParser, DefaultSceneParses) {
   EXPECT_FALSE(s.materials.empty());
 }
 
+// The probe-frame benchmark's scene: the default knee in mm (the phantom scales with the grid's
+// smallest extent, 256 x 0.5 = 128 mm as 128 x 1 mm) at 512², with the 2.5 x 45 mm probe.
+TEST(SceneParser, KneeLargeSceneParses) {
+  const SceneDescription s =
+      ParseSceneFile(std::filesystem::path(SUPERZ_SOURCE_DIR) / "scenes" / "knee_large.toml");
+  ASSERT_TRUE(s.volume.phantom.has_value());
+  const PhantomSpec& phantom = *s.volume.phantom;
+  EXPECT_DOUBLE_EQ((phantom.size.cast<double>().cwiseProduct(phantom.spacing)).minCoeff(), 128.0);
+  EXPECT_NEAR(double(phantom.size.prod()), 25.5e6, 0.5e6);
+  EXPECT_EQ(s.camera.width, 512);
+  ASSERT_TRUE(s.probe.has_value());
+  EXPECT_DOUBLE_EQ(s.probe->shape.radius, 2.5);
+  EXPECT_DOUBLE_EQ(s.probe->shape.length, 45.0);
+  EXPECT_NEAR(double(MakeProbeMesh(s.probe->shape).num_triangles()), 1160, 20);
+  EXPECT_TRUE(s.device.has_value());
+}
+
 }  // namespace
 }  // namespace superz
