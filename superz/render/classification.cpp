@@ -26,10 +26,15 @@ double StepCorrectedAlpha(double alpha0, double exponent) {
 }
 
 MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent) {
-  if (!(alpha0 > 0.0)) return {0.0, 0.0};
-  if (alpha0 >= 1.0) return {1.0, std::numeric_limits<double>::infinity()};
-  const double depth = -exponent * std::log1p(-alpha0);
-  return {-std::expm1(-depth), depth};
+  if (!(alpha0 > 0.0)) return {0.0, 1.0};
+  if (alpha0 >= 1.0) return {1.0, 0.0};
+  if (exponent == 1.0) return {alpha0, 1.0 - alpha0};
+  if (exponent == 0.5) {  // 1 − √(1 − α₀) = α₀ / (1 + √(1 − α₀))
+    const double keep = std::sqrt(1.0 - alpha0);
+    return {alpha0 / (1.0 + keep), keep};
+  }
+  const double log_keep = exponent * std::log1p(-alpha0);
+  return {-std::expm1(log_keep), std::exp(log_keep)};
 }
 
 void ValidateRenderSettings(const RenderSettings& s) {

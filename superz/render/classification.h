@@ -40,11 +40,12 @@ class MaterialClassifier {
   /** Opacity over one step of a sample whose field value is v: Alpha(p) = AlphaOfValue(field at
    * p). */
   double AlphaOfValue(double v) const { return OpacityOfValue(v).alpha; }
-  /** The same opacity with its optical depth −ln(1 − α) (inf for α = 1), which the step
-   * correction computes on the way, so the cast need not take a log per sample. */
+  /** The same opacity with its transmittance 1 − α, each computed without cancellation: the
+   * cast multiplies transmittances and takes one log per segment for its optical depth instead
+   * of one per sample. */
   struct Opacity {
     double alpha = 0.0;
-    double depth = 0.0;
+    double keep = 1.0;  // 1 − alpha
   };
   Opacity OpacityOfValue(double v) const;
   /** The largest AlphaOfValue(v) for v in [lo, hi]: what empty-space skipping compares with the
@@ -84,7 +85,8 @@ class MaterialClassifier {
 
 /** Step correction α = 1 − (1 − α₀)^exponent, stable for small α₀ and exact for α₀ = 1. */
 double StepCorrectedAlpha(double alpha0, double exponent);
-/** The same with its optical depth −ln(1 − α) = −exponent·ln(1 − α₀) (inf for α₀ = 1). */
+/** The same with its transmittance (1 − α₀)^exponent. Exponents 1 and ½ (the 1 mm and 0.5 mm
+ * steps) take a square root at most instead of a log1p and an expm1. */
 MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent);
 
 /** Throws InputError naming the field when settings are out of range: step not positive and

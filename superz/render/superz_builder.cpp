@@ -50,12 +50,16 @@ void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, do
   const SampleRange& range = cursor.range();
   if (range.empty()) return;
   bool open = false;
-  double prev = 0, acc_a = 0, tau = 0, sd = 0, ss = 0;
+  // keep: the segment's transmittance so far. Below kFaint (or 0 past an opaque sample) its
+  // optical depth moves to far_depth, summed per sample, so that tau stays finite however deep.
+  constexpr double kFaint = 1e-100;
+  double prev = 0, keep = 1, far_depth = 0, sd = 0, ss = 0;
   long first = 0, n = 0;
   auto close = [&](long end) {
     if (!open) return;
-    out.push_back({SampleDepth(first, st.step, ray), SampleDepth(end, st.step, ray), float(tau),
-                   float(sd), float(ss), m, std::uint16_t(n)});
+    const float tau = float(keep > 0 ? std::max(0.0, -std::log(keep)) : far_depth);
+    out.push_back({SampleDepth(first, st.step, ray), SampleDepth(end, st.step, ray), tau, float(sd),
+                   float(ss), m, std::uint16_t(n)});
     open = false;
   };
   // Sample k of opacity a joins the open segment or starts one.
@@ -65,20 +69,35 @@ void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, do
       open = true;
       first = k;
       n = 0;
-      acc_a = tau = sd = ss = 0;
+      keep = 1;
+      far_depth = sd = ss = 0;
     }
   };
   // Front-to-back accumulation within the segment (Eqs. 1-2), restarted at its first sample:
   // `count` samples of one opacity and shade, in closed form.
   auto accumulate = [&](const MaterialClassifier::Opacity& o, const SampleClass& s, long count) {
-    const double keep = count == 1 ? 1.0 - o.alpha : std::exp(-double(count) * o.depth);
-    const double w = (1.0 - acc_a) * (1.0 - keep);
-    sd += w * s.diffuse;
-    ss += w * s.specular;
-    acc_a += w;
-    tau += double(count) * o.depth;
     n += count;
     prev = o.alpha;
+    if (keep == 0) {  // what lies behind adds nothing visible, only depth
+      far_depth -= double(count) * std::log(o.keep);
+      return;
+    }
+    double w, run_keep;
+    if (count == 1) {
+      w = keep * o.alpha;
+      run_keep = o.keep;
+    } else {
+      const double log_keep = double(count) * std::log(o.keep);
+      w = keep * -std::expm1(log_keep);
+      run_keep = std::exp(log_keep);
+    }
+    sd += w * s.diffuse;
+    ss += w * s.specular;
+    keep *= run_keep;
+    if (keep < kFaint) {
+      far_depth = -std::log(keep);
+      keep = 0;
+    }
   };
   for (long k = range.k0; k <= range.k1;) {
     const long next = cursor.NextCandidate(k);

@@ -193,5 +193,23 @@ TEST(FastCast, LongUniformRunsSplitAtTheSampleCap) {
   EXPECT_GE(b.offset[5] - b.offset[4], 2u);  // the centre pixel's run is split
 }
 
+TEST(FastCast, DeepSegmentsKeepAFiniteOpticalDepth) {
+  // 56 mm at opacity 1 − 1e-10 per mm: an optical depth of ~1300 per ray, whose transmittance
+  // (e^−1300) underflows a double: tau must stay the finite sum, which a transparency of 0.001
+  // still sees through (e^−1.3).
+  const std::vector<RenderMaterial> mats = {testing::Material(
+      "dense", testing::Box(64, 1.0, {4, 4, 4}, {59, 59, 59}), {1, 1, 1}, 1.0 - 1e-10)};
+  CameraSpec spec = testing::CubeCamera(64.0, 3).spec();
+  spec.view_width = 6;
+  const Camera camera(spec);
+  RenderSettings st;
+  st.delta = 1.0;
+  ExpectSameAsNaive(mats, camera, st, "dense", false);
+  const SuperZBuffer b = SuperZBuilder(camera, st).Build(mats);
+  const float tau = b.tau[b.offset[4]];
+  EXPECT_TRUE(std::isfinite(tau));
+  EXPECT_GT(tau, 1000.0f);
+}
+
 }  // namespace
 }  // namespace superz
