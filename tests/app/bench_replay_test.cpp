@@ -137,7 +137,9 @@ TEST_F(BenchReplayTest, CountersTenPercentOffAreRegressions) {
 
 TEST_F(BenchReplayTest, RatiosMayRiseButNotFallFar) {
   BenchBaseline b = BaselineOf(*first_, "");
-  for (auto& [name, value] : b.ratios) value *= 0.2;  // the run is much faster: fine
+  // The run is far faster than the baseline: fine. (1/100, so that timing noise between the two
+  // runs of a loaded machine cannot make it fall below the tolerance.)
+  for (auto& [name, value] : b.ratios) value *= 0.01;
   EXPECT_TRUE(CompareToBaseline(*second_, b).empty());
   b = BaselineOf(*first_, "");
   for (auto& [name, value] : b.ratios) value = 0;  // only the one below can fall, noise aside
