@@ -5,6 +5,13 @@ superz_add_optional_sources(superz_app glfw ${SUPERZ_WITH_VIEWER})
 target_link_libraries(superz_app
   PUBLIC superz::sim
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+# --version: the release and the build type ("unnamed" when CMAKE_BUILD_TYPE is not set).
+set(superz_build_type "${CMAKE_BUILD_TYPE}")
+if(NOT superz_build_type)
+  set(superz_build_type "unnamed")
+endif()
+target_compile_definitions(superz_app PRIVATE SUPERZ_VERSION="${PROJECT_VERSION}"
+                                              SUPERZ_BUILD_TYPE="${superz_build_type}")
 if(SUPERZ_WITH_VIEWER)
   target_link_libraries(superz_app PRIVATE glfw)
   target_compile_definitions(superz_app PUBLIC SUPERZ_HAS_VIEWER=1)

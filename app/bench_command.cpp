@@ -16,7 +16,7 @@ constexpr const char* kUsage =
                     [--set KEY=VALUE]... [--counter-tolerance X] [--ratio-tolerance X]
                     [--machine TEXT] [--json FILE.json]
 
-Frame-time regression check (DESIGN.md §10). Replays the scene's probe through the frame
+Frame-time regression check. Replays the scene's probe through the frame
 renderer for N frames (default 120; the scene's trajectory spread over its whole length, the
 fixed probe without a device, or the built-in probe swept across the volume when the scene has
 none) and measures in one run: per-frame rasterize, merge and total time (median, p99), a

@@ -13,7 +13,7 @@ namespace {
 
 constexpr const char* kUsage = R"(superz — haptic probe simulation on super-z depth buffers
 
-usage: superz COMMAND [ARGS]   (superz COMMAND --help for each)
+usage: superz COMMAND [ARGS]   (superz COMMAND --help for each; superz --version)
 
   info FILE                 a volume or mesh: dimensions, spacing, type, labels / faces, bounds
   render SCENE --out IMAGE  one frame (.png, .pfm, .exr); --deep, --stats, --reference, --set
@@ -35,6 +35,29 @@ constexpr Command kCommands[] = {
     {"view", ViewCommand},     {"export", ExportCommand},
 };
 
+// The release and how this binary was built: what a bug report needs.
+void PrintVersion() {
+  std::printf("superz %s\nbuilt with %s %s, %s build; geometry (OSMesa): %s; viewer (GLFW): %s\n",
+              SUPERZ_VERSION,
+#if defined(__clang__)
+              "Clang",
+#else
+              "GCC",
+#endif
+              __VERSION__, SUPERZ_BUILD_TYPE,
+#ifdef SUPERZ_HAS_OSMESA
+              "yes",
+#else
+              "no",
+#endif
+#ifdef SUPERZ_HAS_VIEWER
+              "yes"
+#else
+              "no"
+#endif
+  );
+}
+
 }  // namespace
 
 bool WantsHelp(const Args& args, const char* usage) {
@@ -50,6 +73,10 @@ int RunCli(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    PrintVersion();
+    return 0;
   }
   const std::string name = argv[1];
   const Args args(argv + 2, argv + argc);

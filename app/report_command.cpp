@@ -13,7 +13,7 @@ constexpr const char* kUsage =
     R"(usage: superz report SCENE --out DIR [--set KEY=VALUE]... [--quick] [--repeats N]
                      [--machine TEXT]
 
-Error against run time (DESIGN.md §10, the paper's Figs. 29-32). For delta in 0, 0.1, ..., 1,
+Error against run time (the paper's Figs. 29-32). For delta in 0, 0.1, ..., 1,
 both criteria (linear, optical), both modes (paper, exact) and a global transparency t in
 0.1, ..., 1 given to every material: builds the lists, composites (median of N runs, one thread)
 and compares with the per-sample reference of the same mode. Writes under DIR: report.csv (one

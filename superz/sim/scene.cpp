@@ -18,13 +18,30 @@ constexpr int kMaxImageSide = 8192;
 constexpr double kMinProbeRadius = 0.1, kMaxProbeRadius = 50.0;
 constexpr double kMinProbeLength = 1.0, kMaxProbeLength = 500.0;
 
+// A fetch script (fetch*.sh) in a folder between a missing file and the scene's folder: data that
+// is downloaded rather than shipped says how to get it. Empty when there is none.
+std::string FetchHint(const std::filesystem::path& base, const std::filesystem::path& missing) {
+  std::error_code ec;
+  for (std::filesystem::path dir = missing.parent_path(); !dir.empty(); dir = dir.parent_path()) {
+    if (std::filesystem::is_directory(dir, ec))
+      for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("fetch", 0) == 0 && entry.path().extension() == ".sh")
+          return "; run " + entry.path().string() + " first, it fetches the data";
+      }
+    if (dir == base || dir == dir.parent_path()) break;
+  }
+  return "";
+}
+
 std::filesystem::path ResolveExisting(TomlReader& t, const std::string& key,
                                       const std::filesystem::path& base, const std::string& what) {
   const std::string value = *t.OptionalString(key);
   const std::filesystem::path given(value);
   const std::filesystem::path p = given.is_absolute() ? given : base / given;
   if (!std::filesystem::exists(p))
-    t.Fail(key, what + " '" + value + "' not found (looked for " + p.string() + ")");
+    t.Fail(key, what + " '" + value + "' not found (looked for " + p.string() + ")" +
+                    (given.is_absolute() ? "" : FetchHint(base, p)));
   return std::filesystem::weakly_canonical(p);
 }
 

@@ -46,6 +46,17 @@ TEST(Cli, UnknownCommandAndOptionFail) {
   EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("unknown option '--colour'"));
 }
 
+TEST(Cli, VersionNamesTheReleaseAndTheBuild) {
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"--version"}), 0);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_THAT(out, ::testing::ContainsRegex("^superz [0-9]+\\.[0-9]+\\.[0-9]+\n"));
+  EXPECT_THAT(out, HasSubstr("build; geometry (OSMesa): "));
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"--help"}), 0);
+  EXPECT_THAT(::testing::internal::GetCapturedStdout(), HasSubstr("superz --version"));
+}
+
 TEST(Cli, EveryCommandHasHelp) {
   for (const char* command :
        {"info", "render", "run", "record", "report", "bench", "view", "export"}) {

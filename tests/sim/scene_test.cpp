@@ -15,6 +15,7 @@ namespace superz {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr const char* kScene = R"(# a test scene
 [volume]
@@ -152,6 +153,30 @@ TEST(SceneParser, MissingFileNamesKeyAndPath) {
   const std::string e = ErrorOf(text);
   EXPECT_THAT(e, HasSubstr("scene.toml:2:8: volume.file: volume file 'no/such/volume.nii.gz' not "
                            "found"));
+}
+
+TEST(SceneParser, MissingDownloadedFileNamesItsFetchScript) {
+  // Data that a script downloads (as scenes/data/fetch_brain.sh does): the error says which.
+  const testing::TempDir dir;
+  std::filesystem::create_directories(dir / "data");
+  std::ofstream(dir / "data" / "fetch_ct.sh") << "#!/bin/sh\n";
+  const std::string text =
+      "[volume]\nfile = \"data/cache/ct/labels.nii.gz\"\n[[material]]\nname = \"a\"\nlabel = 1\n";
+  try {
+    ParseSceneText(text, "scene.toml", dir.path());
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not found"));
+    EXPECT_THAT(e.what(), HasSubstr("run " + (dir / "data" / "fetch_ct.sh").string() + " first"));
+  }
+  // Without a script nearby, no hint.
+  std::filesystem::remove(dir / "data" / "fetch_ct.sh");
+  try {
+    ParseSceneText(text, "scene.toml", dir.path());
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), Not(HasSubstr("fetch")));
+  }
 }
 
 TEST(SceneParser, SyntaxErrorNamesLine) {
