@@ -30,7 +30,7 @@ constexpr const char* kUsage = R"(usage: superz render SCENE --out IMAGE [--set 
 Renders one frame of SCENE (with its probe at the scene pose, when it has one). IMAGE by
 extension: .png (8-bit sRGB, opaque over the background), .pfm or .exr (linear float, alpha kept
 in .exr).
-  --set KEY=VALUE    override a scene key (render.delta=0.3, material.bone.transparency=0.5)
+  --set KEY=VALUE    override a scene key (render.delta=0.3, material.skin.transparency=0.5)
   --deep FILE.exr    also write the super-z buffer as a deep OpenEXR image (Z, ZBack, RGBA)
   --stats FILE.json  list statistics and timings (with --reference, errors against it)
   --reference [FILE] also render the full per-sample ray cast (with exact ray-mesh hits for the

@@ -305,8 +305,9 @@ SimSettings ParseSim(TomlReader& root) {
 SceneDescription Parse(toml::table& root_table, const std::string& file_name,
                        const std::filesystem::path& base,
                        const std::vector<std::string>& overrides) {
-  for (const std::string& o : overrides) ApplyOverride(root_table, o);
-  TomlReader root(root_table, file_name, "");
+  auto overridden = std::make_shared<std::set<std::string>>();
+  for (const std::string& o : overrides) overridden->insert(ApplyOverride(root_table, o));
+  TomlReader root(root_table, file_name, "", overridden);
   SceneDescription scene;
   scene.file = file_name;
   scene.volume = ParseVolume(root, base);

@@ -69,7 +69,7 @@ TEST(SceneParser, UnknownKeyNamesFileLineAndKey) {
 TEST(SceneParser, UnknownKeyInsideAnInlineTable) {
   std::string text = kScene;
   text.replace(text.find("stiffness"), 9, "stifness");
-  EXPECT_THAT(ErrorOf(text), HasSubstr("unknown key 'material[0].haptics.stifness'"));
+  EXPECT_THAT(ErrorOf(text), HasSubstr("unknown key 'material.bone.haptics.stifness'"));
   EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:11:"));
 }
 
@@ -215,9 +215,34 @@ TEST(SceneParser, SetAddressesAMaterialByName) {
 
 TEST(SceneParser, SetOfAnUnknownMaterialOrKeyFails) {
   EXPECT_THAT(ErrorOf(kScene, {"material.skin.transparency=0.5"}),
-              HasSubstr("no material named 'skin'"));
+              HasSubstr("no material named 'skin'; the scene's are: bone"));
   EXPECT_THAT(ErrorOf(kScene, {"render.dleta=0.5"}), HasSubstr("unknown key 'render.dleta'"));
   EXPECT_THAT(ErrorOf(kScene, {"render.delta"}), HasSubstr("expected KEY=VALUE"));
+}
+
+TEST(SceneParser, SetErrorsNameTheOptionNotTheFile) {
+  // A bad value given on the command line is the option's fault, not the scene file's.
+  const std::string bad_delta = ErrorOf(kScene, {"render.delta=2"});
+  EXPECT_THAT(bad_delta, HasSubstr("--set render.delta: expected a number in [0, 1], got 2"));
+  EXPECT_THAT(bad_delta, Not(HasSubstr("scene.toml")));
+  EXPECT_THAT(ErrorOf(kScene, {"material.bone.color=[2, 0, 0]"}),
+              HasSubstr("--set material.bone.color: "));
+  EXPECT_THAT(ErrorOf(kScene, {"render.mode=sideways"}), HasSubstr("--set render.mode: "));
+  // The file's own values still carry their place in it.
+  std::string text = kScene;
+  text.replace(text.find("delta = 0.5"), 11, "delta = 5.0");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:16:9: render.delta: expected a number"));
+}
+
+TEST(SceneParser, MaterialErrorsNameTheMaterial) {
+  std::string text = kScene;
+  text.replace(text.find("color = [0.9, 0.9, 0.8]"), 23, "color = [0.9, 1.5, 0.8]");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:9:9: material.bone.color: "));
+  // A name that cannot stand in a dotted key keeps the entry's position.
+  text = kScene;
+  text.replace(text.find("name = \"bone\""), 13, "name = \"a bone\"");
+  text.replace(text.find("stiffness"), 9, "stifness");
+  EXPECT_THAT(ErrorOf(text), HasSubstr("unknown key 'material[0].haptics.stifness'"));
 }
 
 TEST(SceneParser, TransferMaterialNeedsItsScalarVolume) {
@@ -237,7 +262,7 @@ TEST(SceneParser, TransferIntensitiesMustIncrease) {
     ParseSceneText(text, "scene.toml", dir.path());
     FAIL() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("material[0].transfer: intensities must increase"));
+    EXPECT_THAT(e.what(), HasSubstr("material.t1.transfer: intensities must increase"));
   }
 }
 
@@ -246,7 +271,7 @@ TEST(SceneParser, SurfaceNeedsExactlyOneSource) {
   EXPECT_THAT(ErrorOf(text), HasSubstr("expected exactly one of 'label' and 'mesh'"));
   EXPECT_THAT(ErrorOf(std::string(kScene) + "[[surface]]\nname = \"s\"\nlabel = 1\n"
                                             "downsample = 0\n"),
-              HasSubstr("surface[0].downsample: expected an integer in [1, 16], got 0"));
+              HasSubstr("surface.s.downsample: expected an integer in [1, 16], got 0"));
 }
 
 TEST(SceneLoader, ExtractsALabelSurfaceAsAStaticObject) {

@@ -1,5 +1,7 @@
 #include "superz/sim/internal/toml_reader.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -48,8 +50,12 @@ std::string FormatNumber(double v) {
 
 }  // namespace
 
-TomlReader::TomlReader(const toml::table& table, std::string file, std::string prefix)
-    : table_(&table), file_(std::move(file)), prefix_(std::move(prefix)) {}
+TomlReader::TomlReader(const toml::table& table, std::string file, std::string prefix,
+                       std::shared_ptr<const std::set<std::string>> overridden)
+    : table_(&table),
+      file_(std::move(file)),
+      prefix_(std::move(prefix)),
+      overridden_(std::move(overridden)) {}
 
 std::vector<std::string> TomlReader::Keys() const {
   std::vector<std::string> keys;
@@ -64,6 +70,7 @@ std::string TomlReader::Dotted(const std::string& key) const {
 std::string TomlReader::Where(const std::string& key) const {
   const toml::node* node = table_->get(key);
   const toml::source_region& src = node ? node->source() : table_->source();
+  if (overridden_ && overridden_->count(Dotted(key))) return "--set " + Dotted(key);
   return SourceLocation{file_, int(src.begin.line), int(src.begin.column)}.ToString() + ": " +
          Dotted(key);
 }
@@ -188,7 +195,7 @@ std::optional<TomlReader> TomlReader::Table(const std::string& key) {
   if (!Has(key)) return std::nullopt;
   const toml::node& node = Node(key);
   if (!node.is_table()) Fail(key, "expected a table, got " + TypeName(node));
-  return TomlReader(*node.as_table(), file_, Dotted(key));
+  return TomlReader(*node.as_table(), file_, Dotted(key), overridden_);
 }
 
 std::vector<TomlReader> TomlReader::TableArray(const std::string& key) {
@@ -198,8 +205,15 @@ std::vector<TomlReader> TomlReader::TableArray(const std::string& key) {
   const toml::array* a = node.as_array();
   if (!a || !a->is_array_of_tables())
     Fail(key, "expected an array of tables ([[" + Dotted(key) + "]]), got " + TypeName(node));
-  for (std::size_t i = 0; i < a->size(); ++i)
-    result.emplace_back(*a->get(i)->as_table(), file_, Dotted(key) + "[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::table& table = *a->get(i)->as_table();
+    // Named as --set addresses it ("material.skin"), or by position when it has no usable name.
+    const auto name = table.get_as<std::string>("name");
+    const bool by_name = name && IsPlainName(name->get());
+    result.emplace_back(table, file_,
+                        Dotted(key) + (by_name ? "." + name->get() : "[" + std::to_string(i) + "]"),
+                        overridden_);
+  }
   return result;
 }
 
@@ -218,7 +232,13 @@ void TomlReader::RejectUnknownKeys() const {
   }
 }
 
-void ApplyOverride(toml::table& root, const std::string& assignment) {
+bool IsPlainName(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-';
+  });
+}
+
+std::string ApplyOverride(toml::table& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set " + assignment + ": expected KEY=VALUE");
@@ -227,8 +247,17 @@ void ApplyOverride(toml::table& root, const std::string& assignment) {
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{{"v", text}};  // a bare word is a string
+  } catch (const toml::parse_error&) {  // a bare word is a string
+    std::string quoted = "\"";
+    for (const char c : text) {
+      if (c == '"' || c == '\\') quoted += '\\';
+      quoted += c;
+    }
+    try {
+      parsed = toml::parse("v = " + quoted + "\"");
+    } catch (const toml::parse_error&) {
+      throw InputError("--set " + assignment + ": the value is neither TOML nor a plain word");
+    }
   }
   std::vector<std::string> parts;
   for (std::size_t start = 0;;) {
@@ -239,15 +268,20 @@ void ApplyOverride(toml::table& root, const std::string& assignment) {
   }
   toml::table* table = &root;
   std::size_t i = 0;
-  if (parts.size() >= 3 && parts[0] == "material") {
-    toml::array* materials = root["material"].as_array();
+  if (toml::array* entries = root[parts[0]].as_array();
+      parts.size() >= 3 && entries && entries->is_array_of_tables()) {
+    // [[material]] and the other arrays of tables are addressed by their entries' names.
     table = nullptr;
-    if (materials)
-      for (toml::node& m : *materials)
-        if (m.is_table() && m.as_table()->get_as<std::string>("name") &&
-            m.as_table()->get_as<std::string>("name")->get() == parts[1])
-          table = m.as_table();
-    if (!table) throw InputError("--set " + key + ": no material named '" + parts[1] + "'");
+    std::string names;
+    for (toml::node& e : *entries)
+      if (const auto name = e.as_table()->get_as<std::string>("name")) {
+        if (name->get() == parts[1]) table = e.as_table();
+        names += (names.empty() ? "" : ", ") + name->get();
+      }
+    if (!table)
+      throw InputError(
+          "--set " + key + ": no " + parts[0] + " named '" + parts[1] + "'" +
+          (names.empty() ? "; the scene has none with a name" : "; the scene's are: " + names));
     i = 2;
   }
   for (; i + 1 < parts.size(); ++i) {
@@ -257,6 +291,7 @@ void ApplyOverride(toml::table& root, const std::string& assignment) {
     table = next->as_table();
   }
   table->insert_or_assign(parts.back(), *parsed.get("v"));
+  return key;
 }
 
 }  // namespace superz

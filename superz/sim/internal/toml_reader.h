@@ -3,6 +3,7 @@
 // types and bad values are reported with the file, line, column and dotted key.
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -14,8 +15,11 @@ namespace superz {
 
 class TomlReader {
  public:
-  /** `prefix` is the dotted name of the table ("render", "material.bone"), "" at the root. */
-  TomlReader(const toml::table& table, std::string file, std::string prefix);
+  /** `prefix` is the dotted name of the table ("render", "material.bone"), "" at the root. Errors
+   * about a dotted key in `overridden` (set on the command line) name "--set KEY" instead of a
+   * place in the file. */
+  TomlReader(const toml::table& table, std::string file, std::string prefix,
+             std::shared_ptr<const std::set<std::string>> overridden = {});
 
   bool Has(const std::string& key) const { return table_->contains(key); }
   std::vector<std::string> Keys() const;
@@ -49,11 +53,16 @@ class TomlReader {
   std::string file_;
   std::string prefix_;
   std::set<std::string> used_;
+  std::shared_ptr<const std::set<std::string>> overridden_;
 };
 
 /** Applies `--set KEY=VALUE` to a parsed scene: KEY is dotted ("render.delta"), with
- * "material.NAME.KEY" addressing the [[material]] entry of that name; VALUE is TOML ("0.3",
- * "\"paper\"", "[1, 2, 3]", or a bare word taken as a string). Throws InputError naming the key. */
-void ApplyOverride(toml::table& root, const std::string& assignment);
+ * "material.NAME.KEY" addressing the [[material]] entry of that name (any array of tables alike);
+ * VALUE is TOML ("0.3", "\"paper\"", "[1, 2, 3]", or a bare word taken as a string). Throws
+ * InputError naming the key, and on a missing name the names there are. Returns the dotted key. */
+std::string ApplyOverride(toml::table& root, const std::string& assignment);
+
+/** A name that can stand in a dotted key: letters, digits, '_' and '-'. */
+bool IsPlainName(const std::string& name);
 
 }  // namespace superz
