@@ -1,5 +1,11 @@
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "app/command_line.h"
 #include "app/commands.h"
@@ -10,12 +16,24 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage = R"(usage: superz info FILE
+constexpr const char* kUsage = R"(usage: superz info FILE [--labels | --intensities]
 
 A volume (.inr, .inr.gz, .nii, .nii.gz, .nrrd, .seg.nrrd, .raw with .raw.json): dimensions,
-spacing, origin, voxel type, and for integer volumes each label with its voxel count; for others
-the value range. A mesh (.obj, .off, .stl, .ply): vertices, faces, bounds and manifoldness.
+spacing, origin, voxel type, then either each label with its voxel count (an integer volume of
+at most 128 distinct values, or any .seg.nrrd: a segmentation) or, for intensities, the value range, mean,
+percentiles and a histogram. --labels or --intensities chooses. A mesh (.obj, .off, .stl, .ply):
+vertices, faces, bounds and manifoldness.
 )";
+
+// More distinct values than this in an integer volume: intensities (a CT, an MRI), not labels.
+// Segmentations hold fewer (TotalSegmentator's 117 classes with the background).
+constexpr std::size_t kMaxLabels = 128;
+
+bool IsSegmentationFile(const std::filesystem::path& p) {
+  std::string name = p.filename().string();
+  for (char& c : name) c = char(std::tolower(c));
+  return name.size() > 9 && name.compare(name.size() - 9, 9, ".seg.nrrd") == 0;
+}
 
 bool IsMeshFile(const std::filesystem::path& p) {
   std::string ext = p.extension().string();
@@ -35,7 +53,37 @@ void PrintMesh(const std::filesystem::path& path) {
               topology.closed ? "yes" : "no", topology.boundary_edges);
 }
 
-void PrintVolume(const std::filesystem::path& path) {
+// Range, mean, percentiles (nearest rank) and a 16-bin histogram of a volume's values.
+void PrintIntensities(const ScalarVolume& volume) {
+  std::vector<float> v = volume.values();
+  if (v.empty()) {
+    std::printf("intensities: none (no voxels)\n");
+    return;
+  }
+  const auto [lo, hi] = volume.Range();
+  double sum = 0;
+  for (const float x : v) sum += x;
+  std::printf("intensities: %zu voxels\n  range: %g to %g\n  mean: %g\n  percentiles:", v.size(),
+              lo, hi, sum / double(v.size()));
+  for (const double q : {1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0}) {
+    const std::size_t rank = std::min(v.size() - 1, std::size_t(q / 100.0 * double(v.size())));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(rank), v.end());
+    std::printf(" p%g %g%s", q, v[rank], q < 99.0 ? "," : "\n");
+  }
+  constexpr int kBins = 16, kBar = 40;
+  std::vector<std::size_t> bins(kBins, 0);
+  const double width = hi > lo ? (double(hi) - double(lo)) / kBins : 1.0;
+  for (const float x : v) ++bins[std::min(kBins - 1, int((double(x) - double(lo)) / width))];
+  const std::size_t most = *std::max_element(bins.begin(), bins.end());
+  std::printf("  histogram (%d bins of %g):\n", kBins, width);
+  for (int b = 0; b < kBins; ++b) {
+    const int bar = int(double(kBar) * double(bins[b]) / double(most) + 0.5);
+    std::printf("    [%10.4g, %10.4g) %10zu %s\n", double(lo) + b * width,
+                double(lo) + (b + 1) * width, bins[b], std::string(std::size_t(bar), '#').c_str());
+  }
+}
+
+void PrintVolume(const std::filesystem::path& path, bool labels_wanted, bool intensities_wanted) {
   const VolumeFileInfo info = ReadVolumeInfo(path);
   const GridGeometry& g = info.geometry;
   std::printf("file: %s\nformat: %s\ntype: %s\n", path.c_str(), info.format.c_str(),
@@ -44,27 +92,36 @@ void PrintVolume(const std::filesystem::path& path) {
   std::printf("spacing: %g %g %g mm\norigin: %g %g %g mm\n", g.spacing.x(), g.spacing.y(),
               g.spacing.z(), g.origin.x(), g.origin.y(), g.origin.z());
   const bool integer = info.data_type.find("int") != std::string::npos;
-  if (integer) {
+  if (integer && !intensities_wanted) {
     try {
       const LabelVolume labels = LoadLabelVolume(path);
-      std::printf("labels:\n");
-      for (const auto& [label, count] : labels.LabelCounts())
-        std::printf("  %u: %zu voxels\n", unsigned(label), count);
-      return;
+      const std::map<std::uint16_t, std::size_t> counts = labels.LabelCounts();
+      if (labels_wanted || counts.size() <= kMaxLabels || IsSegmentationFile(path)) {
+        std::printf("labels:\n");
+        for (const auto& [label, count] : counts)
+          std::printf("  %u: %zu voxels\n", unsigned(label), count);
+        return;
+      }
+      std::printf("%zu distinct values: read as intensities (--labels lists them)\n",
+                  counts.size());
     } catch (const InputError&) {
+      if (labels_wanted) throw;
       // Not usable as labels (e.g. negative values): report it as intensities.
     }
   }
-  const ScalarVolume values = LoadScalarVolume(path);
-  const auto [lo, hi] = values.Range();
-  std::printf("range: %g to %g\n", lo, hi);
+  if (labels_wanted && !integer)
+    throw InputError(path.string() + ": --labels: the voxels are " + info.data_type +
+                     ", not integers");
+  PrintIntensities(LoadScalarVolume(path));
 }
 
 }  // namespace
 
 int InfoCommand(const Args& args) {
   if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {}, {});
+  const CommandLine cl(args, {}, {"--labels", "--intensities"});
+  if (cl.Switch("--labels") && cl.Switch("--intensities"))
+    throw InputError("--labels and --intensities: give at most one");
   if (cl.positionals().size() != 1) {
     std::fputs(kUsage, stderr);
     return 2;
@@ -73,7 +130,7 @@ int InfoCommand(const Args& args) {
   if (IsMeshFile(path))
     PrintMesh(path);
   else
-    PrintVolume(path);
+    PrintVolume(path, cl.Switch("--labels"), cl.Switch("--intensities"));
   return 0;
 }
 

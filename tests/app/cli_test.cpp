@@ -25,6 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const fs::path kSource = SUPERZ_SOURCE_DIR;
 
@@ -81,6 +82,36 @@ TEST(Cli, InfoListsLabelsOfAVolume) {
   EXPECT_THAT(out, HasSubstr("spacing: 0.5 0.5 2 mm"));
   EXPECT_THAT(out, HasSubstr("7: 5 voxels"));
   EXPECT_THAT(out, HasSubstr("0: 19 voxels"));
+}
+
+TEST(Cli, InfoOfAnIntensityVolumeGivesRangePercentilesAndHistogram) {
+  // 8-bit intensities 0..199 along x (a scan, not a segmentation): 200 distinct values.
+  const testing::TempDir dir("cli");
+  GridGeometry g;
+  g.dims = {200, 2, 1};
+  std::vector<std::uint16_t> v(g.num_voxels());
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 200; ++i) v[g.Index(i, j, 0)] = std::uint16_t(i);
+  SaveNifti(dir / "scan.nii.gz", LabelVolume(g, v, 8));
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"info", (dir / "scan.nii.gz").string()}), 0);
+  std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_THAT(out, HasSubstr("200 distinct values: read as intensities"));
+  EXPECT_THAT(out, HasSubstr("range: 0 to 199"));
+  EXPECT_THAT(out, HasSubstr("mean: 99.5"));
+  EXPECT_THAT(out, HasSubstr("p50 100,"));  // nearest rank: the 200th of 400 sorted values
+  EXPECT_THAT(out, HasSubstr("p1 2,"));
+  EXPECT_THAT(out, HasSubstr("histogram (16 bins of 12.4375)"));
+  EXPECT_THAT(out, Not(HasSubstr("labels:")));
+  // Asked for, its values are listed as labels.
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"info", (dir / "scan.nii.gz").string(), "--labels"}), 0);
+  out = ::testing::internal::GetCapturedStdout();
+  EXPECT_THAT(out, HasSubstr("labels:"));
+  EXPECT_THAT(out, HasSubstr("199: 2 voxels"));
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(Superz({"info", (dir / "scan.nii.gz").string(), "--labels", "--intensities"}), 1);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("give at most one"));
 }
 
 TEST(Cli, InfoOfAMissingFileFailsWithItsName) {
