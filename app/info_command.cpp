@@ -89,8 +89,9 @@ void PrintVolume(const std::filesystem::path& path, bool labels_wanted, bool int
   std::printf("file: %s\nformat: %s\ntype: %s\n", path.c_str(), info.format.c_str(),
               info.data_type.c_str());
   std::printf("dimensions: %d x %d x %d\n", g.dims.x(), g.dims.y(), g.dims.z());
+  const Eigen::Vector3d origin = g.origin.array() + 0.0;  // a file's −0 prints as 0
   std::printf("spacing: %g %g %g mm\norigin: %g %g %g mm\n", g.spacing.x(), g.spacing.y(),
-              g.spacing.z(), g.origin.x(), g.origin.y(), g.origin.z());
+              g.spacing.z(), origin.x(), origin.y(), origin.z());
   const bool integer = info.data_type.find("int") != std::string::npos;
   if (integer && !intensities_wanted) {
     try {

@@ -72,6 +72,7 @@ TEST(Cli, InfoListsLabelsOfAVolume) {
   GridGeometry g;
   g.dims = {4, 3, 2};
   g.spacing = {0.5, 0.5, 2.0};
+  g.origin = {-0.0, -3.0, 0.0};  // a negative zero, as scanners write it, prints as 0
   std::vector<std::uint16_t> labels(24, 0);
   for (int i = 0; i < 5; ++i) labels[i] = 7;
   SaveNifti(dir / "labels.nii.gz", LabelVolume(g, labels, 8));
@@ -80,6 +81,7 @@ TEST(Cli, InfoListsLabelsOfAVolume) {
   const std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_THAT(out, HasSubstr("dimensions: 4 x 3 x 2"));
   EXPECT_THAT(out, HasSubstr("spacing: 0.5 0.5 2 mm"));
+  EXPECT_THAT(out, HasSubstr("origin: 0 -3 0 mm"));
   EXPECT_THAT(out, HasSubstr("7: 5 voxels"));
   EXPECT_THAT(out, HasSubstr("0: 19 voxels"));
 }
