@@ -5,6 +5,7 @@
 #include "app/bench_replay.h"
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "app/output_paths.h"
 #include "superz/base/check.h"
 #include "superz/sim/scene.h"
 
@@ -33,17 +34,6 @@ the baseline.
   --json FILE.json      also write the run's times (median, p99, ...), ratios and counters
 OSMesa's llvmpipe rasterizes on the calling thread (LP_NUM_THREADS=0 unless set).
 )";
-
-// A file the run will write: its folder must exist, and it must not be a folder itself.
-void CheckWritableFile(const std::filesystem::path& file, const std::string& flag) {
-  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : ".";
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw InputError(file.string() + ": " + flag + ": found a folder, expected a file name");
-  if (!std::filesystem::is_directory(folder, ec))
-    throw InputError(file.string() + ": " + flag + ": the folder '" + folder.string() +
-                     "' does not exist, expected an existing folder");
-}
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "app/output_paths.h"
 #include "app/report.h"
 #include "superz/base/check.h"
 #include "superz/render/compositor.h"
@@ -69,6 +70,11 @@ int RenderCommand(const Args& raw_args) {
     std::fputs(kUsage, stderr);
     return 2;
   }
+  CheckImageFile(*cl.Value("--out"), "--out");
+  if (reference_file) CheckImageFile(*reference_file, "--reference");
+  if (const auto overlap = cl.Value("--overlap")) CheckImageFile(*overlap, "--overlap");
+  if (const auto deep = cl.Value("--deep")) CheckWritableFile(*deep, "--deep");
+  if (const auto stats = cl.Value("--stats")) CheckWritableFile(*stats, "--stats");
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
   // A still: no device and no contact runs, even when the scene has them.
   const SceneRuntime runtime(

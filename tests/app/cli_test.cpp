@@ -135,6 +135,35 @@ TEST(Cli, RenderWritesTheImageAndStats) {
   EXPECT_THAT(Read(dir / "a.json"), HasSubstr("\"delta\": 0.5"));
 }
 
+TEST(Cli, RenderChecksEveryOutputPathBeforeAnyWork) {
+  // A bad --deep used to be found after the image was written; now nothing is written at all.
+  const testing::TempDir dir("cli");
+  std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
+                                   "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n";
+  const std::string scene = (dir / "s.toml").string(), image = (dir / "a.png").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--deep", (dir / "missing" / "d.exr").string()},
+       "--deep: the folder '" + (dir / "missing").string() + "' does not exist"},
+      {{"--stats", dir.path().string()}, "--stats: found a folder, expected a file name"},
+      {{"--overlap", (dir / "o.jpg").string()}, "--overlap: unknown image extension \".jpg\""},
+      {{"--reference", (dir / "missing" / "r.png").string()}, "--reference: the folder"},
+  };
+  for (const auto& [extra, expected] : cases) {
+    std::vector<std::string> args = {"render", scene, "--out", image};
+    args.insert(args.end(), extra.begin(), extra.end());
+    ::testing::internal::CaptureStderr();
+    ::testing::internal::CaptureStdout();
+    EXPECT_EQ(Superz(args), 1) << expected;
+    ::testing::internal::GetCapturedStdout();
+    EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr(expected));
+    EXPECT_FALSE(fs::exists(image)) << expected;
+  }
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(Superz({"render", scene, "--out", (dir / "a.jpg").string()}), 1);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(),
+              HasSubstr("--out: unknown image extension \".jpg\", expected .png, .pfm or .exr"));
+}
+
 TEST(Cli, RenderWritesDeepBufferAndMeasuresItAgainstTheReference) {
   const testing::TempDir dir("cli");
   std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
