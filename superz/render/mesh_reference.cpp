@@ -12,6 +12,7 @@
 
 #include "superz/base/check.h"
 #include "superz/render/classification.h"
+#include "superz/render/internal/material_sampler.h"
 #include "superz/render/internal/ray_samples.h"
 
 namespace superz {
@@ -180,15 +181,17 @@ Image RenderReferenceWithGeometry(const Camera& camera, const RenderSettings& se
   if (looks.size() < materials.size())
     throw InputError("reference: " + std::to_string(looks.size()) + " looks for " +
                      std::to_string(materials.size()) + " materials");
-  std::vector<MaterialClassifier> classifiers;
-  std::vector<int> index;  // material of each classifier
+  const double alpha_min = options.apply_alpha_min ? settings.alpha_min : 0.0;
+  // The reference renderer's fast sampling (index-space walk, empty cells skipped), so both
+  // references classify the same samples at the same cost.
+  std::vector<MaterialSampler> samplers;
+  std::vector<int> index;  // material of each sampler
   for (std::size_t m = 0; m < materials.size(); ++m) {
     ValidateMaterial(materials[m], int(m));
     if (!materials[m].shown() || !(looks[m].transparency > 0)) continue;
-    classifiers.emplace_back(materials[m], settings);
+    samplers.emplace_back(materials[m], settings, alpha_min);
     index.push_back(int(m));
   }
-  const double alpha_min = options.apply_alpha_min ? settings.alpha_min : 0.0;
   const PixelRect region = rect.Intersect(PixelRect::Full(camera.width(), camera.height()));
   Image image(camera.width(), camera.height());
   auto render_rows = [&](int y_begin, int y_step) {
@@ -206,16 +209,19 @@ Image RenderReferenceWithGeometry(const Camera& camera, const RenderSettings& se
         const Ray ray = camera.PixelCentreRay(x, y);
         const double s_max = RayFarDistance(camera, ray);
         keyed.clear();
-        for (std::size_t c = 0; c < classifiers.size(); ++c) {
+        for (std::size_t c = 0; c < samplers.size(); ++c) {
           const MaterialLook& look = looks[std::size_t(index[c])];
-          const SampleRange range =
-              RaySampleRange(ray, classifiers[c].bounds(), settings.step, s_max);
-          for (long k = range.k0; k <= range.k1; ++k) {
-            const Eigen::Vector3d p = ray.origin + (double(k) * settings.step) * ray.direction;
+          MaterialRayCursor cursor(samplers[c], ray, settings.step, s_max);
+          for (long k = cursor.range().k0; k <= cursor.range().k1; ++k) {
+            const long next = cursor.NextCandidate(k);
+            if (next != k) {  // [k, next) all below alpha_min
+              k = next - 1;
+              continue;
+            }
             SampleClass sc;
-            sc.alpha = classifiers[c].Alpha(p);
+            sc.alpha = cursor.OpacityAt(k).alpha;
             if (sc.alpha <= 0.0 || sc.alpha < alpha_min) continue;
-            classifiers[c].Shade(p, ray.direction, sc);
+            cursor.Shade(k, sc);
             const double t = look.transparency;
             const double a = mode == CompositeMode::kExact
                                  ? (sc.alpha >= 1.0 ? 1.0 : -std::expm1(t * std::log1p(-sc.alpha)))
