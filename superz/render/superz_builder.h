@@ -32,13 +32,13 @@ struct BuildOptions {
 std::function<void(int, int)> StderrProgress(double after_seconds = 1.0);
 
 struct BuildStats {
-  double seconds = 0;        // wall time of the last Build or Update
-  std::size_t rays = 0;      // pixel rays × materials cast
-  std::size_t samples = 0;   // samples classified one by one
+  double seconds = 0;               // wall time of the last Build or Update
+  std::size_t rays = 0;             // pixel rays × materials cast
+  std::size_t samples = 0;          // samples classified one by one
   std::size_t uniform_samples = 0;  // samples in uniform macro cells, classified once per run
   std::size_t skipped_samples = 0;  // samples jumped over in empty macro cells
-  std::size_t segments = 0;  // segments produced by the cast
-  PixelRect recast_rect;     // pixels re-cast (Update) or the full image (Build)
+  std::size_t segments = 0;         // segments produced by the cast
+  PixelRect recast_rect;            // pixels re-cast (Update) or the full image (Build)
 };
 
 class SuperZBuilder {

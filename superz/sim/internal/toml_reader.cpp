@@ -11,6 +11,13 @@
 namespace superz {
 namespace {
 
+// A name that can stand in a dotted key: letters, digits, '_' and '-'.
+bool IsPlainName(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-';
+  });
+}
+
 std::string TypeName(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::table:
@@ -230,12 +237,6 @@ void TomlReader::RejectUnknownKeys() const {
       throw InputError(s.str());
     }
   }
-}
-
-bool IsPlainName(const std::string& name) {
-  return !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '_' || c == '-';
-  });
 }
 
 std::string ApplyOverride(toml::table& root, const std::string& assignment) {

@@ -62,7 +62,4 @@ class TomlReader {
  * InputError naming the key, and on a missing name the names there are. Returns the dotted key. */
 std::string ApplyOverride(toml::table& root, const std::string& assignment);
 
-/** A name that can stand in a dotted key: letters, digits, '_' and '-'. */
-bool IsPlainName(const std::string& name);
-
 }  // namespace superz
