@@ -262,8 +262,16 @@ void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const Materi
     if (!(l.transparency > 0.0)) continue;
     const double tau = buffer.tau[i], a0 = AlphaOf(tau);
     if (!(a0 > 0)) continue;
-    const Eigen::Vector3d k =
-        ShadedColor(l, buffer.shade_diffuse[i], buffer.shade_specular[i]) / a0;
+    // The colour per unit opacity at the look's transparency (as stored at t = 1).
+    Eigen::Vector3d k;
+    if (buffer.shade_moments && l.transparency < 1.0) {
+      const MomentWeights w = MomentWeightsAt(l.transparency);
+      const ShadeMoment sm = buffer.MomentOf(i);
+      k = ShadedColor(l, ShadeAt(buffer.shade_diffuse[i] / a0, sm.diffuse, w),
+                      ShadeAt(buffer.shade_specular[i] / a0, sm.specular, w));
+    } else {
+      k = ShadedColor(l, buffer.shade_diffuse[i], buffer.shade_specular[i]) / a0;
+    }
     LookedSegment s;
     s.z_front = buffer.z_front[i];
     s.z_back = buffer.z_back[i];

@@ -23,6 +23,7 @@ namespace {
 struct DeepRec {
   float z, zback, r, g, b, a, tau, diffuse, specular;
   unsigned material, count;
+  float moment[6];  // the shade moment's differences, diffuse then specular (decoded)
 };
 
 struct ChannelDef {
@@ -43,9 +44,17 @@ const ChannelDef kChannels[] = {
     {"superz.specular", Imf::FLOAT, offsetof(DeepRec, specular)},
     {"superz.material", Imf::UINT, offsetof(DeepRec, material)},
     {"superz.count", Imf::UINT, offsetof(DeepRec, count)},
+    // The shade moment (shade_moment.h): shades per unit opacity at t = 1/2, 1/4, 1/8 minus at 1.
+    {"superz.diffuse_t2", Imf::FLOAT, offsetof(DeepRec, moment) + 0 * sizeof(float)},
+    {"superz.diffuse_t4", Imf::FLOAT, offsetof(DeepRec, moment) + 1 * sizeof(float)},
+    {"superz.diffuse_t8", Imf::FLOAT, offsetof(DeepRec, moment) + 2 * sizeof(float)},
+    {"superz.specular_t2", Imf::FLOAT, offsetof(DeepRec, moment) + 3 * sizeof(float)},
+    {"superz.specular_t4", Imf::FLOAT, offsetof(DeepRec, moment) + 4 * sizeof(float)},
+    {"superz.specular_t8", Imf::FLOAT, offsetof(DeepRec, moment) + 5 * sizeof(float)},
 };
 
 constexpr std::size_t kStandardChannels = 6;  // Z .. A
+constexpr std::size_t kMomentChannels = 11;   // superz.diffuse_t2 .. specular_t8
 
 // Per-channel tables of per-pixel sample pointers, as OpenEXR's deep slices want them. The
 // tables are allocated first (the frame buffer holds their addresses) and filled once the sample
@@ -90,14 +99,20 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
                      "x" + std::to_string(buffer.height) + " buffer");
   const std::size_t n = buffer.num_segments(), pixels = buffer.num_pixels();
   std::vector<DeepRec> recs(n);
+  std::vector<MomentWeights> weights(looks.size());
+  if (buffer.shade_moments)
+    for (std::size_t m = 0; m < looks.size(); ++m)
+      weights[m] = MomentWeightsAt(looks[m].transparency);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint16_t m = buffer.material[i];
     if (m >= looks.size())
       throw InputError(path.string() + ": segment of material " + std::to_string(m) +
                        " has no look");
-    // Exact-mode looks: A = 1 − e^(−tτ), premultiplied colour c' = c·A/a.
-    const Eigen::Vector4d c = LookedSegmentRgba(looks[m], CompositeMode::kExact, buffer.tau[i],
-                                                buffer.shade_diffuse[i], buffer.shade_specular[i]);
+    // Exact-mode looks: A = 1 − e^(−tτ), premultiplied colour c' = c(t)·A/a.
+    const ShadeMoment sm = buffer.MomentOf(i);
+    const Eigen::Vector4d c =
+        LookedSegmentRgba(looks[m], CompositeMode::kExact, buffer.tau[i], buffer.shade_diffuse[i],
+                          buffer.shade_specular[i], sm, weights[m]);
     DeepRec& r = recs[i];
     r.z = buffer.z_front[i];
     r.zback = buffer.z_back[i];
@@ -110,6 +125,10 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
     r.specular = buffer.shade_specular[i];
     r.material = m;
     r.count = buffer.count[i];
+    for (int j = 0; j < 3; ++j) {
+      r.moment[j] = float(ShadeMoment::Decode(sm.diffuse[j]));
+      r.moment[3 + j] = float(ShadeMoment::Decode(sm.specular[j]));
+    }
   }
   std::vector<unsigned> counts(pixels);
   for (std::size_t p = 0; p < pixels; ++p) counts[p] = buffer.offset[p + 1] - buffer.offset[p];
@@ -118,7 +137,8 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
   try {
     Imf::Header header(buffer.width, buffer.height);
     for (std::size_t c = 0; c < std::size(kChannels); ++c)
-      if (c < kStandardChannels || options.superz_channels)
+      if (c < kStandardChannels ||
+          (options.superz_channels && (c < kMomentChannels || buffer.shade_moments)))
         header.channels().insert(kChannels[c].name, Imf::Channel(kChannels[c].type));
     header.setType(Imf::DEEPSCANLINE);
     header.compression() = Imf::ZIPS_COMPRESSION;
@@ -150,6 +170,9 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
     const bool ours = ch.findChannel("superz.tau") && ch.findChannel("superz.diffuse") &&
                       ch.findChannel("superz.specular") && ch.findChannel("superz.material") &&
                       ch.findChannel("superz.count");
+    bool moments = ours;
+    for (std::size_t c = kMomentChannels; c < std::size(kChannels); ++c)
+      moments = moments && ch.findChannel(kChannels[c].name);
     const std::size_t pixels = std::size_t(W) * H;
     std::vector<unsigned> counts(pixels);
     PointerTables ptrs(pixels);
@@ -172,7 +195,7 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
     if (total >= std::numeric_limits<std::uint32_t>::max())
       throw InputError(path.string() + ": " + std::to_string(total) + " deep samples exceed 2^32");
     std::vector<DeepRec> recs(total);
-    for (DeepRec& r : recs) r = DeepRec{0, std::nanf(""), 0, 0, 0, 0, 0, 0, 0, 0, 1};
+    for (DeepRec& r : recs) r = DeepRec{0, std::nanf(""), 0, 0, 0, 0, 0, 0, 0, 0, 1, {}};
     ptrs.Fill(counts, recs);
     file.readPixels(dw.min.y, dw.max.y);
 
@@ -210,12 +233,21 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
       materials = std::max(materials, int(r.material) + 1);
     }
     b.material_rects.assign(materials, PixelRect{});
+    b.shade_moments = moments;
+    b.ReserveSegments(total);
     for (std::size_t p = 0; p < pixels; ++p) {
       const int x = int(p % W), y = int(p / W);
       for (std::uint32_t k = b.offset[p]; k < b.offset[p + 1]; ++k) {
         const DeepRec& r = recs[k];
-        b.AppendSegment({r.z, r.zback, r.tau, r.diffuse, r.specular, std::uint16_t(r.material),
-                         std::uint16_t(std::min(r.count, 65535u))});
+        SuperZSegment s{r.z,          r.zback,
+                        r.tau,        r.diffuse,
+                        r.specular,   std::uint16_t(r.material),
+                        std::uint16_t(std::min(r.count, 65535u))};
+        for (int j = 0; j < 3; ++j) {
+          s.moment.diffuse[j] = ShadeMoment::Encode(r.moment[j]);
+          s.moment.specular[j] = ShadeMoment::Encode(r.moment[3 + j]);
+        }
+        b.AppendSegment(s);
         PixelRect& rect = b.material_rects[r.material];
         rect = rect.Union({x, y, x + 1, y + 1});
       }

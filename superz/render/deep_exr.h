@@ -2,8 +2,9 @@
 // The super-z buffer as a deep OpenEXR image (DESIGN.md §4): one volumetric deep sample per
 // segment with channels Z, ZBack (mm from the near plane), premultiplied R, G, B, A (exact-mode
 // looks: A = 1 − e^(−tτ), colour = A·k), so deep-compositing tools can read it. Extra channels
-// superz.tau, superz.diffuse, superz.specular (FLOAT) and superz.material, superz.count (UINT) plus
-// header attributes superz.step and superz.materials make the import an exact round trip.
+// superz.tau, superz.diffuse, superz.specular (FLOAT), superz.material, superz.count (UINT), with
+// shade moments superz.diffuse_t2, _t4, _t8 and superz.specular_t2, _t4, _t8 (FLOAT), plus header
+// attributes superz.step and superz.materials make the import an exact round trip.
 
 #include <filesystem>
 #include <span>

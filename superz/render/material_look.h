@@ -12,6 +12,7 @@
 
 #include "superz/render/material.h"
 #include "superz/render/render_settings.h"
+#include "superz/render/shade_moment.h"
 
 namespace superz {
 
@@ -35,17 +36,31 @@ inline Eigen::Vector3d ShadedColor(const MaterialLook& look, double diffuse, dou
 
 /** Premultiplied RGBA of a segment of optical depth `tau` (may be +inf) and shades `diffuse`,
  * `specular` under `look`, with its transparency t applied as `mode` composites it: kPaper
- * a → t·a, c → t·c (Eq. 11); kExact τ → t·τ, c → c·a'/a. Zero for t = 0. Inline: the merge calls
- * it for every segment of every pixel of a frame's rectangle. */
+ * a → t·a, c → t·c (Eq. 11); kExact τ → t·τ, c → c(t)·a'/a, where c(t) is the colour at t from
+ * the segment's shade `moment` and `weights` = MomentWeightsAt(t) (shade_moment.h; none: c(t) =
+ * c, as without the moment). Zero for t = 0. Inline: the merge calls it for every segment of
+ * every pixel of a frame's rectangle. */
 inline Eigen::Vector4d LookedSegmentRgba(const MaterialLook& look, CompositeMode mode, double tau,
-                                         double diffuse, double specular) {
+                                         double diffuse, double specular,
+                                         const ShadeMoment& moment = {},
+                                         const MomentWeights& weights = {}) {
   const double t = look.transparency;
   if (!(t > 0)) return Eigen::Vector4d::Zero();
-  const Eigen::Vector3d c = ShadedColor(look, diffuse, specular);
   const double a0 = -std::expm1(-tau);
-  if (mode == CompositeMode::kPaper) return {t * c.x(), t * c.y(), t * c.z(), t * a0};
+  if (mode == CompositeMode::kPaper) {
+    const Eigen::Vector3d c = ShadedColor(look, diffuse, specular);
+    return {t * c.x(), t * c.y(), t * c.z(), t * a0};
+  }
   if (!(a0 > 0)) return Eigen::Vector4d::Zero();
-  if (t == 1.0) return {c.x(), c.y(), c.z(), a0};      // a' = a: no second exponential
+  if (t == 1.0) {  // a' = a: no second exponential, and the stored colour
+    const Eigen::Vector3d c = ShadedColor(look, diffuse, specular);
+    return {c.x(), c.y(), c.z(), a0};
+  }
+  if (!weights.none()) {
+    diffuse = a0 * ShadeAt(diffuse / a0, moment.diffuse, weights);
+    specular = a0 * ShadeAt(specular / a0, moment.specular, weights);
+  }
+  const Eigen::Vector3d c = ShadedColor(look, diffuse, specular);
   const double a = -std::expm1(-t * tau), f = a / a0;  // c' = c·a'/a
   return {c.x() * f, c.y() * f, c.z() * f, a};
 }

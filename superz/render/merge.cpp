@@ -19,11 +19,14 @@ inline void Over(PixelRgba& acc, double a, double r, double g, double b) {
 }
 
 // Premultiplied colour and opacity of segment i after its material's look, as the compositor
-// composites it in `mode`.
+// composites it in `mode` (exact mode's fast merge is on the lanes; this is the paper merge's).
 inline PixelRgba SegmentRgba(const SuperZBuffer& buf, std::span<const MaterialLook> looks,
                              CompositeMode mode, std::uint32_t i) {
-  const Eigen::Vector4d c = LookedSegmentRgba(looks[buf.material[i]], mode, buf.tau[i],
-                                              buf.shade_diffuse[i], buf.shade_specular[i]);
+  const MaterialLook& look = looks[buf.material[i]];
+  const bool moment = buf.shade_moments && mode == CompositeMode::kExact;
+  const Eigen::Vector4d c = LookedSegmentRgba(
+      look, mode, buf.tau[i], buf.shade_diffuse[i], buf.shade_specular[i], buf.MomentOf(i),
+      moment ? MomentWeightsAt(look.transparency) : MomentWeights{});
   return {c.x(), c.y(), c.z(), c.w()};
 }
 

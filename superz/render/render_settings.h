@@ -33,6 +33,9 @@ struct RenderSettings {
   Eigen::Vector3d light_direction{-0.3, 1.0, -0.5};  // direction the light travels, W
   Eigen::Vector3f background{0.0f, 0.0f, 0.0f};      // linear RGB behind everything
   double early_termination = 0.999;                  // stop compositing at this opacity
+  // The cast also stores each segment's shade moment (shade_moment.h, 12 bytes a segment) so that
+  // exact mode keeps the colour right after a transparency change, not only the opacity.
+  bool color_moment = true;
 };
 
 std::string ToString(SegmentCriterion criterion);

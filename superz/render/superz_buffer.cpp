@@ -6,8 +6,9 @@ namespace superz {
 
 std::size_t SuperZBuffer::bytes() const {
   const std::size_t per_segment = sizeof(float) * 5 + sizeof(std::uint16_t) * 2;  // 24
+  static_assert(sizeof(ShadeMoment) == 12);
   return offset.size() * sizeof(std::uint32_t) + num_segments() * per_segment +
-         material_rects.size() * sizeof(PixelRect);
+         moment.size() * sizeof(ShadeMoment) + material_rects.size() * sizeof(PixelRect);
 }
 
 std::optional<PixelRect> SuperZBuffer::ChangedSince(std::uint64_t from) const {

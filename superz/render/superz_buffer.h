@@ -1,6 +1,6 @@
 #pragma once
 // Per-pixel super-z lists (DESIGN.md §4): for each pixel, the segments of every material along its
-// ray, sorted by z_front, in CSR structure of arrays. 24 bytes a segment.
+// ray, sorted by z_front, in CSR structure of arrays. 24 bytes a segment, 36 with shade moments.
 
 #include <cstddef>
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "superz/render/pixel_rect.h"
+#include "superz/render/shade_moment.h"
 
 namespace superz {
 
@@ -15,11 +16,13 @@ namespace superz {
 struct SuperZSegment {
   float z_front = 0, z_back = 0, tau = 0, shade_diffuse = 0, shade_specular = 0;
   std::uint16_t material = 0, count = 0;
+  ShadeMoment moment;  // kept by a buffer with shade_moments only
 };
 
 /** Calls f(x.z_front...), f(x.z_back...), …, f(x.count...) over the per-segment fields of every
  * argument (of a SuperZBuffer its arrays, of a SuperZSegment its values), in that order: the one
  * place that lists them, for code that treats every field alike (append, reserve, splice, copy).
+ * The optional shade moment is not among them (SuperZBuffer::shade_moments).
  */
 template <typename F, typename... Segments>
 void ForEachSegmentField(F&& f, Segments&&... x) {
@@ -51,6 +54,9 @@ struct SuperZBuffer {
   std::vector<float> shade_specular;    // Σ w_i specular·max(0, n·h)^shininess
   std::vector<std::uint16_t> material;  // index into the scene's materials
   std::vector<std::uint16_t> count;     // samples in the segment
+  // With shade_moments (RenderSettings::color_moment), one per segment; else empty.
+  bool shade_moments = false;
+  std::vector<ShadeMoment> moment;
 
   // Per material: the screen rectangle its segments cover (empty when it has none).
   std::vector<PixelRect> material_rects;  // (num_materials)
@@ -72,16 +78,23 @@ struct SuperZBuffer {
   /** Appends one segment to the per-segment arrays (the offsets are the caller's). */
   void AppendSegment(const SuperZSegment& s) {
     ForEachSegmentField([](auto& array, auto value) { array.push_back(value); }, *this, s);
+    if (shade_moments) moment.push_back(s.moment);
   }
   /** Segment i's fields. */
   SuperZSegment segment(std::size_t i) const {
     SuperZSegment s;
     ForEachSegmentField([i](auto& value, const auto& array) { value = array[i]; }, s, *this);
+    s.moment = MomentOf(i);
     return s;
+  }
+  /** Segment i's shade moment: none (its colour as at t = 1) without shade_moments. */
+  ShadeMoment MomentOf(std::size_t i) const {
+    return i < moment.size() ? moment[i] : ShadeMoment{};
   }
   /** Reserves room for n segments in each per-segment array. */
   void ReserveSegments(std::size_t n) {
     ForEachSegmentField([n](auto& array) { array.reserve(n); }, *this);
+    if (shade_moments) moment.reserve(n);
   }
 
   std::size_t num_pixels() const { return std::size_t(width) * std::size_t(height); }

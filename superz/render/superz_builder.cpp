@@ -1,6 +1,7 @@
 #include "superz/render/superz_builder.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -22,7 +23,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-static_assert(sizeof(SuperZSegment) == 24);
+static_assert(sizeof(SuperZSegment) == 36);
 
 bool SegmentBefore(const SuperZSegment& a, const SuperZSegment& b) {
   return a.z_front < b.z_front || (a.z_front == b.z_front && a.material < b.material);
@@ -43,9 +44,46 @@ struct CastCounts {
   std::size_t skipped = 0;  // in empty macro cells: jumped over
 };
 
-// Casts one material along one ray and appends its segments (sorted by z_front) to `out`.
+// The segment's composite at kMomentTransparencies while it is cast (shade_moment.h): per level
+// its transmittance keep^t (a square root of the level before) and its shade sums.
+struct MomentSums {
+  std::array<double, 3> keep, diffuse, specular;
+  void Restart() { keep.fill(1.0), diffuse.fill(0.0), specular.fill(0.0); }
+  bool Faded() const { return keep[2] == 0; }  // the deepest-reaching level: every level faded
+  // `count` samples of transmittance `o_keep` each (log_keep: their count·log) and shades s.
+  void Accumulate(double o_keep, double log_keep, long count, const SampleClass& s, double faint) {
+    for (std::size_t j = 0; j < keep.size(); ++j) {
+      if (count == 1) o_keep = std::sqrt(o_keep);  // keep^(1/2), ^(1/4), ^(1/8) in turn
+      if (keep[j] == 0) continue;
+      const double run_keep =
+          count == 1 ? o_keep : std::exp(kMomentTransparencies[j] * log_keep);
+      const double w = keep[j] * (1.0 - run_keep);
+      diffuse[j] += w * s.diffuse;
+      specular[j] += w * s.specular;
+      keep[j] *= run_keep;
+      if (keep[j] < faint) keep[j] = 0;
+    }
+  }
+  // The differences from the shades per unit opacity at t = 1, k1d and k1s.
+  ShadeMoment Moment(double k1d, double k1s) const {
+    ShadeMoment m;
+    for (std::size_t j = 0; j < keep.size(); ++j) {
+      const double a = 1.0 - keep[j];
+      if (!(a > 0)) continue;
+      m.diffuse[j] = ShadeMoment::Encode(diffuse[j] / a - k1d);
+      m.specular[j] = ShadeMoment::Encode(specular[j] / a - k1s);
+    }
+    return m;
+  }
+};
+static_assert(kMomentTransparencies[0] == 0.5 && kMomentTransparencies[1] == 0.25 &&
+              kMomentTransparencies[2] == 0.125);  // MomentSums's square roots
+
+// Casts one material along one ray and appends its segments (sorted by z_front) to `out`, with
+// their shade moments if `moments`.
 void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, double s_max,
-             const RenderSettings& st, std::vector<SuperZSegment>& out, CastCounts& counts) {
+             const RenderSettings& st, bool moments, std::vector<SuperZSegment>& out,
+             CastCounts& counts) {
   MaterialRayCursor cursor(sampler, ray, st.step, s_max);
   const SampleRange& range = cursor.range();
   if (range.empty()) return;
@@ -54,12 +92,20 @@ void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, do
   // optical depth moves to far_depth, summed per sample, so that tau stays finite however deep.
   constexpr double kFaint = 1e-100;
   double prev = 0, keep = 1, far_depth = 0, sd = 0, ss = 0;
+  MomentSums sums;
   long first = 0, n = 0;
   auto close = [&](long end) {
     if (!open) return;
     const float tau = float(keep > 0 ? std::max(0.0, -std::log(keep)) : far_depth);
-    out.push_back({SampleDepth(first, st.step, ray), SampleDepth(end, st.step, ray), tau, float(sd),
-                   float(ss), m, std::uint16_t(n)});
+    SuperZSegment seg{SampleDepth(first, st.step, ray),
+                      SampleDepth(end, st.step, ray),
+                      tau,
+                      float(sd),
+                      float(ss),
+                      m,
+                      std::uint16_t(n)};
+    if (moments && keep < 1) seg.moment = sums.Moment(sd / (1 - keep), ss / (1 - keep));
+    out.push_back(seg);
     open = false;
   };
   // Sample k of opacity a joins the open segment or starts one.
@@ -71,6 +117,7 @@ void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, do
       n = 0;
       keep = 1;
       far_depth = sd = ss = 0;
+      if (moments) sums.Restart();
     }
   };
   // Front-to-back accumulation within the segment (Eqs. 1-2), restarted at its first sample:
@@ -78,7 +125,9 @@ void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, do
   auto accumulate = [&](const MaterialClassifier::Opacity& o, const SampleClass& s, long count) {
     n += count;
     prev = o.alpha;
-    if (keep == 0) {  // what lies behind adds nothing visible, only depth
+    const double log_keep = count == 1 ? 0.0 : double(count) * std::log(o.keep);
+    if (moments && !sums.Faded()) sums.Accumulate(o.keep, log_keep, count, s, kFaint);
+    if (keep == 0) {  // what lies behind adds nothing visible at t = 1, only depth
       far_depth -= double(count) * std::log(o.keep);
       return;
     }
@@ -87,7 +136,6 @@ void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, do
       w = keep * o.alpha;
       run_keep = o.keep;
     } else {
-      const double log_keep = double(count) * std::log(o.keep);
       w = keep * -std::expm1(log_keep);
       run_keep = std::exp(log_keep);
     }
@@ -248,7 +296,8 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
           for (std::size_t m = 0; m < cls.size(); ++m) {
             if (!cls[m]) continue;
             ++row.rays;
-            CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, pixel, row.cast);
+            CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, settings_.color_moment, pixel,
+                    row.cast);
           }
           // Each material's run is sorted; a stable sort keeps ties in material order.
           std::stable_sort(pixel.begin(), pixel.end(), SegmentBefore);
@@ -263,6 +312,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   b.height = H;
   b.step = settings_.step;
   b.material_rects.assign(materials.size(), PixelRect{});
+  b.shade_moments = settings_.color_moment;
   std::size_t total = 0;
   stats_ = {};
   for (const RowOut& r : rows) {
@@ -341,7 +391,8 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
             if (cls) {
               const Ray ray = camera_.PixelCentreRay(x, y);
               ++row.rays;
-              CastRay(*cls, m, ray, RayFarDistance(camera_, ray), settings_, row.segs, row.cast);
+              CastRay(*cls, m, ray, RayFarDistance(camera_, ray), settings_, buffer.shade_moments,
+                      row.segs, row.cast);
             }
             row.counts[x - rect.x0] = std::uint32_t(row.segs.size() - before);
           }
@@ -358,6 +409,7 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   std::size_t recast = 0;
   for (const RowOut& r : rows) recast += r.segs.size();
   SuperZBuffer band;
+  band.shade_moments = buffer.shade_moments;
   band.ReserveSegments(last - first + recast);
   band.offset.reserve(p1 - p0 + 1);
   band.offset.assign(1, 0);
@@ -413,8 +465,10 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
   // Room first, so that the splices cannot fail half-way and leave the buffer broken.
   const std::size_t n = band.num_segments();
   ForEachSegmentField([&](auto& array) { ReserveSplice(array, first, last, n); }, buffer);
+  if (buffer.shade_moments) ReserveSplice(buffer.moment, first, last, n);
   ForEachSegmentField([&](auto& array, const auto& with) { Splice(array, first, last, with); },
                       buffer, band);
+  if (buffer.shade_moments) Splice(buffer.moment, first, last, band.moment);
   SpliceOffsets(buffer.offset, p0, p1, band.offset);
   buffer.material_rects[index] = m_rect;
   for (const RowOut& r : rows) {

@@ -190,6 +190,7 @@ void ParseRender(TomlReader& root, SceneDescription& scene) {
       t->Fail("merge", e.what());
     }
     r.background = t->Vector3("background", r.background.cast<double>()).cast<float>();
+    r.color_moment = t->Bool("color_moment", r.color_moment);
     t->RejectUnknownKeys();
   }
   if (auto light = root.Table("light")) {

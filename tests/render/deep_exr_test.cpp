@@ -23,25 +23,31 @@ const testing::TempDir& TempDir() { return testing::ProgramTempDir(); }
 TEST(DeepExr, RoundTripIsExact) {
   std::vector<RenderMaterial> mats = testing::TwoBalls();
   const Camera camera = testing::CubeCamera(24.0, 20);
-  RenderSettings st;
-  st.delta = 0.1;
-  const SuperZBuffer a = SuperZBuilder(camera, st).Build(mats);
-  ASSERT_GT(a.num_segments(), 0u);
-  const auto path = TempDir() / "buffer.exr";
-  WriteDeepExr(path, a, LooksOf(mats));
-  const SuperZBuffer b = ReadDeepExr(path);
-  EXPECT_EQ(b.width, a.width);
-  EXPECT_EQ(b.height, a.height);
-  EXPECT_EQ(b.step, a.step);
-  EXPECT_EQ(b.offset, a.offset);
-  EXPECT_EQ(b.z_front, a.z_front);
-  EXPECT_EQ(b.z_back, a.z_back);
-  EXPECT_EQ(b.tau, a.tau);
-  EXPECT_EQ(b.shade_diffuse, a.shade_diffuse);
-  EXPECT_EQ(b.shade_specular, a.shade_specular);
-  EXPECT_EQ(b.material, a.material);
-  EXPECT_EQ(b.count, a.count);
-  EXPECT_EQ(b.material_rects, a.material_rects);
+  for (bool moments : {true, false}) {  // the six moment channels only when the lists have them
+    RenderSettings st;
+    st.delta = 0.1;
+    st.color_moment = moments;
+    const SuperZBuffer a = SuperZBuilder(camera, st).Build(mats);
+    ASSERT_GT(a.num_segments(), 0u);
+    const auto path = TempDir() / "buffer.exr";
+    WriteDeepExr(path, a, LooksOf(mats));
+    const SuperZBuffer b = ReadDeepExr(path);
+    EXPECT_EQ(b.width, a.width);
+    EXPECT_EQ(b.height, a.height);
+    EXPECT_EQ(b.step, a.step);
+    EXPECT_EQ(b.offset, a.offset);
+    EXPECT_EQ(b.z_front, a.z_front);
+    EXPECT_EQ(b.z_back, a.z_back);
+    EXPECT_EQ(b.tau, a.tau);
+    EXPECT_EQ(b.shade_diffuse, a.shade_diffuse);
+    EXPECT_EQ(b.shade_specular, a.shade_specular);
+    EXPECT_EQ(b.material, a.material);
+    EXPECT_EQ(b.count, a.count);
+    EXPECT_EQ(b.material_rects, a.material_rects);
+    EXPECT_EQ(b.shade_moments, moments);
+    EXPECT_EQ(b.moment, a.moment);
+    EXPECT_EQ(b.moment.size(), moments ? a.num_segments() : 0u);
+  }
 }
 
 TEST(DeepExr, StandardChannelsOnlyImportAsGreyMaterial) {

@@ -27,6 +27,8 @@ void ExpectSameBuffer(const SuperZBuffer& a, const SuperZBuffer& b) {
   EXPECT_EQ(a.shade_specular, b.shade_specular);
   EXPECT_EQ(a.material, b.material);
   EXPECT_EQ(a.count, b.count);
+  EXPECT_EQ(a.shade_moments, b.shade_moments);
+  EXPECT_EQ(a.moment, b.moment);
   EXPECT_EQ(a.material_rects, b.material_rects);
 }
 
@@ -89,8 +91,9 @@ TEST(SuperZBuilder, ListsSortedAndThreadCountDoesNotMatter) {
     EXPECT_GT(a.tau[i], 0.0f);
     EXPECT_GE(a.count[i], 1);
   }
-  EXPECT_GE(a.bytes(), a.num_segments() * 24);
-  EXPECT_LT(a.bytes(), a.num_segments() * 24 + (a.num_pixels() + 1) * 4 + 64);
+  ASSERT_TRUE(a.shade_moments);  // the default: 24 bytes a segment and the 12 of its moment
+  EXPECT_GE(a.bytes(), a.num_segments() * 36);
+  EXPECT_LT(a.bytes(), a.num_segments() * 36 + (a.num_pixels() + 1) * 4 + 64);
 }
 
 TEST(SuperZBuilder, DeltaControlsListLength) {

@@ -202,9 +202,12 @@ TEST(SceneParser, DuplicateMaterialIsRejected) {
 
 TEST(SceneParser, SetOverridesAKey) {
   const SceneDescription s =
-      ParseSceneText(kScene, "scene.toml", ".", {"render.delta=0.3", "render.mode=paper"});
+      ParseSceneText(kScene, "scene.toml", ".",
+                     {"render.delta=0.3", "render.mode=paper", "render.color_moment=false"});
   EXPECT_DOUBLE_EQ(s.render.delta, 0.3);
   EXPECT_EQ(s.render.mode, CompositeMode::kPaper);
+  EXPECT_FALSE(s.render.color_moment);
+  EXPECT_TRUE(ParseSceneText(kScene, "scene.toml", ".", {}).render.color_moment);
 }
 
 TEST(SceneParser, SetAddressesAMaterialByName) {

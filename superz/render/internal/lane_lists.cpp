@@ -8,6 +8,7 @@
 #include "superz/base/check.h"
 #include "superz/render/internal/csr_splice.h"
 #include "superz/render/internal/lane_opacities.h"
+#include "superz/render/internal/lane_shades.h"
 #include "superz/render/internal/opacity_math.h"
 
 namespace superz {
@@ -24,6 +25,7 @@ struct RowLists {
   const float* diffuse;
   const float* specular;
   const std::uint16_t* material;
+  const ShadeMoment* moment = nullptr;  // exact mode with moments
 };
 
 // Subnormal inputs make every vector operation on them take a slow microcode path (steep specular
@@ -52,6 +54,11 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
                       items = base + std::size_t(steps) * kLanes;
     ForEachItemField([items](auto& array) { array.resize(items, 0); }, out);
     if (exact) out.opacity.resize(items, 0.0f);
+    if (row.moment) {
+      out.diffuse_1.resize(items, 0.0f);
+      out.specular_1.resize(items, 0.0f);
+      out.moment.resize(items, ShadeMoment{});
+    }
     std::uint8_t kind = 0;
     std::uint64_t materials = 0;
     for (int k = 0; k < n; ++k) {
@@ -59,6 +66,11 @@ void AppendRow(const RowLists& row, bool exact, LaneLists& out) {
       for (std::uint32_t i = row.offset[x0 + k]; i < row.offset[x0 + k + 1]; ++i, dst += kLanes) {
         ForEachItemField([&](auto& to, const auto* from) { to[dst] = FlushSubnormal(from[i]); },
                          out, row);
+        if (row.moment) {
+          out.diffuse_1[dst] = out.diffuse[dst];
+          out.specular_1[dst] = out.specular[dst];
+          out.moment[dst] = row.moment[i];
+        }
         materials |= LaneLists::MaterialBit(row.material[i] & LaneLists::kMaterialMask);
         if (exact && (row.material[i] & LaneLists::kGroupContinues)) kind |= LaneLists::kHasGroups;
         if (exact && row.value[i] < 0.0f) kind |= LaneLists::kHasInfinite;
@@ -108,6 +120,10 @@ void Begin(const SuperZBuffer& buffer, CompositeMode mode, int rows,
   out.block_materials.reserve(blocks);
   ForEachItemField([](auto& array) { array.clear(); }, out);
   out.opacity.clear();
+  out.shade_moments = mode == CompositeMode::kExact && buffer.shade_moments;
+  out.diffuse_1.clear();
+  out.specular_1.clear();
+  out.moment.clear();
 }
 
 // Appends rows [y0, y1) of `buffer` (exact mode tidies them a band at a time).
@@ -121,9 +137,12 @@ void AppendRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& out) {
       const std::size_t first_block = out.block_kind.size();
       for (int y = b0; y < b1; ++y)
         AppendRow({tidy.offset.data() + std::size_t(y - b0) * buffer.width, tidy.tau.data(),
-                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data()},
+                   tidy.diffuse.data(), tidy.specular.data(), tidy.material.data(),
+                   out.shade_moments ? tidy.moment.data() : nullptr},
                   true, out);
-      ComposeOpacities(out, first_block, out.block_kind.size());  // while the band is in cache
+      // While the band is in cache.
+      ComposeOpacities(out, first_block, out.block_kind.size());
+      ComposeShades(out, first_block, out.block_kind.size());
     }
   } else {
     const std::size_t first = out.value.size();
@@ -158,7 +177,8 @@ std::size_t LaneLists::bytes() const {
   return pixel_offset.size() * sizeof(std::uint32_t) + block_step.size() * sizeof(std::uint32_t) +
          block_kind.size() + block_materials.size() * sizeof(std::uint64_t) +
          value.size() * (3 * sizeof(float) + sizeof(std::uint16_t)) +
-         opacity.size() * sizeof(float);
+         opacity.size() * sizeof(float) + (diffuse_1.size() + specular_1.size()) * sizeof(float) +
+         moment.size() * sizeof(ShadeMoment);
 }
 
 void LayOutLanes(const SuperZBuffer& buffer, CompositeMode mode, LaneLists& out,
@@ -182,6 +202,10 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
   // The rows on their own first: a throw there leaves `lanes` as it was.
   LaneLists rows;
   Begin(buffer, lanes.mode, y1 - y0, lanes.opacity_t, rows);
+  if (rows.shade_moments != lanes.shade_moments)
+    throw InputError(std::string("lane layout: the buffer ") +
+                     (buffer.shade_moments ? "has" : "has no") +
+                     " shade moments, the layout to redo rows of the other way");
   AppendRows(buffer, y0, y1, rows);
   const std::size_t b0 = std::size_t(lanes.blocks_per_row) * y0,
                     b1 = std::size_t(lanes.blocks_per_row) * y1;
@@ -207,8 +231,18 @@ void RelayOutRows(const SuperZBuffer& buffer, int y0, int y1, LaneLists& lanes) 
   auto splice = [&](auto& array, const auto& with) { Splice(array, i0, i1, with); };
   ForEachItemField(reserve, lanes, rows);
   if (exact) reserve(lanes.opacity, rows.opacity);
+  if (lanes.shade_moments) {
+    reserve(lanes.diffuse_1, rows.diffuse_1);
+    reserve(lanes.specular_1, rows.specular_1);
+    reserve(lanes.moment, rows.moment);
+  }
   ForEachItemField(splice, lanes, rows);
   if (exact) splice(lanes.opacity, rows.opacity);
+  if (lanes.shade_moments) {
+    splice(lanes.diffuse_1, rows.diffuse_1);
+    splice(lanes.specular_1, rows.specular_1);
+    splice(lanes.moment, rows.moment);
+  }
   SpliceOffsets(lanes.block_step, b0, b1, rows.block_step);
   SpliceOffsets(lanes.pixel_offset, p0, p1, rows.pixel_offset);
   // The same blocks: their per-block entries are overwritten.

@@ -9,7 +9,9 @@
 //  - exact: the tidied pieces of TidyLists (DESIGN.md §5); `value` is x·τ, or −x for a piece of a
 //    fully opaque segment, and a piece's colour is per unit opacity. Its opacity at the materials'
 //    transparencies is kept too, composed per group (4 bytes more an item, lane_opacities.h): the
-//    one part that depends on the looks, composed again only where a transparency changes;
+//    one part that depends on the looks, composed again only where a transparency changes. With
+//    the segments' shade moments, the colours at those transparencies are composed alike, from
+//    the colours at t = 1 and the moments kept beside them (20 bytes more, lane_shades.h);
 //  - paper: the segments in z_front order; `value` is the opacity 1 − e^(−τ) and the colour is the
 //    segment's premultiplied shade.
 
@@ -56,6 +58,12 @@ struct LaneLists {
   // weights so that, one after the other, they add what the merged group would (lane_opacities.h).
   std::vector<float> opacity;
   std::vector<float> opacity_t;  // (num_materials) exact: the transparency `opacity` is composed at
+  // Exact mode with the buffer's shade moments (else empty): each piece's diffuse and specular at
+  // t = 1 and its moment, from which `diffuse` and `specular` are composed at opacity_t.
+  bool shade_moments = false;
+  std::vector<float> diffuse_1, specular_1;
+  std::vector<ShadeMoment> moment;
+  std::vector<MomentWeights> moment_weights;  // (num_materials) scratch of ComposeShades
   std::size_t overlapping_pixels = 0;  // pixels with a group of two or more pieces (exact)
 
   /** Bit of material m in block_materials: m itself below 63; bit 63 stands for all others. */

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "superz/base/check.h"
+#include "superz/render/internal/lane_shades.h"
 #include "superz/render/internal/lane_vector.h"
 #include "superz/render/internal/opacity_math.h"
 #include "superz/render/internal/worker_pool.h"
@@ -296,7 +297,9 @@ std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transpare
   for (int m = 0; m < lanes.num_materials; ++m)
     lanes.opacity_t[m] = TransparencyOf(transparency, m);
   try {
-    return ComposeChanged(lanes, changed, threads);
+    const std::size_t composed = ComposeChanged(lanes, changed, threads);
+    ComposeShades(lanes, 0, lanes.block_kind.size(), changed);
+    return composed;
   } catch (...) {
     // Some blocks may hold the new opacities and some the old: the layout is no longer complete.
     lanes.revision = 0;

@@ -44,7 +44,8 @@ void CheckTransparencies(std::span<const float> transparency);
 
 /** Makes lanes.opacity_t `transparency` (as above; CheckTransparencies first) and composes again
  * the blocks that hold a material whose transparency changed (in them, the changed materials'
- * single pieces and every group), on up to `threads` threads (WorkerPool::Shared()); returns how
+ * single pieces and every group), on up to `threads` threads (WorkerPool::Shared()), and the
+ * changed materials' colours where the layout has shade moments (ComposeShades); returns how
  * many blocks. Exact-mode layouts only. If composing throws, `lanes` gets revision 0 (incomplete,
  * to be laid out again). */
 std::size_t SetTransparencies(LaneLists& lanes, std::span<const float> transparency,

@@ -29,6 +29,7 @@ struct Appender {
     out.diffuse.push_back(float(b.shade_diffuse[i] / a));
     out.specular.push_back(float(b.shade_specular[i] / a));
     out.material.push_back(b.material[i] | (continues ? TidyLists::kGroupContinues : 0));
+    if (b.shade_moments) out.moment.push_back(b.MomentOf(i));
   }
 };
 
@@ -105,12 +106,14 @@ void TidyRows(const SuperZBuffer& b, int y0, int y1, TidyLists& out) {
   out.diffuse.clear();
   out.specular.clear();
   out.material.clear();
+  out.moment.clear();
   // Pieces are about as many as segments; more where materials overlap.
   const std::size_t segments = b.offset[p1] - b.offset[p0], guess = segments + segments / 4;
   out.tau.reserve(guess);
   out.diffuse.reserve(guess);
   out.specular.reserve(guess);
   out.material.reserve(guess);
+  if (b.shade_moments) out.moment.reserve(guess);
   // The segments' opacities 1 − e^(−τ) (1 for +inf), four at a time: each piece's colour per unit
   // opacity divides by its segment's.
   const std::uint32_t first = b.offset[p0], last = b.offset[p1];

@@ -32,7 +32,10 @@ struct TidyLists {
   std::vector<float> diffuse;           // (pieces) shade_diffuse / a of its segment
   std::vector<float> specular;          // (pieces) shade_specular / a of its segment
   std::vector<std::uint16_t> material;  // (pieces) material index | kGroupContinues
-  std::size_t overlapping_pixels = 0;   // pixels with at least one group of two or more
+  // (pieces) its segment's shade moment when the buffer has them (else empty): a piece has its
+  // segment's colour per unit opacity at every transparency, as at t = 1.
+  std::vector<ShadeMoment> moment;
+  std::size_t overlapping_pixels = 0;  // pixels with at least one group of two or more
 
   struct Scratch {                      // kept so that re-tidying allocates only to grow
     std::vector<float> bounds;          // of one cluster
