@@ -115,7 +115,7 @@ int RenderCommand(const Args& raw_args) {
     std::printf("superz render: deep buffer -> %s\n", deep->c_str());
   }
   if (const auto overlap = cl.Value("--overlap"))
-    WriteOutputImage(*overlap, OverlapView(buffer, looks));
+    WriteOutputImage(*overlap, OverlapView(buffer, looks).image);
 
   nlohmann::json j;
   if (reference) {
