@@ -7,6 +7,7 @@
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "app/output_paths.h"
+#include "app/overlap_legend.h"
 #include "app/report.h"
 #include "superz/base/check.h"
 #include "superz/render/compositor.h"
@@ -37,7 +38,8 @@ in .exr).
   --reference [FILE] also render the full per-sample ray cast (with exact ray-mesh hits for the
                      probe) in the scene's mode, report mean/max opacity error, colour error and
                      PSNR, and write it to FILE when given
-  --overlap FILE     the overlap view (the paper's Fig. 15k): segments per ray as colours
+  --overlap FILE     the overlap view (the paper's Fig. 15k): segments per ray as colours, with
+                     a key on a strip to its right
 )";
 
 using Clock = std::chrono::steady_clock;
@@ -115,7 +117,7 @@ int RenderCommand(const Args& raw_args) {
     std::printf("superz render: deep buffer -> %s\n", deep->c_str());
   }
   if (const auto overlap = cl.Value("--overlap"))
-    WriteOutputImage(*overlap, OverlapView(buffer, looks).image);
+    WriteOutputImage(*overlap, OverlapViewWithLegend(OverlapView(buffer, looks)).image);
 
   nlohmann::json j;
   if (reference) {

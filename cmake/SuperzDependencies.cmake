@@ -16,6 +16,9 @@ if(SUPERZ_HELPERS_MISSING)
   message(FATAL_ERROR "superz needs ${SUPERZ_HELPERS_MISSING}")
 endif()
 find_package(PkgConfig REQUIRED)
+# The program's pictures: text in a real font (cairo) and the run's animated preview (giflib).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(GIF 5 REQUIRED)
 
 if(SUPERZ_WITH_OSMESA)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)

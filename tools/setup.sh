@@ -27,6 +27,7 @@ packages=(
   libglfw3-dev libosmesa6-dev libgl-dev
   libtomlplusplus-dev nlohmann-json3-dev
   libnifti2-dev libteem-dev libopenexr-dev zlib1g-dev libpng-dev
+  libcairo2-dev fonts-dejavu-core libgif-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
 )
