@@ -6,6 +6,7 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "app/error_heat_map.h"
 #include "app/output_paths.h"
 #include "app/overlap_legend.h"
 #include "app/report.h"
@@ -27,7 +28,8 @@ namespace superz {
 namespace {
 
 constexpr const char* kUsage = R"(usage: superz render SCENE --out IMAGE [--set KEY=VALUE]...
-                     [--deep FILE.exr] [--stats FILE.json] [--reference [FILE]] [--overlap FILE]
+                     [--deep FILE.exr] [--stats FILE.json] [--reference [FILE]]
+                     [--error-map FILE.png] [--overlap FILE]
 
 Renders one frame of SCENE (with its probe at the scene pose, when it has one). IMAGE by
 extension: .png (8-bit sRGB, opaque over the background), .pfm or .exr (linear float, alpha kept
@@ -37,7 +39,12 @@ in .exr).
   --stats FILE.json  list statistics and timings (with --reference, errors against it)
   --reference [FILE] also render the full per-sample ray cast (with exact ray-mesh hits for the
                      probe) in the scene's mode, report mean/max opacity error, colour error and
-                     PSNR, and write it to FILE when given
+                     PSNR, and write it to FILE when given (with its error map beside it,
+                     FILE's name + _error.png: ref.png -> ref_error.png)
+  --error-map FILE.png  with --reference: the signed luminance error per pixel (fast minus
+                     reference, Rec. 709 luminance of the linear colour) on a diverging map,
+                     white where they agree, red where the fast image is brighter, blue darker;
+                     its colour bar's ends are +-max |error|
   --overlap FILE     the overlap view (the paper's Fig. 15k): segments per ray as colours, with
                      a key on a strip to its right
 )";
@@ -46,6 +53,28 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// --error-map's file, else one beside the reference image (ref.png -> ref_error.png), else none.
+std::optional<std::filesystem::path> ErrorMapFile(bool reference,
+                                                  const std::optional<std::string>& reference_file,
+                                                  const std::optional<std::string>& error_map) {
+  if (error_map && !reference)
+    throw InputError("--error-map " + *error_map + ": needs --reference (the map is its error)");
+  std::optional<std::filesystem::path> file;
+  if (error_map) {
+    file = *error_map;
+  } else if (reference_file) {
+    const std::filesystem::path ref(*reference_file);
+    file = ref.parent_path() / (ref.stem().string() + "_error.png");
+  }
+  if (!file) return file;
+  CheckImageFile(*file, "--error-map");
+  if (file->extension() != ".png")
+    throw InputError("--error-map " + file->string() + ": extension \"" +
+                     file->extension().string() +
+                     "\", expected .png (a picture with a colour bar)");
+  return file;
 }
 
 }  // namespace
@@ -67,13 +96,16 @@ int RenderCommand(const Args& raw_args) {
          raw_args[i + 1].ends_with(".pfm")))
       reference_file = raw_args[++i];
   }
-  const CommandLine cl(args, {"--out", "--set", "--deep", "--stats", "--overlap"}, {});
+  const CommandLine cl(args, {"--out", "--set", "--deep", "--stats", "--overlap", "--error-map"},
+                       {});
   if (cl.positionals().size() != 1 || !cl.Value("--out")) {
     std::fputs(kUsage, stderr);
     return 2;
   }
   CheckImageFile(*cl.Value("--out"), "--out");
   if (reference_file) CheckImageFile(*reference_file, "--reference");
+  const std::optional<std::filesystem::path> error_map =
+      ErrorMapFile(reference, reference_file, cl.Value("--error-map"));
   if (const auto overlap = cl.Value("--overlap")) CheckImageFile(*overlap, "--overlap");
   if (const auto deep = cl.Value("--deep")) CheckWritableFile(*deep, "--deep");
   if (const auto stats = cl.Value("--stats")) CheckWritableFile(*stats, "--stats");
@@ -141,6 +173,13 @@ int RenderCommand(const Args& raw_args) {
         reference_seconds, reference_seconds / composite_seconds, ToString(settings.mode).c_str(),
         e.mean_opacity, e.max_opacity, e.mean_color, e.psnr_db);
     if (reference_file) WriteOutputImage(*reference_file, ref);
+    if (error_map) {
+      const ErrorHeatMap heat = DrawErrorHeatMap(frames.image(), ref);
+      WriteOutputImage(*error_map, heat.image);
+      std::printf(
+          "superz render: error map (luminance, fast - reference, max |error| %.4g) -> %s\n",
+          heat.max_abs_error, error_map->c_str());
+    }
     j["reference"] = {{"seconds", reference_seconds},
                       {"mean_opacity_error", e.mean_opacity},
                       {"max_opacity_error", e.max_opacity},
