@@ -1,7 +1,9 @@
 #include <cstdio>
+#include <optional>
 
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "app/run_preview.h"
 #include "superz/sim/scene.h"
 #include "superz/sim/simulation.h"
 
@@ -10,7 +12,7 @@ namespace {
 
 constexpr const char* kUsage =
     R"(usage: superz run SCENE --out DIR [--set KEY=VALUE]... [--duration S]
-                  [--no-frames]
+                  [--no-frames] [--no-preview]
 
 Replays the scene's device (its trajectory) through the loop on a simulated clock and writes
 under DIR: frames/frame_NNNNN.png (one per graphics frame), last_frame.png, frames.csv (per frame:
@@ -18,13 +20,18 @@ dirty rectangle, pixels, segments, fragments, rasterize/merge/total ms), haptics
 step: device tip and its proxy, the contact, the lists' query at the tip, force and torque,
 output force, the passivity controller's damping, timings) and summary.json (medians and p99s,
 list statistics, contacts and yields, the passivity observer, every device counter by name).
+For a person to look at, also preview.gif (every frame, looping, with a display: time, force
+vector and magnitude, the material in contact, yield and saturation events, an arrow along the
+force at the tip) and contact_sheet.png (12 evenly spaced frames with their displays, each
+labelled with its time and force); the frames themselves stay pure composites.
+  --no-preview       write neither preview.gif nor contact_sheet.png
 )";
 
 }  // namespace
 
 int RunCommand(const Args& args) {
   if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {"--out", "--set", "--duration"}, {"--no-frames"});
+  const CommandLine cl(args, {"--out", "--set", "--duration"}, {"--no-frames", "--no-preview"});
   if (cl.positionals().size() != 1 || !cl.Value("--out")) {
     std::fputs(kUsage, stderr);
     return 2;
@@ -35,7 +42,16 @@ int RunCommand(const Args& args) {
   options.out_dir = *cl.Value("--out");
   options.write_frames = !cl.Switch("--no-frames");
   options.duration = cl.Number("--duration", 0, 1e6);
+  std::optional<RunPreview> preview;
+  if (!cl.Switch("--no-preview"))
+    options.observer = &preview.emplace(simulation.runtime(), options.out_dir);
   const RunSummary s = simulation.Run(options);
+  if (preview) {
+    preview->Finish();
+    std::printf("superz run: %s (%zu frames with the display), %s\n",
+                preview->preview_file().filename().c_str(), s.frames,
+                preview->sheet_file().filename().c_str());
+  }
   std::printf("superz run: built the lists in %.2f s; %zu frames, %zu haptic steps\n",
               s.build_seconds, s.frames, s.haptic_steps);
   std::printf(

@@ -20,12 +20,20 @@ RunSummary Simulation::Run(const RunOptions& options) const {
   const double frame_period = 1.0 / sim.frame_rate;
   const long steps = long(std::llround(duration * sim.haptic_rate));
   const long num_frames = std::max(1L, long(std::floor(duration / frame_period + 1e-9)) + 1);
-  const auto record = [&](const HapticRecord& r) { outputs.AddHapticStep(r, *runtime_.contact()); };
+  RunObserver* observer = options.observer;
+  if (observer) observer->Start(num_frames, frame_period);
+  const auto record = [&](const HapticRecord& r) {
+    outputs.AddHapticStep(r, *runtime_.contact());
+    if (observer) observer->HapticStep(r);
+  };
   for (long frame = 0; frame < num_frames; ++frame) {
     const double t_frame = frame * frame_period;
     state.StepHapticsUntil(t_frame, record, steps);
     const FrameStats& s = state.RenderFrame();
     outputs.AddFrame(frame, t_frame, s, state.frame_renderer().image());
+    if (observer)
+      observer->Frame(frame, t_frame, state.frame_renderer().image(),
+                      state.device() ? &state.device()->counters() : nullptr);
   }
   return outputs.Finish(state);
 }

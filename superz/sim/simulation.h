@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "superz/sim/run_observer.h"
 #include "superz/sim/run_outputs.h"
 #include "superz/sim/scene.h"
 #include "superz/sim/scene_runtime.h"
@@ -16,9 +17,10 @@
 namespace superz {
 
 struct RunOptions {
-  std::filesystem::path out_dir;   // frames/, frames.csv, haptics.csv, summary.json
-  bool write_frames = true;        // PNG per frame
-  std::optional<double> duration;  // s; overrides the scene's
+  std::filesystem::path out_dir;    // frames/, frames.csv, haptics.csv, summary.json
+  bool write_frames = true;         // PNG per frame
+  std::optional<double> duration;   // s; overrides the scene's
+  RunObserver* observer = nullptr;  // also sees every step and frame (not owned; may be null)
 };
 
 class Simulation {

@@ -1,0 +1,43 @@
+#pragma once
+// A run's heads-up display for its preview and contact sheet: the frame as rendered, an arrow at
+// the probe's tip along the force (projected on the image), and a strip below it with the time,
+// the force and its magnitude, the material in contact and the events (yield, saturation).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "app/picture_canvas.h"
+#include "superz/render/camera.h"
+#include "superz/render/image.h"
+
+namespace superz {
+
+/** What a frame's display says: the haptic state after the frame's last step. */
+struct FrameHud {
+  double t = 0;                                       // s
+  bool has_device = false;                            // false: no forces to show
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  // N, the force the device output
+  Eigen::Vector3d tip_W = Eigen::Vector3d::Zero();    // mm, the device's tip
+  std::string contact;  // the material the tip's proxy presses on; empty: none
+  int spheres_in_contact = 0;
+  bool yielded = false;    // a puncture within the last kHudEventHold s
+  bool saturated = false;  // the device scaled a force down to its maximum, same window
+};
+
+/** How long an event stays on the display after it happened, s (a frame alone is too brief). */
+constexpr double kHudEventHold = 0.5;
+/** Height of the strip below the frame, pixels. */
+constexpr int kHudHeight = 50;
+/** Arrow length per newton of force across the image, pixels (capped at kHudArrowMax). */
+constexpr double kHudArrowPixelsPerNewton = 40.0, kHudArrowMax = 80.0;
+
+/** "t 1.234 s   |F| 0.423 N": the contact sheet's label of a frame. */
+std::string HudSummary(const FrameHud& hud);
+
+/** Draws `frame` at (0, 0) with the arrow, and the strip below it, onto `canvas` (at least
+ * frame.width × (frame.height + kHudHeight)). */
+void DrawFrameWithHud(PictureCanvas& canvas, const Image& frame, const FrameHud& hud,
+                      const Camera& camera);
+
+}  // namespace superz

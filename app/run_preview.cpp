@@ -1,0 +1,106 @@
+#include "app/run_preview.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "superz/base/check.h"
+#include "superz/render/output_image.h"
+
+namespace superz {
+namespace {
+
+const Eigen::Vector3f kSheetBackground{0.02f, 0.02f, 0.02f};
+const Eigen::Vector3f kInk{0.9f, 0.9f, 0.9f};
+
+}  // namespace
+
+ContactSheetLayout SheetLayout(int frames, int width, int height, const RunPreviewOptions& o) {
+  ContactSheetLayout l;
+  l.columns = std::max(1, std::min(o.sheet_columns, frames));
+  l.rows = (std::max(frames, 1) + l.columns - 1) / l.columns;
+  l.scale = width > kSheetThumbnailWidth ? double(kSheetThumbnailWidth) / width : 1.0;
+  l.cell_width = int(std::lround(width * l.scale));
+  l.cell_height = int(std::lround((height + kHudHeight) * l.scale)) + kSheetLabelHeight;
+  l.width = l.columns * (l.cell_width + kSheetPad) + kSheetPad;
+  l.height = l.rows * (l.cell_height + kSheetPad) + kSheetPad;
+  return l;
+}
+
+std::vector<long> SheetFrames(long num_frames, int count) {
+  std::vector<long> frames;
+  if (num_frames <= 0 || count <= 0) return frames;
+  if (num_frames <= count || count == 1) {
+    for (long f = 0; f < std::min<long>(num_frames, count); ++f) frames.push_back(f);
+    return frames;
+  }
+  for (int i = 0; i < count; ++i)
+    frames.push_back(std::lround(double(i) * double(num_frames - 1) / double(count - 1)));
+  return frames;
+}
+
+RunPreview::RunPreview(const SceneRuntime& runtime, const std::filesystem::path& out_dir,
+                       RunPreviewOptions options)
+    : runtime_(runtime), out_dir_(out_dir), options_(options) {
+  if (options.sheet_frames < 1 || options.sheet_columns < 1)
+    throw InputError("run preview: " + std::to_string(options.sheet_frames) + " frames in " +
+                     std::to_string(options.sheet_columns) + " columns, expected both >= 1");
+}
+
+void RunPreview::Start(long num_frames, double frame_period) {
+  const Camera& camera = runtime_.camera();
+  gif_ = std::make_unique<GifWriter>(preview_file(), camera.width(), camera.height() + kHudHeight);
+  delay_cs_ = std::max(2, int(std::lround(100.0 * frame_period)));
+  sheet_indices_ = SheetFrames(num_frames, options_.sheet_frames);
+}
+
+void RunPreview::HapticStep(const HapticRecord& record) {
+  has_step_ = true;
+  last_ = record;
+  if (record.yields > 0) last_yield_t_ = record.t;
+}
+
+void RunPreview::Frame(long frame, double t, const Image& image, const DeviceCounters* counters) {
+  SUPERZ_CHECK(gif_ != nullptr, "RunPreview::Frame before Start");
+  if (counters && counters->saturated > saturated_seen_) {
+    saturated_seen_ = counters->saturated;
+    last_saturation_t_ = t;
+  }
+  FrameHud hud;
+  hud.t = t;
+  hud.has_device = counters != nullptr;
+  if (has_step_) {
+    hud.force_W = last_.f_out_W;
+    hud.tip_W = last_.p_WT;
+    const ProxyContact& c = last_.tip_contact;
+    if (c.in_contact && c.material >= 0 && c.material < int(runtime_.materials().size()))
+      hud.contact = runtime_.materials()[c.material].name;
+    hud.spheres_in_contact = last_.spheres_in_contact;
+  }
+  hud.yielded = t - last_yield_t_ < kHudEventHold;
+  hud.saturated = t - last_saturation_t_ < kHudEventHold;
+
+  PictureCanvas canvas(image.width, image.height + kHudHeight, {0, 0, 0});
+  DrawFrameWithHud(canvas, image, hud, runtime_.camera());
+  gif_->AddFrame(canvas.Rgb8(), delay_cs_);
+  if (std::binary_search(sheet_indices_.begin(), sheet_indices_.end(), frame))
+    sheet_.push_back({image, hud});
+}
+
+void RunPreview::Finish() {
+  if (gif_) gif_->Close();
+  if (sheet_.empty()) return;
+  const Image& first = sheet_.front().image;
+  const ContactSheetLayout l = SheetLayout(int(sheet_.size()), first.width, first.height, options_);
+  PictureCanvas sheet(l.width, l.height, kSheetBackground);
+  for (std::size_t i = 0; i < sheet_.size(); ++i) {
+    const int x = kSheetPad + int(i % l.columns) * (l.cell_width + kSheetPad);
+    const int y = kSheetPad + int(i / l.columns) * (l.cell_height + kSheetPad);
+    PictureCanvas cell(first.width, first.height + kHudHeight, {0, 0, 0});
+    DrawFrameWithHud(cell, sheet_[i].image, sheet_[i].hud, runtime_.camera());
+    sheet.DrawImage(cell.ToImage(), x, y, l.scale);
+    sheet.Text(x, y + l.cell_height - 5, HudSummary(sheet_[i].hud), 11, kInk);
+  }
+  WriteOutputImage(sheet_file(), sheet.ToImage());
+}
+
+}  // namespace superz

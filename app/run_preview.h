@@ -1,0 +1,80 @@
+#pragma once
+// What `superz run` writes for a person to look at, beside the frames (which stay pure
+// composites, the regression material):
+//   preview.gif        every frame with the heads-up display (run_hud.h), looping, at the run's
+//                      frame rate (GIF delays are whole hundredths of a second, at least two:
+//                      runs above 50 Hz play at 50 frames a second)
+//   contact_sheet.png  a grid of evenly spaced frames (the first and the last among them), each
+//                      with its display, labelled with its time and force
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "app/gif_writer.h"
+#include "app/run_hud.h"
+#include "superz/sim/run_observer.h"
+#include "superz/sim/scene_runtime.h"
+
+namespace superz {
+
+struct RunPreviewOptions {
+  int sheet_frames = 12;  // frames on the contact sheet (all of them when the run has fewer)
+  int sheet_columns = 4;
+};
+
+/** The contact sheet's grid for `frames` frames of width × height. */
+struct ContactSheetLayout {
+  int columns = 0, rows = 0;
+  int cell_width = 0, cell_height = 0;  // a thumbnail with its display strip and label
+  double scale = 1;                     // of a thumbnail against the frame
+  int width = 0, height = 0;            // the sheet: kSheetPad around and between the cells
+};
+
+constexpr int kSheetPad = 8;
+constexpr int kSheetLabelHeight = 18;
+/** Thumbnails at most this wide, pixels (a frame as large or smaller is shown 1:1). */
+constexpr int kSheetThumbnailWidth = 192;
+
+ContactSheetLayout SheetLayout(int frames, int width, int height, const RunPreviewOptions& o);
+
+/** The frames a sheet of `count` shows out of `num_frames`: round(i (n − 1) / (count − 1)). */
+std::vector<long> SheetFrames(long num_frames, int count);
+
+class RunPreview final : public RunObserver {
+ public:
+  /** Writes into out_dir (which the run creates). `runtime` must outlive the preview. */
+  RunPreview(const SceneRuntime& runtime, const std::filesystem::path& out_dir,
+             RunPreviewOptions options = {});
+
+  void Start(long num_frames, double frame_period) override;
+  void HapticStep(const HapticRecord& record) override;
+  void Frame(long frame, double t, const Image& image, const DeviceCounters* counters) override;
+  /** Closes preview.gif and writes contact_sheet.png; throws InputError naming a file on a
+   * write error. */
+  void Finish();
+
+  std::filesystem::path preview_file() const { return out_dir_ / "preview.gif"; }
+  std::filesystem::path sheet_file() const { return out_dir_ / "contact_sheet.png"; }
+
+ private:
+  struct SheetFrame {
+    Image image;
+    FrameHud hud;
+  };
+
+  const SceneRuntime& runtime_;
+  std::filesystem::path out_dir_;
+  RunPreviewOptions options_;
+  std::unique_ptr<GifWriter> gif_;
+  int delay_cs_ = 2;
+  std::vector<long> sheet_indices_;
+  std::vector<SheetFrame> sheet_;
+  // The haptic state as the steps leave it.
+  bool has_step_ = false;
+  HapticRecord last_;
+  double last_yield_t_ = -1e300, last_saturation_t_ = -1e300;
+  std::uint64_t saturated_seen_ = 0;
+};
+
+}  // namespace superz
