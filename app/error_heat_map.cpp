@@ -21,6 +21,10 @@ double Luminance(const float* rgb) {
 
 }  // namespace
 
+double ScalePosition(double relative_error) {
+  return std::copysign(std::sqrt(std::min(1.0, std::abs(relative_error))), relative_error);
+}
+
 std::vector<double> LuminanceError(const Image& fast, const Image& reference) {
   if (fast.width != reference.width || fast.height != reference.height)
     throw InputError("error map: image " + std::to_string(fast.width) + "x" +
@@ -64,12 +68,12 @@ ErrorHeatMap DrawErrorHeatMap(const Image& fast, const Image& reference) {
   const double scale = map.max_abs_error > 0 ? 1.0 / map.max_abs_error : 0.0;
   Image colours(fast.width, fast.height);
   for (std::size_t p = 0; p < error.size(); ++p) {
-    const Eigen::Vector3f c = DivergingColour(error[p] * scale);
+    const Eigen::Vector3f c = DivergingColour(ScalePosition(error[p] * scale));
     std::copy(c.data(), c.data() + 3, &colours.rgba[p * 4]);
     colours.rgba[p * 4 + 3] = 1.0f;
   }
 
-  map.bar_top = 58;
+  map.bar_top = 72;
   const int bar_height = std::max(101, fast.height - map.bar_top - 16);
   map.bar_bottom = map.bar_top + bar_height - 1;
   PictureCanvas canvas(fast.width + kErrorBarStripWidth, std::max(fast.height, map.bar_bottom + 16),
@@ -80,6 +84,7 @@ ErrorHeatMap DrawErrorHeatMap(const Image& fast, const Image& reference) {
   canvas.Text(x0 + 10, 18, "luminance error", kTitleSize, kInk);
   canvas.Text(x0 + 10, 34, "fast \u2212 reference", kTextSize, kInk);
   canvas.Text(x0 + 10, 48, "red: fast brighter", kTextSize, kInk);
+  canvas.Text(x0 + 10, 62, "square-root scale", kTextSize, kInk);
   // Row by row from +max (top) to −max (bottom).
   for (int row = 0; row < bar_height; ++row) {
     const double s = 1.0 - 2.0 * double(row) / double(bar_height - 1);
@@ -89,8 +94,15 @@ ErrorHeatMap DrawErrorHeatMap(const Image& fast, const Image& reference) {
   map.bottom_label = ErrorLabel(-map.max_abs_error);
   const int label_x = bar_left + bar_width + 8;
   canvas.Text(label_x, map.bar_top + 8, map.top_label, kTextSize, kInk);
-  canvas.Text(label_x, map.bar_top + bar_height / 2 + 4, "0", kTextSize, kInk);
   canvas.Text(label_x, map.bar_bottom + 1, map.bottom_label, kTextSize, kInk);
+  // Ticks where the square root puts a quarter of the range: halfway to each end.
+  const double quarter = 0.25 * map.max_abs_error;
+  for (const auto& [row, label] :
+       {std::pair{bar_height / 4, ErrorLabel(quarter)}, std::pair{bar_height / 2, ErrorLabel(0)},
+        std::pair{3 * bar_height / 4, ErrorLabel(-quarter)}}) {
+    canvas.FillRect(bar_left + bar_width, map.bar_top + row, 4, 1, kInk);
+    canvas.Text(label_x, map.bar_top + row + 4, label, kTextSize, kInk);
+  }
   map.image = canvas.ToImage();
   return map;
 }

@@ -2,7 +2,8 @@
 // Where the fast path differs from the reference, as a picture: the signed luminance error per
 // pixel (fast − reference, Rec. 709 luminance of the linear colour the PNGs show) on a diverging
 // colour map, symmetric about zero (white: no error, red: the fast image brighter, blue: darker),
-// with a colour bar whose end labels give ±max |error|.
+// on a square-root scale (small errors, the common ones, stay visible beside the largest), with a
+// colour bar whose end labels give ±max |error| and whose inner ticks ±max/4.
 
 #include <Eigen/Core>
 #include <string>
@@ -20,6 +21,9 @@ std::vector<double> LuminanceError(const Image& fast, const Image& reference);
  * (sRGB #f7f7f7), +1 dark red; piecewise linear between its eleven classes in sRGB. */
 Eigen::Vector3f DivergingColour(double s);
 
+/** Where an error e/max |e| ∈ [−1, 1] sits on the colour map: sign(e)·sqrt(|e|/max). */
+double ScalePosition(double relative_error);
+
 /** A colour bar's label for a signed error: "+0.0123", "−0.0123" (U+2212), "0". */
 std::string ErrorLabel(double value);
 
@@ -36,8 +40,8 @@ struct ErrorHeatMap {
 /** Pixel width of the colour bar's strip. */
 constexpr int kErrorBarStripWidth = 150;
 
-/** The map of LuminanceError(fast, reference), each pixel DivergingColour(e / max |e|) (all
- * white when the images agree), and its colour bar. */
+/** The map of LuminanceError(fast, reference), each pixel DivergingColour(ScalePosition(e / max
+ * |e|)) (all white when the images agree), and its colour bar. */
 ErrorHeatMap DrawErrorHeatMap(const Image& fast, const Image& reference);
 
 }  // namespace superz

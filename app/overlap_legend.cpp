@@ -26,11 +26,12 @@ OverlapPicture OverlapViewWithLegend(const OverlapImage& view) {
   const int rows_bottom = rows_top + (kOverlapCodes + 1) * kRowHeight;
   const bool has_ramp = view.max_overlaps > kOverlapCodes;
   const int ramp_top = rows_bottom + 22;
-  const int needed = has_ramp ? ramp_top + kRampHeight + 16 : rows_bottom + 24;
   const int x0 = view.image.width;
-  PictureCanvas canvas(view.image.width + kOverlapLegendWidth, std::max(view.image.height, needed),
-                       kStrip);
+  const int needed = has_ramp ? ramp_top + kRampHeight + 16 : rows_bottom + 24;
+  const int height = std::max(view.image.height, needed);
+  PictureCanvas canvas(view.image.width + kOverlapLegendWidth, height, {0, 0, 0});
   canvas.DrawImage(view.image, 0, 0);
+  canvas.FillRect(x0, 0, kOverlapLegendWidth, height, kStrip);
   OverlapPicture picture;
 
   canvas.Text(x0 + 10, 18, "segments per ray", kTitleSize, kInk);

@@ -50,8 +50,12 @@ TEST(ErrorHeatMap, SignOfTheErrorPicksTheSideOfTheColourMap) {
   EXPECT_NEAR(map.max_abs_error, 0.5, 1e-6);
   // +max: RdBu's dark red end (sRGB 103, 0, 31).
   EXPECT_EQ(Srgb8At(map.image, 0, 0), (std::array<int, 3>{103, 0, 31}));
-  // −0.4 max: on the blue side, RdBu's fourth class (sRGB 146, 197, 222).
-  EXPECT_EQ(Srgb8At(map.image, 1, 0), (std::array<int, 3>{146, 197, 222}));
+  // −0.4 max → −sqrt(0.4) = −0.632 on the map: on the blue side, between RdBu's second and third
+  // classes (sRGB 33, 102, 172 and 67, 147, 195), 0.838 of the way.
+  const std::array<int, 3> darker = Srgb8At(map.image, 1, 0);
+  EXPECT_NEAR(darker[0], 33 + 0.838 * (67 - 33), 1.0);
+  EXPECT_NEAR(darker[1], 102 + 0.838 * (147 - 102), 1.0);
+  EXPECT_NEAR(darker[2], 172 + 0.838 * (195 - 172), 1.0);
   // No error: RdBu's centre, near white.
   EXPECT_EQ(Srgb8At(map.image, 2, 0), (std::array<int, 3>{247, 247, 247}));
 }
@@ -66,6 +70,8 @@ TEST(ErrorHeatMap, ColourBarEndsAreTheLargestError) {
   EXPECT_EQ(Srgb8At(map.image, map.bar_x, map.bar_top), Srgb8At(map.image, 0, 0));
   EXPECT_EQ(Srgb8At(map.image, map.bar_x, map.bar_bottom), (std::array<int, 3>{5, 48, 97}));
   EXPECT_EQ(ErrorLabel(-0.012345), "\u22120.0123");
+  EXPECT_DOUBLE_EQ(ScalePosition(-0.25), -0.5);
+  EXPECT_DOUBLE_EQ(ScalePosition(0.04), 0.2);
   EXPECT_EQ(ErrorLabel(0), "0");
 }
 
