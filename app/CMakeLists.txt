@@ -4,7 +4,7 @@ superz_add_library(app)
 superz_add_optional_sources(superz_app glfw ${SUPERZ_WITH_VIEWER})
 target_link_libraries(superz_app
   PUBLIC superz::sim
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PkgConfig::PLPLOT)
 # --version: the release and the build type ("unnamed" when CMAKE_BUILD_TYPE is not set).
 set(superz_build_type "${CMAKE_BUILD_TYPE}")
 if(NOT superz_build_type)

@@ -1,307 +1,321 @@
 #include "app/plot.h"
 
+#include <plplot.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
 
+#include "app/plplot_stream.h"
 #include "superz/base/check.h"
-#include "superz/render/srgb.h"
 
 namespace superz {
 namespace {
 
-// 5x7 glyphs: seven rows, bit 4 the leftmost pixel.
-struct Glyph {
-  char c;
-  std::array<std::uint8_t, 7> rows;
+// Colour (Okabe-Ito, distinct for colour-blind readers), marker and PLplot line style of each
+// series: every pair differs in all three, and filled markers alternate with hollow ones so that
+// points drawn over each other stay visible.
+struct SeriesStyle {
+  std::array<int, 3> rgb;
+  const char* marker;  // a UTF-8 glyph of the sans font
+  int line_style;      // pllsty: 1 solid, 2-8 dashes
 };
+constexpr SeriesStyle kStyles[] = {{{0, 114, 178}, "●", 1}, {{213, 94, 0}, "□", 2},
+                                   {{0, 158, 115}, "▲", 3}, {{204, 121, 167}, "◇", 4},
+                                   {{230, 159, 0}, "■", 5}, {{86, 180, 233}, "○", 6},
+                                   {{0, 0, 0}, "◆", 7},     {{120, 94, 240}, "△", 8}};
+constexpr int kStyleCount = int(std::size(kStyles));
+constexpr std::array<int, 3> kHighlight = {190, 190, 190};
 
-constexpr Glyph kFont[] = {
-    {'0', {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}},
-    {'1', {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-    {'2', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}},
-    {'3', {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E}},
-    {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}},
-    {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
-    {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}},
-    {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
-    {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}},
-    {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
-    {'A', {0x0E, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
-    {'B', {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E}},
-    {'C', {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}},
-    {'D', {0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C}},
-    {'E', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F}},
-    {'F', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10}},
-    {'G', {0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F}},
-    {'H', {0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
-    {'I', {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-    {'J', {0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C}},
-    {'K', {0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11}},
-    {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F}},
-    {'M', {0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11}},
-    {'N', {0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11}},
-    {'O', {0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}},
-    {'P', {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10}},
-    {'Q', {0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D}},
-    {'R', {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11}},
-    {'S', {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}},
-    {'T', {0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
-    {'U', {0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}},
-    {'V', {0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04}},
-    {'W', {0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A}},
-    {'X', {0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11}},
-    {'Y', {0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04}},
-    {'Z', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F}},
-    {'.', {0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C}},
-    {',', {0x00, 0x00, 0x00, 0x00, 0x0C, 0x04, 0x08}},
-    {'-', {0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00}},
-    {'+', {0x00, 0x04, 0x04, 0x1F, 0x04, 0x04, 0x00}},
-    {'=', {0x00, 0x00, 0x1F, 0x00, 0x1F, 0x00, 0x00}},
-    {'/', {0x01, 0x01, 0x02, 0x04, 0x08, 0x10, 0x10}},
-    {'(', {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}},
-    {')', {0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08}},
-    {':', {0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x0C, 0x00}},
-    {'_', {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x1F}},
-    {'%', {0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03}},
-    {'*', {0x00, 0x04, 0x15, 0x0E, 0x15, 0x04, 0x00}},
-    {'|', {0x04, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
-    {'<', {0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02}},
-    {'>', {0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08}},
-    {' ', {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}},
-    {'?', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x00, 0x04}},
-};
-constexpr int kCellWidth = 6;  // glyph + one column of space
+// The heat colour map (viridis, sampled): dark blue for 0 through green to yellow for the top.
+constexpr double kHeatStops[][4] = {{0.00, 68, 1, 84},
+                                    {0.25, 59, 82, 139},
+                                    {0.50, 33, 145, 140},
+                                    {0.75, 94, 201, 98},
+                                    {1.00, 253, 231, 37}};
 
-const Glyph& GlyphOf(char c) {
-  if (c >= 'a' && c <= 'z') c = char(c - 'a' + 'A');
-  for (const Glyph& g : kFont)
-    if (g.c == c) return g;
-  for (const Glyph& g : kFont)
-    if (g.c == '?') return g;
-  return kFont[0];
+const SeriesStyle& StyleOf(int k) {
+  return kStyles[((k % kStyleCount) + kStyleCount) % kStyleCount];
 }
 
-void SetPixel(Image& image, int x, int y, const Eigen::Vector3f& srgb) {
-  if (x < 0 || y < 0 || x >= image.width || y >= image.height) return;
-  float* p = image.pixel(x, y);
-  p[0] = float(SrgbToLinear(srgb.x()));
-  p[1] = float(SrgbToLinear(srgb.y()));
-  p[2] = float(SrgbToLinear(srgb.z()));
-  p[3] = 1.0f;
-}
-
-void FillRect(Image& image, int x0, int y0, int x1, int y1, const Eigen::Vector3f& srgb) {
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) SetPixel(image, x, y, srgb);
-}
-
-// A line two pixels thick (Bresenham, each step a 2x2 dot).
-void DrawLine(Image& image, int x0, int y0, int x1, int y1, const Eigen::Vector3f& c) {
-  const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
-  const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
-  int err = dx + dy;
-  for (;;) {
-    FillRect(image, x0, y0, x0 + 2, y0 + 2, c);
-    if (x0 == x1 && y0 == y1) break;
-    const int e2 = 2 * err;
-    if (e2 >= dy) err += dy, x0 += sx;
-    if (e2 <= dx) err += dx, y0 += sy;
-  }
+void CheckSize(const std::string& what, const std::string& title, int width, int height) {
+  if (width < 200 || height < 150)
+    throw InputError(what + " '" + title + "': size " + std::to_string(width) + "x" +
+                     std::to_string(height) + ", expected at least 200x150 pixels");
 }
 
 struct Range {
   double lo = 0, hi = 1;
 };
 
-bool Drawable(double x, double y, bool log_y) {
-  return std::isfinite(x) && std::isfinite(y) && (!log_y || y > 0);
+// Widens an empty or flat range so that PLplot has an axis to draw, and pads it so that markers at
+// the ends are not cut by the frame.
+Range Padded(double lo, double hi, double pad_fraction) {
+  if (!(lo <= hi)) return {0, 1};
+  if (hi - lo < 1e-12 * std::max(1.0, std::abs(hi))) {
+    const double pad = hi == 0 ? 1.0 : 0.1 * std::abs(hi);
+    return {lo - pad, hi + pad};
+  }
+  const double pad = (hi - lo) * pad_fraction;
+  return {lo - pad, hi + pad};
 }
 
-// Range of the drawable values (log10 of y on a log axis), widened when empty or flat so that
-// ticks exist.
-Range RangeOf(const std::vector<PlotSeries>& series, bool x_axis, bool log_y) {
-  Range r{INFINITY, -INFINITY};
-  for (const PlotSeries& s : series)
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!Drawable(s.x[i], s.y[i], log_y)) continue;
-      const double v = x_axis ? s.x[i] : (log_y ? std::log10(s.y[i]) : s.y[i]);
-      r.lo = std::min(r.lo, v);
-      r.hi = std::max(r.hi, v);
-    }
-  if (!(r.lo <= r.hi)) return {0, 1};
-  if (r.hi - r.lo < 1e-12 * std::max(1.0, std::abs(r.hi))) {
-    const double pad = r.hi == 0 ? 1.0 : 0.1 * std::abs(r.hi);
-    r.lo -= pad;
-    r.hi += pad;
+// Where a point goes in PLplot's world coordinates (log10 on a log axis); false for a point that
+// cannot be drawn: not finite, or not positive on a log axis.
+bool Place(const PlotSpec& spec, double x, double y, PLFLT& wx, PLFLT& wy) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return false;
+  if ((spec.log_x && x <= 0) || (spec.log_y && y <= 0)) return false;
+  wx = spec.log_x ? std::log10(x) : x;
+  wy = spec.log_y ? std::log10(y) : y;
+  return true;
+}
+
+// Sets colour map 1 to the heat colour map.
+void UseHeatColorMap() {
+  constexpr int n = int(std::size(kHeatStops));
+  std::array<PLFLT, n> at{}, r{}, g{}, b{};
+  for (int i = 0; i < n; ++i) {
+    at[i] = kHeatStops[i][0];
+    r[i] = kHeatStops[i][1] / 255;
+    g[i] = kHeatStops[i][2] / 255;
+    b[i] = kHeatStops[i][3] / 255;
   }
-  return r;
+  plscmap1n(256);
+  plscmap1l(1, n, at.data(), r.data(), g.data(), b.data(), nullptr);
+}
+
+// A series' points split at points that cannot be drawn, each run joined by a line.
+void DrawSeries(const PlotSpec& spec, const PlotSeries& s) {
+  std::vector<PLFLT> xs, ys;
+  auto flush = [&] {
+    if (xs.size() > 1) plline(PLINT(xs.size()), xs.data(), ys.data());
+    xs.clear();
+    ys.clear();
+  };
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    PLFLT wx = 0, wy = 0;
+    if (!Place(spec, s.x[i], s.y[i], wx, wy)) {
+      flush();
+      continue;
+    }
+    xs.push_back(wx);
+    ys.push_back(wy);
+  }
+  flush();
+}
+
+void DrawMarkers(const PlotSpec& spec, const PlotSeries& s, const char* marker) {
+  std::vector<PLFLT> xs, ys;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    PLFLT wx = 0, wy = 0;
+    if (Place(spec, s.x[i], s.y[i], wx, wy)) {
+      xs.push_back(wx);
+      ys.push_back(wy);
+    }
+  }
+  if (!xs.empty()) plstring(PLINT(xs.size()), xs.data(), ys.data(), marker);
+}
+
+void DrawLegend(const std::vector<PlotSeries>& series) {
+  const int n = int(series.size());
+  std::vector<PLINT> opts(n), text_colors(n, kPlotInk), line_colors(n), line_styles(n),
+      symbol_colors(n), symbol_numbers(n, 1), unused_int(n, 0);
+  std::vector<PLFLT> line_widths(n), symbol_scales(n, 1.0), unused_flt(n, 0.0);
+  std::vector<const char*> text(n), symbols(n);
+  int style = 0;
+  for (int i = 0; i < n; ++i) {
+    const PlotSeries& s = series[std::size_t(i)];
+    text[i] = s.label.c_str();
+    if (s.highlight) {
+      opts[i] = PL_LEGEND_LINE;
+      line_colors[i] = kPlotFirstSeriesColor + kStyleCount;
+      line_styles[i] = 1;
+      line_widths[i] = 6;
+      symbols[i] = "";
+      continue;
+    }
+    opts[i] = PL_LEGEND_LINE | PL_LEGEND_SYMBOL;
+    line_colors[i] = symbol_colors[i] = kPlotFirstSeriesColor + style % kStyleCount;
+    line_styles[i] = StyleOf(style).line_style;
+    line_widths[i] = 1.5;
+    symbols[i] = StyleOf(style).marker;
+    ++style;
+  }
+  PLFLT width = 0, height = 0;
+  pllegend(&width, &height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+           PL_POSITION_OUTSIDE | PL_POSITION_RIGHT | PL_POSITION_VIEWPORT, 0.02, 0.0, 0.08,
+           kPlotBackground, kPlotInk, 1, 0, 0, n, opts.data(), 1.0, 0.9, 2.0, 0.0,
+           text_colors.data(), text.data(), unused_int.data(), unused_int.data(), unused_flt.data(),
+           unused_flt.data(), line_colors.data(), line_styles.data(), line_widths.data(),
+           symbol_colors.data(), symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
 
 }  // namespace
 
-Eigen::Vector3f PlotColor(int i) {
-  static const Eigen::Vector3f kPalette[] = {
-      {0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
-      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
-      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}, {0.00f, 0.00f, 0.00f}, {0.40f, 0.00f, 0.60f}};
-  constexpr int n = int(sizeof kPalette / sizeof kPalette[0]);
-  return kPalette[((i % n) + n) % n];
+Eigen::Vector3f PlotSeriesColor(int k) {
+  const std::array<int, 3>& c = StyleOf(k).rgb;
+  return {float(c[0]) / 255, float(c[1]) / 255, float(c[2]) / 255};
 }
 
-std::vector<double> NiceTicks(double lo, double hi, int count) {
-  std::vector<double> ticks;
-  if (!(hi > lo) || count < 1) return {lo};
-  const double raw = (hi - lo) / count;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = 10 * mag;
-  for (double m : {1.0, 2.0, 5.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
-    }
-  const double first = std::floor(lo / step + 1e-9) * step;
-  for (int i = 0; i < 1000; ++i) {  // until a tick reaches hi
-    const double v = first + step * i;
-    ticks.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
-    if (v >= hi - step * 1e-9) break;
-  }
-  return ticks;
-}
+int PlotStyles() { return kStyleCount; }
 
-std::string TickLabel(double value, double step) {
-  char text[32];
-  if (value == 0) return "0";
-  const double a = std::abs(value);
-  if (std::abs(step) < 1e-3 || a >= 1e6) {  // exponent form for every tick of the axis
-    std::snprintf(text, sizeof text, "%.3g", value);
-    return text;
-  }
-  const int decimals = std::clamp(int(std::ceil(-std::log10(step) - 1e-9)), 0, 6);
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
-
-int TextWidth(const std::string& text, int scale) {
-  return text.empty() ? 0 : (int(text.size()) * kCellWidth - 1) * scale;
-}
-
-int DrawText(Image& image, int x, int y, const std::string& text, const Eigen::Vector3f& color,
-             int scale) {
-  int cx = x;
-  for (char c : text) {
-    const Glyph& g = GlyphOf(c);
-    for (int row = 0; row < 7; ++row)
-      for (int col = 0; col < 5; ++col)
-        if (g.rows[std::size_t(row)] & (0x10 >> col))
-          FillRect(image, cx + col * scale, y + row * scale, cx + (col + 1) * scale,
-                   y + (row + 1) * scale, color);
-    cx += kCellWidth * scale;
-  }
-  return TextWidth(text, scale);
+Eigen::Vector3f HeatMapColor(double f) {
+  f = std::clamp(std::isfinite(f) ? f : 0.0, 0.0, 1.0);
+  std::size_t i = 1;
+  while (i + 1 < std::size(kHeatStops) && kHeatStops[i][0] < f) ++i;
+  const double* a = kHeatStops[i - 1];
+  const double* b = kHeatStops[i];
+  const double w = (f - a[0]) / (b[0] - a[0]);
+  Eigen::Vector3f c;
+  for (int k = 0; k < 3; ++k) c[k] = float(((1 - w) * a[k + 1] + w * b[k + 1]) / 255);
+  return c;
 }
 
 Image RenderPlot(const PlotSpec& spec) {
-  if (spec.width < 200 || spec.height < 150)
-    throw InputError("plot '" + spec.title + "': size " + std::to_string(spec.width) + "x" +
-                     std::to_string(spec.height) + ", expected at least 200x150 pixels");
-  for (const PlotSeries& s : spec.series)
+  CheckSize("plot", spec.title, spec.width, spec.height);
+  double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
     if (s.x.size() != s.y.size())
       throw InputError("plot '" + spec.title + "': series '" + s.label + "' has " +
                        std::to_string(s.x.size()) + " x values and " + std::to_string(s.y.size()) +
                        " y values, expected the same number");
-  Image image(spec.width, spec.height);
-  const Eigen::Vector3f white(1, 1, 1), black(0, 0, 0), grid(0.88f, 0.88f, 0.88f);
-  FillRect(image, 0, 0, spec.width, spec.height, white);
-
-  // Ticks first: the y labels' width sets the left margin.
-  Range rx = RangeOf(spec.series, true, spec.log_y), ry = RangeOf(spec.series, false, spec.log_y);
-  const std::vector<double> xt = NiceTicks(rx.lo, rx.hi, 6);
-  std::vector<double> yt;  // on a log axis: exponents of whole decades
-  if (spec.log_y) {
-    const double lo = std::floor(ry.lo + 1e-9), hi = std::max(lo + 1, std::ceil(ry.hi - 1e-9));
-    const double every = std::ceil((hi - lo) / 8);
-    for (double e = lo; e <= hi + 1e-9; e += every) yt.push_back(e);
-  } else {
-    yt = NiceTicks(ry.lo, ry.hi, 6);
-  }
-  rx = {std::min(rx.lo, xt.front()), std::max(rx.hi, xt.back())};
-  ry = {std::min(ry.lo, yt.front()), std::max(ry.hi, yt.back())};
-  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
-  auto ylabel = [&](double v) {
-    if (!spec.log_y) return TickLabel(v, ystep);
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", std::pow(10.0, v));
-    return std::string(text);
-  };
-  int label_width = 0;
-  for (double v : yt) label_width = std::max(label_width, TextWidth(ylabel(v)));
-  int legend_width = 0;
-  for (const PlotSeries& s : spec.series) legend_width = std::max(legend_width, TextWidth(s.label));
-
-  const int left = label_width + 14, top = 34, bottom = spec.height - 40;
-  const int right = spec.width - (spec.series.empty() ? 16 : legend_width + 40);
-  auto px = [&](double v) {
-    return left + int(std::lround((v - rx.lo) / (rx.hi - rx.lo) * (right - left)));
-  };
-  auto py = [&](double v) {
-    return bottom - int(std::lround((v - ry.lo) / (ry.hi - ry.lo) * (bottom - top)));
-  };
-
-  DrawText(image, (spec.width - TextWidth(spec.title, 2)) / 2, 6, spec.title, black, 2);
-  DrawText(image, 4, top - 12, spec.y_label, black);
-  DrawText(image, (left + right - TextWidth(spec.x_label)) / 2, spec.height - 12, spec.x_label,
-           black);
-  for (double v : xt) {
-    const int x = px(v);
-    FillRect(image, x, top, x + 1, bottom, grid);
-    FillRect(image, x, bottom, x + 1, bottom + 5, black);
-    const std::string label = TickLabel(v, xstep);
-    DrawText(image, x - TextWidth(label) / 2, bottom + 8, label, black);
-  }
-  for (double v : yt) {
-    const int y = py(v);
-    FillRect(image, left, y, right, y + 1, grid);
-    FillRect(image, left - 5, y, left, y + 1, black);
-    const std::string label = ylabel(v);
-    DrawText(image, left - 8 - TextWidth(label), y - 3, label, black);
-  }
-  FillRect(image, left, top, left + 1, bottom + 1, black);
-  FillRect(image, left, bottom, right + 1, bottom + 1, black);
-
-  for (std::size_t k = 0; k < spec.series.size(); ++k) {
-    const PlotSeries& s = spec.series[k];
-    bool have_last = false;
-    int lx = 0, ly = 0;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!Drawable(s.x[i], s.y[i], spec.log_y)) {
-        have_last = false;
-        continue;
-      }
-      const int x = px(s.x[i]), y = py(spec.log_y ? std::log10(s.y[i]) : s.y[i]);
-      if (have_last) DrawLine(image, lx, ly, x, y, s.color);
-      if (k % 2 == 0) {
-        FillRect(image, x - 2, y - 2, x + 3, y + 3, s.color);  // filled marker
-      } else {  // hollow and larger, so that a series drawn over another still shows
-        FillRect(image, x - 4, y - 4, x + 5, y - 2, s.color);
-        FillRect(image, x - 4, y + 3, x + 5, y + 5, s.color);
-        FillRect(image, x - 4, y - 4, x - 2, y + 5, s.color);
-        FillRect(image, x + 3, y - 4, x + 5, y + 5, s.color);
-      }
-      lx = x, ly = y, have_last = true;
+      PLFLT x = 0, y = 0;
+      if (!Place(spec, s.x[i], s.y[i], x, y)) continue;
+      x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+      y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
     }
-    // Legend to the right of the plot area.
-    const int y = top + int(k) * 12;
-    FillRect(image, right + 10, y + 2, right + 24, y + 5, s.color);
-    DrawText(image, right + 28, y, s.label, black);
   }
-  return image;
+  const Range rx = Padded(x_lo, x_hi, 0.04), ry = Padded(y_lo, y_hi, 0.06);
+
+  PlplotStream stream(spec.width, spec.height);
+  for (int k = 0; k < kStyleCount; ++k) {
+    const std::array<int, 3>& c = kStyles[k].rgb;
+    plscol0(kPlotFirstSeriesColor + k, c[0], c[1], c[2]);
+  }
+  plscol0(kPlotFirstSeriesColor + kStyleCount, kHighlight[0], kHighlight[1], kHighlight[2]);
+  pladv(0);
+  plschr(0, 0.85);
+  plvpor(0.11, 0.70, 0.13, 0.90);
+  plsyax(6, 0);  // decimal tick labels down to 1e-5 instead of a "(x10^k)" factor
+  plsxax(6, 0);
+  plwind(rx.lo, rx.hi, ry.lo, ry.hi);
+  plcol0(kPlotGrid);
+  plwidth(0.5);
+  plbox(spec.log_x ? "gl" : "g", 0, 0, spec.log_y ? "gl" : "g", 0, 0);
+  plcol0(kPlotInk);
+  plwidth(1);
+  plbox(spec.log_x ? "bcnstl" : "bcnst", 0, 0, spec.log_y ? "bcnstvl" : "bcnstv", 0, 0);
+  pllab(spec.x_label.c_str(), spec.y_label.c_str(), spec.title.c_str());
+
+  for (const PlotSeries& s : spec.series)
+    if (s.highlight) {
+      plcol0(kPlotFirstSeriesColor + kStyleCount);
+      pllsty(1);
+      plwidth(6);
+      DrawSeries(spec, s);
+    }
+  int style = 0;
+  for (const PlotSeries& s : spec.series) {
+    if (s.highlight) continue;
+    plcol0(kPlotFirstSeriesColor + style % kStyleCount);
+    pllsty(StyleOf(style).line_style);
+    plwidth(1.5);
+    DrawSeries(spec, s);
+    DrawMarkers(spec, s, StyleOf(style).marker);
+    ++style;
+  }
+  pllsty(1);
+  plwidth(1);
+  if (!spec.series.empty()) DrawLegend(spec.series);
+  return stream.Finish();
 }
 
-void WritePlot(const std::filesystem::path& path, const PlotSpec& spec) {
-  WriteImage(path, RenderPlot(spec));
+Image RenderSurface(const PlotSurfaceSpec& spec) {
+  CheckSize("surface", spec.title, spec.width, spec.height);
+  const std::size_t nx = spec.x.size(), ny = spec.y.size();
+  if (nx < 2 || ny < 2)
+    throw InputError("surface '" + spec.title + "': a grid of " + std::to_string(nx) + " x " +
+                     std::to_string(ny) + " lines, expected at least 2 on each axis");
+  if (spec.z.size() != nx * ny)
+    throw InputError("surface '" + spec.title + "': " + std::to_string(spec.z.size()) +
+                     " z values, expected " + std::to_string(nx * ny) + " (x by y)");
+  for (double z : spec.z)
+    if (!std::isfinite(z))
+      throw InputError("surface '" + spec.title + "': a z value is " + std::to_string(z) +
+                       ", expected a finite number");
+  const auto [z_min, z_max] = std::minmax_element(spec.z.begin(), spec.z.end());
+  const Range rz = Padded(*z_min, *z_max, 0.0);
+  std::vector<const PLFLT*> rows(nx);
+  for (std::size_t i = 0; i < nx; ++i) rows[i] = &spec.z[i * ny];
+
+  PlplotStream stream(spec.width, spec.height);
+  UseHeatColorMap();
+  pladv(0);
+  plschr(0, 0.8);
+  plvpor(0.0, 1.0, 0.0, 0.92);
+  plwind(-1.0, 1.0, -0.85, 1.25);
+  plmtex("t", 1.0, 0.5, 0.5, spec.title.c_str());
+  plszax(6, 0);
+  plw3d(1.0, 1.0, 0.9, spec.x.front(), spec.x.back(), spec.y.front(), spec.y.back(), rz.lo, rz.hi,
+        28, 35);
+  plbox3("bnstu", spec.x_label.c_str(), 0, 0, "bnstu", spec.y_label.c_str(), 0, 0, "bdnstu",
+         spec.z_label.c_str(), 0, 0);
+  plsurf3d(spec.x.data(), spec.y.data(), rows.data(), PLINT(nx), PLINT(ny), MAG_COLOR | FACETED,
+           nullptr, 0);
+  return stream.Finish();
+}
+
+Image RenderHeatMap(const HeatMapSpec& spec) {
+  CheckSize("heat map", spec.title, spec.width, spec.height);
+  if (spec.columns < 1 || spec.rows < 1)
+    throw InputError("heat map '" + spec.title + "': a picture of " + std::to_string(spec.columns) +
+                     "x" + std::to_string(spec.rows) + " pixels, expected at least 1x1");
+  if (spec.values.size() != std::size_t(spec.columns) * std::size_t(spec.rows))
+    throw InputError("heat map '" + spec.title + "': " + std::to_string(spec.values.size()) +
+                     " values, expected " + std::to_string(spec.columns) + "x" +
+                     std::to_string(spec.rows));
+  if (!(spec.max > 0))
+    throw InputError("heat map '" + spec.title + "': colour bar top " + std::to_string(spec.max) +
+                     ", expected > 0");
+  // PLplot indexes [x][y] with y up; values above the bar's top take its colour (plimagefr drops
+  // values outside its range).
+  std::vector<PLFLT> grid(spec.values.size());
+  std::vector<const PLFLT*> columns(std::size_t(spec.columns));
+  for (int x = 0; x < spec.columns; ++x) {
+    for (int y = 0; y < spec.rows; ++y) {
+      const double v = spec.values[std::size_t(spec.rows - 1 - y) * spec.columns + x];
+      grid[std::size_t(x) * spec.rows + y] = std::clamp(std::isfinite(v) ? v : 0.0, 0.0, spec.max);
+    }
+    columns[std::size_t(x)] = &grid[std::size_t(x) * spec.rows];
+  }
+
+  PlplotStream stream(spec.width, spec.height);
+  UseHeatColorMap();
+  pladv(0);
+  plschr(0, 0.85);
+  plvpas(0.04, 0.78, 0.04, 0.90, double(spec.rows) / spec.columns);
+  plwind(0, spec.columns, 0, spec.rows);
+  plimagefr(columns.data(), spec.columns, spec.rows, 0, spec.columns, 0, spec.rows, 0, spec.max, 0,
+            spec.max, nullptr, nullptr);
+  plcol0(kPlotInk);
+  plbox("bc", 0, 0, "bc", 0, 0);
+  plmtex("t", 1.2, 0.5, 0.5, spec.title.c_str());
+
+  const char* labels[] = {spec.bar_label.c_str()};
+  const PLINT label_opts[] = {PL_COLORBAR_LABEL_RIGHT};
+  const char* axis_opts[] = {"bcvtm"};
+  const PLFLT ticks[] = {0};
+  const PLINT sub_ticks[] = {0};
+  const PLINT n_values[] = {2};
+  const PLFLT range[] = {0, spec.max};
+  const PLFLT* values[] = {range};
+  PLFLT width = 0, height = 0;
+  plcolorbar(&width, &height, PL_COLORBAR_GRADIENT,
+             PL_POSITION_OUTSIDE | PL_POSITION_RIGHT | PL_POSITION_VIEWPORT, 0.04, 0.0, 0.05, 1.0,
+             kPlotBackground, kPlotInk, 1, 0, 0, 0, 0, 1, label_opts, labels, 1, axis_opts, ticks,
+             sub_ticks, n_values, values);
+  return stream.Finish();
 }
 
 }  // namespace superz

@@ -1,10 +1,10 @@
 #pragma once
-// A small line-plot writer for `superz report` (no plotting dependency): axes, numbered ticks in a
-// built-in 5x7 pixel font, several coloured series with markers and a legend, drawn into an
-// Image (opaque, linear RGB) and written as PNG with WriteImage.
+// The report's plots, drawn by PLplot through its cairo memory driver (antialiased text in the
+// system's sans font, UTF-8, PLplot escapes such as "A#dref#u" for a subscript) into an Image
+// (opaque, linear RGB) that WriteImage writes as PNG. Series are told apart by colour, marker and
+// line style together, so that one drawn over another still shows.
 
 #include <Eigen/Core>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -15,37 +15,54 @@ namespace superz {
 struct PlotSeries {
   std::string label;
   std::vector<double> x, y;  // same length; points drawn in the given order, joined by lines
-  Eigen::Vector3f color{0.0f, 0.0f, 0.0f};  // sRGB in [0, 1]
+  /** Drawn first, as a wide pale line without markers (a Pareto front, a guide): not a style of
+   * its own among the series. */
+  bool highlight = false;
 };
 
 struct PlotSpec {
   std::string title, x_label, y_label;
-  int width = 640, height = 440;  // pixels
-  bool log_y = false;             // logarithmic y axis (decade ticks); points with y <= 0 skipped
+  int width = 760, height = 460;      // pixels
+  bool log_x = false, log_y = false;  // logarithmic axes; points <= 0 on one are skipped
   std::vector<PlotSeries> series;
 };
 
-/** Draws the plot. Axis ranges cover every finite point (non-finite points are skipped) and are
- * rounded out to tick steps. Throws InputError for a series whose x and y differ in length or a
- * size below 200 x 150 pixels. */
+/** Draws the plot: axes covering every finite point (non-finite points are skipped), a grid and
+ * a legend to the right of the axes. Throws InputError for a series whose x and y differ in length
+ * or a size below 200 x 150 pixels. */
 Image RenderPlot(const PlotSpec& spec);
-/** RenderPlot then WriteImage (PNG by the path's extension). */
-void WritePlot(const std::filesystem::path& path, const PlotSpec& spec);
 
-/** The i-th colour of a fixed palette of distinct sRGB colours (wraps around). */
-Eigen::Vector3f PlotColor(int i);
+/** A surface z(x, y) over a grid, shaded by height, seen from above at an angle. */
+struct PlotSurfaceSpec {
+  std::string title, x_label, y_label, z_label;
+  std::vector<double> x, y;  // grid lines, increasing
+  std::vector<double> z;     // (x.size() × y.size()): z[i * y.size() + j] at (x[i], y[j])
+  int width = 560, height = 460;
+};
 
-/** About `count` round tick values (steps 1, 2 or 5 × 10^k) covering [lo, hi]. */
-std::vector<double> NiceTicks(double lo, double hi, int count);
-/** A tick label: short decimal ("0.25", "120") or exponent form ("1e-05") for tiny or huge. */
-std::string TickLabel(double value, double step);
+/** Throws InputError for fewer than 2 grid lines on an axis, a z of the wrong size, a non-finite
+ * z or a size below 200 x 150 pixels. */
+Image RenderSurface(const PlotSurfaceSpec& spec);
 
-/** Draws text in the 5x7 font (lower case shown as upper case; unknown characters as '?') with its
- * top-left corner at pixel (x, y), each font pixel `scale` x `scale`; color is sRGB. Pixels outside
- * the image are clipped. Returns the width drawn, pixels. */
-int DrawText(Image& image, int x, int y, const std::string& text, const Eigen::Vector3f& color,
-             int scale = 1);
-/** Width of `text` as DrawText draws it, pixels. */
-int TextWidth(const std::string& text, int scale = 1);
+/** A scalar per pixel of a picture through the heat colour map, with a colour bar. */
+struct HeatMapSpec {
+  std::string title, bar_label;
+  int columns = 0, rows = 0;  // of the picture
+  std::vector<float> values;  // (rows × columns), row 0 at the top
+  double max = 1;             // the top of the colour bar; values above it show its colour
+  int width = 560, height = 460;
+};
+
+/** Throws InputError for values of the wrong size, an empty picture, max <= 0 or a size below
+ * 200 x 150 pixels. */
+Image RenderHeatMap(const HeatMapSpec& spec);
+
+/** sRGB of the heat colour map at fraction f of the colour bar (clamped to [0, 1]). */
+Eigen::Vector3f HeatMapColor(double f);
+
+/** sRGB of the k-th series (wraps around after PlotStyles()). */
+Eigen::Vector3f PlotSeriesColor(int k);
+/** How many series are told apart before colour, marker and line style repeat. */
+int PlotStyles();
 
 }  // namespace superz

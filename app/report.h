@@ -51,8 +51,24 @@ struct ReportRow {
   double render_composite_ratio = 0;  // reference_seconds / composite_seconds
 };
 
+/** One combination's pictures, kept for the page: its composite and the reference it was
+ * compared with. */
+struct ReportSample {
+  SegmentCriterion criterion = SegmentCriterion::kLinear;
+  double delta = 0;
+  CompositeMode mode = CompositeMode::kExact;
+  double transparency = 1;
+  Image composite, reference;
+};
+
+struct ReportResult {
+  std::vector<ReportRow> rows;
+  /** Both modes at the linear criterion, the largest δ and the t nearest 0.5. */
+  std::vector<ReportSample> samples;
+};
+
 /** Runs the sweep on the scene's camera and render settings (δ and criterion replaced). */
-std::vector<ReportRow> RunReport(const SceneModel& scene, const ReportOptions& options);
+ReportResult RunReport(const SceneModel& scene, const ReportOptions& options);
 
 /** The δ and t lists the options stand for. */
 std::vector<double> ReportDeltas(const ReportOptions& options);
@@ -61,12 +77,17 @@ std::vector<double> ReportTransparencies(const ReportOptions& options);
 /** Target of DESIGN.md: exact-mode mean opacity error at δ = 1 at most this, for every t. */
 inline constexpr double kExactDeltaOneTarget = 0.01;
 
-/** Writes dir/report.csv, the PNG plots and dir/summary.md (dir is created). `machine` describes
- * where the times were measured. Throws InputError when dir cannot be written. */
+/** Writes dir/report.csv, the PNG figures, dir/index.html (the self-contained page) and
+ * dir/summary.md (dir is created). `machine` describes where the times were measured. Throws
+ * InputError when dir cannot be written. */
 void WriteReport(const std::filesystem::path& dir, const SceneModel& scene,
-                 const std::vector<ReportRow>& rows, const std::string& machine);
+                 const ReportResult& result, const std::string& machine);
 
 /** The header line of report.csv (column names, comma separated). */
 std::string ReportCsvHeader();
+
+/** Numbers as the report's files print them: "%.6g" and fixed decimals. */
+std::string ReportNumber(double v);
+std::string ReportFixed(double v, int decimals);
 
 }  // namespace superz

@@ -16,10 +16,12 @@ constexpr const char* kUsage =
 Error against run time (the paper's Figs. 29-32). For delta in 0, 0.1, ..., 1,
 both criteria (linear, optical), both modes (paper, exact) and a global transparency t in
 0.1, ..., 1 given to every material: builds the lists, composites (median of N runs, one thread)
-and compares with the per-sample reference of the same mode. Writes under DIR: report.csv (one
-row per combination, columns documented in summary.md), opacity_error_MODE_CRITERION.png,
-segments_per_pixel.png, build_time.png, composite_time.png, error_vs_time.png, and summary.md
-with the target (exact mode, delta = 1: mean opacity error <= 0.01 for every t) marked PASS/FAIL.
+and compares with the per-sample reference of the same mode. Writes under DIR: index.html (a
+self-contained page: the Pareto view of error against composite time, list size and
+reference/composite ratio against delta, the error surfaces over delta and t, sample pictures
+and error maps, each with a caption), report.csv (one row per combination, columns documented in
+summary.md), the figures as PNG, and summary.md with the target (exact mode, delta = 1: mean
+opacity error <= 0.01 for every t) marked PASS/FAIL.
   --set KEY=VALUE   override a scene key (render.width=128, render.step=1)
   --quick           a small sweep for tests: delta in {0, 0.5, 1}, t in {0.5, 1}
   --repeats N       composites timed per combination (default 3)
@@ -48,8 +50,9 @@ int ReportCommand(const Args& args) {
   const std::string machine =
       cl.Value("--machine")
           .value_or(std::to_string(std::thread::hardware_concurrency()) + " hardware threads");
-  const std::vector<ReportRow> rows = RunReport(scene, options);
-  WriteReport(*cl.Value("--out"), scene, rows, machine);
+  const ReportResult result = RunReport(scene, options);
+  const std::vector<ReportRow>& rows = result.rows;
+  WriteReport(*cl.Value("--out"), scene, result, machine);
 
   std::printf(
       "superz report: %zu combinations; exact mode at delta = %g (target mean opacity "

@@ -16,6 +16,8 @@ if(SUPERZ_HELPERS_MISSING)
   message(FATAL_ERROR "superz needs ${SUPERZ_HELPERS_MISSING}")
 endif()
 find_package(PkgConfig REQUIRED)
+# The report's plots (app only): PLplot, drawn through its cairo driver (plplot-driver-cairo).
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 if(SUPERZ_WITH_OSMESA)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
