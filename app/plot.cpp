@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "app/plplot_stream.h"
 #include "superz/base/check.h"
@@ -36,6 +37,12 @@ constexpr double kHeatStops[][4] = {{0.00, 68, 1, 84},
 
 const SeriesStyle& StyleOf(int k) {
   return kStyles[((k % kStyleCount) + kStyleCount) % kStyleCount];
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
 }
 
 void CheckSize(const std::string& what, const std::string& title, int width, int height) {
@@ -242,7 +249,7 @@ Image RenderSurface(const PlotSurfaceSpec& spec) {
                      " z values, expected " + std::to_string(nx * ny) + " (x by y)");
   for (double z : spec.z)
     if (!std::isfinite(z))
-      throw InputError("surface '" + spec.title + "': a z value is " + std::to_string(z) +
+      throw InputError("surface '" + spec.title + "': a z value is " + Number(z) +
                        ", expected a finite number");
   const auto [z_min, z_max] = std::minmax_element(spec.z.begin(), spec.z.end());
   const Range rz = Padded(*z_min, *z_max, 0.0);
@@ -254,11 +261,13 @@ Image RenderSurface(const PlotSurfaceSpec& spec) {
   pladv(0);
   plschr(0, 0.8);
   plvpor(0.0, 1.0, 0.0, 0.92);
-  plwind(-1.0, 1.0, -0.85, 1.25);
+  plwind(-1.15, 1.15, -0.95, 1.35);
+  plschr(0, 1.0);
   plmtex("t", 1.0, 0.5, 0.5, spec.title.c_str());
+  plschr(0, 0.8);
   plszax(6, 0);
   plw3d(1.0, 1.0, 0.9, spec.x.front(), spec.x.back(), spec.y.front(), spec.y.back(), rz.lo, rz.hi,
-        28, 35);
+        28, 125);
   plbox3("bnstu", spec.x_label.c_str(), 0, 0, "bnstu", spec.y_label.c_str(), 0, 0, "bdnstu",
          spec.z_label.c_str(), 0, 0);
   plsurf3d(spec.x.data(), spec.y.data(), rows.data(), PLINT(nx), PLINT(ny), MAG_COLOR | FACETED,
@@ -276,7 +285,7 @@ Image RenderHeatMap(const HeatMapSpec& spec) {
                      " values, expected " + std::to_string(spec.columns) + "x" +
                      std::to_string(spec.rows));
   if (!(spec.max > 0))
-    throw InputError("heat map '" + spec.title + "': colour bar top " + std::to_string(spec.max) +
+    throw InputError("heat map '" + spec.title + "': colour bar top " + Number(spec.max) +
                      ", expected > 0");
   // PLplot indexes [x][y] with y up; values above the bar's top take its colour (plimagefr drops
   // values outside its range).

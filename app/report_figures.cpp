@@ -78,12 +78,27 @@ std::string PlateauSentences(const std::vector<DeltaPlateau>& plateaus, bool abo
   return text;
 }
 
+// "The 11 δ give only 3 distinct lists with the linear criterion and 3 with the optical one."
+std::string DistinctListsSentence(const std::vector<ReportRow>& rows) {
+  std::string text = "The " + std::to_string(SortedDeltas(rows).size()) + " δ give only";
+  for (SegmentCriterion c : kCriteria) {
+    std::set<std::tuple<std::size_t, std::size_t, std::size_t>> lists;
+    for (const ReportRow& r : rows)
+      if (r.criterion == c) lists.insert({r.lists.segments, r.lists.max_segments, r.lists.bytes});
+    text += std::string(c == kCriteria[0] ? " " : " and ") + std::to_string(lists.size()) +
+            " distinct lists with the " + ToString(c) + " criterion";
+  }
+  return text + ".";
+}
+
 ReportFigure ParetoFigure(const std::vector<ReportRow>& rows,
                           const std::vector<ReportSetting>& settings,
                           const std::vector<DeltaPlateau>& plateaus) {
   const std::vector<double> deltas = SortedDeltas(rows);
   PlotSpec spec;
   spec.title = "Error against composite time";
+  spec.width = 980;
+  spec.height = 560;
   spec.x_label = "composite time, ms (log, one thread, mean over t)";
   spec.y_label = std::string(kErrorLabel) + " (log, mean over t)";
   spec.log_x = spec.log_y = true;
@@ -124,7 +139,7 @@ ReportFigure ParetoFigure(const std::vector<ReportRow>& rows,
         " A larger δ merges more samples into each segment: shorter lists composite "
         "faster and approximate more. From δ = " +
         Short(deltas.front()) + " to " + Short(deltas.back()) + ":" + trend;
-  caption += " On the front (fastest first):";
+  caption += "\nOn the front (fastest first):";
   for (std::size_t i = 0; i < front.size() && i < 6; ++i)
     caption += std::string(i ? "," : "") + " " + SettingName(front[i].mode, front[i].criterion) +
                " δ = " + Short(front[i].delta) + " (" + Short(front[i].composite_ms) + " ms, " +
@@ -138,7 +153,8 @@ ReportFigure ParetoFigure(const std::vector<ReportRow>& rows,
     caption += " " + std::to_string(exact) +
                " settings reproduce their reference exactly (error 0) and have no place on the "
                "log axis.";
-  caption += PlateauSentences(plateaus, true);
+  if (!plateaus.empty())
+    caption += "\n" + DistinctListsSentence(rows) + PlateauSentences(plateaus, true);
   return {"pareto", "Error against run time", spec.title, caption, RenderPlot(spec)};
 }
 
@@ -169,7 +185,8 @@ ReportFigure ListSizeFigure(const std::vector<ReportRow>& rows,
       "wherever the classified samples change; a larger δ lets a segment absorb more change.";
   if (deltas.size() > 1)
     caption += " From δ = " + Short(deltas.front()) + " to " + Short(deltas.back()) + ":" + trend;
-  caption += PlateauSentences(plateaus, false);
+  if (!plateaus.empty())
+    caption += "\n" + DistinctListsSentence(rows) + PlateauSentences(plateaus, false);
   return {"list_size", "Lists and speed against δ", spec.title, caption, RenderPlot(spec)};
 }
 
@@ -230,15 +247,20 @@ std::string SurfaceCaption(const std::vector<ReportRow>& rows, CompositeMode mod
       Short(error(d_lo, t_lo)) + " at δ = " + Short(d_lo) + " to " + Short(error(d_hi, t_lo)) +
       " at δ = " + Short(d_hi) + ". Largest " + Short(worst) + " at δ = " + Short(worst_d) +
       ", t = " + Short(worst_t) + ".";
-  if (mode == CompositeMode::kPaper)
+  if (mode == CompositeMode::kPaper) {
+    const bool grows =
+        error(d_hi, t_lo) > error(d_lo, t_lo) && error(d_hi, t_lo) > error(d_hi, t_hi);
     caption +=
         " The paper's Eq. 11 scales a whole segment's opacity by t, which is right for one "
-        "sample but not for a segment of many, so the error grows as segments lengthen "
-        "(larger δ) and as t falls below 1.";
-  else
+        "sample but not for a segment of many";
+    caption += grows
+                   ? ", so the error grows as segments lengthen (larger δ) and as t falls below 1."
+                   : "; on this scene that does not show as an error growing with δ and 1 − t.";
+  } else {
     caption +=
         " Exact mode scales each segment's optical depth by t, right for a segment of any "
-        "length, so what is left is the segment approximation itself, which grows with δ.";
+        "length, so what is left is the segment approximation itself.";
+  }
   return caption;
 }
 
@@ -277,7 +299,7 @@ std::vector<ReportFigure> SurfaceFigures(const std::vector<ReportRow>& rows) {
 double RoundUp(double v) {
   const double decade = std::pow(10.0, std::floor(std::log10(v)));
   for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * decade >= v * (1 - 1e-9)) return m * decade;
+    if (m * decade >= v * (1 - 1e-6)) return m * decade;  // float noise does not round up
   return 10 * decade;
 }
 
@@ -290,7 +312,12 @@ std::vector<ReportFigure> SampleFigures(const std::vector<ReportSample>& samples
       top = std::max(top,
                      double(std::abs(s.composite.rgba[p * 4 + 3] - s.reference.rgba[p * 4 + 3])));
   top = RoundUp(std::max(top, 1e-3));
-  for (const ReportSample& s : samples) {
+  std::vector<const ReportSample*> ordered;
+  for (CompositeMode mode : kModes)
+    for (const ReportSample& s : samples)
+      if (s.mode == mode) ordered.push_back(&s);
+  for (const ReportSample* sample : ordered) {
+    const ReportSample& s = *sample;
     const std::string what = ToString(s.criterion) + ", δ = " + Short(s.delta) + ", " +
                              ToString(s.mode) + " mode, t = " + Short(s.transparency);
     const std::string section = "Samples: " + ToString(s.mode) + " mode";

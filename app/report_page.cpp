@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -55,21 +56,39 @@ std::string ReadBytes(const std::filesystem::path& file) {
 
 bool IsPicture(const ReportFigure& f) { return f.section.rfind("Samples", 0) == 0; }
 
+// The target's verdict and, per t, each criterion's errors at the largest δ in exact mode.
 void WriteTarget(std::ostream& out, const std::vector<ReportRow>& rows) {
   double last_delta = 0;
   for (const ReportRow& r : rows) last_delta = std::max(last_delta, r.delta);
+  std::set<double> ts;
+  for (const ReportRow& r : rows) ts.insert(r.transparency);
+  const SegmentCriterion criteria[] = {SegmentCriterion::kLinear, SegmentCriterion::kOptical};
   bool all_pass = true;
   std::ostringstream table;
-  table << "<table><tr><th>criterion</th><th>t</th><th>mean |A − A<sub>ref</sub>|</th>"
-        << "<th>max |A − A<sub>ref</sub>|</th><th>result</th></tr>\n";
-  for (const ReportRow& r : rows) {
-    if (r.mode != CompositeMode::kExact || r.delta != last_delta) continue;
-    const bool pass = r.errors.mean_opacity <= kExactDeltaOneTarget;
+  table << "<table><tr><th>t</th>";
+  for (SegmentCriterion c : criteria)
+    table << "<th>" << ToString(c) << ": mean |A − A<sub>ref</sub>|</th><th>" << ToString(c)
+          << ": max</th>";
+  table << "<th>result</th></tr>\n";
+  for (double t : ts) {
+    bool pass = true;
+    table << "<tr><td>" << ReportNumber(t) << "</td>";
+    for (SegmentCriterion c : criteria) {
+      const ReportRow* row = nullptr;
+      for (const ReportRow& r : rows)
+        if (r.mode == CompositeMode::kExact && r.delta == last_delta && r.transparency == t &&
+            r.criterion == c)
+          row = &r;
+      if (!row) {
+        table << "<td></td><td></td>";
+        continue;
+      }
+      pass = pass && row->errors.mean_opacity <= kExactDeltaOneTarget;
+      table << "<td>" << ReportFixed(row->errors.mean_opacity, 5) << "</td><td>"
+            << ReportFixed(row->errors.max_opacity, 4) << "</td>";
+    }
     all_pass = all_pass && pass;
-    table << "<tr><td>" << ToString(r.criterion) << "</td><td>" << ReportNumber(r.transparency)
-          << "</td><td>" << ReportFixed(r.errors.mean_opacity, 5) << "</td><td>"
-          << ReportFixed(r.errors.max_opacity, 4) << "</td><td class=\""
-          << (pass ? "pass\">PASS" : "fail\">FAIL") << "</td></tr>\n";
+    table << "<td class=\"" << (pass ? "pass\">PASS" : "fail\">FAIL") << "</td></tr>\n";
   }
   table << "</table>\n";
   out << "<h2 id=\"target\">Target: exact mode, δ = " << ReportNumber(last_delta)
@@ -85,8 +104,11 @@ void WriteFigure(std::ostream& out, const std::filesystem::path& dir, const Repo
         << " alt=\"" << Escape(f.title) << "\" width=\"" << f.image.width << "\" height=\""
         << f.image.height << "\" src=\"data:image/png;base64,"
         << Base64(ReadBytes(dir / (f.id + ".png"))) << "\">";
-  out << "<figcaption><b>" << Escape(f.title) << "</b>" << Escape(f.caption)
-      << "</figcaption></figure>\n";
+  // The caption's lines are its paragraphs.
+  std::string caption = Escape(f.caption);
+  for (std::size_t at = caption.find('\n'); at != std::string::npos; at = caption.find('\n', at))
+    caption.replace(at, 1, "<br>");
+  out << "<figcaption><b>" << Escape(f.title) << "</b>" << caption << "</figcaption></figure>\n";
 }
 
 }  // namespace

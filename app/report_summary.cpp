@@ -81,7 +81,11 @@ void WriteReportSummary(const std::filesystem::path& file, const ReportDocument&
   for (const ReportFigure& f : document.figures) {
     if (f.section != section) out << "\n### " << (section = f.section) << "\n";
     if (f.image.width > 0) out << "\n![" << f.title << "](" << f.id << ".png)\n";
-    out << "\n" << f.caption << "\n";
+    std::string caption = f.caption;  // its lines are paragraphs
+    for (std::size_t at = caption.find('\n'); at != std::string::npos;
+         at = caption.find('\n', at + 2))
+      caption.replace(at, 1, "\n\n");
+    out << "\n" << caption << "\n";
   }
 
   out << "\n## Files\n\n"

@@ -34,10 +34,11 @@ class ReportTest : public ::testing::Test {
     ReportOptions options;
     options.quick = true;
     options.composite_repeats = 1;
-    rows_ = new std::vector<ReportRow>(RunReport(*scene_, options));
+    result_ = new ReportResult(RunReport(*scene_, options));
+    rows_ = &result_->rows;
   }
   static void TearDownTestSuite() {
-    delete rows_;
+    delete result_;
     delete scene_;
     delete dir_;
   }
@@ -50,10 +51,12 @@ class ReportTest : public ::testing::Test {
   static std::string Read(const fs::path& p) { return testing::ReadFile(p); }
   static testing::TempDir* dir_;
   static SceneModel* scene_;
+  static ReportResult* result_;
   static std::vector<ReportRow>* rows_;
 };
 testing::TempDir* ReportTest::dir_ = nullptr;
 SceneModel* ReportTest::scene_ = nullptr;
+ReportResult* ReportTest::result_ = nullptr;
 std::vector<ReportRow>* ReportTest::rows_ = nullptr;
 
 TEST_F(ReportTest, QuickSweepHasEveryCombinationOnce) {
@@ -97,6 +100,21 @@ TEST_F(ReportTest, ListsShrinkWithDeltaAndDoNotDependOnModeOrT) {
   EXPECT_GT(fine.lists.mean_segments, coarse.lists.mean_segments);
   EXPECT_EQ(Row(SegmentCriterion::kLinear, 1.0, CompositeMode::kPaper, 0.5).lists.segments,
             coarse.lists.segments);
+}
+
+TEST_F(ReportTest, SamplesAreTheImagesTheirRowsWereMeasuredOn) {
+  ASSERT_EQ(result_->samples.size(), 2u);
+  std::set<int> modes;
+  for (const ReportSample& s : result_->samples) {
+    modes.insert(int(s.mode));
+    EXPECT_EQ(s.criterion, SegmentCriterion::kLinear);
+    EXPECT_EQ(s.delta, 1.0) << "the largest delta";
+    EXPECT_EQ(s.transparency, 0.5) << "the t nearest 0.5";
+    const ReportRow& row = Row(s.criterion, s.delta, s.mode, s.transparency);
+    EXPECT_EQ(CompareImages(s.composite, s.reference).mean_opacity, row.errors.mean_opacity);
+    EXPECT_EQ(s.composite.width, scene_->description.camera.width);
+  }
+  EXPECT_EQ(modes.size(), 2u);
 }
 
 TEST(CompareImages, MeasuresOpacityColourAndPsnr) {
@@ -146,17 +164,29 @@ TEST_F(ReportTest, CommandWritesCsvPlotsAndSummary) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
   }
   EXPECT_EQ(rows, 24);
-  for (const char* png :
-       {"opacity_error_exact_linear.png", "opacity_error_exact_optical.png",
-        "opacity_error_paper_linear.png", "opacity_error_paper_optical.png",
-        "segments_per_pixel.png", "build_time.png", "composite_time.png", "error_vs_time.png"}) {
-    const Image image = ReadImage(out / png);
-    EXPECT_EQ(image.width, 640) << png;
-  }
+  const std::vector<std::string> pngs = {"pareto",
+                                         "list_size",
+                                         "render_composite_ratio",
+                                         "error_surface_exact_linear",
+                                         "error_surface_exact_optical",
+                                         "error_surface_paper_linear",
+                                         "error_surface_paper_optical",
+                                         "reference_exact",
+                                         "composite_exact",
+                                         "error_map_exact",
+                                         "reference_paper",
+                                         "composite_paper",
+                                         "error_map_paper"};
+  for (const std::string& png : pngs) EXPECT_GT(ReadImage(out / (png + ".png")).width, 0) << png;
+  EXPECT_EQ(ReadImage(out / "composite_exact.png").width, 48) << "the scene's camera";
   const std::string summary = Read(out / "summary.md");
   EXPECT_THAT(summary, HasSubstr("test box"));
   EXPECT_THAT(summary, HasSubstr("| linear | 0.5 | exact |"));
   EXPECT_THAT(summary, HasSubstr("Overall: **PASS**"));
+  for (const std::string& png : pngs) EXPECT_THAT(summary, HasSubstr("](" + png + ".png)"));
+  const std::string page = Read(out / "index.html");
+  for (const std::string& png : pngs)
+    EXPECT_THAT(page, HasSubstr("<figure id=\"" + png + "\"><img")) << png;
 }
 
 TEST_F(ReportTest, CommandChecksItsArguments) {
