@@ -157,6 +157,18 @@ void DrawLegend(const std::vector<PlotSeries>& series) {
            symbol_colors.data(), symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
 
+// The azimuth, degrees, that puts the surface's highest corner at the back, where it hides nothing
+// behind it: PLplot at azimuth 35 looks from the (x min, y min) corner toward (x max, y max), and
+// each 90 degrees more turns the view one corner on.
+double AzimuthHidingNothing(const PlotSurfaceSpec& spec) {
+  const std::size_t nx = spec.x.size(), ny = spec.y.size();
+  const std::array<std::pair<double, double>, 4> corners = {{{spec.z[nx * ny - 1], 35},
+                                                             {spec.z[(nx - 1) * ny], 125},
+                                                             {spec.z[0], 215},
+                                                             {spec.z[ny - 1], 305}}};
+  return std::max_element(corners.begin(), corners.end())->second;
+}
+
 }  // namespace
 
 Eigen::Vector3f PlotSeriesColor(int k) {
@@ -203,7 +215,7 @@ Image RenderPlot(const PlotSpec& spec) {
   plscol0(kPlotFirstSeriesColor + kStyleCount, kHighlight[0], kHighlight[1], kHighlight[2]);
   pladv(0);
   plschr(0, 0.85);
-  plvpor(0.11, 0.70, 0.13, 0.90);
+  plvpor(80.0 / spec.width, 1.0 - 260.0 / spec.width, 0.13, 0.90);  // legend room on the right
   plsyax(6, 0);  // decimal tick labels down to 1e-5 instead of a "(x10^k)" factor
   plsxax(6, 0);
   plwind(rx.lo, rx.hi, ry.lo, ry.hi);
@@ -261,13 +273,13 @@ Image RenderSurface(const PlotSurfaceSpec& spec) {
   pladv(0);
   plschr(0, 0.8);
   plvpor(0.0, 1.0, 0.0, 0.92);
-  plwind(-1.15, 1.15, -0.95, 1.35);
+  plwind(-1.05, 1.05, -0.7, 1.25);
   plschr(0, 1.0);
   plmtex("t", 1.0, 0.5, 0.5, spec.title.c_str());
   plschr(0, 0.8);
   plszax(6, 0);
   plw3d(1.0, 1.0, 0.9, spec.x.front(), spec.x.back(), spec.y.front(), spec.y.back(), rz.lo, rz.hi,
-        28, 125);
+        28, AzimuthHidingNothing(spec));
   plbox3("bnstu", spec.x_label.c_str(), 0, 0, "bnstu", spec.y_label.c_str(), 0, 0, "bdnstu",
          spec.z_label.c_str(), 0, 0);
   plsurf3d(spec.x.data(), spec.y.data(), rows.data(), PLINT(nx), PLINT(ny), MAG_COLOR | FACETED,
@@ -302,8 +314,8 @@ Image RenderHeatMap(const HeatMapSpec& spec) {
   PlplotStream stream(spec.width, spec.height);
   UseHeatColorMap();
   pladv(0);
-  plschr(0, 0.85);
-  plvpas(0.04, 0.78, 0.04, 0.90, double(spec.rows) / spec.columns);
+  plschr(0, 1.2);  // shown small beside the pictures
+  plvpas(0.04, 0.74, 0.04, 0.90, double(spec.rows) / spec.columns);
   plwind(0, spec.columns, 0, spec.rows);
   plimagefr(columns.data(), spec.columns, spec.rows, 0, spec.columns, 0, spec.rows, 0, spec.max, 0,
             spec.max, nullptr, nullptr);

@@ -62,18 +62,26 @@ const ReportRow* FindRow(const std::vector<ReportRow>& rows, SegmentCriterion c,
   return nullptr;
 }
 
-// "With the linear criterion every δ from 0.1 to 1 gives the same lists ..." for each plateau.
+// "With the linear criterion every δ from 0.1 to 1 gives the same lists ..." for each plateau,
+// one sentence for both criteria when theirs are alike.
 std::string PlateauSentences(const std::vector<DeltaPlateau>& plateaus, bool about_errors) {
   std::string text;
-  for (const DeltaPlateau& p : plateaus) {
-    text += " With the " + ToString(p.criterion) + " criterion every δ from " + Short(p.from) +
-            " to " + Short(p.to) + " gives the same lists (" + std::to_string(p.segments) +
+  for (std::size_t i = 0; i < plateaus.size(); ++i) {
+    const DeltaPlateau& p = plateaus[i];
+    const bool alike = i + 1 < plateaus.size() && plateaus[i + 1].from == p.from &&
+                       plateaus[i + 1].to == p.to && plateaus[i + 1].segments == p.segments &&
+                       plateaus[i + 1].same_errors == p.same_errors;
+    const std::string who =
+        alike ? "either criterion" : "the " + ToString(p.criterion) + " criterion";
+    text += " With " + who + " every δ from " + Short(p.from) + " to " + Short(p.to) +
+            " gives the same lists (" + std::to_string(p.segments) +
             " segments): δ no longer splits any segment there, the boundaries left are ones δ does "
             "not control.";
     if (about_errors && p.same_errors)
-      text += " Those " + std::to_string(p.count) +
+      text += std::string(alike ? " Each criterion's " : " Those ") + std::to_string(p.count) +
               " settings composite the same image, so their points lie on top of each other and "
               "differ in time only by timer noise.";
+    if (alike) ++i;
   }
   return text;
 }
@@ -306,12 +314,6 @@ double RoundUp(double v) {
 std::vector<ReportFigure> SampleFigures(const std::vector<ReportSample>& samples,
                                         const std::vector<ReportRow>& rows) {
   std::vector<ReportFigure> figures;
-  double top = 0;
-  for (const ReportSample& s : samples)
-    for (std::size_t p = 0; p * 4 < s.composite.rgba.size(); ++p)
-      top = std::max(top,
-                     double(std::abs(s.composite.rgba[p * 4 + 3] - s.reference.rgba[p * 4 + 3])));
-  top = RoundUp(std::max(top, 1e-3));
   std::vector<const ReportSample*> ordered;
   for (CompositeMode mode : kModes)
     for (const ReportSample& s : samples)
@@ -339,7 +341,6 @@ std::vector<ReportFigure> SampleFigures(const std::vector<ReportSample>& samples
     heat.bar_label = "|A − A#dref#u|";
     heat.columns = s.composite.width;
     heat.rows = s.composite.height;
-    heat.max = top;
     std::size_t covered = 0, visible = 0;
     double worst = 0, sum = 0;
     for (std::size_t p = 0; p * 4 < s.composite.rgba.size(); ++p) {
@@ -350,10 +351,11 @@ std::vector<ReportFigure> SampleFigures(const std::vector<ReportSample>& samples
       covered += s.reference.rgba[p * 4 + 3] > 0;
       visible += e > 1.0 / 255;
     }
+    heat.max = RoundUp(std::max(worst, 1e-3));
     std::string caption =
         "|A − A_ref| per pixel of the composite above against its reference, through the colour "
-        "map (the bar, from 0 to " +
-        Short(top) + ", is shared by the maps of both modes). Mean " +
+        "map; the bar runs from 0 to " +
+        Short(heat.max) + " (each map fits its own errors: compare the bars). Mean " +
         Short(heat.values.empty() ? 0 : sum / double(heat.values.size())) + ", max " +
         Short(worst) + "; " + std::to_string(visible) + " pixels (" +
         Percent(covered ? double(visible) / double(covered) : 0) +

@@ -29,6 +29,8 @@ packages=(
   libnifti2-dev libteem-dev libopenexr-dev zlib1g-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  libplplot-dev plplot-driver-cairo fonts-dejavu-core
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do
