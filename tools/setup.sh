@@ -30,6 +30,8 @@ packages=(
   libcairo2-dev fonts-dejavu-core libgif-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  libplplot-dev plplot-driver-cairo fonts-dejavu-core
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do
