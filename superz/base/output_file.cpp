@@ -129,8 +129,9 @@ void OutputFile::WriteToFd(const char* data, std::size_t size) {
     bytes_written_ += std::uint64_t(n);
     data += n;
     size -= std::size_t(n);
-    if (injected != 0 && size > 0)
-      Fail("writing failed after " + std::to_string(bytes_written_) + " bytes", injected);
+    if (size > 0 && (injected != 0 || n == 0))  // a write that makes no progress: never spin
+      Fail("writing failed after " + std::to_string(bytes_written_) + " bytes",
+           injected != 0 ? injected : EIO);
   }
 }
 
@@ -152,11 +153,15 @@ void OutputFile::Flush() {
   buffer_.clear();
 }
 
-void OutputFile::Commit() {
+void OutputFile::Sync() {
   Flush();
-  if (fd_ < 0) throw InputError(path_.string() + ": committed after it was closed or failed");
+  if (fd_ < 0) throw InputError(path_.string() + ": synced after it was closed or failed");
   const bool fail_sync = fault_ && fault_->step == OutputFault::Step::kSync;
   if (fail_sync || ::fsync(fd_) != 0) Fail("fsync failed", fail_sync ? fault_->error : errno);
+}
+
+void OutputFile::Commit() {
+  Sync();
   const int fd = std::exchange(fd_, -1);
   if (::close(fd) != 0) Fail("closing failed", errno);
   const fs::path target = FollowLinks(path_);

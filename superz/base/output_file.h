@@ -40,6 +40,8 @@ class OutputFile {
   void Write(std::string_view bytes);
   /** Hands what is buffered to the kernel. Throws as Write does. */
   void Flush();
+  /** Flush, then fsync: what is written so far survives a power cut (under the temporary). */
+  void Sync();
   /** Flush, fsync, close, rename onto the final name. Throws as Write does; afterwards the file
    * is closed either way. */
   void Commit();

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/base/source_location.h"
 #include "superz/base/text_fields.h"
 #include "superz/base/warnings.h"
@@ -350,11 +351,7 @@ std::string FormatTrajectoryCsv(const Trajectory& trajectory) {
 }
 
 void WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path + ": cannot open for writing");
-  const std::string text = FormatTrajectoryCsv(trajectory);
-  out.write(text.data(), std::streamsize(text.size()));
-  if (!out.flush()) throw InputError(path + ": write failed");
+  WriteFileAtomically(path, FormatTrajectoryCsv(trajectory));
 }
 
 }  // namespace superz

@@ -1,10 +1,6 @@
 #include "superz/devices/trajectory_recorder.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 
@@ -14,43 +10,37 @@
 namespace superz {
 
 TrajectoryRecorder::TrajectoryRecorder(const std::string& path, const RecorderOptions& options)
-    : path_(path), options_(options) {
+    : path_(path), options_(options), file_(path, 0) {
   options_.block_rows = std::max<std::size_t>(1, options_.block_rows);
   buffer_.resize(options_.block_rows * kMaxCsvRowChars);
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    throw InputError(path + ": cannot create trajectory file: " + std::strerror(errno));
-  }
   const std::string header = TrajectoryCsvHeader(options_.with_buttons, options_.with_force);
-  if (!WriteAll(header.data(), header.size())) {
-    ::close(fd_);
-    fd_ = -1;
-    throw InputError(path + ": cannot write the trajectory header: " + std::strerror(errno));
-  }
+  if (!WriteAll(header.data(), header.size())) throw InputError(error_);
 }
 
 TrajectoryRecorder::~TrajectoryRecorder() { Close(); }
 
+void TrajectoryRecorder::Failed(const std::string& message) {
+  ++write_errors_;
+  if (error_.empty()) error_ = message;
+  file_.Discard();
+}
+
 bool TrajectoryRecorder::WriteAll(const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd_, data, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ++write_errors_;
-      return false;
-    }
-    data += n;
-    size -= std::size_t(n);
+  try {
+    file_.Write(std::string_view(data, size));  // unbuffered: one write(2) loop
+    if (options_.sync) file_.Sync();
+    return true;
+  } catch (const InputError& e) {
+    Failed(e.what());
+    return false;
   }
-  if (options_.sync) ::fsync(fd_);
-  return true;
 }
 
 void TrajectoryRecorder::Record(const TrajectorySample& sample) {
   const bool finite = std::isfinite(sample.t) && sample.p_WD.allFinite() &&
                       sample.R_WD.coeffs().allFinite() && sample.R_WD.squaredNorm() > 0 &&
                       (!options_.with_force || sample.f_W.allFinite());
-  if (fd_ < 0 || !finite || (has_last_time_ && !(sample.t > last_time_))) {
+  if (!file_.is_open() || !finite || (has_last_time_ && !(sample.t > last_time_))) {
     ++dropped_;
     return;
   }
@@ -66,7 +56,7 @@ void TrajectoryRecorder::Record(const TrajectorySample& sample) {
 }
 
 bool TrajectoryRecorder::Flush() {
-  if (fd_ < 0 || buffered_rows_ == 0) return fd_ >= 0;
+  if (!file_.is_open() || buffered_rows_ == 0) return file_.is_open();
   const bool ok = WriteAll(buffer_.data(), used_);
   if (ok) rows_written_ += buffered_rows_;
   used_ = 0;
@@ -74,11 +64,17 @@ bool TrajectoryRecorder::Flush() {
   return ok;
 }
 
-void TrajectoryRecorder::Close() {
-  if (fd_ < 0) return;
-  Flush();
-  ::close(fd_);
-  fd_ = -1;
+bool TrajectoryRecorder::Close() {
+  if (!file_.is_open()) return committed_;
+  if (!Flush()) return false;
+  try {
+    file_.Commit();
+  } catch (const InputError& e) {
+    Failed(e.what());
+    return false;
+  }
+  committed_ = true;
+  return true;
 }
 
 }  // namespace superz

@@ -12,12 +12,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <vector>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
@@ -240,6 +243,25 @@ bool HasNiftiExtension(const std::filesystem::path& path, bool* compressed) {
   return *compressed || ends_with(".nii");
 }
 
+// The bytes a written file holds, decompressed when it is gzip; a damaged or cut gzip stream
+// counts only what decompresses before the damage, minus one, so that it never matches.
+std::uint64_t WrittenBytes(const std::filesystem::path& path, bool compressed) {
+  std::error_code error;
+  if (!compressed) {
+    const auto size = std::filesystem::file_size(path, error);
+    return error ? 0 : size;
+  }
+  gzFile in = gzopen(path.c_str(), "rb");
+  if (!in) return 0;
+  std::uint64_t total = 0;
+  std::vector<char> chunk(1 << 16);
+  int n = 0;
+  while ((n = gzread(in, chunk.data(), unsigned(chunk.size()))) > 0) total += std::uint64_t(n);
+  const bool closed = gzclose(in) == Z_OK;
+  const bool damaged = n < 0 || !closed;
+  return damaged && total > 0 ? total - 1 : total;
+}
+
 void WriteNifti(const std::filesystem::path& path, const GridGeometry& g, int datatype,
                 const void* data, std::size_t bytes) {
   QuietNiftilib();
@@ -277,17 +299,21 @@ void WriteNifti(const std::filesystem::path& path, const GridGeometry& g, int da
   image->sto_xyz = image->qto_xyz;
   image->sto_ijk = image->qto_ijk;
 
-  if (nifti_set_filenames(image.get(), path.c_str(), 0, 1) != 0)
+  // niftilib writes by file name (and returns nothing): it writes the temporary, whose length is
+  // then checked, decompressed for .nii.gz, before the rename.
+  OutputFile file(path);
+  if (nifti_set_filenames(image.get(), file.temp_path().c_str(), 0, 1) != 0)
     ThrowVolumeError(path, "file name", "'" + path.string() + "'", "a name niftilib accepts");
   image->nifti_type = NIFTI_FTYPE_NIFTI1_1;
-  std::error_code ignored;
-  std::filesystem::remove(path, ignored);
-  nifti_image_write(image.get());  // void: success is checked below
-  std::error_code error;
-  const auto size = std::filesystem::file_size(path, error);
-  if (error || (!compressed && size < 352 + bytes))
-    ThrowVolumeError(path, "file", "nothing written (is the folder there and writable?)",
-                     "a NIfTI-1 file of " + std::to_string(352 + bytes) + " bytes");
+  nifti_image_write(image.get());
+  const std::uint64_t expected = 352 + bytes;  // header, extension flag, voxels
+  const std::uint64_t found = WrittenBytes(file.temp_path(), compressed);
+  if (found != expected)
+    ThrowVolumeError(path, "file",
+                     "niftilib wrote " + std::to_string(found) +
+                         (compressed ? " decompressed" : "") + " bytes (is the disk full?)",
+                     "a NIfTI-1 file of " + std::to_string(expected) + " bytes");
+  file.Commit();
 }
 
 }  // namespace

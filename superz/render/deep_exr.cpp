@@ -8,6 +8,7 @@
 #include <ImfHeader.h>
 #include <ImfIntAttribute.h>
 #include <ImfPartType.h>
+#include <ImfStdIO.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 
 namespace superz {
 namespace {
@@ -115,6 +117,7 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
   for (std::size_t p = 0; p < pixels; ++p) counts[p] = buffer.offset[p + 1] - buffer.offset[p];
   PointerTables ptrs(pixels);
   ptrs.Fill(counts, recs);
+  Imf::StdOSStream stream;
   try {
     Imf::Header header(buffer.width, buffer.height);
     for (std::size_t c = 0; c < std::size(kChannels); ++c)
@@ -126,14 +129,17 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
       header.insert("superz.step", Imf::FloatAttribute(float(buffer.step)));
       header.insert("superz.materials", Imf::IntAttribute(int(buffer.material_rects.size())));
     }
-    Imf::DeepScanLineOutputFile file(path.c_str(), header);
+    // Encoded in memory (the file finishes the stream when it goes), then written in one checked
+    // piece under a temporary name.
+    Imf::DeepScanLineOutputFile file(stream, header);
     Imf::DeepFrameBuffer fb;
     Frame(fb, buffer.width, counts, ptrs, &header.channels());
     file.setFrameBuffer(fb);
     file.writePixels(buffer.height);
   } catch (const std::exception& e) {
-    throw InputError(path.string() + ": deep OpenEXR write failed: " + e.what());
+    throw InputError(path.string() + ": OpenEXR could not encode the deep image: " + e.what());
   }
+  WriteFileAtomically(path, stream.str());
 }
 
 SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {

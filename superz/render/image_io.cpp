@@ -7,6 +7,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfStdIO.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <string>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/render/image.h"
 #include "superz/render/srgb.h"
 
@@ -33,21 +35,25 @@ struct FileCloser {
   }
 };
 
+// libpng's output, collected in memory: the file is then written in one checked piece.
+void AppendPngBytes(png_structp png, png_bytep data, png_size_t size) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), size);
+}
+
 void WritePng(const std::filesystem::path& path, const Image& im) {
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw InputError(path.string() + ": cannot open for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_write_struct(&png, &info);
     throw InputError(path.string() + ": libpng could not start");
   }
+  std::string bytes;
   std::vector<png_byte> row(std::size_t(im.width) * 4);
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw InputError(path.string() + ": libpng failed while writing");
+    throw InputError(path.string() + ": libpng failed while encoding");
   }
-  png_init_io(png, f.get());
+  png_set_write_fn(png, &bytes, AppendPngBytes, nullptr);
   png_set_IHDR(png, info, im.width, im.height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
@@ -67,6 +73,7 @@ void WritePng(const std::filesystem::path& path, const Image& im) {
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  WriteFileAtomically(path, bytes);
 }
 
 Image ReadPng(const std::filesystem::path& path) {
@@ -110,16 +117,15 @@ Image ReadPng(const std::filesystem::path& path) {
 
 // PFM: "PF\n W H\n -1\n" then little-endian float RGB rows from the bottom up. No alpha.
 void WritePfm(const std::filesystem::path& path, const Image& im) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path.string() + ": cannot open for writing");
-  out << "PF\n" << im.width << " " << im.height << "\n-1\n";
+  std::string bytes =
+      "PF\n" + std::to_string(im.width) + " " + std::to_string(im.height) + "\n-1\n";
   std::vector<float> row(std::size_t(im.width) * 3);
   for (int y = im.height - 1; y >= 0; --y) {
     for (int x = 0; x < im.width; ++x)
       for (int c = 0; c < 3; ++c) row[x * 3 + c] = im.pixel(x, y)[c];
-    out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * 4));
+    bytes.append(reinterpret_cast<const char*>(row.data()), row.size() * 4);
   }
-  if (!out) throw InputError(path.string() + ": write failed");
+  WriteFileAtomically(path, bytes);
 }
 
 Image ReadPfm(const std::filesystem::path& path) {
@@ -150,11 +156,12 @@ Image ReadPfm(const std::filesystem::path& path) {
 }
 
 void WriteExr(const std::filesystem::path& path, const Image& im) {
+  Imf::StdOSStream stream;
   try {
     Imf::Header header(im.width, im.height);
     const char* names[4] = {"R", "G", "B", "A"};
     for (const char* n : names) header.channels().insert(n, Imf::Channel(Imf::FLOAT));
-    Imf::OutputFile file(path.c_str(), header);
+    Imf::OutputFile file(stream, header);  // finishes the stream when it goes
     Imf::FrameBuffer fb;
     const std::size_t xs = 4 * sizeof(float), ys = xs * im.width;
     for (int c = 0; c < 4; ++c)
@@ -162,8 +169,9 @@ void WriteExr(const std::filesystem::path& path, const Image& im) {
     file.setFrameBuffer(fb);
     file.writePixels(im.height);
   } catch (const std::exception& e) {
-    throw InputError(path.string() + ": OpenEXR write failed: " + e.what());
+    throw InputError(path.string() + ": OpenEXR could not encode the image: " + e.what());
   }
+  WriteFileAtomically(path, stream.str());
 }
 
 Image ReadExr(const std::filesystem::path& path) {

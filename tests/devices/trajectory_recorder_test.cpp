@@ -14,8 +14,10 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/devices/trajectory_io.h"
 #include "tests/support/read_file.h"
 #include "tests/support/temp_dir.h"
@@ -84,9 +86,16 @@ TEST_F(TrajectoryRecorderTest, DropsRowsThatWouldNotReadBack) {
   EXPECT_EQ(ReadTrajectory(Path("d.csv")).size(), 2u);
 }
 
-TEST_F(TrajectoryRecorderTest, HeaderAloneAfterOpen) {
+TEST_F(TrajectoryRecorderTest, WritesUnderATemporaryNameUntilClose) {
   TrajectoryRecorder recorder(Path("h.csv"));
-  EXPECT_EQ(ReadFile(Path("h.csv")), "t,x,y,z,qw,qx,qy,qz\n");
+  const fs::path writing = recorder.writing_path();
+  EXPECT_EQ(writing.parent_path(), dir_.path());
+  EXPECT_EQ(ReadFile(writing), "t,x,y,z,qw,qx,qy,qz\n");
+  EXPECT_FALSE(fs::exists(Path("h.csv")));  // nothing that looks like a whole recording yet
+  recorder.Record(Row(0));
+  EXPECT_TRUE(recorder.Close());
+  EXPECT_FALSE(fs::exists(writing));
+  EXPECT_EQ(ReadTrajectory(Path("h.csv")).size(), 1u);
 }
 
 TEST_F(TrajectoryRecorderTest, UnwritablePathIsNamed) {
@@ -94,8 +103,27 @@ TEST_F(TrajectoryRecorderTest, UnwritablePathIsNamed) {
     TrajectoryRecorder recorder(Path("no/such/dir/x.csv"));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("no/such/dir/x.csv: cannot create trajectory file"));
+    EXPECT_THAT(e.what(),
+                ::testing::HasSubstr("no/such/dir/x.csv: cannot create a file in the "
+                                     "folder '" +
+                                     Path("no/such/dir") + "': No such file or directory"));
   }
+}
+
+TEST_F(TrajectoryRecorderTest, DiskFullDropsTheRecordingAndSaysWhy) {
+  RecorderOptions options;
+  options.block_rows = 8;
+  SetOutputFaultForTesting(OutputFault{.file_name = "full.csv", .at_byte = 1000});
+  TrajectoryRecorder recorder(Path("full.csv"), options);
+  for (int i = 0; i < 100; ++i) recorder.Record(Row(i));  // Record itself never throws
+  SetOutputFaultForTesting(std::nullopt);
+  EXPECT_FALSE(recorder.Close());
+  EXPECT_EQ(recorder.write_errors(), 1u);
+  EXPECT_THAT(recorder.error(),
+              ::testing::HasSubstr(Path("full.csv") + ": writing failed after 1000 bytes: No "
+                                                      "space left on device"));
+  EXPECT_GT(recorder.dropped(), 0u);       // the rows after the failure
+  EXPECT_TRUE(fs::is_empty(dir_.path()));  // neither the final name nor the temporary
 }
 
 TEST_F(TrajectoryRecorderTest, SigkillLosesAtMostTheLastBlock) {
@@ -133,8 +161,16 @@ TEST_F(TrajectoryRecorderTest, SigkillLosesAtMostTheLastBlock) {
   ::munmap(shared, sizeof(std::atomic<std::uint64_t>));
   ASSERT_GE(rows_appended, 10 * kBlock);
 
-  // The file reads back with no error, holds whole blocks, and misses at most one block.
-  const Trajectory back = ReadTrajectory(path);
+  // Nothing under the final name; the temporary reads back with no error, holds whole blocks,
+  // and misses at most one block.
+  EXPECT_FALSE(fs::exists(path));
+  std::vector<fs::path> temporaries;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_.path()))
+    if (e.path().filename().string().starts_with(kOutputTempPrefix)) temporaries.push_back(e);
+  ASSERT_EQ(temporaries.size(), 1u);
+  ASSERT_TRUE(temporaries[0].filename().string().ends_with("-killed.csv"));
+  const std::string kept = temporaries[0].string();
+  const Trajectory back = ReadTrajectory(kept);
   EXPECT_EQ(back.size() % kBlock, 0u);
   EXPECT_LE(back.size(), rows_appended + 1);  // +1: killed between Record and the publication
   EXPECT_GE(back.size() + kBlock, rows_appended);
@@ -142,7 +178,7 @@ TEST_F(TrajectoryRecorderTest, SigkillLosesAtMostTheLastBlock) {
     ASSERT_NEAR((back.p_WD[i] - Row(i).p_WD).norm(), 0, 1e-6) << i;
     ASSERT_EQ(back.buttons[i], Row(i).buttons) << i;
   }
-  const std::string text = ReadFile(path);
+  const std::string text = ReadFile(kept);
   ASSERT_FALSE(text.empty());
   EXPECT_EQ(text.back(), '\n');
 }

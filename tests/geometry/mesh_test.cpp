@@ -267,9 +267,10 @@ TEST(SaveMesh, RejectsOtherExtensionsAndMissingFolders) {
   EXPECT_THAT(
       [&] { SaveMesh(dir / "probe.ply", MakeProbeMesh()); },
       ThrowsMessage<InputError>(HasSubstr("probe.ply: extension: found '.ply', expected .obj")));
-  EXPECT_THAT([&] { SaveMesh(dir / "no" / "probe.obj", MakeProbeMesh()); },
-              ThrowsMessage<InputError>(
-                  HasSubstr("no/probe.obj: file: cannot be written, expected a writable path")));
+  EXPECT_THAT(
+      [&] { SaveMesh(dir / "no" / "probe.obj", MakeProbeMesh()); },
+      ThrowsMessage<InputError>(HasSubstr("no/probe.obj: cannot create a file in the folder '" +
+                                          (dir / "no").string() + "': No such file or directory")));
 }
 
 }  // namespace
