@@ -57,18 +57,18 @@ RunOutputs::RunOutputs(const SceneRuntime& runtime, const std::filesystem::path&
   if (error)
     throw InputError(out_dir.string() + ": cannot create the run's folder (" + error.message() +
                      ")");
-  frames_csv_.open(out_dir / "frames.csv");
-  haptics_csv_.open(out_dir / "haptics.csv");
-  if (!frames_csv_ || !haptics_csv_)
-    throw InputError(out_dir.string() + ": cannot write the run's outputs there");
-  frames_csv_ << "frame,t,rect_x0,rect_y0,rect_x1,rect_y1,pixels,segments,fragments,layers,"
-                 "rasterize_ms,merge_ms,total_ms\n";
-  haptics_csv_ << "t,x,y,z,proxy_x,proxy_y,proxy_z,contact,material,penetration,nx,ny,nz,planes,"
-                  "sticking,spheres_in_contact,spheres_inside,yields,list_material,list_distance,"
-                  "list_kind,"
-                  "true_distance,depth_error,normal_error_deg,"
-                  "fx,fy,fz,tx,ty,tz,fx_out,fy_out,fz_out,passivity_damping,missed_deadline,"
-                  "queries,runs_visited,list_us,truth_us,query_us,step_us\n";
+  frames_csv_.emplace(out_dir / "frames.csv");
+  haptics_csv_.emplace(out_dir / "haptics.csv");
+  frames_csv_->Write(
+      "frame,t,rect_x0,rect_y0,rect_x1,rect_y1,pixels,segments,fragments,layers,"
+      "rasterize_ms,merge_ms,total_ms\n");
+  haptics_csv_->Write(
+      "t,x,y,z,proxy_x,proxy_y,proxy_z,contact,material,penetration,nx,ny,nz,planes,"
+      "sticking,spheres_in_contact,spheres_inside,yields,list_material,list_distance,"
+      "list_kind,"
+      "true_distance,depth_error,normal_error_deg,"
+      "fx,fy,fz,tx,ty,tz,fx_out,fy_out,fz_out,passivity_damping,missed_deadline,"
+      "queries,runs_visited,list_us,truth_us,query_us,step_us\n");
 }
 
 void RunOutputs::AddHapticStep(const HapticRecord& r, const ListContact& contact) {
@@ -98,7 +98,7 @@ void RunOutputs::AddHapticStep(const HapticRecord& r, const ListContact& contact
       r.f_W.z(), r.tau_W.x(), r.tau_W.y(), r.tau_W.z(), r.f_out_W.x(), r.f_out_W.y(), r.f_out_W.z(),
       r.passivity_damping, int(r.missed_deadline), r.queries, r.runs_visited, list_seconds * 1e6,
       truth_seconds * 1e6, r.query_seconds * 1e6, r.step_seconds * 1e6);
-  haptics_csv_ << line;
+  haptics_csv_->Write(line);
   step_us_.push_back(r.step_seconds * 1e6);
   query_us_.push_back(r.query_seconds * 1e6);
   if (r.spheres_in_contact > 0) ++contact_steps_;
@@ -110,7 +110,7 @@ void RunOutputs::AddFrame(long frame, double t, const FrameStats& s, const Image
   std::snprintf(line, sizeof line, "%ld,%.6f,%d,%d,%d,%d,%zu,%zu,%zu,%d,%.4f,%.4f,%.4f\n", frame, t,
                 s.rect.x0, s.rect.y0, s.rect.x1, s.rect.y1, s.pixels, s.segments, s.fragments,
                 s.layers, s.rasterize_seconds * 1e3, s.merge_seconds * 1e3, s.total_seconds * 1e3);
-  frames_csv_ << line;
+  frames_csv_->Write(line);
   if (frame > 0) {  // the first frame is the full one; the rest are the per-frame path
     total_ms_.push_back(s.total_seconds * 1e3);
     rasterize_ms_.push_back(s.rasterize_seconds * 1e3);
@@ -125,11 +125,15 @@ void RunOutputs::AddFrame(long frame, double t, const FrameStats& s, const Image
   ++frames_;
 }
 
-RunSummary RunOutputs::Finish(const SimState& state) {
+RunSummary RunOutputs::Finish(const SimState& state, bool complete, std::size_t frames_planned) {
+  frames_csv_->Commit();
+  haptics_csv_->Commit();
   WriteOutputImage(out_dir_ / "last_frame.png", state.frame_renderer().image());
   RunSummary summary;
   summary.build_seconds = runtime_.build_stats().seconds;
+  summary.complete = complete;
   summary.frames = frames_;
+  summary.frames_planned = frames_planned;
   summary.haptic_steps = haptic_steps_;
   summary.contact_steps = contact_steps_;
   summary.frame_total_ms = Summarize(total_ms_);
@@ -161,7 +165,9 @@ RunSummary RunOutputs::Finish(const SimState& state) {
                 {"mean_segments_per_covered_pixel", lists.mean_segments},
                 {"max_segments", lists.max_segments},
                 {"bytes_per_pixel", lists.bytes_per_pixel}};
-  j["frames"] = summary.frames;
+  j["complete"] = summary.complete;
+  j["frames"] = summary.frames;  // frames.csv rows, frames/frame_00000.png onwards
+  j["frames_planned"] = summary.frames_planned;
   j["frame_ms"] = {{"total", ToJson(summary.frame_total_ms)},
                    {"rasterize", ToJson(summary.frame_rasterize_ms)},
                    {"merge", ToJson(summary.frame_merge_ms)}};
@@ -189,7 +195,7 @@ RunSummary RunOutputs::Finish(const SimState& state) {
   for (const WarningCount& w : summary.warnings)
     warnings.push_back({{"key", w.key}, {"message", w.first_message}, {"count", w.count}});
   j["warnings"] = warnings;
-  std::ofstream(out_dir_ / "summary.json") << j.dump(2) << "\n";
+  WriteFileAtomically(out_dir_ / "summary.json", j.dump(2) + "\n");
   return summary;
 }
 

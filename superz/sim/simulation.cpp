@@ -21,13 +21,15 @@ RunSummary Simulation::Run(const RunOptions& options) const {
   const long steps = long(std::llround(duration * sim.haptic_rate));
   const long num_frames = std::max(1L, long(std::floor(duration / frame_period + 1e-9)) + 1);
   const auto record = [&](const HapticRecord& r) { outputs.AddHapticStep(r, *runtime_.contact()); };
-  for (long frame = 0; frame < num_frames; ++frame) {
+  bool stopped = false;
+  for (long frame = 0; frame < num_frames && !stopped; ++frame) {
     const double t_frame = frame * frame_period;
     state.StepHapticsUntil(t_frame, record, steps);
     const FrameStats& s = state.RenderFrame();
     outputs.AddFrame(frame, t_frame, s, state.frame_renderer().image());
+    stopped = options.stop && *options.stop != 0 && frame + 1 < num_frames;
   }
-  return outputs.Finish(state);
+  return outputs.Finish(state, !stopped, std::size_t(num_frames));
 }
 
 }  // namespace superz

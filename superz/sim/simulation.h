@@ -6,6 +6,7 @@
 // SimState on it, written out by RunOutputs. Only what the scene has is built: no device, no
 // haptic loop; no probe, no GL context.
 
+#include <csignal>
 #include <filesystem>
 #include <optional>
 
@@ -19,6 +20,9 @@ struct RunOptions {
   std::filesystem::path out_dir;   // frames/, frames.csv, haptics.csv, summary.json
   bool write_frames = true;        // PNG per frame
   std::optional<double> duration;  // s; overrides the scene's
+  /** When set, non-zero (from a signal handler) ends the run after the frame in progress: the
+   * outputs hold the frames so far and the summary says "complete": false. */
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 class Simulation {
@@ -28,7 +32,8 @@ class Simulation {
   explicit Simulation(const SceneModel& scene);
 
   /** Runs from the start to the end of the duration (the scene's [sim] duration, else the
-   * trajectory's length) and writes the outputs under options.out_dir. */
+   * trajectory's length), or until *options.stop, and writes the outputs under
+   * options.out_dir. */
   RunSummary Run(const RunOptions& options) const;
 
   const SceneRuntime& runtime() const { return runtime_; }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -228,6 +229,32 @@ TEST_F(SimulationTest, DurationOverridesTheTrajectoryLength) {
   const RunSummary s = sim.Run({dir_ / "out", false, 0.1});
   EXPECT_EQ(s.frames, 3u);
   EXPECT_EQ(s.haptic_steps, 20u);
+}
+
+TEST_F(SimulationTest, AStopFlagEndsTheRunAfterTheFrameInProgress) {
+  const SceneModel scene = Load(kProbeAndDevice);
+  Simulation sim(scene);
+  const volatile std::sig_atomic_t stop = SIGINT;  // as if it came during the first frame
+  RunOptions options{dir_ / "out", true, std::nullopt};
+  options.stop = &stop;
+  const RunSummary s = sim.Run(options);
+  EXPECT_FALSE(s.complete);
+  EXPECT_EQ(s.frames, 1u);
+  EXPECT_EQ(s.frames_planned, 11u);
+  const auto summary = nlohmann::json::parse(Read(dir_ / "out" / "summary.json"));
+  EXPECT_FALSE(summary["complete"].get<bool>());
+  EXPECT_EQ(summary["frames"], 1);
+  EXPECT_EQ(summary["frames_planned"], 11);
+  // The CSVs took their final names, holding what the run did: one frame, the steps up to it.
+  EXPECT_EQ(ParseCsv(Read(dir_ / "out" / "frames.csv")).rows.size(), 1u);
+  EXPECT_EQ(ParseCsv(Read(dir_ / "out" / "haptics.csv")).rows.size(), s.haptic_steps);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "frames" / "frame_00000.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "frames" / "frame_00001.png"));
+  // Without a stop the same run is complete.
+  const RunSummary whole = sim.Run({dir_ / "whole", false, std::nullopt});
+  EXPECT_TRUE(whole.complete);
+  EXPECT_EQ(whole.frames, whole.frames_planned);
+  EXPECT_TRUE(nlohmann::json::parse(Read(dir_ / "whole" / "summary.json"))["complete"].get<bool>());
 }
 
 }  // namespace
