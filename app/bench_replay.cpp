@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/devices/trajectory_io.h"
 #include "superz/geometry/mesh.h"
 #include "superz/render/camera.h"
@@ -205,9 +206,7 @@ void WriteBaseline(const std::filesystem::path& file, const BenchBaseline& b) {
     std::error_code ec;
     std::filesystem::create_directories(file.parent_path(), ec);
   }
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string() + ": cannot write the baseline");
-  out << j.dump(2) << "\n";
+  WriteFileAtomically(file, j.dump(2) + "\n");
 }
 
 BenchBaseline ReadBaseline(const std::filesystem::path& file) {
@@ -269,10 +268,7 @@ void WriteBenchJson(const std::filesystem::path& file, const BenchReplay& r) {
                    {"full_recast", r.full_recast_ms}};
   j["ratios"] = r.ratios;
   j["counters"] = r.counters;
-  std::ofstream out(file);
-  out << j.dump(2) << "\n";
-  out.flush();
-  if (!out) throw InputError(file.string() + ": cannot write the bench JSON");
+  WriteFileAtomically(file, j.dump(2) + "\n");
 }
 
 std::string BenchRegression::ToString() const {

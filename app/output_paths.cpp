@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 
 namespace superz {
 
@@ -15,6 +16,13 @@ void CheckWritableFile(const std::filesystem::path& file, const std::string& fla
   if (!std::filesystem::is_directory(folder, ec))
     throw InputError(file.string() + ": " + flag + ": the folder '" + folder.string() +
                      "' does not exist, expected an existing folder");
+  // A file can be made there (the folder is writable, the name is not a device): made and
+  // removed at once, unwritten.
+  try {
+    OutputFile probe(file, 0);
+  } catch (const InputError& e) {
+    throw InputError(flag + ": " + e.what());
+  }
 }
 
 void CheckImageFile(const std::filesystem::path& file, const std::string& flag) {

@@ -2,6 +2,7 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "app/output_paths.h"
 #include "superz/base/check.h"
 #include "superz/devices/record_script.h"
 #include "superz/devices/trajectory_io.h"
@@ -31,6 +32,7 @@ int RecordCommand(const Args& args) {
     std::fputs(kUsage, stderr);
     return 2;
   }
+  CheckWritableFile(*cl.Value("--out"), "--out");  // before any work
   const SceneDescription scene = ParseSceneFile(cl.positionals()[0], cl.Values("--set"));
   std::string script_path;
   if (const auto s = cl.Value("--script"))

@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "app/command_line.h"
@@ -9,6 +8,7 @@
 #include "app/output_paths.h"
 #include "app/report.h"
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/render/compositor.h"
 #include "superz/render/deep_exr.h"
 #include "superz/render/frame_renderer.h"
@@ -169,9 +169,7 @@ int RenderCommand(const Args& raw_args) {
     j["timings"] = {{"build_seconds", build.seconds},
                     {"composite_seconds", composite_seconds},
                     {"rasterize_seconds", frame.rasterize_seconds}};
-    std::ofstream out(*stats_file);
-    if (!out) throw InputError(*stats_file + ": cannot write the stats file");
-    out << j.dump(2) << "\n";
+    WriteFileAtomically(*stats_file, j.dump(2) + "\n");
   }
   return 0;
 }

@@ -4,13 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "app/plot.h"
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/render/camera.h"
 #include "superz/render/compositor.h"
 #include "superz/render/reference_renderer.h"
@@ -149,8 +149,7 @@ void WritePlots(const std::filesystem::path& dir, const std::vector<ReportRow>& 
 
 void WriteSummary(const std::filesystem::path& file, const SceneModel& scene,
                   const std::vector<ReportRow>& rows, const std::string& machine) {
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string() + ": cannot write the summary");
+  std::ostringstream out;  // written whole at the end (base/output_file.h)
   const CameraSpec& cam = scene.description.camera;
   std::set<double> deltas, ts;
   for (const ReportRow& r : rows) deltas.insert(r.delta), ts.insert(r.transparency);
@@ -224,6 +223,7 @@ void WriteSummary(const std::filesystem::path& file, const SceneModel& scene,
       << "- `segments_per_pixel.png`, `build_time.png`: lists and cast time against delta.\n"
       << "- `composite_time.png`, `error_vs_time.png`: composite time against delta and error "
          "against composite time, per mode and criterion, averaged over t.\n";
+  WriteFileAtomically(file, out.str());
 }
 
 }  // namespace
@@ -343,8 +343,7 @@ void WriteReport(const std::filesystem::path& dir, const SceneModel& scene,
                  const std::vector<ReportRow>& rows, const std::string& machine) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  std::ofstream csv(dir / "report.csv");
-  if (!csv) throw InputError(dir.string() + ": cannot write report.csv there");
+  std::ostringstream csv;
   csv << ReportCsvHeader() << "\n";
   for (const ReportRow& r : rows) {
     csv << Name(r.criterion) << "," << General(r.delta) << "," << Name(r.mode) << ","
@@ -356,6 +355,7 @@ void WriteReport(const std::filesystem::path& dir, const SceneModel& scene,
         << "," << General(r.lists.mean_segments) << "," << r.lists.max_segments << ","
         << General(r.lists.bytes_per_pixel) << "\n";
   }
+  WriteFileAtomically(dir / "report.csv", csv.str());
   WritePlots(dir, rows);
   WriteSummary(dir / "summary.md", scene, rows, machine);
 }

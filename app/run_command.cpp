@@ -2,6 +2,8 @@
 
 #include "app/command_line.h"
 #include "app/commands.h"
+#include "app/interrupt.h"
+#include "superz/sim/run_folder.h"
 #include "superz/sim/scene.h"
 #include "superz/sim/simulation.h"
 
@@ -10,7 +12,7 @@ namespace {
 
 constexpr const char* kUsage =
     R"(usage: superz run SCENE --out DIR [--set KEY=VALUE]... [--duration S]
-                  [--no-frames]
+                  [--no-frames] [--force]
 
 Replays the scene's device (its trajectory) through the loop on a simulated clock and writes
 under DIR: frames/frame_NNNNN.png (one per graphics frame), last_frame.png, frames.csv (per frame:
@@ -18,24 +20,45 @@ dirty rectangle, pixels, segments, fragments, rasterize/merge/total ms), haptics
 step: device tip and its proxy, the contact, the lists' query at the tip, force and torque,
 output force, the passivity controller's damping, timings) and summary.json (medians and p99s,
 list statistics, contacts and yields, the passivity observer, every device counter by name).
+
+DIR must be new or empty. --force replaces an earlier run's outputs there: it removes the files
+a run writes (frames/frame_NNNNN.png, frames.csv, haptics.csv, summary.json, last_frame.png) and
+refuses, removing nothing, a folder that holds anything else.
+
+Ctrl-C (SIGINT) or SIGTERM finishes the frame in progress, writes the outputs so far with
+"complete": false in summary.json (its "frames" say how many frame files exist) and exits 130 or
+143; a second Ctrl-C ends it at once, leaving only temporary .superz-tmp-* files beside the
+finished frames and no CSV or summary.
 )";
 
 }  // namespace
 
 int RunCommand(const Args& args) {
   if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {"--out", "--set", "--duration"}, {"--no-frames"});
+  const CommandLine cl(args, {"--out", "--set", "--duration"}, {"--no-frames", "--force"});
   if (cl.positionals().size() != 1 || !cl.Value("--out")) {
     std::fputs(kUsage, stderr);
     return 2;
   }
-  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
-  Simulation simulation(scene);
+  const SceneDescription description = ParseSceneFile(cl.positionals()[0], cl.Values("--set"));
   RunOptions options;
   options.out_dir = *cl.Value("--out");
   options.write_frames = !cl.Switch("--no-frames");
   options.duration = cl.Number("--duration", 0, 1e6);
+  PrepareRunFolder(options.out_dir, cl.Switch("--force"), "--out");  // before the cast
+  const SceneModel scene = LoadScene(description);
+  Simulation simulation(scene);
+  const InterruptGuard interrupt;  // from here on a signal ends the run after its frame
+  options.stop = interrupt.flag();
   const RunSummary s = simulation.Run(options);
+  if (!s.complete) {
+    std::fprintf(stderr,
+                 "superz run: stopped by %s after %zu of %zu frames; %s holds them, with "
+                 "\"complete\": false in summary.json\n",
+                 SignalName(interrupt.signal()), s.frames, s.frames_planned,
+                 options.out_dir.c_str());
+    return interrupt.exit_status();
+  }
   std::printf("superz run: built the lists in %.2f s; %zu frames, %zu haptic steps\n",
               s.build_seconds, s.frames, s.haptic_steps);
   std::printf(

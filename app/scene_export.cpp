@@ -4,11 +4,11 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/geometry/mesh.h"
 #include "superz/geometry/volume_io.h"
 #include "superz/render/camera.h"
@@ -212,10 +212,7 @@ std::vector<fs::path> ExportScene(const SceneModel& scene,
   j["probe_mesh"] = mesh;
 
   files.push_back(dir / "scene.json");
-  std::ofstream out(files.back());
-  out << j.dump(2) << "\n";
-  out.flush();
-  if (!out) throw InputError(files.back().string() + ": file: writing failed");
+  WriteFileAtomically(files.back(), j.dump(2) + "\n");
   return files;
 }
 

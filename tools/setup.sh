@@ -66,7 +66,7 @@ run_tests() {
 configure_and_build "$build"
 if [ "$action" = "run" ]; then
   mkdir -p "$root/out"
-  "$build/bin/superz" run "$root/scenes/default.toml" --out "$root/out"
+  "$build/bin/superz" run "$root/scenes/default.toml" --out "$root/out" --force  # the job's own folder
 else
   run_tests "$build"
   bash "$root/tests/install/check.sh" "$build"

@@ -11,6 +11,7 @@
 #include "superz/base/check.h"
 #include "superz/geometry/volume_io.h"
 #include "tests/support/read_file.h"
+#include "tests/support/scratch_mount.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
@@ -18,6 +19,7 @@ namespace {
 
 using superz::testing::ReadFile;
 using superz::testing::TempDir;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 GridGeometry SmallGrid() {
@@ -294,6 +296,29 @@ TEST(NiftiIo, SaveRejectsOtherExtensions) {
   TempDir dir;
   EXPECT_THAT([&] { SaveNifti(dir / "x.img", TestLabels(8)); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("x.img: extension: found 'x.img'")));
+}
+
+// niftilib writes by file name, past the writer's fault seam, so its full disk is a real one: a
+// 64 KiB tmpfs where the test may mount it.
+TEST(NiftiIo, SaveOnAFullDiskLeavesNoFileAndSaysSo) {
+  TempDir dir;
+  const testing::ScratchMount mount(dir.path(), "size=64k");
+  if (!mount.mounted()) GTEST_SKIP() << mount.why_not();
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(64, 64, 64);
+  std::vector<std::uint16_t> labels(64 * 64 * 64);
+  std::uint32_t state = 12345;  // incompressible labels: gzip cannot fit them in 64 KiB either
+  for (std::uint16_t& l : labels) l = std::uint16_t((state = state * 1664525u + 1013904223u) >> 24);
+  const LabelVolume volume(g, labels, 8);
+  for (const char* name : {"full.nii", "full.nii.gz"}) {
+    EXPECT_THAT(
+        [&] { SaveNifti(dir / name, volume); },
+        ::testing::ThrowsMessage<InputError>(
+            AllOf(HasSubstr((dir / name).string() + ": file: found niftilib wrote "),
+                  HasSubstr("bytes (is the disk full?), expected a NIfTI-1 file of 262496 bytes"))))
+        << name;
+    EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << name;
+  }
 }
 
 TEST(NiftiIo, LoadsTheDebianBrain) {
