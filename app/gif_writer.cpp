@@ -1,15 +1,13 @@
 #include "app/gif_writer.h"
 
-#include <fcntl.h>
 #include <gif_lib.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <string>
+#include <string_view>
 
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 
 namespace superz {
 namespace {
@@ -45,17 +43,12 @@ GifWriter::GifWriter(const std::filesystem::path& path, int width, int height)
   if (width < 1 || height < 1 || width > 65535 || height > 65535)
     throw InputError(path.string() + ": a GIF of " + std::to_string(width) + "x" +
                      std::to_string(height) + ", expected sides in 1..65535");
-  // Opened here, not by EGifOpenFileName, which makes the file private (0600): this one is for
-  // sharing, as the PNGs beside it.
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (fd < 0)
-    throw InputError(path.string() + ": cannot open for writing (" + std::strerror(errno) + ")");
+  // giflib writes through WriteBytes into an OutputFile (base/output_file.h): a temporary that
+  // Close renames, so a failed or killed run leaves no GIF under its name.
+  file_ = std::make_unique<OutputFile>(path);
   int error = 0;
-  gif_ = EGifOpenFileHandle(fd, &error);
-  if (!gif_) {
-    ::close(fd);
-    Fail("cannot open", error);
-  }
+  gif_ = EGifOpen(this, &GifWriter::WriteBytes, &error);
+  if (!gif_) Fail("cannot open", error);
   EGifSetGifVersion(gif_, true);  // GIF89a: delays and looping
   if (EGifPutScreenDesc(gif_, width, height, 8, 0, nullptr) == GIF_ERROR)
     Fail("cannot write the screen", gif_->Error);
@@ -72,7 +65,20 @@ GifWriter::~GifWriter() {
   if (gif_) EGifCloseFile(gif_, nullptr);
 }
 
+int GifWriter::WriteBytes(GifFileType* gif, const GifByteType* bytes, int count) {
+  auto* self = static_cast<GifWriter*>(gif->UserData);
+  if (!self->write_error_.empty()) return 0;
+  try {
+    self->file_->Write(std::string_view(reinterpret_cast<const char*>(bytes), std::size_t(count)));
+  } catch (const InputError& e) {  // not through giflib's C frames: kept for Fail to throw
+    self->write_error_ = e.what();
+    return 0;
+  }
+  return count;
+}
+
 void GifWriter::Fail(const char* what, int error) const {
+  if (!write_error_.empty()) throw InputError(write_error_);
   throw InputError(path_.string() + ": " + what + " (giflib: " + GifErrorString(error) + ")");
 }
 
@@ -127,6 +133,7 @@ void GifWriter::Close() {
   const int status = EGifCloseFile(gif_, &error);
   gif_ = nullptr;
   if (status == GIF_ERROR) Fail("cannot finish the file", error);
+  file_->Commit();
 }
 
 }  // namespace superz

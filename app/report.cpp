@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "app/report_figures.h"
 #include "app/report_page.h"
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/render/camera.h"
 #include "superz/render/compositor.h"
 #include "superz/render/reference_renderer.h"
@@ -187,8 +187,7 @@ void WriteReport(const std::filesystem::path& dir, const SceneModel& scene,
   const std::vector<ReportRow>& rows = result.rows;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  std::ofstream csv(dir / "report.csv");
-  if (!csv) throw InputError(dir.string() + ": cannot write report.csv there");
+  std::ostringstream csv;
   csv << ReportCsvHeader() << "\n";
   for (const ReportRow& r : rows) {
     csv << ToString(r.criterion) << "," << ReportNumber(r.delta) << "," << ToString(r.mode) << ","
@@ -200,8 +199,7 @@ void WriteReport(const std::filesystem::path& dir, const SceneModel& scene,
         << r.lists.covered_pixels << "," << ReportNumber(r.lists.mean_segments) << ","
         << r.lists.max_segments << "," << ReportNumber(r.lists.bytes_per_pixel) << "\n";
   }
-  csv.close();
-  if (!csv) throw InputError((dir / "report.csv").string() + ": could not be written in full");
+  WriteFileAtomically(dir / "report.csv", csv.str());
   const std::vector<ReportFigure> figures = MakeReportFigures(result);
   for (const ReportFigure& f : figures)
     if (f.image.width > 0) WriteImage(dir / (f.id + ".png"), f.image);

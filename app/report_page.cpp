@@ -6,6 +6,7 @@
 #include "app/base64.h"
 #include "app/report_page.h"
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/render/camera.h"
 
 namespace superz {
@@ -160,11 +161,7 @@ void WriteReportPage(const std::filesystem::path& file, const std::filesystem::p
   if (open) out << "</div>\n";
   out << "</body></html>\n";
 
-  std::ofstream page(file, std::ios::binary);
-  if (!page) throw InputError(file.string() + ": cannot write the report page");
-  page << out.str();
-  page.close();
-  if (!page) throw InputError(file.string() + ": could not be written in full");
+  WriteFileAtomically(file, out.str());
 }
 
 }  // namespace superz

@@ -1,8 +1,9 @@
-#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "app/report_page.h"
 #include "superz/base/check.h"
+#include "superz/base/output_file.h"
 #include "superz/render/camera.h"
 
 namespace superz {
@@ -11,8 +12,7 @@ void WriteReportSummary(const std::filesystem::path& file, const ReportDocument&
   const SceneModel& scene = document.scene;
   const std::vector<ReportRow>& rows = document.rows;
   const std::string& machine = document.machine;
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string() + ": cannot write the summary");
+  std::ostringstream out;  // written whole at the end (base/output_file.h)
   const CameraSpec& cam = scene.description.camera;
   std::set<double> deltas, ts;
   for (const ReportRow& r : rows) deltas.insert(r.delta), ts.insert(r.transparency);
@@ -99,8 +99,7 @@ void WriteReportSummary(const std::filesystem::path& file, const ReportDocument&
          "peak 1), segments, covered_pixels, mean_segments_per_covered_pixel, max_segments, "
          "bytes_per_pixel.\n"
       << "- `ID.png`: the figures above.\n";
-  out.close();
-  if (!out) throw InputError(file.string() + ": could not be written in full");
+  WriteFileAtomically(file, out.str());
 }
 
 }  // namespace superz

@@ -30,7 +30,7 @@ packages=(
   libcairo2-dev fonts-dejavu-core libgif-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
-  libplplot-dev plplot-driver-cairo fonts-dejavu-core
+  libplplot-dev plplot-driver-cairo
   chromium
 )
 missing=()
@@ -69,7 +69,7 @@ run_tests() {
 configure_and_build "$build"
 if [ "$action" = "run" ]; then
   mkdir -p "$root/out"
-  "$build/bin/superz" run "$root/scenes/default.toml" --out "$root/out"
+  "$build/bin/superz" run "$root/scenes/default.toml" --out "$root/out" --force  # the job's own folder
 else
   run_tests "$build"
   bash "$root/tests/install/check.sh" "$build"

@@ -26,7 +26,8 @@ RunSummary Simulation::Run(const RunOptions& options) const {
     outputs.AddHapticStep(r, *runtime_.contact());
     if (observer) observer->HapticStep(r);
   };
-  for (long frame = 0; frame < num_frames; ++frame) {
+  bool stopped = false;
+  for (long frame = 0; frame < num_frames && !stopped; ++frame) {
     const double t_frame = frame * frame_period;
     state.StepHapticsUntil(t_frame, record, steps);
     const FrameStats& s = state.RenderFrame();
@@ -34,8 +35,9 @@ RunSummary Simulation::Run(const RunOptions& options) const {
     if (observer)
       observer->Frame(frame, t_frame, state.frame_renderer().image(),
                       state.device() ? &state.device()->counters() : nullptr);
+    stopped = options.stop && *options.stop != 0 && frame + 1 < num_frames;
   }
-  return outputs.Finish(state);
+  return outputs.Finish(state, !stopped, std::size_t(num_frames));
 }
 
 }  // namespace superz
