@@ -10,6 +10,10 @@
 #include <sstream>
 
 #include "superz/base/check.h"
+#include "superz/base/input_file.h"
+#include "superz/base/input_limits.h"
+#include "superz/base/nesting_depth.h"
+#include "superz/base/source_location.h"
 #include "superz/devices/trajectory_io.h"
 #include "superz/geometry/mesh.h"
 #include "superz/render/camera.h"
@@ -211,13 +215,22 @@ void WriteBaseline(const std::filesystem::path& file, const BenchBaseline& b) {
 }
 
 BenchBaseline ReadBaseline(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in)
-    throw InputError(file.string() +
-                     ": cannot read the baseline (make one with --update-baseline)");
+  const InputLimits& limits = DefaultInputLimits();
+  std::string text;
+  try {
+    text = ReadRegularFile(file, "a baseline", limits.max_text_bytes);
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (make one with --update-baseline)");
+  }
+  // nlohmann's parser, dump and error messages recurse once per level.
+  if (const NestingDepth n = JsonNesting(text, limits.max_nesting_depth);
+      n.depth > limits.max_nesting_depth)
+    throw InputError(FileLocation(file.string(), n.line, n.column) + "nesting deeper than " +
+                     std::to_string(limits.max_nesting_depth) + " levels; expected at most " +
+                     CapText("SUPERZ_MAX_NESTING_DEPTH", limits.max_nesting_depth));
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(file.string() + ": not valid JSON: " + e.what());
   }

@@ -3,18 +3,16 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 
 #include "superz/base/check.h"
+#include "superz/base/input_file.h"
+#include "superz/base/input_limits.h"
 #include "superz/base/source_location.h"
 
 namespace superz {
 
 std::string ReadTextFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open " + what);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ReadRegularFile(path, what, DefaultInputLimits().max_text_bytes);
 }
 
 std::vector<TextLine> SplitLines(std::string_view text) {

@@ -18,7 +18,8 @@ struct TextField {
   int column = 1;  // 1-based character column of its first character
 };
 
-/** Reads a whole file; throws InputError "path: cannot open WHAT". */
+/** Reads a whole regular file of at most DefaultInputLimits().max_text_bytes; throws InputError
+ * "PATH: file: found no such file (or a FIFO, ...), expected WHAT" (input_file.h). */
 std::string ReadTextFile(const std::string& path, const std::string& what);
 
 std::vector<TextLine> SplitLines(std::string_view text);

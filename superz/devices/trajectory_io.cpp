@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "superz/base/input_limits.h"
 #include "superz/base/source_location.h"
 #include "superz/base/text_fields.h"
 #include "superz/base/warnings.h"
@@ -193,8 +194,9 @@ void CheckUnit(double norm, const char* what, const std::string& name, int line,
 Trajectory ParseRows(const std::vector<TextLine>& lines, std::size_t first_row,
                      const Layout& layout, const std::string& name,
                      std::vector<std::string>* warnings) {
+  const InputLimits& limits = DefaultInputLimits();
   Trajectory trajectory;
-  int previous_line = 0;
+  int previous_line = 0, first_line = 0;
   int rotation_column = 1;
   std::array<double, kNumRoles> values;
   for (std::size_t li = first_row; li < lines.size(); ++li) {
@@ -241,6 +243,21 @@ Trajectory ParseRows(const std::vector<TextLine>& lines, std::size_t first_row,
                        " (line " + std::to_string(previous_line) +
                        "); timestamps must increase strictly");
     }
+    // Caps: a replay steps the haptic loop through the whole span (1e6 s is 1e9 steps at 1 kHz).
+    if (!trajectory.empty() && !(s.t - trajectory.t.front() <= limits.max_duration_s)) {
+      throw InputError(FileLocation(name, line.number, fields[0].column) + "timestamp " +
+                       FormatNumber9(s.t) + " is " + FormatNumber9(s.t - trajectory.t.front()) +
+                       " s after the first (line " + std::to_string(first_line) +
+                       "); expected a span of at most " +
+                       CapText("SUPERZ_MAX_DURATION_S", limits.max_duration_s) + " s");
+    }
+    if (trajectory.t.size() >= limits.max_trajectory_samples) {
+      throw InputError(FileLocation(name, line.number, 1) + "more than " +
+                       std::to_string(limits.max_trajectory_samples) +
+                       " samples; expected at most " +
+                       CapText("SUPERZ_MAX_TRAJECTORY_SAMPLES", limits.max_trajectory_samples));
+    }
+    if (trajectory.empty()) first_line = line.number;
     s.p_WD = Eigen::Vector3d(values[kX], values[kY], values[kZ]);
     if (layout.has_quaternion) {
       Eigen::Quaterniond q(values[kQw], values[kQx], values[kQy], values[kQz]);
@@ -299,7 +316,7 @@ Trajectory ParseTrajectory(std::string_view text, const std::string& name,
 }
 
 Trajectory ReadTrajectory(const std::string& path, std::vector<std::string>* warnings) {
-  return ParseTrajectory(ReadTextFile(path, "trajectory file"), path, warnings);
+  return ParseTrajectory(ReadTextFile(path, "a trajectory file"), path, warnings);
 }
 
 std::string TrajectoryCsvHeader(bool with_buttons, bool with_force) {

@@ -5,6 +5,7 @@
 #include <charconv>
 
 #include "superz/base/check.h"
+#include "superz/base/input_limits.h"
 #include "superz/base/source_location.h"
 #include "superz/base/text_fields.h"
 #include "superz/base/warnings.h"
@@ -149,6 +150,15 @@ WaypointScript ParseWaypointScript(std::string_view text, const std::string& nam
                          FormatNumber9(script.waypoints.back().t) + " (line " +
                          std::to_string(previous_line) + "); times must increase strictly");
       }
+      // A recording steps the haptic loop through the whole span.
+      if (!script.waypoints.empty() &&
+          !(w.t - script.waypoints.front().t <= DefaultInputLimits().max_duration_s)) {
+        throw InputError(
+            FileLocation(name, line.number, fields[0].column) + "waypoint time " +
+            std::string(fields[0].text) + " is " + FormatNumber9(w.t - script.waypoints.front().t) +
+            " s after the first; expected a span of at most " +
+            CapText("SUPERZ_MAX_DURATION_S", DefaultInputLimits().max_duration_s) + " s");
+      }
       script.waypoints.push_back(w);
       previous_line = line.number;
     }
@@ -164,7 +174,7 @@ WaypointScript ParseWaypointScript(std::string_view text, const std::string& nam
 }
 
 WaypointScript ReadWaypointScript(const std::string& path, std::vector<std::string>* warnings) {
-  return ParseWaypointScript(ReadTextFile(path, "waypoint script"), path, warnings);
+  return ParseWaypointScript(ReadTextFile(path, "a waypoint script"), path, warnings);
 }
 
 }  // namespace superz

@@ -50,6 +50,7 @@ std::string Trim(std::string s) {
 
 struct InrHeader {
   std::map<std::string, std::string> fields;
+  std::size_t size = 0;  // bytes, whole 256-byte blocks
   const std::filesystem::path* path = nullptr;
 
   bool Has(const std::string& key) const { return fields.count(key) > 0; }
@@ -114,6 +115,7 @@ InrHeader ReadHeader(const std::filesystem::path& path, gzFile file) {
   }
   InrHeader header;
   header.path = &path;
+  header.size = text.size();
   std::size_t start = std::strlen(kMagic);
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
@@ -205,13 +207,8 @@ DecodedVolume ReadInr(const std::filesystem::path& path, const VolumeLoadOptions
                      "decm, alpha, pc (little endian) or sun, sgi (big)");
 
   if (!with_data) return volume;
-  volume.bytes.resize(bytes);
-  bool error = false;
-  const std::size_t got = GzReadAll(file.get(), volume.bytes.data(), bytes, &error);
-  if (error) ThrowVolumeError(path, "data", "a read error (corrupt gzip?)", "readable voxel data");
-  if (got < bytes)
-    ThrowVolumeError(path, "data", std::to_string(got) + " bytes of voxels",
-                     std::to_string(bytes) + " bytes (XDIM x YDIM x ZDIM x PIXSIZE)");
+  if (gzdirect(file.get())) CheckPayloadFits(path, header.size, bytes);
+  volume.bytes = ReadPayload(path, file.get(), bytes, header.size, options);
   if (big_endian == HostIsLittleEndian()) SwapBytes(volume.bytes, VoxelSize(volume.type));
   return volume;
 }

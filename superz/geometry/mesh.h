@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "superz/base/input_limits.h"
+
 namespace superz {
 
 class Mesh {
@@ -39,8 +41,9 @@ struct MeshTopology {
 MeshTopology AnalyseTopology(const Mesh& mesh);
 
 /** Loads OBJ, OFF, STL or PLY; throws InputError naming the file for an unreadable, empty or
- * non-manifold mesh. */
-Mesh LoadMesh(const std::filesystem::path& path);
+ * non-manifold mesh, one asking for more than `limits` allow (vertices, faces, a face's vertices)
+ * or one that exhausts memory. */
+Mesh LoadMesh(const std::filesystem::path& path, const InputLimits& limits = DefaultInputLimits());
 /** Writes Wavefront OBJ (positions and triangles, in the mesh's own frame and units); throws
  * InputError naming the file for another extension or a file that cannot be written. */
 void SaveMesh(const std::filesystem::path& path, const Mesh& mesh);

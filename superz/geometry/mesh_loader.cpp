@@ -9,12 +9,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <sstream>
 
 #include "superz/base/check.h"
+#include "superz/geometry/internal/mesh_file_check.h"
 #include "superz/geometry/mesh.h"
 
 namespace superz {
@@ -25,92 +25,6 @@ using OpenMeshTriangles = OpenMesh::TriMesh_ArrayKernelT<>;
 [[noreturn]] void Fail(const std::filesystem::path& path, const std::string& field,
                        const std::string& found, const std::string& expected) {
   throw InputError(path.string() + ": " + field + ": found " + found + ", expected " + expected);
-}
-
-std::uintmax_t ParseCount(const std::filesystem::path& path, const std::string& field,
-                          const std::string& token, std::uintmax_t limit) {
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    if (token.empty() || token[0] == '-') throw std::invalid_argument(token);
-    value = std::stoull(token, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != token.size()) Fail(path, field, "'" + token + "'", "a count");
-  if (value > limit)
-    Fail(path, field, std::to_string(value),
-         "at most " + std::to_string(limit) + " (the file is too short for more)");
-  return value;
-}
-
-/** Checks the element counts of OFF, PLY and binary STL headers against the file size before
- * OpenMesh reads them: it trusts them and reserves memory accordingly (gigabytes for a broken
- * header). */
-void CheckHeaderCounts(const std::filesystem::path& path, const std::string& ext) {
-  const std::uintmax_t size = std::filesystem::file_size(path);
-  std::ifstream in(path, std::ios::binary);
-  if (ext == ".stl") {
-    char head[84] = {};
-    in.read(head, 84);
-    const bool ascii = in.gcount() >= 5 && std::strncmp(head, "solid", 5) == 0;
-    std::uint32_t count = 0;
-    if (in.gcount() == 84) std::memcpy(&count, head + 80, 4);
-    const bool binary_fits = in.gcount() == 84 && 84 + 50 * std::uintmax_t(count) == size;
-    if (!ascii && !binary_fits)
-      Fail(path, "triangle count",
-           in.gcount() < 84 ? "a " + std::to_string(in.gcount()) + "-byte file"
-                            : std::to_string(count),
-           "a binary STL of 84 + 50 * count bytes (" + std::to_string(size) + " here)");
-    return;
-  }
-  std::string line;
-  auto next = [&](std::string& out) {
-    while (std::getline(in, out)) {
-      if (!out.empty() && out.back() == '\r') out.pop_back();
-      const auto first = out.find_first_not_of(" \t");
-      if (first == std::string::npos || out[first] == '#') continue;
-      return true;
-    }
-    return false;
-  };
-  if (ext == ".off") {
-    if (!next(line)) Fail(path, "header", "an empty file", "an OFF header");
-    std::istringstream words(line);
-    std::string keyword;
-    words >> keyword;
-    if (keyword.find("OFF") == std::string::npos)
-      Fail(path, "header", "'" + keyword + "'", "a first word ending in OFF");
-    if (keyword.find("BINARY") != std::string::npos) return;
-    std::vector<std::string> counts;
-    for (std::string w; words >> w;) counts.push_back(w);
-    if (counts.empty() && next(line)) {
-      std::istringstream more(line);
-      for (std::string w; more >> w;) counts.push_back(w);
-    }
-    if (counts.size() < 2) Fail(path, "header", "'" + line + "'", "vertex, face and edge counts");
-    ParseCount(path, "vertex count", counts[0], size / 2);
-    ParseCount(path, "face count", counts[1], size / 2);
-  } else if (ext == ".ply") {
-    std::size_t read = 0;
-    bool ended = false;
-    while (std::getline(in, line) && read < (1u << 20)) {
-      read += line.size() + 1;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      std::istringstream words(line);
-      std::string word, name, count;
-      words >> word;
-      if (word == "end_header") {
-        ended = true;
-        break;
-      }
-      if (word == "element") {
-        words >> name >> count;
-        ParseCount(path, "element " + name, count, size);
-      }
-    }
-    if (!ended) Fail(path, "header", "no end_header line", "a PLY header ending in end_header");
-  }
 }
 
 /** A second target of OpenMesh's error stream (which also goes on to stderr): records into
@@ -153,23 +67,17 @@ int CountOccurrences(const std::string& text, const std::string& word) {
   return n;
 }
 
-}  // namespace
-
-Mesh LoadMesh(const std::filesystem::path& path) {
+Mesh LoadMeshChecked(const std::filesystem::path& path, const InputLimits& limits) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
   if (ext != ".obj" && ext != ".off" && ext != ".stl" && ext != ".ply")
     Fail(path, "extension", "'" + path.extension().string() + "'", ".obj, .off, .stl or .ply");
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    Fail(path, "file", "no such file", "an existing mesh file");
-
-  CheckHeaderCounts(path, ext);
+  CheckMeshFile(path, ext, limits);
 
   OpenMeshTriangles om;
   std::ostringstream messages;
-  bool read = false;
+  bool read = false, out_of_memory = false;
   std::string failure;
   {
     std::lock_guard<std::mutex> lock(ErrorSinkMutex());
@@ -179,6 +87,8 @@ Mesh LoadMesh(const std::filesystem::path& path) {
     try {
       OpenMesh::IO::Options options;
       read = OpenMesh::IO::read_mesh(om, path.string(), options);
+    } catch (const std::bad_alloc&) {
+      out_of_memory = true;
     } catch (const std::exception& e) {
       // Its PLY reader throws (even std::bad_alloc) on some broken headers.
       failure.append(" (").append(e.what()).append(")");
@@ -186,6 +96,7 @@ Mesh LoadMesh(const std::filesystem::path& path) {
     omlog().enable();
     sink.capture = nullptr;
   }
+  if (out_of_memory) throw std::bad_alloc();
   if (!read)
     Fail(path, "file", "content OpenMesh cannot read" + failure,
          "a valid " + ext.substr(1) + " mesh (OBJ, OFF, STL or PLY)");
@@ -227,6 +138,18 @@ Mesh LoadMesh(const std::filesystem::path& path) {
              std::to_string(topology.non_manifold_vertices) + " non-manifold vertex(es)",
          "a manifold mesh");
   return mesh;
+}
+
+}  // namespace
+
+Mesh LoadMesh(const std::filesystem::path& path, const InputLimits& limits) {
+  try {
+    return LoadMeshChecked(path, limits);
+  } catch (const std::bad_alloc&) {
+    throw InputError(path.string() +
+                     ": out of memory while loading this mesh (the caps in README.md's \"Input "
+                     "limits\" bound what a file may ask for)");
+  }
 }
 
 }  // namespace superz

@@ -11,6 +11,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -27,6 +28,10 @@ struct NiftiDeleter {
   void operator()(nifti_image* image) const { nifti_image_free(image); }
 };
 using NiftiPtr = std::unique_ptr<nifti_image, NiftiDeleter>;
+struct GzCloser {
+  void operator()(gzFile_s* file) const { gzclose(file); }
+};
+using GzFile = std::unique_ptr<gzFile_s, GzCloser>;
 
 void QuietNiftilib() {
   // niftilib reports on stderr; our InputErrors say what went wrong instead.
@@ -61,9 +66,31 @@ T Load(const unsigned char* bytes, bool swapped) {
   return value;
 }
 
-/** Checks sizeof_hdr and the magic ourselves (niftilib would take a bad file for ANALYZE or fail
- * without saying why) and keeps the stored pixdim. */
-HeaderStart CheckNiftiHeaderStart(const std::filesystem::path& path) {
+/** dim[0] in 1..7 and dim[1..dim[0]] >= 1, read from the stored header: niftilib indexes dim[]
+ * by dim[0] (past the array for 100) and converts before checking. */
+void CheckDims(const std::filesystem::path& path, const std::int64_t dim[8],
+               const VolumeLoadOptions& options) {
+  if (dim[0] < 1 || dim[0] > 7)
+    ThrowVolumeError(path, "dim[0]", std::to_string(dim[0]), "a number of dimensions in 1..7");
+  std::ostringstream shown;
+  for (int d = 1; d <= dim[0]; ++d) shown << (d > 1 ? " " : "") << dim[d];
+  for (int d = 1; d <= dim[0]; ++d)
+    if (dim[d] < 1 || dim[d] > INT_MAX)
+      ThrowVolumeError(path, "dim[1.." + std::to_string(dim[0]) + "]", shown.str(),
+                       "sizes between 1 and " + std::to_string(INT_MAX));
+  for (int d = 4; d <= dim[0]; ++d)
+    if (dim[d] > 1)
+      ThrowVolumeError(path, "dim",
+                       "dim[0] = " + std::to_string(dim[0]) + " with sizes " + shown.str(),
+                       "a 3-D volume (dim[4..7] = 1)");
+  const std::int64_t dims[3] = {dim[1], dim[0] >= 2 ? dim[2] : 1, dim[0] >= 3 ? dim[3] : 1};
+  CheckedPayloadBytes(path, "dim[1..3]", dims, 1, options);  // the voxel cap, before any type
+}
+
+/** Checks sizeof_hdr, the magic and the dimensions ourselves (niftilib would take a bad file for
+ * ANALYZE, fail without saying why, or read past its arrays) and keeps the stored pixdim. */
+HeaderStart CheckNiftiHeaderStart(const std::filesystem::path& path,
+                                  const VolumeLoadOptions& options) {
   unsigned char header[540] = {};
   gzFile file = gzopen(path.c_str(), "rb");
   if (!file) ThrowVolumeError(path, "file", "a file that cannot be opened", "a readable file");
@@ -80,6 +107,10 @@ HeaderStart CheckNiftiHeaderStart(const std::filesystem::path& path) {
   const bool swapped = size != 348 && size != 540;
   HeaderStart start;
   start.version = v2 ? 2 : 1;
+  std::int64_t dim[8];
+  for (int d = 0; d < 8; ++d)
+    dim[d] = v2 ? Load<std::int64_t>(header + 16 + 8 * d, swapped)
+                : Load<std::int16_t>(header + 40 + 2 * d, swapped);
   for (int a = 0; a < 3; ++a)
     start.pixdim[a] = v2 ? Load<double>(header + 104 + 8 * (a + 1), swapped)
                          : double(Load<float>(header + 76 + 4 * (a + 1), swapped));
@@ -89,11 +120,13 @@ HeaderStart CheckNiftiHeaderStart(const std::filesystem::path& path) {
     if (std::memcmp(header + 4, "n+2\0", 4) != 0)  // niftilib does not check the last 4
       ThrowVolumeError(path, "magic", "'" + Printable(header + 4, 4) + "'",
                        "'n+2' (single-file NIfTI-2)");
+    CheckDims(path, dim, options);
     return start;
   }
   if (std::memcmp(header + 344, "n+1\0", 4) != 0)
     ThrowVolumeError(path, "magic", "'" + Printable(header + 344, 4) + "'",
                      "'n+1' (single-file NIfTI-1)");
+  CheckDims(path, dim, options);
   return start;
 }
 
@@ -143,7 +176,7 @@ DecodedVolume ReadNifti(const std::filesystem::path& path, const VolumeLoadOptio
                         bool with_data) {
   RequireFile(path);
   QuietNiftilib();
-  const HeaderStart start = CheckNiftiHeaderStart(path);
+  const HeaderStart start = CheckNiftiHeaderStart(path, options);
   const int version = start.version;
   NiftiPtr image(nifti_image_read(path.c_str(), 0));
   if (!image)
@@ -160,15 +193,6 @@ DecodedVolume ReadNifti(const std::filesystem::path& path, const VolumeLoadOptio
         "or float64");
   volume.info.data_type = ToString(volume.type);
 
-  std::int64_t extra = 1;
-  for (int d = 4; d <= 7; ++d)
-    if (image->dim[0] >= d && image->dim[d] > 1) extra *= image->dim[d];
-  if (extra != 1) {
-    std::ostringstream shown;
-    shown << "dim[0] = " << image->dim[0] << " with dim[4..7] = " << image->dim[4] << " "
-          << image->dim[5] << " " << image->dim[6] << " " << image->dim[7];
-    ThrowVolumeError(path, "dim", shown.str(), "a 3-D volume (dim[4..7] = 1)");
-  }
   const std::int64_t dims[3] = {image->dim[1], image->dim[0] >= 2 ? image->dim[2] : 1,
                                 image->dim[0] >= 3 ? image->dim[3] : 1};
   const std::size_t bytes =
@@ -208,23 +232,20 @@ DecodedVolume ReadNifti(const std::filesystem::path& path, const VolumeLoadOptio
   }
   if (!with_data) return volume;
 
-  // An uncompressed file too short for its voxels: say so before niftilib tries.
-  const bool compressed = nifti_is_gzfile(path.c_str()) != 0;
-  if (!compressed) {
-    const std::uintmax_t size = std::filesystem::file_size(path);
-    const std::uintmax_t need = std::uintmax_t(image->iname_offset) + bytes;
-    if (size < need)
-      ThrowVolumeError(path, "data", std::to_string(size) + " bytes in the file",
-                       std::to_string(need) + " bytes (vox_offset " +
-                           std::to_string(image->iname_offset) + " + " + std::to_string(bytes) +
-                           " bytes of voxels)");
-  }
-  if (nifti_image_load(image.get()) < 0 || image->data == nullptr)
-    ThrowVolumeError(path, "data", "truncated or unreadable voxel data",
-                     std::to_string(bytes) + " bytes of voxels after vox_offset " +
-                         std::to_string(image->iname_offset));
-  volume.bytes.resize(bytes);
-  std::memcpy(volume.bytes.data(), image->data, bytes);
+  // The voxels are read here, not by nifti_image_load, which allocates what the header says
+  // before reading: a plain file is measured first, a gzip stream inflated chunk by chunk.
+  if (image->iname_offset < 0)
+    ThrowVolumeError(path, "vox_offset", std::to_string(image->iname_offset), "an offset >= 0");
+  const std::uintmax_t offset = std::uintmax_t(image->iname_offset);
+  GzFile file(gzopen(path.c_str(), "rb"));
+  if (!file) ThrowVolumeError(path, "file", "a file that cannot be opened", "a readable file");
+  if (gzdirect(file.get())) CheckPayloadFits(path, offset, bytes);
+  if (gzseek(file.get(), z_off_t(offset), SEEK_SET) != z_off_t(offset))
+    ThrowVolumeError(path, "data",
+                     "truncated: header says voxels start at vox_offset " + std::to_string(offset),
+                     std::to_string(bytes) + " bytes of voxels there");
+  volume.bytes = ReadPayload(path, file.get(), bytes, offset, options);
+  if (image->byteorder != nifti_short_order()) SwapBytes(volume.bytes, VoxelSize(volume.type));
   return volume;
 }
 

@@ -12,6 +12,7 @@
 
 #include <teem/nrrd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,8 @@
 #include <mutex>
 #include <sstream>
 
+#include "superz/base/check.h"
+#include "superz/base/input_file.h"
 #include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
@@ -138,18 +141,82 @@ double StoredValue(const unsigned char* data, VoxelType type, std::size_t index)
   return 0.0;
 }
 
-NrrdPtr LoadLocked(const std::filesystem::path& path, bool skip_data) {
+/** Whether `file` lies inside `folder` once both are resolved (links and `..` included). */
+bool IsInside(const std::filesystem::path& file, const std::filesystem::path& folder) {
+  std::error_code error;
+  const std::filesystem::path f = std::filesystem::weakly_canonical(file, error);
+  const std::filesystem::path d = std::filesystem::weakly_canonical(folder, error);
+  if (error) return false;
+  const auto [end, at] = std::mismatch(d.begin(), d.end(), f.begin(), f.end());
+  return end == d.end();
+}
+
+/** The detached data files a header names: each a regular file inside the header's folder (unless
+ * allowed), and, for raw encoding, large enough for the payload before teem allocates it. */
+void CheckDataFiles(const std::filesystem::path& path, const NrrdIoState& nio,
+                    std::size_t payload_bytes, const VolumeLoadOptions& options) {
+  if (nio.dataFNFormat)
+    ThrowVolumeError(path, "data file", std::string("'") + nio.dataFNFormat + "' (a pattern)",
+                     "one data file or a LIST of them");
+  const unsigned count = nio.dataFNArr ? nio.dataFNArr->len : 0;
+  const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+  std::uintmax_t raw_bytes = 0;
+  for (unsigned i = 0; i < count; ++i) {
+    const std::string name = nio.dataFN[i];
+    const std::filesystem::path given(name);
+    const std::filesystem::path file = given.is_absolute() ? given : folder / given;
+    if (!options.allow_outside_data_files && (given.is_absolute() || !IsInside(file, folder)))
+      ThrowVolumeError(path, "data file", "'" + name + "', outside the header's folder",
+                       "a data file in " + folder.string() +
+                           " (SUPERZ_ALLOW_OUTSIDE_DATA_FILES=1 allows others)");
+    try {
+      RequireRegularFile(file, "a data file");
+    } catch (const InputError& e) {
+      ThrowVolumeError(path, "data file", "'" + name + "' (" + e.what() + ")",
+                       "a regular data file");
+    }
+    std::error_code error;
+    raw_bytes += std::filesystem::file_size(file, error);
+  }
+  if (count == 0) {
+    std::error_code error;
+    raw_bytes = std::filesystem::file_size(path, error);  // attached: header and data together
+  } else if (nio.byteSkip > 0) {
+    raw_bytes -= std::min<std::uintmax_t>(raw_bytes, std::uintmax_t(nio.byteSkip) * count);
+  }
+  if (nio.encoding == nrrdEncodingRaw && raw_bytes < payload_bytes)
+    ThrowVolumeError(path, "data",
+                     "truncated: header says " + std::to_string(payload_bytes) +
+                         " bytes, file has " + std::to_string(raw_bytes),
+                     "raw data of the header's sizes and type");
+}
+
+/** The header alone (its data files are not opened). */
+NrrdPtr LoadHeaderLocked(const std::filesystem::path& path) {
   NrrdPtr nrrd(nrrdNew());
   std::unique_ptr<NrrdIoState, IoDeleter> nio(nrrdIoStateNew());
-  nio->skipData = skip_data ? AIR_TRUE : AIR_FALSE;
-  if (nrrdLoad(nrrd.get(), path.c_str(), nio.get()) != 0) {
-    const std::string why = TakeBiff();
-    if (skip_data)
-      ThrowVolumeError(path, "header", "a header teem rejects (" + why + ")",
-                       "a valid NRRD header");
-    ThrowVolumeError(path, "data", "voxel data teem cannot read (" + why + ")",
+  nio->skipData = AIR_TRUE;
+  if (nrrdLoad(nrrd.get(), path.c_str(), nio.get()) != 0)
+    ThrowVolumeError(path, "header", "a header teem rejects (" + TakeBiff() + ")",
+                     "a valid NRRD header");
+  return nrrd;
+}
+
+/** The header again, its data files checked, then the data. */
+NrrdPtr LoadDataLocked(const std::filesystem::path& path, std::size_t payload_bytes,
+                       const VolumeLoadOptions& options) {
+  NrrdPtr header(nrrdNew());
+  std::unique_ptr<NrrdIoState, IoDeleter> header_io(nrrdIoStateNew());
+  header_io->skipData = AIR_TRUE;
+  if (nrrdLoad(header.get(), path.c_str(), header_io.get()) != 0)
+    ThrowVolumeError(path, "header", "a header teem rejects (" + TakeBiff() + ")",
+                     "a valid NRRD header");
+  CheckDataFiles(path, *header_io, payload_bytes, options);
+  NrrdPtr nrrd(nrrdNew());
+  std::unique_ptr<NrrdIoState, IoDeleter> nio(nrrdIoStateNew());
+  if (nrrdLoad(nrrd.get(), path.c_str(), nio.get()) != 0)
+    ThrowVolumeError(path, "data", "voxel data teem cannot read (" + TakeBiff() + ")",
                      "as many voxels as the header's sizes and type ask for");
-  }
   return nrrd;
 }
 
@@ -160,7 +227,7 @@ DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOption
   RequireFile(path);
   CheckMagic(path);
   std::lock_guard<std::mutex> lock(TeemMutex());
-  NrrdPtr nrrd = LoadLocked(path, /*skip_data=*/true);
+  NrrdPtr nrrd = LoadHeaderLocked(path);
 
   const std::string name = path.filename().string();
   const bool seg = EndsWith(name, ".seg.nrrd");
@@ -183,10 +250,14 @@ DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOption
   std::int64_t dims[3];
   for (int d = 0; d < 3; ++d) dims[d] = std::int64_t(nrrd->axis[spatial[d]].size);
   const std::size_t layers = list_axis >= 0 ? nrrd->axis[list_axis].size : 1;
+  // Segment l becomes label l + 1, a 16-bit label.
+  if (layers > 65535)
+    ThrowVolumeError(path, "sizes", std::to_string(layers) + " segment layers",
+                     "at most 65535 (one 16-bit label per layer)");
+  std::size_t payload = 0;  // from disk: every layer
   {
-    // The payload read from disk holds every layer.
-    std::int64_t all[3] = {dims[0] * std::int64_t(layers), dims[1], dims[2]};
-    if (layers > 1) CheckedPayloadBytes(path, "sizes", all, VoxelSize(stored), options);
+    const std::int64_t all[3] = {dims[0] * std::int64_t(layers), dims[1], dims[2]};
+    payload = CheckedPayloadBytes(path, "sizes", all, VoxelSize(stored), options);
   }
   volume.type = list_axis >= 0 ? VoxelType::kUint16 : stored;
   const std::size_t bytes = CheckedPayloadBytes(path, "sizes", dims, VoxelSize(stored), options);
@@ -227,7 +298,7 @@ DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOption
   volume.info.data_type = ToString(volume.type);
   if (!with_data) return volume;
 
-  nrrd = LoadLocked(path, /*skip_data=*/false);
+  nrrd = LoadDataLocked(path, payload, options);
   if (!nrrd->data) ThrowVolumeError(path, "data", "no voxels", std::to_string(bytes) + " bytes");
   if (list_axis < 0) {
     volume.bytes.resize(bytes);

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "superz/base/input_file.h"
+#include "superz/base/nesting_depth.h"
 #include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
@@ -39,21 +41,21 @@ DecodedVolume ReadRaw(const std::filesystem::path& path, const VolumeLoadOptions
   RequireFile(path);
   std::filesystem::path sidecar = path;
   sidecar += ".json";
-  {
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(sidecar, error))
-      ThrowVolumeError(sidecar, "file", "no such file",
-                       "a JSON sidecar beside the .raw file (dims, spacing, origin, type, endian)");
-  }
+  const std::string text = ReadRegularFile(
+      sidecar, "a JSON sidecar beside the .raw file (dims, spacing, origin, type, endian)",
+      options.limits.max_text_bytes);
+  const std::size_t max_depth = options.limits.max_nesting_depth;
+  if (const NestingDepth n = JsonNesting(text, max_depth); n.depth > max_depth)
+    ThrowVolumeError(sidecar, "json",
+                     "nesting deeper than " + std::to_string(max_depth) + " levels at line " +
+                         std::to_string(n.line) + ", column " + std::to_string(n.column),
+                     "at most " + CapText("SUPERZ_MAX_NESTING_DEPTH", max_depth) + " levels");
   json doc;
-  {
-    std::ifstream in(sidecar);
-    try {
-      doc = json::parse(in);
-    } catch (const json::exception& e) {
-      ThrowVolumeError(sidecar, "json", std::string("a syntax error (") + e.what() + ")",
-                       "a JSON object");
-    }
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    ThrowVolumeError(sidecar, "json", std::string("a syntax error (") + e.what() + ")",
+                     "a JSON object");
   }
   if (!doc.is_object()) ThrowVolumeError(sidecar, "json", Shown(doc), "a JSON object");
 

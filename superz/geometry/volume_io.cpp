@@ -8,6 +8,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "superz/base/check.h"
 #include "superz/geometry/internal/volume_reader.h"
 
 namespace superz {
@@ -80,13 +81,19 @@ void ToScalars(const DecodedVolume& v, std::vector<float>& out) {
     out[n] = scaled ? float(slope * double(data[n]) + inter) : float(data[n]);
 }
 
-}  // namespace
-
-VolumeFileInfo ReadVolumeInfo(const std::filesystem::path& path, const VolumeLoadOptions& options) {
-  return Read(path, options, /*with_data=*/false).info;
+/** Out of memory while loading names the file (a bare "std::bad_alloc" says nothing). */
+template <typename Load>
+auto NamingFileOnBadAlloc(const std::filesystem::path& path, Load load) {
+  try {
+    return load();
+  } catch (const std::bad_alloc&) {
+    throw InputError(path.string() +
+                     ": out of memory while loading this volume (the caps in README.md's \"Input "
+                     "limits\" bound what a file may ask for)");
+  }
 }
 
-LabelVolume LoadLabelVolume(const std::filesystem::path& path, const VolumeLoadOptions& options) {
+LabelVolume LoadLabels(const std::filesystem::path& path, const VolumeLoadOptions& options) {
   const DecodedVolume v = Read(path, options, /*with_data=*/true);
   std::vector<std::uint16_t> labels(v.info.geometry.num_voxels());
   int bits = 16;
@@ -122,7 +129,7 @@ LabelVolume LoadLabelVolume(const std::filesystem::path& path, const VolumeLoadO
   return LabelVolume(v.info.geometry, std::move(labels), bits);
 }
 
-ScalarVolume LoadScalarVolume(const std::filesystem::path& path, const VolumeLoadOptions& options) {
+ScalarVolume LoadScalars(const std::filesystem::path& path, const VolumeLoadOptions& options) {
   const DecodedVolume v = Read(path, options, /*with_data=*/true);
   std::vector<float> values(v.info.geometry.num_voxels());
   switch (v.type) {
@@ -152,6 +159,20 @@ ScalarVolume LoadScalarVolume(const std::filesystem::path& path, const VolumeLoa
       break;
   }
   return ScalarVolume(v.info.geometry, std::move(values));
+}
+
+}  // namespace
+
+VolumeFileInfo ReadVolumeInfo(const std::filesystem::path& path, const VolumeLoadOptions& options) {
+  return NamingFileOnBadAlloc(path, [&] { return Read(path, options, /*with_data=*/false).info; });
+}
+
+LabelVolume LoadLabelVolume(const std::filesystem::path& path, const VolumeLoadOptions& options) {
+  return NamingFileOnBadAlloc(path, [&] { return LoadLabels(path, options); });
+}
+
+ScalarVolume LoadScalarVolume(const std::filesystem::path& path, const VolumeLoadOptions& options) {
+  return NamingFileOnBadAlloc(path, [&] { return LoadScalars(path, options); });
 }
 
 }  // namespace superz

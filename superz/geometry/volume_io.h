@@ -16,13 +16,19 @@
 #include <filesystem>
 #include <string>
 
+#include "superz/base/input_limits.h"
 #include "superz/geometry/volume.h"
 
 namespace superz {
 
 struct VolumeLoadOptions {
-  /** Largest voxel payload accepted, bytes; a header asking for more is rejected. */
-  std::size_t max_bytes = std::size_t(4) << 30;
+  /** Caps checked before allocating (base/input_limits.h): voxels, payload bytes, bytes inflated
+   * from a gzip stream. A header asking for more is rejected naming the cap. */
+  InputLimits limits = DefaultInputLimits();
+  /** An NRRD header's detached `data file:` must lie in the header's folder (or below it): an
+   * absolute path or one leaving it through `..` or a link is refused unless this is true
+   * (SUPERZ_ALLOW_OUTSIDE_DATA_FILES=1 in the environment sets it by default). */
+  bool allow_outside_data_files = limits.allow_outside_data_files;
 };
 
 /** What a volume file's header says, without reading its voxels. */

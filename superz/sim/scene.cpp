@@ -1,11 +1,14 @@
 #include "superz/sim/scene.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <unordered_set>
 
 #include "superz/base/check.h"
+#include "superz/base/input_file.h"
+#include "superz/base/input_limits.h"
+#include "superz/base/nesting_depth.h"
 #include "superz/base/source_location.h"
+#include "superz/base/text_fields.h"
 #include "superz/devices/device_spec.h"
 #include "superz/geometry/volume_io.h"
 #include "superz/sim/internal/toml_reader.h"
@@ -42,6 +45,11 @@ std::filesystem::path ResolveExisting(TomlReader& t, const std::string& key,
   if (!std::filesystem::exists(p))
     t.Fail(key, what + " '" + value + "' not found (looked for " + p.string() + ")" +
                     (given.is_absolute() ? "" : FetchHint(base, p)));
+  try {
+    RequireRegularFile(p, "a " + what);
+  } catch (const InputError& e) {
+    t.Fail(key, e.what());
+  }
   return std::filesystem::weakly_canonical(p);
 }
 
@@ -101,13 +109,19 @@ MaterialHaptics ParseHaptics(TomlReader& m) {
 }
 
 std::vector<SceneMaterial> ParseMaterials(TomlReader& root, const VolumeSource& volume) {
+  std::vector<TomlReader> entries = root.TableArray("material");
+  const std::uint64_t cap = DefaultInputLimits().max_materials;
+  if (entries.size() > cap)
+    root.Fail("material", "found " + std::to_string(entries.size()) +
+                              " [[material]] entries, expected at most " +
+                              CapText("SUPERZ_MAX_MATERIALS", cap));
   std::vector<SceneMaterial> materials;
-  for (TomlReader& m : root.TableArray("material")) {
+  std::unordered_set<std::string> names;  // a set: comparing each with all before is quadratic
+  for (TomlReader& m : entries) {
     SceneMaterial sm;
     const auto name = m.OptionalString("name");
     if (!name || name->empty()) m.Fail("name", "every [[material]] needs a non-empty name");
-    for (const SceneMaterial& other : materials)
-      if (other.look.name == *name) m.Fail("name", "duplicate material name '" + *name + "'");
+    if (!names.insert(*name).second) m.Fail("name", "duplicate material name '" + *name + "'");
     sm.look.name = *name;
     const bool has_label = m.Has("label"), has_scalar = m.Has("scalar");
     if (has_label == has_scalar)
@@ -291,7 +305,14 @@ SimSettings ParseSim(TomlReader& root) {
   if (auto t = root.Table("sim")) {
     s.haptic_rate = t->NumberIn("haptic_rate", s.haptic_rate, 1, 1e5);
     s.frame_rate = t->NumberIn("frame_rate", s.frame_rate, 1e-3, 1e4);
-    if (t->Has("duration")) s.duration = t->NumberIn("duration", 0, 0, 1e6);
+    if (t->Has("duration")) {
+      // A run steps the haptic loop through the whole duration.
+      const double cap = DefaultInputLimits().max_duration_s;
+      s.duration = t->NumberIn("duration", 0, 0, 1e300);
+      if (*s.duration > cap)
+        t->Fail("duration", "found " + FormatNumber9(*s.duration) + " s, expected at most " +
+                                CapText("SUPERZ_MAX_DURATION_S", cap) + " s");
+    }
     if (auto stall = t->Table("stall")) {
       s.stall_at = stall->NumberIn("at", 0, 0, 1e6);
       s.stall_duration = stall->NumberIn("duration", 0, 0, 1);
@@ -323,6 +344,14 @@ SceneDescription Parse(toml::table& root_table, const std::string& file_name,
 }
 
 toml::table ParseToml(const std::string& text, const std::string& file_name) {
+  // toml++ nests a table per part of a dotted key and recurses per level: 60,000 parts overflow
+  // its stack.
+  const std::size_t max_depth = DefaultInputLimits().max_nesting_depth;
+  if (const NestingDepth n = TomlNesting(text, max_depth); n.depth > max_depth)
+    throw InputError(FileLocation(file_name, n.line, n.column) + "nesting deeper than " +
+                     std::to_string(max_depth) +
+                     " levels (key parts, tables, arrays); expected at most " +
+                     CapText("SUPERZ_MAX_NESTING_DEPTH", max_depth));
   try {
     return toml::parse(text, file_name);
   } catch (const toml::parse_error& e) {
@@ -343,11 +372,9 @@ SceneDescription ParseSceneText(const std::string& text, const std::string& file
 
 SceneDescription ParseSceneFile(const std::filesystem::path& file,
                                 const std::vector<std::string>& overrides) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot open the scene file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseSceneText(text.str(), file.string(), file.parent_path(), overrides);
+  const std::string text =
+      ReadRegularFile(file, "a scene file", DefaultInputLimits().max_text_bytes);
+  return ParseSceneText(text, file.string(), file.parent_path(), overrides);
 }
 
 std::string ToString(DeviceKind kind) {

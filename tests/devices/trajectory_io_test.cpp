@@ -196,7 +196,7 @@ TEST_F(TrajectoryIo, MissingFile) {
     ReadTrajectory((dir_ / "nope.csv").string());
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("nope.csv: cannot open trajectory file"));
+    EXPECT_THAT(e.what(), HasSubstr("nope.csv: file: found no such file, expected a trajectory file"));
   }
 }
 

@@ -6,7 +6,12 @@
 #include <sstream>
 #include <utility>
 
+#include <zlib.h>
+
+#include <algorithm>
+
 #include "superz/base/check.h"
+#include "superz/base/input_file.h"
 #include "superz/base/warnings.h"
 
 namespace superz {
@@ -63,14 +68,7 @@ void ThrowVolumeError(const std::filesystem::path& path, std::string_view field,
   throw InputError(message);
 }
 
-void RequireFile(const std::filesystem::path& path) {
-  std::error_code error;
-  const auto status = std::filesystem::status(path, error);
-  if (!std::filesystem::exists(status))
-    ThrowVolumeError(path, "file", "no such file", "an existing volume file");
-  if (!std::filesystem::is_regular_file(status))
-    ThrowVolumeError(path, "file", "not a regular file", "a volume file");
-}
+void RequireFile(const std::filesystem::path& path) { RequireRegularFile(path, "a volume file"); }
 
 std::size_t CheckedPayloadBytes(const std::filesystem::path& path, std::string_view field,
                                 const std::int64_t dims[3], std::size_t voxel_size,
@@ -81,20 +79,74 @@ std::size_t CheckedPayloadBytes(const std::filesystem::path& path, std::string_v
     if (dims[a] < 1 || dims[a] > INT_MAX)
       ThrowVolumeError(path, field, shown.str(),
                        "three dimensions, each between 1 and " + std::to_string(INT_MAX));
-  std::uint64_t bytes = voxel_size;
-  for (int a = 0; a < 3; ++a)
-    if (__builtin_mul_overflow(bytes, std::uint64_t(dims[a]), &bytes))
-      ThrowVolumeError(path, field,
-                       shown.str() + " voxels of " + std::to_string(voxel_size) +
-                           " bytes (the byte count overflows 64 bits)",
-                       "a payload of at most " + std::to_string(options.max_bytes) + " bytes");
-  if (bytes > options.max_bytes || bytes > std::uint64_t(SIZE_MAX))
+  // Three factors below 2^31 cannot overflow 64 bits as a voxel count.
+  const std::uint64_t voxels =
+      std::uint64_t(dims[0]) * std::uint64_t(dims[1]) * std::uint64_t(dims[2]);
+  if (voxels > options.limits.max_voxels)
+    ThrowVolumeError(
+        path, field, shown.str() + " = " + std::to_string(voxels) + " voxels",
+        "at most " + CapText("SUPERZ_MAX_VOXELS", options.limits.max_voxels) + " voxels");
+  std::uint64_t bytes = 0;
+  if (__builtin_mul_overflow(voxels, std::uint64_t(voxel_size), &bytes) ||
+      bytes > options.limits.max_volume_bytes || bytes > std::uint64_t(SIZE_MAX))
     ThrowVolumeError(
         path, field,
         shown.str() + " voxels of " + std::to_string(voxel_size) +
-            " bytes = " + std::to_string(bytes) + " bytes",
-        "a payload of at most max_bytes = " + std::to_string(options.max_bytes) + " bytes");
+            " bytes = " + std::to_string(voxels) + " x " + std::to_string(voxel_size) + " bytes",
+        "a payload of at most " +
+            CapText("SUPERZ_MAX_VOLUME_BYTES", options.limits.max_volume_bytes) + " bytes");
   return std::size_t(bytes);
+}
+
+void CheckPayloadFits(const std::filesystem::path& path, std::uintmax_t offset, std::size_t bytes) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) ThrowVolumeError(path, "file", error.message(), "a readable file");
+  const std::uintmax_t has = size > offset ? size - offset : 0;
+  if (has < bytes)
+    ThrowVolumeError(path, "data",
+                     "truncated: header says " + std::to_string(bytes) + " bytes, file has " +
+                         std::to_string(has) + " (after " + std::to_string(offset) +
+                         " bytes of header)",
+                     "a file of " + std::to_string(offset + bytes) + " bytes");
+}
+
+std::vector<unsigned char> ReadPayload(const std::filesystem::path& path, gzFile file,
+                                       std::size_t bytes, std::uint64_t inflated_before,
+                                       const VolumeLoadOptions& options) {
+  const bool plain = gzdirect(file) != 0;
+  // Plain: measured already, read at once. Gzip: a chunk at a time, as far as the stream goes.
+  const std::size_t chunk = plain ? bytes : std::size_t(16) << 20;
+  std::vector<unsigned char> out;
+  std::uint64_t inflated = inflated_before;
+  while (out.size() < bytes) {
+    const std::size_t want = std::min(chunk, bytes - out.size());
+    if (!plain && inflated + want > options.limits.max_decompressed_bytes)
+      ThrowVolumeError(
+          path, "data",
+          "a gzip stream inflating to more than " +
+              std::to_string(options.limits.max_decompressed_bytes) + " bytes",
+          "at most " +
+              CapText("SUPERZ_MAX_DECOMPRESSED_BYTES", options.limits.max_decompressed_bytes) +
+              " bytes");
+    const std::size_t at = out.size();
+    out.resize(at + want);
+    std::size_t got = 0;
+    while (got < want) {
+      const unsigned step = unsigned(std::min<std::size_t>(want - got, std::size_t(1) << 30));
+      const int n = gzread(file, out.data() + at + got, step);
+      if (n < 0)
+        ThrowVolumeError(path, "data", "a read error (corrupt gzip?)", "readable voxel data");
+      if (n == 0)
+        ThrowVolumeError(path, "data",
+                         "truncated: header says " + std::to_string(bytes) + " bytes, file has " +
+                             std::to_string(at + got) + (plain ? "" : " (inflated)"),
+                         std::to_string(bytes) + " bytes of voxels");
+      got += std::size_t(n);
+    }
+    inflated += want;
+  }
+  return out;
 }
 
 void CheckSpacing(const std::filesystem::path& path, std::string_view field,

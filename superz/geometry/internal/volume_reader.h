@@ -12,6 +12,8 @@
 
 #include "superz/geometry/volume_io.h"
 
+struct gzFile_s;
+
 namespace superz {
 
 enum class VoxelType { kUint8, kInt8, kUint16, kInt16, kUint32, kInt32, kFloat32, kFloat64 };
@@ -43,13 +45,25 @@ DecodedVolume ReadRaw(const std::filesystem::path& path, const VolumeLoadOptions
 /** Throws InputError "FILE: FIELD: found FOUND, expected EXPECTED". */
 [[noreturn]] void ThrowVolumeError(const std::filesystem::path& path, std::string_view field,
                                    std::string_view found, std::string_view expected);
-/** Throws unless `path` names an existing regular file. */
+/** Throws unless `path` names an existing regular file (not a FIFO, directory or device). */
 void RequireFile(const std::filesystem::path& path);
-/** Byte size of dims x voxel_size, checked for overflow and against options.max_bytes; dims must
- * be positive and fit in int. `field` names the header field of the dimensions. */
+/** Byte size of dims x voxel_size, checked for overflow and against the caps on voxels and
+ * payload bytes (options.limits); dims must be positive and fit in int. `field` names the header
+ * field of the dimensions. */
 std::size_t CheckedPayloadBytes(const std::filesystem::path& path, std::string_view field,
                                 const std::int64_t dims[3], std::size_t voxel_size,
                                 const VolumeLoadOptions& options);
+/** Throws "PATH: data: found truncated: header says N bytes, file has M" unless the regular file
+ * holds `bytes` after `offset`: an uncompressed file is measured before its voxels are
+ * allocated. */
+void CheckPayloadFits(const std::filesystem::path& path, std::uintmax_t offset, std::size_t bytes);
+/** Reads `bytes` of voxels from the current position of `file` (plain or gzip through zlib). A
+ * plain file must have passed CheckPayloadFits; a gzip stream is inflated in chunks, so memory
+ * grows with what the stream really holds, and refused once `inflated_before` plus what it
+ * inflates passes options.limits.max_decompressed_bytes. */
+std::vector<unsigned char> ReadPayload(const std::filesystem::path& path, gzFile_s* file,
+                                       std::size_t bytes, std::uint64_t inflated_before,
+                                       const VolumeLoadOptions& options);
 /** Throws unless each spacing is finite and > 0. */
 void CheckSpacing(const std::filesystem::path& path, std::string_view field,
                   const double spacing[3]);

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "superz/base/check.h"
+#include "superz/base/input_limits.h"
+#include "superz/base/nesting_depth.h"
 #include "superz/base/source_location.h"
 
 namespace superz {
@@ -245,6 +247,17 @@ std::string ApplyOverride(toml::table& root, const std::string& assignment) {
     throw InputError("--set " + assignment + ": expected KEY=VALUE");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  // Each part of KEY is a nested table, the value may nest too: bounded as in a scene file.
+  const std::size_t max_depth = DefaultInputLimits().max_nesting_depth;
+  const std::size_t key_parts = std::size_t(std::count(key.begin(), key.end(), '.')) + 1;
+  const NestingDepth value_depth = TomlNesting(text, max_depth);
+  if (key_parts > max_depth || value_depth.depth > max_depth)
+    throw InputError("--set " + assignment.substr(0, 60) + (assignment.size() > 60 ? "..." : "") +
+                     ": found " +
+                     (key_parts > max_depth
+                          ? "a key of " + std::to_string(key_parts) + " parts"
+                          : "a value nested deeper than " + std::to_string(max_depth) + " levels") +
+                     ", expected at most " + CapText("SUPERZ_MAX_NESTING_DEPTH", max_depth));
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + text);
