@@ -159,11 +159,12 @@ NestingDepth TomlNesting(std::string_view text, std::size_t limit) {
       SkipString(c, ch);
       continue;
     }
+    // An array is a level; an inline table is one through its keys, as a [table] is.
     if (ch == '[' || ch == '{') {
       containers.push_back(ch);
       opened_at.push_back(depth.level());
       c.advance();
-      if (!depth.Set(depth.level() + 1, c)) break;
+      if (ch == '[' && !depth.Set(depth.level() + 1, c)) break;
       if (ch == '{' && !start_key(depth.level())) break;
       continue;
     }
@@ -177,7 +178,7 @@ NestingDepth TomlNesting(std::string_view text, std::size_t limit) {
     if (ch == ',' && !containers.empty()) {
       c.advance();
       if (containers.back() == '{') {
-        if (!start_key(opened_at.back() + 1)) break;
+        if (!start_key(opened_at.back())) break;
       } else {
         depth.Set(opened_at.back() + 1, c);
       }

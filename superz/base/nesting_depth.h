@@ -17,8 +17,8 @@ struct NestingDepth {
 /** Arrays and objects of JSON text; stops at the first place deeper than `limit`. */
 NestingDepth JsonNesting(std::string_view text, std::size_t limit);
 
-/** TOML: the parts of one key (a dotted key or a [table.header], which toml++ nests as tables)
- * and the arrays and inline tables around a value, counted together; stops at the first place
+/** TOML: the tables toml++ will nest, one per part of a [table.header], of a dotted key and of
+ * each key inside an inline table, plus one per array around a value; stops at the first place
  * deeper than `limit`. */
 NestingDepth TomlNesting(std::string_view text, std::size_t limit);
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "superz/base/check.h"
+#include "superz/base/input_file.h"
 
 namespace superz {
 namespace {
@@ -137,6 +138,7 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
 }
 
 SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
+  RequireRegularFile(path, "a deep EXR file");
   SuperZBuffer b;
   try {
     Imf::DeepScanLineInputFile file(path.c_str());

@@ -1,8 +1,10 @@
 #include "app/bench_replay.h"
+#include "tests/support/bounded_run.h"
 #include "tests/support/small_knee_scene.h"
 #include "tests/support/temp_dir.h"
 
 #include <gmock/gmock.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -172,7 +174,20 @@ TEST_F(BenchReplayTest, SceneWithoutProbeSweepsTheBuiltInOne) {
 TEST_F(BenchReplayTest, ReadBaselineNamesTheFileAndField) {
   const fs::path missing = *dir_ / "missing.json";
   EXPECT_THAT([&] { ReadBaseline(missing); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("missing.json: cannot read")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr(
+                  "missing.json: file: found no such file, expected a baseline (make one with "
+                  "--update-baseline)")));
+  // nlohmann recursed per level while parsing and building the error: 100,000 overflowed.
+  std::ofstream(*dir_ / "deep.json") << "{\"counters\":\n" << std::string(100000, '[');
+  EXPECT_THAT([&] { ReadBaseline(*dir_ / "deep.json"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("deep.json:2:64: nesting deeper than 64 levels; expected at most "
+                            "SUPERZ_MAX_NESTING_DEPTH = 64")));
+  ASSERT_EQ(::mkfifo((*dir_ / "pipe.json").c_str(), 0600), 0);
+  const auto fifo = testing::RunBounded([&] { ReadBaseline(*dir_ / "pipe.json"); }, 5.0);
+  ASSERT_TRUE(fifo.finished) << "blocked on the FIFO";
+  EXPECT_THAT(fifo.message, HasSubstr("pipe.json: file: found a FIFO (named pipe), expected a "
+                                      "baseline (a regular file)"));
   std::ofstream(*dir_ / "bad.json") << "{ \"counters\": ";
   EXPECT_THAT([&] { ReadBaseline(*dir_ / "bad.json"); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("bad.json: not valid JSON")));

@@ -2,12 +2,14 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "superz/base/check.h"
 #include "superz/base/warnings.h"
+#include "tests/support/bounded_run.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
@@ -196,8 +198,30 @@ TEST_F(TrajectoryIo, MissingFile) {
     ReadTrajectory((dir_ / "nope.csv").string());
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("nope.csv: file: found no such file, expected a trajectory file"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("nope.csv: file: found no such file, expected a trajectory file"));
   }
+}
+
+TEST_F(TrajectoryIo, SpansPastTheDurationCapAreRefused) {
+  // 1e6 s is 1e9 haptic steps at 1 kHz; 1e300 s overflowed llround into a run of 0 steps.
+  EXPECT_THAT(ErrorOf("long.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1e6,0,0,0,1,0,0,0\n"),
+              HasSubstr("long.csv:3:1: timestamp 1000000 is 1000000 s after the first (line 2); "
+                        "expected a span of at most SUPERZ_MAX_DURATION_S = 86400 s"));
+  EXPECT_THAT(ErrorOf("huge.log", "TIME POSITION\n-1e300 0 0 0\n1e300 0 0 0\n"),
+              HasSubstr("huge.log:3:1: timestamp 1e+300 is inf s after the first (line 2)"));
+  const std::string ok =
+      Write("day.csv", "t,x,y,z,qw,qx,qy,qz\n5,0,0,0,1,0,0,0\n86405,0,0,0,1,0,0,0\n");
+  EXPECT_DOUBLE_EQ(ReadTrajectory(ok).duration(), 86400.0);
+}
+
+TEST_F(TrajectoryIo, AFifoIsRefusedAtOnce) {
+  const std::string path = (dir_ / "pipe.csv").string();
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  const auto result = testing::RunBounded([&] { ReadTrajectory(path); }, 5.0);
+  ASSERT_TRUE(result.finished) << "blocked on the FIFO";
+  EXPECT_THAT(result.message,
+              HasSubstr("pipe.csv: file: found a FIFO (named pipe), expected a trajectory file"));
 }
 
 }  // namespace

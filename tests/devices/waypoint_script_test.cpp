@@ -112,5 +112,12 @@ TEST(WaypointScript, MissingFile) {
   EXPECT_THROW(ReadWaypointScript("/nonexistent/x.waypoints"), InputError);
 }
 
+TEST(WaypointScript, SpansPastTheDurationCapAreRefused) {
+  EXPECT_THAT(ErrorOf("0 0 0 0\n1e6 1 0 0\n"),
+              HasSubstr("waypoint time 1e6 is 1000000 s after the first; expected a span of at "
+                        "most SUPERZ_MAX_DURATION_S = 86400 s"));
+  EXPECT_THAT(ErrorOf("0 0 0 0\n1e300 1 0 0\n"), HasSubstr("SUPERZ_MAX_DURATION_S = 86400 s"));
+}
+
 }  // namespace
 }  // namespace superz

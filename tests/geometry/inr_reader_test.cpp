@@ -2,15 +2,19 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <sys/stat.h>
+
 #include <cstring>
 
 #include "superz/base/check.h"
 #include "superz/geometry/volume_io.h"
+#include "tests/support/bounded_run.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
 
+using superz::testing::RunBounded;
 using superz::testing::TempDir;
 using superz::testing::WriteBytes;
 using ::testing::HasSubstr;
@@ -138,18 +142,19 @@ TEST(InrReader, RejectsBadDimensions) {
              MakeInr("XDIM=2000000000\nYDIM=2000000000\nZDIM=2000000000\n" + type, ""));
   EXPECT_THAT([&] { ReadVolumeInfo(dir / "o.inr"); },
               ThrowsMessage<InputError>(HasSubstr(
-                  "o.inr: XDIM/YDIM/ZDIM: found 2000000000 x 2000000000 x 2000000000 voxels of 1 "
-                  "bytes (the byte count overflows 64 bits)")));
+                  "o.inr: XDIM/YDIM/ZDIM: found 2000000000 x 2000000000 x 2000000000 voxels (the "
+                  "count overflows 64 bits), expected at most SUPERZ_MAX_VOXELS = 536870912 "
+                  "voxels")));
   WriteBytes(dir / "n.inr", MakeInr("XDIM=0\nYDIM=2\nZDIM=2\n" + type, ""));
   EXPECT_THAT([&] { ReadVolumeInfo(dir / "n.inr"); },
               ThrowsMessage<InputError>(HasSubstr("n.inr: XDIM/YDIM/ZDIM: found 0 x 2 x 2")));
   WriteBytes(dir / "b.inr", MakeInr("XDIM=100\nYDIM=100\nZDIM=100\n" + type, ""));
   VolumeLoadOptions small;
-  small.max_bytes = 999999;
+  small.limits.max_volume_bytes = 999999;
   EXPECT_THAT([&] { LoadLabelVolume(dir / "b.inr", small); },
               ThrowsMessage<InputError>(HasSubstr(
                   "found 100 x 100 x 100 voxels of 1 bytes = 1000000 bytes, expected a payload of "
-                  "at most max_bytes = 999999 bytes")));
+                  "at most SUPERZ_MAX_VOLUME_BYTES = 999999 bytes")));
   WriteBytes(dir / "x.inr", MakeInr("XDIM=abc\nYDIM=1\nZDIM=1\n" + type, ""));
   EXPECT_THAT(
       [&] { ReadVolumeInfo(dir / "x.inr"); },
@@ -183,6 +188,66 @@ TEST(InrReader, RejectsNegativeLabels) {
               ThrowsMessage<InputError>(HasSubstr(
                   "n.inr: value: found label -1 at voxel (1, 0, 0), expected labels between 0 and "
                   "65535")));
+}
+
+constexpr const char* kUint8 = "TYPE=unsigned fixed\nPIXSIZE=8 bits\n";
+
+TEST(InrReader, TruncationIsFoundBeforeAllocating) {
+  TempDir dir;
+  // 768 bytes claiming 1000^3 voxels: refused from the file's size, in a child whose address
+  // space (256 MB) could not hold the 1 GB the header asks for.
+  WriteBytes(dir / "t.inr", MakeInr(std::string("XDIM=1000\nYDIM=1000\nZDIM=1000\n") + kUint8,
+                                    std::string(512, '\0')));
+  VolumeLoadOptions options;
+  options.limits.max_voxels = 2'000'000'000;  // past the voxel cap, to reach the size check
+  const auto result = RunBounded([&] { LoadLabelVolume(dir / "t.inr", options); }, 20.0, 256 << 20);
+  ASSERT_TRUE(result.finished);
+  EXPECT_TRUE(result.threw);
+  EXPECT_THAT(result.message,
+              HasSubstr("t.inr: data: found truncated: header says 1000000000 bytes, file has 512 "
+                        "(after 256 bytes of header), expected a file of 1000000256 bytes"));
+  // At the default caps the header alone is refused.
+  EXPECT_THAT([&] { ReadVolumeInfo(dir / "t.inr"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "t.inr: XDIM/YDIM/ZDIM: found 1000 x 1000 x 1000 = 1000000000 voxels, expected "
+                  "at most SUPERZ_MAX_VOXELS = 536870912 voxels")));
+}
+
+TEST(InrReader, GzipIsCheckedWhileInflating) {
+  TempDir dir;
+  // A valid 256^3 volume of zeros compresses to ~16 KB; the decompression cap stops it at 1 MB.
+  const std::string header = MakeInr(std::string("XDIM=256\nYDIM=256\nZDIM=256\n") + kUint8, "");
+  WriteGzip(dir / "z.inr.gz", header + std::string(256 * 256 * 256, '\0'));
+  VolumeLoadOptions options;
+  options.limits.max_decompressed_bytes = 1 << 20;
+  const auto capped =
+      RunBounded([&] { LoadLabelVolume(dir / "z.inr.gz", options); }, 20.0, 256 << 20);
+  ASSERT_TRUE(capped.finished);
+  EXPECT_TRUE(capped.threw);
+  EXPECT_THAT(capped.message,
+              HasSubstr("z.inr.gz: data: found a gzip stream inflating to more than 1048576 "
+                        "bytes, expected at most SUPERZ_MAX_DECOMPRESSED_BYTES = 1048576 bytes"));
+  EXPECT_EQ(LoadLabelVolume(dir / "z.inr.gz").labels().size(), 256u * 256u * 256u);
+
+  // A short stream claiming 512^3 = 128 MB: memory grows with what it holds, not the claim.
+  WriteGzip(dir / "short.inr.gz", MakeInr(std::string("XDIM=512\nYDIM=512\nZDIM=512\n") + kUint8,
+                                          std::string(1000, 'x')));
+  const auto truncated =
+      RunBounded([&] { LoadLabelVolume(dir / "short.inr.gz"); }, 20.0, 128 << 20);
+  ASSERT_TRUE(truncated.finished);
+  EXPECT_TRUE(truncated.threw);
+  EXPECT_THAT(truncated.message,
+              HasSubstr("short.inr.gz: data: found truncated: header says 134217728 bytes, file "
+                        "has 1000 (inflated)"));
+}
+
+TEST(InrReader, AFifoIsRefusedAtOnce) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "p.inr").c_str(), 0600), 0);
+  const auto result = RunBounded([&] { LoadLabelVolume(dir / "p.inr"); }, 5.0);
+  ASSERT_TRUE(result.finished) << "blocked on the FIFO";
+  EXPECT_THAT(result.message,
+              HasSubstr("p.inr: file: found a FIFO (named pipe), expected a volume file"));
 }
 
 }  // namespace

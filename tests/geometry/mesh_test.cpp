@@ -3,15 +3,20 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstring>
 
 #include "superz/base/check.h"
+#include "tests/support/bounded_run.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
 
+using superz::testing::RunBounded;
 using superz::testing::TempDir;
 using superz::testing::WriteBytes;
 using ::testing::HasSubstr;
@@ -219,7 +224,14 @@ TEST(LoadMesh, RejectsBadFiles) {
              "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nend_header\n");
   EXPECT_THAT([&] { LoadMesh(dir / "huge.ply"); },
               ThrowsMessage<InputError>(
-                  HasSubstr("huge.ply: element vertex: found 4000000000, expected at most 75")));
+                  HasSubstr("huge.ply: line 3: element vertex: found 4000000000, expected at most "
+                            "SUPERZ_MAX_MESH_VERTICES = 50000000")));
+  WriteBytes(dir / "long.ply",
+             "ply\nformat ascii 1.0\nelement vertex 40000000\nproperty float x\nend_header\n");
+  EXPECT_THAT([&] { LoadMesh(dir / "long.ply"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "long.ply: line 3: element vertex: found 40000000, expected at most 73 (the "
+                  "file is too short for more)")));
   WriteBytes(dir / "huge.off", "OFF\n900000000 900000000 0\n0 0 0\n");
   EXPECT_THAT([&] { LoadMesh(dir / "huge.off"); },
               ThrowsMessage<InputError>(HasSubstr("huge.off: vertex count: found 900000000")));
@@ -270,6 +282,135 @@ TEST(SaveMesh, RejectsOtherExtensionsAndMissingFolders) {
   EXPECT_THAT([&] { SaveMesh(dir / "no" / "probe.obj", MakeProbeMesh()); },
               ThrowsMessage<InputError>(
                   HasSubstr("no/probe.obj: file: cannot be written, expected a writable path")));
+}
+
+constexpr const char* kPlyVertices =
+    "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
+constexpr const char* kPlyBody = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+/** The message of loading `path` in a child that may run 10 s; a crash or hang fails. */
+std::string LoadError(const std::filesystem::path& path, const InputLimits& limits = {}) {
+  const auto result = RunBounded([&] { LoadMesh(path, limits); }, 10.0, 1u << 30);
+  EXPECT_TRUE(result.finished) << path << " still loading after 10 s";
+  EXPECT_TRUE(result.threw) << path << ": " << result.message;
+  return result.message;
+}
+
+TEST(LoadMesh, PlyHeadersAreCheckedBeforeOpenMesh) {
+  TempDir dir;
+  const std::string start = "ply\nformat ascii 1.0\n";
+  WriteBytes(dir / "ok.ply", start + kPlyVertices +
+                                 "element face 4\nproperty list uchar int vertex_indices\n"
+                                 "end_header\n" +
+                                 kPlyBody);
+  ExpectTetrahedron(LoadMesh(dir / "ok.ply"), "the same header, well formed");
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* message;
+  };
+  const Case cases[] = {
+      // OpenMesh: a segmentation fault.
+      {"first.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 3\nend_header\n",
+       "first.ply: line 3: found 'property float x' before any element, expected an element "
+       "line first"},
+      // OpenMesh: loops forever.
+      {"nan.ply", "ply\nformat ascii nan\n" + std::string(kPlyVertices) + "end_header\n",
+       "nan.ply: line 2: found 'format ascii nan', expected format "
+       "ascii|binary_little_endian|binary_big_endian 1.0"},
+      {"x.ply", "ply\nformat ascii x\n" + std::string(kPlyVertices) + "end_header\n",
+       "x.ply: line 2: found 'format ascii x', expected format"},
+      {"list.ply",
+       start + kPlyVertices + "element face 4\nproperty list uchar\nend_header\n" + kPlyBody,
+       "list.ply: line 8: found 'property list uchar', expected property TYPE NAME or property "
+       "list COUNT_TYPE ITEM_TYPE NAME"},
+      {"type.ply", start + "element vertex 4\nproperty quux x\nend_header\n",
+       "type.ply: line 4: found 'property quux x', expected property TYPE NAME"},
+      {"word.ply", start + "elephant vertex 4\nend_header\n",
+       "word.ply: line 3: found 'elephant vertex 4', expected format, element, property"},
+      // OpenMesh: 14 s and 2 GB before std::bad_alloc.
+      {"count.ply",
+       start + kPlyVertices + "element face 1\nproperty list int int vertex_indices\n" +
+           "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n2147483647 0 1 2\n",
+       "count.ply: element face 0: found a list of 2147483647, expected at most "
+       "SUPERZ_MAX_FACE_VERTICES = 1024"},
+      {"cut.ply",
+       start + kPlyVertices + "element face 4\nproperty list uchar int vertex_indices\n" +
+           "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n",
+       "cut.ply: element face 1: found no list count (the file ends or is not a number there)"},
+  };
+  for (const Case& c : cases) {
+    WriteBytes(dir / c.name, c.text);
+    EXPECT_THAT(LoadError(dir / c.name), HasSubstr(c.message));
+  }
+}
+
+TEST(LoadMesh, BinaryPlyListCountsAreChecked) {
+  TempDir dir;
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float "
+      "y\nproperty float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
+  ply.append(36, '\0');
+  const std::int32_t count = 2147483647;
+  ply.append(reinterpret_cast<const char*>(&count), 4);
+  WriteBytes(dir / "b.ply", ply);
+  EXPECT_THAT(LoadError(dir / "b.ply"),
+              HasSubstr("b.ply: element face 0: found a list of 2147483647, expected at most "
+                        "SUPERZ_MAX_FACE_VERTICES = 1024"));
+}
+
+TEST(LoadMesh, CountsAreCheckedAgainstTheCaps) {
+  TempDir dir;
+  // OpenMesh: 14 s and 2 GB before std::bad_alloc.
+  WriteBytes(dir / "face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n");
+  EXPECT_THAT(LoadError(dir / "face.off"),
+              HasSubstr("face.off: line 6: face vertex count: found 1000000000, expected at most "
+                        "SUPERZ_MAX_FACE_VERTICES = 1024"));
+  InputLimits small;
+  small.max_mesh_vertices = 3;
+  small.max_mesh_faces = 3;
+  small.max_face_vertices = 3;
+  WriteBytes(dir / "t.off",
+             "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  EXPECT_THAT(LoadError(dir / "t.off", small),
+              HasSubstr("t.off: vertex count: found 4, expected at most "
+                        "SUPERZ_MAX_MESH_VERTICES = 3"));
+  WriteBytes(dir / "t.obj", kTetraObj);
+  EXPECT_THAT(LoadError(dir / "t.obj", small),
+              HasSubstr("more than 3 vertices, expected at most SUPERZ_MAX_MESH_VERTICES = 3"));
+  WriteBytes(dir / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  small.max_mesh_vertices = 10;
+  EXPECT_THAT(LoadError(dir / "quad.obj", small),
+              HasSubstr("quad.obj: line 5: found a face of 4 vertices, expected at most "
+                        "SUPERZ_MAX_FACE_VERTICES = 3"));
+}
+
+TEST(LoadMesh, AsciiStlNonFiniteVerticesNameTheLine) {
+  TempDir dir;
+  for (const char* bad : {"nan", "inf", "-inf", "1e999", "abc"}) {
+    WriteBytes(dir / "s.stl", std::string("solid t\nfacet normal 0 0 1\nouter loop\nvertex ") +
+                                  bad +
+                                  " 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+                                  "endsolid t\n");
+    EXPECT_THAT(
+        [&] { LoadMesh(dir / "s.stl"); },
+        ThrowsMessage<InputError>(HasSubstr(std::string("s.stl: line 4: found 'vertex ") + bad +
+                                            " 0 0', expected vertex X Y Z with three "
+                                            "finite numbers")))
+        << bad;
+  }
+}
+
+TEST(LoadMesh, FifosAreRefusedAtOnce) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "p.ply").c_str(), 0600), 0);
+  EXPECT_THAT(LoadError(dir / "p.ply"),
+              HasSubstr("p.ply: file: found a FIFO (named pipe), expected a mesh file"));
+  // OpenMesh opens an OBJ's material library itself.
+  ASSERT_EQ(::mkfifo((dir / "m.mtl").c_str(), 0600), 0);
+  WriteBytes(dir / "m.obj", std::string("mtllib m.mtl\n") + kTetraObj);
+  EXPECT_THAT(LoadError(dir / "m.obj"), HasSubstr("m.obj: line 1: mtllib: found 'm.mtl' ("));
+  EXPECT_THAT(LoadError(dir / "m.obj"), HasSubstr("found a FIFO (named pipe)"));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nifti2_io.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 
 #include "superz/base/check.h"
 #include "superz/geometry/volume_io.h"
+#include "tests/support/bounded_run.h"
 #include "tests/support/read_file.h"
 #include "tests/support/temp_dir.h"
 
@@ -17,6 +19,7 @@ namespace superz {
 namespace {
 
 using superz::testing::ReadFile;
+using superz::testing::RunBounded;
 using superz::testing::TempDir;
 using ::testing::HasSubstr;
 
@@ -279,15 +282,15 @@ TEST(NiftiIo, RejectsNegativeLabels) {
   EXPECT_FLOAT_EQ(LoadScalarVolume(dir / "n.nii").at(1, 0, 1), -7.0f);
 }
 
-TEST(NiftiIo, RejectsPayloadAboveMaxBytes) {
+TEST(NiftiIo, RejectsPayloadAboveTheVolumeBytesCap) {
   TempDir dir;
   SaveNifti(dir / "big.nii", TestLabels(16));
   VolumeLoadOptions options;
-  options.max_bytes = 100;
+  options.limits.max_volume_bytes = 100;
   EXPECT_THAT([&] { LoadLabelVolume(dir / "big.nii", options); },
               ::testing::ThrowsMessage<InputError>(HasSubstr(
                   "big.nii: dim[1..3]: found 5 x 4 x 3 voxels of 2 bytes = 120 bytes, expected a "
-                  "payload of at most max_bytes = 100 bytes")));
+                  "payload of at most SUPERZ_MAX_VOLUME_BYTES = 100 bytes")));
 }
 
 TEST(NiftiIo, SaveRejectsOtherExtensions) {
@@ -316,6 +319,103 @@ TEST(NiftiIo, LoadsTheDebianBrain) {
   EXPECT_GE(counts.size(), 3u);
   EXPECT_LE(counts.size(), 7u);  // background + up to 6 classes
   for (const auto& [label, count] : counts) EXPECT_LE(label, 6);
+}
+
+/** A single-file NIfTI header written byte by byte (not by niftilib, which would refuse these),
+ * uint8 voxels at vox_offset = header + 4, followed by `data`. */
+std::string HandMadeNifti(int version, const std::int64_t dim[8], const std::string& data) {
+  const std::size_t header = version == 2 ? 540 : 348;
+  std::string bytes(header + 4, '\0');
+  auto put = [&](std::size_t at, auto value) { std::memcpy(&bytes[at], &value, sizeof(value)); };
+  put(0, std::int32_t(header));
+  if (version == 2) {
+    std::memcpy(&bytes[4], "n+2\0\r\n\032\n", 8);
+    put(12, std::int16_t(DT_UINT8));
+    put(14, std::int16_t(8));
+    for (int d = 0; d < 8; ++d) put(16 + 8 * d, dim[d]);
+    for (int d = 0; d < 8; ++d) put(104 + 8 * d, 1.0);
+    put(168, std::int64_t(header + 4));
+  } else {
+    for (int d = 0; d < 8; ++d) put(40 + 2 * d, std::int16_t(dim[d]));
+    put(70, std::int16_t(DT_UINT8));
+    put(72, std::int16_t(8));
+    for (int d = 0; d < 8; ++d) put(76 + 4 * d, 1.0f);
+    put(108, float(header + 4));
+    std::memcpy(&bytes[344], "n+1\0", 4);
+  }
+  return bytes + data;
+}
+
+void Write(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST(NiftiIo, HandMadeHeadersReadAsWritten) {
+  TempDir dir;
+  const std::int64_t dim[8] = {3, 2, 2, 2, 1, 1, 1, 1};
+  const std::string voxels = {0, 1, 2, 3, 4, 5, 6, 7};
+  for (int version : {1, 2}) {
+    const auto path = dir / ("ok" + std::to_string(version) + ".nii");
+    Write(path, HandMadeNifti(version, dim, voxels));
+    const LabelVolume labels = LoadLabelVolume(path);
+    EXPECT_EQ(labels.geometry().dims, Eigen::Vector3i(2, 2, 2));
+    for (int n = 0; n < 8; ++n) EXPECT_EQ(labels.labels()[std::size_t(n)], n) << version;
+  }
+}
+
+TEST(NiftiIo, DimensionsAreCheckedBeforeNiftilibConverts) {
+  TempDir dir;
+  struct Case {
+    int version;
+    std::int64_t dim[8];
+    const char* message;
+  };
+  const Case cases[] = {
+      {2, {100, 2, 2, 2, 1, 1, 1, 1}, "dim[0]: found 100, expected a number of dimensions in 1..7"},
+      {2, {-3, 2, 2, 2, 1, 1, 1, 1}, "dim[0]: found -3, expected a number of dimensions in 1..7"},
+      {1, {0, 2, 2, 2, 1, 1, 1, 1}, "dim[0]: found 0, expected a number of dimensions in 1..7"},
+      {1, {9, 2, 2, 2, 1, 1, 1, 1}, "dim[0]: found 9, expected a number of dimensions in 1..7"},
+      {2,
+       {3, 2, -5, 2, 1, 1, 1, 1},
+       "dim[1..3]: found 2 -5 2, expected sizes between 1 and 2147483647"},
+      {1, {3, 2, 0, 2, 1, 1, 1, 1}, "dim[1..3]: found 2 0 2, expected sizes between 1 and"},
+      {2, {3, 4000000000, 1, 1, 1, 1, 1, 1}, "dim[1..3]: found 4000000000 1 1, expected sizes"},
+      {1,
+       {4, 2, 2, 2, 3, 1, 1, 1},
+       "dim: found dim[0] = 4 with sizes 2 2 2 3, expected a 3-D volume"},
+      {2,
+       {3, 2000, 2000, 2000, 1, 1, 1, 1},
+       "dim[1..3]: found 2000 x 2000 x 2000 = 8000000000 voxels, expected at most "
+       "SUPERZ_MAX_VOXELS = 536870912 voxels"},
+  };
+  for (const Case& c : cases) {
+    const auto path = dir / "bad.nii";
+    Write(path, HandMadeNifti(c.version, c.dim, std::string(8, '\0')));
+    const auto result = RunBounded([&] { ReadVolumeInfo(path); }, 10.0);
+    ASSERT_TRUE(result.finished) << c.message;
+    EXPECT_TRUE(result.threw) << result.message;  // a crash reports no message
+    EXPECT_THAT(result.message, HasSubstr("bad.nii: " + std::string(c.message)));
+  }
+}
+
+TEST(NiftiIo, TruncatedVoxelsAreFoundBeforeAllocating) {
+  TempDir dir;
+  const std::int64_t big[8] = {3, 512, 512, 512, 1, 1, 1, 1};  // 128 MB claimed
+  Write(dir / "t.nii", HandMadeNifti(2, big, std::string(1000, 'x')));
+  {
+    gzFile gz = gzopen((dir / "t.nii.gz").c_str(), "wb");
+    const std::string bytes = HandMadeNifti(2, big, std::string(1000, 'x'));
+    gzwrite(gz, bytes.data(), unsigned(bytes.size()));
+    gzclose(gz);
+  }
+  const auto plain = RunBounded([&] { LoadLabelVolume(dir / "t.nii"); }, 20.0, 128 << 20);
+  ASSERT_TRUE(plain.finished);
+  EXPECT_THAT(plain.message, HasSubstr("t.nii: data: found truncated: header says 134217728 "
+                                       "bytes, file has 1000 (after 544 bytes of header)"));
+  const auto gz = RunBounded([&] { LoadLabelVolume(dir / "t.nii.gz"); }, 20.0, 128 << 20);
+  ASSERT_TRUE(gz.finished);
+  EXPECT_THAT(gz.message, HasSubstr("t.nii.gz: data: found truncated: header says 134217728 "
+                                    "bytes, file has 1000 (inflated)"));
 }
 
 }  // namespace

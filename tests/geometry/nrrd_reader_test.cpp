@@ -2,15 +2,19 @@
 #include <gtest/gtest.h>
 #include <teem/nrrd.h>
 
+#include <sys/stat.h>
+
 #include <cstdlib>
 
 #include "superz/base/check.h"
 #include "superz/geometry/volume_io.h"
+#include "tests/support/bounded_run.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
 namespace {
 
+using superz::testing::RunBounded;
 using superz::testing::TempDir;
 using superz::testing::WriteBytes;
 using ::testing::HasSubstr;
@@ -199,11 +203,11 @@ TEST(NrrdReader, RejectsBadHeaders) {
              "NRRD0004\ntype: float\ndimension: 3\nsizes: 100 100 100\n"
              "encoding: raw\nendian: little\n\n");
   VolumeLoadOptions small;
-  small.max_bytes = 1000;
+  small.limits.max_volume_bytes = 1000;
   EXPECT_THAT([&] { LoadScalarVolume(dir / "big.nrrd", small); },
               ThrowsMessage<InputError>(HasSubstr(
                   "big.nrrd: sizes: found 100 x 100 x 100 voxels of 4 bytes = 4000000 bytes, "
-                  "expected a payload of at most max_bytes = 1000 bytes")));
+                  "expected a payload of at most SUPERZ_MAX_VOLUME_BYTES = 1000 bytes")));
 }
 
 TEST(NrrdReader, AcceptsThirtyTwoBitLabelsThatFitSixteenBits) {
@@ -231,6 +235,85 @@ TEST(NrrdReader, RejectsNegativeLabels) {
   EXPECT_THAT([&] { LoadLabelVolume(dir / "n.nrrd"); },
               ThrowsMessage<InputError>(
                   HasSubstr("n.nrrd: value: found label -2 at voxel (0, 0, 1), expected labels")));
+}
+
+std::string DetachedHeader(const std::string& data_file) {
+  return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: " +
+         data_file + "\n";
+}
+
+TEST(NrrdReader, DetachedDataFilesStayInTheHeadersFolder) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "scan" / "sub");
+  const std::string voxels = {1, 2, 3, 4, 5, 6, 7, 8};
+  WriteBytes(dir / "outside.raw", voxels);
+  WriteBytes(dir / "scan" / "sub" / "inside.raw", voxels);
+  WriteBytes(dir / "scan" / "in.nhdr", DetachedHeader("sub/inside.raw"));
+  EXPECT_EQ(LoadLabelVolume(dir / "scan" / "in.nhdr").labels()[7], 8);
+
+  WriteBytes(dir / "scan" / "up.nhdr", DetachedHeader("../outside.raw"));
+  WriteBytes(dir / "scan" / "abs.nhdr", DetachedHeader((dir / "outside.raw").string()));
+  WriteBytes(dir / "scan" / "shadow.nhdr", DetachedHeader("/etc/shadow"));
+  WriteBytes(dir / "scan" / "sneak.nhdr", DetachedHeader("sub/../../outside.raw"));
+  for (const auto& [header, named] :
+       {std::pair<std::string, std::string>{"up.nhdr", "../outside.raw"},
+        {"abs.nhdr", (dir / "outside.raw").string()},
+        {"shadow.nhdr", "/etc/shadow"},
+        {"sneak.nhdr", "sub/../../outside.raw"}}) {
+    EXPECT_THAT(
+        [&] { LoadLabelVolume(dir / "scan" / header); },
+        ThrowsMessage<InputError>(HasSubstr(
+            header + ": data file: found '" + named +
+            "', outside the header's folder, expected a data file in " + (dir / "scan").string() +
+            " (SUPERZ_ALLOW_OUTSIDE_DATA_FILES=1 allows others)")))
+        << header;
+  }
+  VolumeLoadOptions allow;
+  allow.allow_outside_data_files = true;
+  EXPECT_EQ(LoadLabelVolume(dir / "scan" / "up.nhdr", allow).labels()[0], 1);
+  EXPECT_EQ(LoadLabelVolume(dir / "scan" / "abs.nhdr", allow).labels()[1], 2);
+}
+
+TEST(NrrdReader, DataFilesMustBeRegularAndLongEnough) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "pipe.raw").c_str(), 0600), 0);
+  WriteBytes(dir / "fifo.nhdr", DetachedHeader("pipe.raw"));
+  const auto fifo = RunBounded([&] { LoadLabelVolume(dir / "fifo.nhdr"); }, 5.0);
+  ASSERT_TRUE(fifo.finished) << "blocked on the FIFO";
+  EXPECT_THAT(fifo.message, HasSubstr("fifo.nhdr: data file: found 'pipe.raw' ("));
+  EXPECT_THAT(fifo.message, HasSubstr("found a FIFO (named pipe), expected a data file"));
+
+  VolumeLoadOptions allow;
+  allow.allow_outside_data_files = true;
+  WriteBytes(dir / "zero.nhdr",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100 100 100\nencoding: raw\n"
+             "data file: /dev/zero\n");
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "zero.nhdr", allow); },
+              ThrowsMessage<InputError>(HasSubstr("found a character device")));
+
+  WriteBytes(dir / "short.raw", std::string(5, '\1'));
+  WriteBytes(dir / "short.nhdr", DetachedHeader("short.raw"));
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "short.nhdr"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("short.nhdr: data: found truncated: header says 8 bytes, file has 5")));
+}
+
+TEST(NrrdReader, MoreSegmentLayersThanSixteenBitLabelsAreRefused) {
+  TempDir dir;
+  for (const int layers : {65535, 65536}) {
+    const std::string name = "l" + std::to_string(layers) + ".seg.nrrd";
+    WriteBytes(dir / name, "NRRD0004\ntype: uchar\ndimension: 4\nsizes: " + std::to_string(layers) +
+                               " 1 1 1\nkinds: list domain domain domain\nencoding: raw\n\n" +
+                               std::string(std::size_t(layers), '\1'));
+    if (layers == 65535) {
+      // Every layer set: the last wins, label 65535, no wrap.
+      EXPECT_EQ(LoadLabelVolume(dir / name).labels(), std::vector<std::uint16_t>{65535});
+    } else {
+      EXPECT_THAT([&] { LoadLabelVolume(dir / name); },
+                  ThrowsMessage<InputError>(HasSubstr(
+                      name + ": sizes: found 65536 segment layers, expected at most 65535")));
+    }
+  }
 }
 
 }  // namespace

@@ -114,9 +114,9 @@ TEST(RawReader, RejectsWrongDataSizeAndLimits) {
               ThrowsMessage<InputError>(HasSubstr("l.raw: data: found 65 bytes, expected 64")));
   WriteRaw(dir, "m.raw", R"({"dims":[4,4,4],"type":"uint8"})", std::string(64, 'x'));
   VolumeLoadOptions small;
-  small.max_bytes = 63;
+  small.limits.max_volume_bytes = 63;
   EXPECT_THAT([&] { LoadScalarVolume(dir / "m.raw", small); },
-              ThrowsMessage<InputError>(HasSubstr("at most max_bytes = 63 bytes")));
+              ThrowsMessage<InputError>(HasSubstr("at most SUPERZ_MAX_VOLUME_BYTES = 63 bytes")));
   EXPECT_NO_THROW(LoadScalarVolume(dir / "m.raw"));
 }
 
@@ -126,6 +126,20 @@ TEST(RawReader, RejectsNegativeLabels) {
   EXPECT_THAT([&] { LoadLabelVolume(dir / "n.raw"); },
               ThrowsMessage<InputError>(
                   HasSubstr("n.raw: value: found label -1 at voxel (1, 0, 0), expected labels")));
+}
+
+TEST(RawReader, DeeplyNestedSidecarsAreRefusedBeforeParsing) {
+  TempDir dir;
+  // nlohmann's parser and dump recurse per level: 100,000 levels overflowed the stack.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  WriteRaw(dir, "deep.raw", deep, std::string(8, '\0'));
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "deep.raw"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "deep.raw.json: json: found nesting deeper than 64 levels at line 1, column 65, "
+                  "expected at most SUPERZ_MAX_NESTING_DEPTH = 64 levels")));
+  WriteRaw(dir, "ok.raw", R"({"dims":[2,2,2],"type":"uint8","x":[[[[[[[[1]]]]]]]]})",
+           std::string(8, '\1'));
+  EXPECT_EQ(LoadLabelVolume(dir / "ok.raw").labels()[7], 1);
 }
 
 }  // namespace

@@ -1,14 +1,17 @@
 #include "superz/sim/scene.h"
 
 #include <gmock/gmock.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
 #include "superz/base/check.h"
+#include "tests/support/bounded_run.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
@@ -319,6 +322,70 @@ TEST(SceneParser, KneeLargeSceneParses) {
   EXPECT_DOUBLE_EQ(s.probe->shape.length, 45.0);
   EXPECT_NEAR(double(MakeProbeMesh(s.probe->shape).num_triangles()), 1160, 20);
   EXPECT_TRUE(s.device.has_value());
+}
+
+TEST(SceneParser, ASixtyThousandPartDottedKeyIsAQuickClearError) {
+  // toml++ nests a table per part and overflowed its stack.
+  std::string key = "a";
+  for (int i = 1; i < 60000; ++i) key += ".a";
+  const auto start = std::chrono::steady_clock::now();
+  const std::string e = ErrorOf(std::string(kScene) + key + " = 1\n");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  EXPECT_THAT(e, HasSubstr("scene.toml:17:127: nesting deeper than 64 levels (key parts, tables, "
+                           "arrays); expected at most SUPERZ_MAX_NESTING_DEPTH = 64"));
+  EXPECT_THAT(ErrorOf(std::string(kScene) + "x = " + std::string(5000, '[') + "\n"),
+              HasSubstr("nesting deeper than 64 levels"));
+  EXPECT_THAT(
+      ErrorOf(kScene, {key + "=1"}),
+      HasSubstr("found a key of 60000 parts, expected at most SUPERZ_MAX_NESTING_DEPTH = 64"));
+  EXPECT_THAT(ErrorOf(kScene, {"render.delta=" + std::string(100, '[')}),
+              HasSubstr("found a value nested deeper than 64 levels"));
+}
+
+TEST(SceneParser, MaterialsAreCappedAndDuplicatesFoundInLinearTime) {
+  std::string many = "[volume]\nphantom = \"knee\"\n";
+  for (int i = 0; i < 65535; ++i)
+    many += "[[material]]\nname = \"m" + std::to_string(i) +
+            "\"\nlabel = " + std::to_string(1 + i % 5) + "\n";
+  auto start = std::chrono::steady_clock::now();
+  EXPECT_THAT(ErrorOf(many), HasSubstr("scene.toml:3:1: material: found 65535 [[material]] "
+                                       "entries, expected at most SUPERZ_MAX_MATERIALS = 4096"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  // At the cap, a duplicate at the end is found (comparing each name with every earlier one
+  // took 11.5 s for 65,535 materials).
+  std::string at_cap = "[volume]\nphantom = \"knee\"\n";
+  for (int i = 0; i < 4096; ++i)
+    at_cap += "[[material]]\nname = \"m" + std::to_string(i == 4095 ? 7 : i) + "\"\nlabel = 1\n";
+  start = std::chrono::steady_clock::now();
+  EXPECT_THAT(ErrorOf(at_cap), HasSubstr("duplicate material name 'm7'"));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+}
+
+TEST(SceneParser, DurationIsCapped) {
+  for (const char* d : {"1e6", "1e300"})
+    EXPECT_THAT(ErrorOf(std::string(kScene) + "[sim]\nduration = " + d + "\n"),
+                HasSubstr("sim.duration: found " +
+                          std::string(d == std::string("1e6") ? "1000000" : "1e+300") +
+                          " s, expected at most SUPERZ_MAX_DURATION_S = 86400 s"));
+  EXPECT_THAT(ErrorOf(std::string(kScene) + "[sim]\nduration = 86400\n"), HasSubstr("no error"));
+}
+
+TEST(SceneParser, FifosAreRefusedAtOnce) {
+  const testing::TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "scene.toml").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((dir / "t.csv").c_str(), 0600), 0);
+  const auto scene = testing::RunBounded([&] { ParseSceneFile(dir / "scene.toml"); }, 5.0);
+  ASSERT_TRUE(scene.finished) << "blocked on the FIFO";
+  EXPECT_THAT(scene.message,
+              HasSubstr("scene.toml: file: found a FIFO (named pipe), expected a scene file"));
+  const std::string text =
+      std::string(kScene) + "[device]\nkind = \"trajectory\"\ntrajectory = \"t.csv\"\n";
+  const auto trajectory =
+      testing::RunBounded([&] { ParseSceneText(text, "s.toml", dir.path()); }, 5.0);
+  ASSERT_TRUE(trajectory.finished) << "blocked on the FIFO";
+  EXPECT_THAT(trajectory.message,
+              HasSubstr("device.trajectory: " + (dir / "t.csv").string() +
+                        ": file: found a FIFO (named pipe), expected a trajectory file"));
 }
 
 }  // namespace

@@ -79,20 +79,23 @@ std::size_t CheckedPayloadBytes(const std::filesystem::path& path, std::string_v
     if (dims[a] < 1 || dims[a] > INT_MAX)
       ThrowVolumeError(path, field, shown.str(),
                        "three dimensions, each between 1 and " + std::to_string(INT_MAX));
-  // Three factors below 2^31 cannot overflow 64 bits as a voxel count.
-  const std::uint64_t voxels =
-      std::uint64_t(dims[0]) * std::uint64_t(dims[1]) * std::uint64_t(dims[2]);
-  if (voxels > options.limits.max_voxels)
+  std::uint64_t voxels = 1;
+  bool overflow = false;
+  for (int a = 0; a < 3; ++a)
+    overflow = overflow || __builtin_mul_overflow(voxels, std::uint64_t(dims[a]), &voxels);
+  if (overflow || voxels > options.limits.max_voxels)
     ThrowVolumeError(
-        path, field, shown.str() + " = " + std::to_string(voxels) + " voxels",
+        path, field,
+        shown.str() + (overflow ? " voxels (the count overflows 64 bits)"
+                                : " = " + std::to_string(voxels) + " voxels"),
         "at most " + CapText("SUPERZ_MAX_VOXELS", options.limits.max_voxels) + " voxels");
   std::uint64_t bytes = 0;
-  if (__builtin_mul_overflow(voxels, std::uint64_t(voxel_size), &bytes) ||
-      bytes > options.limits.max_volume_bytes || bytes > std::uint64_t(SIZE_MAX))
+  overflow = __builtin_mul_overflow(voxels, std::uint64_t(voxel_size), &bytes);
+  if (overflow || bytes > options.limits.max_volume_bytes || bytes > std::uint64_t(SIZE_MAX))
     ThrowVolumeError(
         path, field,
         shown.str() + " voxels of " + std::to_string(voxel_size) +
-            " bytes = " + std::to_string(voxels) + " x " + std::to_string(voxel_size) + " bytes",
+            " bytes = " + (overflow ? "more than 2^64" : std::to_string(bytes)) + " bytes",
         "a payload of at most " +
             CapText("SUPERZ_MAX_VOLUME_BYTES", options.limits.max_volume_bytes) + " bytes");
   return std::size_t(bytes);
