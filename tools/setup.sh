@@ -27,8 +27,11 @@ packages=(
   libglfw3-dev libosmesa6-dev libgl-dev
   libtomlplusplus-dev nlohmann-json3-dev
   libnifti2-dev libteem-dev libopenexr-dev zlib1g-dev libpng-dev
+  libcairo2-dev fonts-dejavu-core libgif-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
+  libplplot-dev plplot-driver-cairo
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -66,7 +69,7 @@ run_tests() {
 configure_and_build "$build"
 if [ "$action" = "run" ]; then
   mkdir -p "$root/out"
-  "$build/bin/superz" run "$root/scenes/default.toml" --out "$root/out"
+  "$build/bin/superz" run "$root/scenes/default.toml" --out "$root/out" --force  # the job's own folder
 else
   run_tests "$build"
   bash "$root/tests/install/check.sh" "$build"
