@@ -91,11 +91,17 @@ void UseHeatColorMap() {
   plscmap1l(1, n, at.data(), r.data(), g.data(), b.data(), nullptr);
 }
 
-// A series' points split at points that cannot be drawn, each run joined by a line.
+// A series' points split at points that cannot be drawn, each run joined by a line; a point
+// alone between two such is drawn as a circle, so that it does not vanish.
 void DrawSeries(const PlotSpec& spec, const PlotSeries& s) {
   std::vector<PLFLT> xs, ys;
   auto flush = [&] {
     if (xs.size() > 1) plline(PLINT(xs.size()), xs.data(), ys.data());
+    if (xs.size() == 1) {
+      plssym(0.0, 2.0);
+      plpoin(1, xs.data(), ys.data(), 4);
+      plssym(0.0, 1.0);
+    }
     xs.clear();
     ys.clear();
   };

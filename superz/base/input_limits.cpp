@@ -15,13 +15,15 @@ namespace {
 /** A positive whole number, digits or 1e9 notation ("4294967296", "2e9"). */
 std::optional<std::uint64_t> ParseCount(const char* text) {
   const char* end = text + std::strlen(text);
+  std::uint64_t exact = 0;
+  const auto digits = std::from_chars(text, end, exact);
+  if (digits.ec == std::errc() && digits.ptr == end)  // digits alone: exact beyond 2^53
+    return exact >= 1 ? std::optional(exact) : std::nullopt;
   double value = 0;
   const auto result = std::from_chars(text, end, value);
-  if (result.ec != std::errc() || result.ptr != end || !(value >= 1) || value > 1.8e19 ||
-      value != std::floor(value))
+  if (result.ec != std::errc() || result.ptr != end || !(value >= 1) ||
+      !(value < 18446744073709551616.0) || value != std::floor(value))
     return std::nullopt;
-  std::uint64_t exact = 0;
-  if (std::from_chars(text, end, exact).ptr == end) return exact;  // beyond a double's 53 bits
   return std::uint64_t(value);
 }
 

@@ -151,30 +151,63 @@ bool IsInside(const std::filesystem::path& file, const std::filesystem::path& fo
   return end == d.end();
 }
 
-/** The detached data files a header names: each a regular file inside the header's folder (unless
- * allowed), and, for raw encoding, large enough for the payload before teem allocates it. */
+/** A detached data file `name` of the header `path`: a regular file inside the header's folder
+ * (unless allowed). Returns its path. */
+std::filesystem::path CheckDataFile(const std::filesystem::path& path, const std::string& name,
+                                    const VolumeLoadOptions& options) {
+  const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+  const std::filesystem::path given(name);
+  const std::filesystem::path file = given.is_absolute() ? given : folder / given;
+  if (!options.allow_outside_data_files && (given.is_absolute() || !IsInside(file, folder)))
+    ThrowVolumeError(
+        path, "data file", "'" + name + "', outside the header's folder",
+        "a data file in " + folder.string() + " (SUPERZ_ALLOW_OUTSIDE_DATA_FILES=1 allows others)");
+  try {
+    RequireRegularFile(file, "a data file");
+  } catch (const InputError& e) {
+    ThrowVolumeError(path, "data file", "'" + name + "' (" + e.what() + ")", "a regular data file");
+  }
+  return file;
+}
+
+/** The data files the header text names, checked (CheckDataFile) before teem sees the header:
+ * teem opens them even to read the header alone, and a FIFO would block it. The header ends at
+ * the first empty line; "data file: LIST" names one file a line after it. */
+void CheckDataFilesBeforeTeem(const std::filesystem::path& path, const VolumeLoadOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  bool list = false;
+  for (std::size_t read = 0; std::getline(in, line) && read <= options.limits.max_text_bytes;
+       read += line.size() + 1) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (list) {
+      if (!line.empty()) CheckDataFile(path, line, options);
+      continue;
+    }
+    if (line.empty()) return;  // the end of an attached header
+    for (const char* key : {"data file:", "datafile:"}) {
+      if (line.rfind(key, 0) != 0) continue;
+      std::string value = line.substr(std::strlen(key));
+      value.erase(0, value.find_first_not_of(" \t"));
+      if (value.rfind("LIST", 0) == 0)
+        list = true;
+      else if (value.find(' ') == std::string::npos)  // a pattern "fmt min max step" is teem's
+        CheckDataFile(path, value, options);
+    }
+  }
+}
+
+/** The detached data files a header names (CheckDataFile), and, for raw encoding, large enough
+ * for the payload before teem allocates it. */
 void CheckDataFiles(const std::filesystem::path& path, const NrrdIoState& nio,
                     std::size_t payload_bytes, const VolumeLoadOptions& options) {
   if (nio.dataFNFormat)
     ThrowVolumeError(path, "data file", std::string("'") + nio.dataFNFormat + "' (a pattern)",
                      "one data file or a LIST of them");
   const unsigned count = nio.dataFNArr ? nio.dataFNArr->len : 0;
-  const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
   std::uintmax_t raw_bytes = 0;
   for (unsigned i = 0; i < count; ++i) {
-    const std::string name = nio.dataFN[i];
-    const std::filesystem::path given(name);
-    const std::filesystem::path file = given.is_absolute() ? given : folder / given;
-    if (!options.allow_outside_data_files && (given.is_absolute() || !IsInside(file, folder)))
-      ThrowVolumeError(path, "data file", "'" + name + "', outside the header's folder",
-                       "a data file in " + folder.string() +
-                           " (SUPERZ_ALLOW_OUTSIDE_DATA_FILES=1 allows others)");
-    try {
-      RequireRegularFile(file, "a data file");
-    } catch (const InputError& e) {
-      ThrowVolumeError(path, "data file", "'" + name + "' (" + e.what() + ")",
-                       "a regular data file");
-    }
+    const std::filesystem::path file = CheckDataFile(path, nio.dataFN[i], options);
     std::error_code error;
     raw_bytes += std::filesystem::file_size(file, error);
   }
@@ -185,10 +218,9 @@ void CheckDataFiles(const std::filesystem::path& path, const NrrdIoState& nio,
     raw_bytes -= std::min<std::uintmax_t>(raw_bytes, std::uintmax_t(nio.byteSkip) * count);
   }
   if (nio.encoding == nrrdEncodingRaw && raw_bytes < payload_bytes)
-    ThrowVolumeError(path, "data",
-                     "truncated: header says " + std::to_string(payload_bytes) +
-                         " bytes, file has " + std::to_string(raw_bytes),
-                     "raw data of the header's sizes and type");
+    ThrowVolumeError(path, "data", std::to_string(raw_bytes) + " bytes of raw data",
+                     std::to_string(payload_bytes) +
+                         " bytes as the header's sizes and type say (the data is truncated)");
 }
 
 /** The header alone (its data files are not opened). */
@@ -226,6 +258,7 @@ DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOption
                        bool with_data) {
   RequireFile(path);
   CheckMagic(path);
+  CheckDataFilesBeforeTeem(path, options);
   std::lock_guard<std::mutex> lock(TeemMutex());
   NrrdPtr nrrd = LoadHeaderLocked(path);
 

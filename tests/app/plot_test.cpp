@@ -83,12 +83,19 @@ TEST(RenderPlot, LabelsAreAntialiasedText) {
   EXPECT_GT(grey, 20);
 }
 
+// The second series keeps two points, each alone between points a log axis cannot show: drawn as
+// circles, not lost.
 TEST(RenderPlot, LogAxesSkipPointsTheyCannotShow) {
   PlotSpec spec = TwoSeries({0, 10, 100, NAN}, {1, 0.1, -1, 0.001});
   spec.log_x = spec.log_y = true;  // x = 0 cannot be shown either
   const Image image = RenderPlot(spec);
   EXPECT_GT(CountNear(image, PlotSeriesColor(0), 0.02f), 20);
-  EXPECT_GT(CountNear(image, PlotSeriesColor(1), 0.02f), 20);
+  // Against the same plot without those two points (the legend's swatch is in both).
+  PlotSpec without = spec;
+  without.series[1].y = {1, -1, -1, -1};
+  const int alone = CountNear(image, PlotSeriesColor(1), 0.1f),
+            none = CountNear(RenderPlot(without), PlotSeriesColor(1), 0.1f);
+  EXPECT_GT(alone, none + 20) << alone << " against " << none;
 }
 
 TEST(RenderPlot, RejectsSeriesOfUnequalLengthAndTinySizes) {

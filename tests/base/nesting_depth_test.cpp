@@ -13,7 +13,7 @@ std::size_t Toml(const std::string& text) { return TomlNesting(text, 1000).depth
 
 TEST(JsonNesting, CountsArraysAndObjectsNotStrings) {
   EXPECT_EQ(Json("1"), 0u);
-  EXPECT_EQ(Json(R"({"a": [1, {"b": []}], "c": {}})"), 3u);
+  EXPECT_EQ(Json(R"({"a": [1, {"b": []}], "c": {}})"), 4u);    // {, [, {, []
   EXPECT_EQ(Json(R"({"a": "[[[[{{{{", "b": "\"[[[["})"), 1u);  // brackets and escapes in strings
   EXPECT_EQ(Json("[[]] [[[ ]]]"), 3u);
 }
@@ -45,7 +45,7 @@ TEST(TomlNesting, ValuesCountArraysAndInlineTablesNotTheirDots) {
   EXPECT_EQ(Toml("[[m]]\nh = { k = 1 }\n"), 3u);
   EXPECT_EQ(Toml("s = \"[[[{{{ a.b.c.d = 1\" # [[[[ a.b.c\n"), 1u);
   EXPECT_EQ(Toml("m = '''\n[[[[\n'''\nx = \"\"\"\n{{{{\"\"\"\n"), 1u);
-  EXPECT_EQ(Toml("a = [\n  1,\n  [2, [3]],\n]\nb = 1\n"), 3u);  // a multi-line array
+  EXPECT_EQ(Toml("a = [\n  1,\n  [2, [3]],\n]\nb = 1\n"), 4u);  // a, then three arrays deep
 }
 
 TEST(TomlNesting, ASixtyThousandPartKeyIsFoundQuickly) {

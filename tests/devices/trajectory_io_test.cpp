@@ -209,7 +209,7 @@ TEST_F(TrajectoryIo, SpansPastTheDurationCapAreRefused) {
               HasSubstr("long.csv:3:1: timestamp 1000000 is 1000000 s after the first (line 2); "
                         "expected a span of at most SUPERZ_MAX_DURATION_S = 86400 s"));
   EXPECT_THAT(ErrorOf("huge.log", "TIME POSITION\n-1e300 0 0 0\n1e300 0 0 0\n"),
-              HasSubstr("huge.log:3:1: timestamp 1e+300 is inf s after the first (line 2)"));
+              HasSubstr("huge.log:3:1: timestamp 1e+300 is 2e+300 s after the first (line 2)"));
   const std::string ok =
       Write("day.csv", "t,x,y,z,qw,qx,qy,qz\n5,0,0,0,1,0,0,0\n86405,0,0,0,1,0,0,0\n");
   EXPECT_DOUBLE_EQ(ReadTrajectory(ok).duration(), 86400.0);

@@ -111,7 +111,7 @@ TEST(InrReader, RejectsTruncatedData) {
     EXPECT_THAT([&] { LoadScalarVolume(dir / name); },
                 ThrowsMessage<InputError>(HasSubstr(std::string(name) +
                                                     ": data: found 100 bytes of voxels, expected "
-                                                    "128 bytes")));
+                                                    "128 bytes as the header says (the ")));
   // The header alone is fine to read.
   EXPECT_EQ(ReadVolumeInfo(dir / "t.inr").geometry.dims, Eigen::Vector3i(4, 4, 4));
 }
@@ -204,8 +204,8 @@ TEST(InrReader, TruncationIsFoundBeforeAllocating) {
   ASSERT_TRUE(result.finished);
   EXPECT_TRUE(result.threw);
   EXPECT_THAT(result.message,
-              HasSubstr("t.inr: data: found truncated: header says 1000000000 bytes, file has 512 "
-                        "(after 256 bytes of header), expected a file of 1000000256 bytes"));
+              HasSubstr("t.inr: data: found 512 bytes of voxels, expected 1000000000 bytes as the "
+                        "header says (the file is truncated: 768 bytes, 256 of them header)"));
   // At the default caps the header alone is refused.
   EXPECT_THAT([&] { ReadVolumeInfo(dir / "t.inr"); },
               ThrowsMessage<InputError>(HasSubstr(
@@ -237,8 +237,8 @@ TEST(InrReader, GzipIsCheckedWhileInflating) {
   ASSERT_TRUE(truncated.finished);
   EXPECT_TRUE(truncated.threw);
   EXPECT_THAT(truncated.message,
-              HasSubstr("short.inr.gz: data: found truncated: header says 134217728 bytes, file "
-                        "has 1000 (inflated)"));
+              HasSubstr("short.inr.gz: data: found 1000 bytes of voxels, expected 134217728 bytes "
+                        "as the header says (the gzip stream is truncated)"));
 }
 
 TEST(InrReader, AFifoIsRefusedAtOnce) {

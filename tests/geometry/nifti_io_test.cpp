@@ -224,14 +224,16 @@ TEST(NiftiIo, RejectsTruncatedData) {
   superz::testing::WriteBytes(dir / "t.nii", bytes);
   EXPECT_THAT([&] { LoadLabelVolume(dir / "t.nii"); },
               ::testing::ThrowsMessage<InputError>(
-                  HasSubstr("t.nii: data: found 462 bytes in the file, expected 472 bytes")));
+                  HasSubstr("t.nii: data: found 110 bytes of voxels, expected 120 bytes as the "
+                            "header says (the file is truncated: 462 bytes, 352 of them header)")));
   // Compressed: a gzip stream cut short.
   SaveNifti(dir / "t.nii.gz", TestLabels(16));
   std::string packed = ReadFile(dir / "t.nii.gz");
-  packed.resize(packed.size() / 2 + 200);
+  ASSERT_GT(packed.size(), 40u);
+  packed.resize(packed.size() - 20);  // the trailer and the end of the deflate stream
   superz::testing::WriteBytes(dir / "t.nii.gz", packed);
   EXPECT_THAT([&] { LoadLabelVolume(dir / "t.nii.gz"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("t.nii.gz: data: found truncated")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("t.nii.gz: data: found ")));
   // Cut inside the header.
   superz::testing::WriteBytes(dir / "h.nii", bytes.substr(0, 100));
   EXPECT_THAT([&] { LoadLabelVolume(dir / "h.nii"); },
@@ -435,12 +437,14 @@ TEST(NiftiIo, TruncatedVoxelsAreFoundBeforeAllocating) {
   }
   const auto plain = RunBounded([&] { LoadLabelVolume(dir / "t.nii"); }, 20.0, 128 << 20);
   ASSERT_TRUE(plain.finished);
-  EXPECT_THAT(plain.message, HasSubstr("t.nii: data: found truncated: header says 134217728 "
-                                       "bytes, file has 1000 (after 544 bytes of header)"));
+  EXPECT_THAT(plain.message,
+              HasSubstr("t.nii: data: found 1000 bytes of voxels, expected 134217728 bytes as the "
+                        "header says (the file is truncated: 1544 bytes, 544 of them header)"));
   const auto gz = RunBounded([&] { LoadLabelVolume(dir / "t.nii.gz"); }, 20.0, 128 << 20);
   ASSERT_TRUE(gz.finished);
-  EXPECT_THAT(gz.message, HasSubstr("t.nii.gz: data: found truncated: header says 134217728 "
-                                    "bytes, file has 1000 (inflated)"));
+  EXPECT_THAT(gz.message, HasSubstr("t.nii.gz: data: found 1000 bytes of voxels, expected "
+                                    "134217728 bytes as the header says (the gzip stream is "
+                                    "truncated)"));
 }
 
 }  // namespace

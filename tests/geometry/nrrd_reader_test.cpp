@@ -295,7 +295,7 @@ TEST(NrrdReader, DataFilesMustBeRegularAndLongEnough) {
   WriteBytes(dir / "short.nhdr", DetachedHeader("short.raw"));
   EXPECT_THAT([&] { LoadLabelVolume(dir / "short.nhdr"); },
               ThrowsMessage<InputError>(
-                  HasSubstr("short.nhdr: data: found truncated: header says 8 bytes, file has 5")));
+                  HasSubstr("short.nhdr: data: found 5 bytes of raw data, expected 8 bytes")));
 }
 
 TEST(NrrdReader, MoreSegmentLayersThanSixteenBitLabelsAreRefused) {

@@ -88,7 +88,7 @@ TEST(RawReader, RejectsBadSidecars) {
       {R"({"dims":[0,2,1],"type":"uint8"})", "dims: found 0 x 2 x 1"},
       {R"({"dims":[3000000000,3000000000,3000000],"type":"uint8"})", "dims: found 3000000000"},
       {R"({"dims":[2000000000,2000000000,2000000000],"type":"float32"})",
-       "(the byte count overflows 64 bits)"},
+       "2000000000 x 2000000000 x 2000000000 voxels (the count overflows 64 bits)"},
       {R"({"dims":[2,2,1)", "json: found a syntax error"},
   };
   for (const Case& c : cases) {

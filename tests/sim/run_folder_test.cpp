@@ -56,9 +56,8 @@ class RunFolderTest : public ::testing::Test {
 TEST(IsRunOutput, NamesExactlyWhatARunWrites) {
   for (const char* name :
        {"frames.csv", "haptics.csv", "summary.json", "last_frame.png", "preview.gif",
-        "contact_sheet.png", "frames/frame_00000.png",
-        "frames/frame_123456.png", ".superz-tmp-9-0-summary.json",
-        "frames/.superz-tmp-9-1-frame_00001.png"})
+        "contact_sheet.png", "frames/frame_00000.png", "frames/frame_123456.png",
+        ".superz-tmp-9-0-summary.json", "frames/.superz-tmp-9-1-frame_00001.png"})
     EXPECT_TRUE(IsRunOutput(name)) << name;
   for (const char* name : {"notes.txt", "frames", "frames/frame_0001.png", "frames/frame_0000a.png",
                            "frames/other.png", "sub/frames.csv", "frames/frames.csv",
@@ -79,9 +78,8 @@ TEST_F(RunFolderTest, AnEarlierRunIsRefusedWithoutForceAndNothingRemoved) {
   EXPECT_EQ(ErrorOf([&] { PrepareRunFolder(out_, false, "--out"); }),
             out_.string() +
                 ": --out: the run's folder is not empty (it holds '.superz-tmp-123-0-haptics.csv', "
-                "'frames/.superz-tmp-123-1-frame_00010.png' and 14 more); give a new or empty "
-                "folder, or --force to replace an "
-                "earlier run's outputs there");
+                "'contact_sheet.png' and 16 more); give a new or empty folder, or --force to "
+                "replace an earlier run's outputs there");
   EXPECT_EQ(Files(out_), before);
 }
 
@@ -101,7 +99,8 @@ TEST_F(RunFolderTest, ForceRefusesAFolderWithFilesSuperzDidNotWrite) {
   EXPECT_EQ(ErrorOf([&] { PrepareRunFolder(out_, true, "--out"); }),
             out_.string() +
                 ": --out: --force removes only what a superz run writes (frames/frame_NNNNN.png, "
-                "frames.csv, haptics.csv, summary.json, last_frame.png, preview.gif, contact_sheet.png), and the folder also "
+                "frames.csv, haptics.csv, summary.json, last_frame.png, preview.gif, "
+                "contact_sheet.png), and the folder also "
                 "holds 'frames/other.png', 'frames.csv.link' and 1 more; nothing was removed");
   EXPECT_EQ(Files(out_), before);
 }

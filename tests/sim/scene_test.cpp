@@ -341,7 +341,7 @@ TEST(SceneParser, ASixtyThousandPartDottedKeyIsAQuickClearError) {
   EXPECT_THAT(
       ErrorOf(kScene, {key + "=1"}),
       HasSubstr("found a key of 60000 parts, expected at most SUPERZ_MAX_NESTING_DEPTH = 64"));
-  EXPECT_THAT(ErrorOf(kScene, {"render.delta=" + std::string(100, '[')}),
+  EXPECT_THAT(ErrorOf(kScene, {"render.delta=" + std::string(100, '[') + std::string(100, ']')}),
               HasSubstr("found a value nested deeper than 64 levels"));
 }
 

@@ -107,11 +107,10 @@ void CheckPayloadFits(const std::filesystem::path& path, std::uintmax_t offset, 
   if (error) ThrowVolumeError(path, "file", error.message(), "a readable file");
   const std::uintmax_t has = size > offset ? size - offset : 0;
   if (has < bytes)
-    ThrowVolumeError(path, "data",
-                     "truncated: header says " + std::to_string(bytes) + " bytes, file has " +
-                         std::to_string(has) + " (after " + std::to_string(offset) +
-                         " bytes of header)",
-                     "a file of " + std::to_string(offset + bytes) + " bytes");
+    ThrowVolumeError(path, "data", std::to_string(has) + " bytes of voxels",
+                     std::to_string(bytes) + " bytes as the header says (the file is truncated: " +
+                         std::to_string(size) + " bytes, " + std::to_string(offset) +
+                         " of them header)");
 }
 
 std::vector<unsigned char> ReadPayload(const std::filesystem::path& path, gzFile file,
@@ -141,10 +140,9 @@ std::vector<unsigned char> ReadPayload(const std::filesystem::path& path, gzFile
       if (n < 0)
         ThrowVolumeError(path, "data", "a read error (corrupt gzip?)", "readable voxel data");
       if (n == 0)
-        ThrowVolumeError(path, "data",
-                         "truncated: header says " + std::to_string(bytes) + " bytes, file has " +
-                             std::to_string(at + got) + (plain ? "" : " (inflated)"),
-                         std::to_string(bytes) + " bytes of voxels");
+        ThrowVolumeError(path, "data", std::to_string(at + got) + " bytes of voxels",
+                         std::to_string(bytes) + " bytes as the header says (the " +
+                             (plain ? "file" : "gzip stream") + " is truncated)");
       got += std::size_t(n);
     }
     inflated += want;

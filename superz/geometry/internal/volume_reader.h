@@ -53,7 +53,8 @@ void RequireFile(const std::filesystem::path& path);
 std::size_t CheckedPayloadBytes(const std::filesystem::path& path, std::string_view field,
                                 const std::int64_t dims[3], std::size_t voxel_size,
                                 const VolumeLoadOptions& options);
-/** Throws "PATH: data: found truncated: header says N bytes, file has M" unless the regular file
+/** Throws "PATH: data: found M bytes of voxels, expected N bytes as the header says (the file is
+ * truncated: ...)" unless the regular file
  * holds `bytes` after `offset`: an uncompressed file is measured before its voxels are
  * allocated. */
 void CheckPayloadFits(const std::filesystem::path& path, std::uintmax_t offset, std::size_t bytes);

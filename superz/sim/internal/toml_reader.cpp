@@ -250,8 +250,11 @@ std::string ApplyOverride(toml::table& root, const std::string& assignment) {
   // Each part of KEY is a nested table, the value may nest too: bounded as in a scene file.
   const std::size_t max_depth = DefaultInputLimits().max_nesting_depth;
   const std::size_t key_parts = std::size_t(std::count(key.begin(), key.end(), '.')) + 1;
-  const NestingDepth value_depth = TomlNesting(text, max_depth);
-  if (key_parts > max_depth || value_depth.depth > max_depth)
+  // Scanned as the document it is parsed as ("v = VALUE", v one level): a bare "[[" would read
+  // as a table header.
+  const std::size_t value_depth =
+      std::max<std::size_t>(TomlNesting("v = " + text, max_depth + 1).depth, 1) - 1;
+  if (key_parts > max_depth || value_depth > max_depth)
     throw InputError("--set " + assignment.substr(0, 60) + (assignment.size() > 60 ? "..." : "") +
                      ": found " +
                      (key_parts > max_depth
