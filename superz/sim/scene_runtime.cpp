@@ -7,7 +7,24 @@
 namespace superz {
 namespace {
 
-std::vector<MeshObject> SceneObjects(const SceneModel& scene) {
+// Where the probe is when no device moves it: at its trajectory's first pose when the scene
+// replays one (so that a still shows it where the run starts), else at the scene's pose.
+Eigen::Isometry3d RestProbePose(const SceneModel& scene) {
+  const auto& device = scene.description.device;
+  if (device && device->kind == DeviceKind::kTrajectory && !device->trajectory.empty()) {
+    const Trajectory trajectory = ReadTrajectory(device->trajectory.string());
+    if (!trajectory.empty()) {
+      const TrajectorySample first = trajectory.StoredSample(0);
+      Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+      X_WP.linear() = first.R_WD.normalized().toRotationMatrix();
+      X_WP.translation() = first.p_WD;
+      return X_WP;
+    }
+  }
+  return scene.description.probe ? scene.description.probe->X_WP : Eigen::Isometry3d::Identity();
+}
+
+std::vector<MeshObject> SceneObjects(const SceneModel& scene, const Eigen::Isometry3d& X_WP) {
   std::vector<MeshObject> objects;
   if (const auto& probe = scene.description.probe) {
     MeshObject o;
@@ -16,7 +33,7 @@ std::vector<MeshObject> SceneObjects(const SceneModel& scene) {
     o.material.color = probe->color;
     o.material.opacity = probe->opacity;
     o.moving = true;
-    o.X_WB = probe->X_WP;
+    o.X_WB = X_WP;
     objects.push_back(std::move(o));
   }
   for (std::size_t i = 0; i < scene.description.surfaces.size(); ++i) {
@@ -41,7 +58,8 @@ SceneRuntime::SceneRuntime(const SceneModel& scene, const RuntimeOptions& option
       settings_(options.settings.value_or(scene.description.render)),
       materials_(RenderMaterials(scene)),
       looks_(LooksOf(materials_)),
-      objects_(SceneObjects(scene)) {
+      rest_pose_(RestProbePose(scene)),
+      objects_(SceneObjects(scene, rest_pose_)) {
   SuperZBuilder builder(camera_, settings_, options.build);
   buffer_ = builder.Build(materials_);
   build_stats_ = builder.last_stats();
@@ -75,9 +93,7 @@ std::unique_ptr<HapticDevice> SceneRuntime::MakeDevice(double* duration) const {
 }
 
 Eigen::Isometry3d SceneRuntime::ProbePose(const HapticDevice* device) const {
-  if (!device)
-    return scene_->description.probe ? scene_->description.probe->X_WP
-                                     : Eigen::Isometry3d::Identity();
+  if (!device) return rest_pose_;
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
   X_WP.linear() = device->rotation().normalized().toRotationMatrix();
   X_WP.translation() = device->position();

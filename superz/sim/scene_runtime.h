@@ -60,7 +60,7 @@ class SceneRuntime {
   const std::vector<MaterialLook>& looks() const { return looks_; }
   const SuperZBuffer& buffer() const { return buffer_; }
   const BuildStats& build_stats() const { return build_stats_; }
-  /** The polygonal objects: the probe first (moving, at its scene pose) when the scene has one,
+  /** The polygonal objects: the probe first (moving, at ProbePose(nullptr)) when the scene has one,
    * then the static [[surface]] models. None: no GL context is made. */
   const std::vector<MeshObject>& objects() const { return objects_; }
   /** The lists' contact runs (ends on each material's isosurface); null without haptics. */
@@ -73,7 +73,8 @@ class SceneRuntime {
    * The virtual device's workspace is centred on the volume. */
   std::unique_ptr<HapticDevice> MakeDevice(double* duration = nullptr) const;
   /** The probe pose X_WP: the device's pose (its tip frame is the probe frame) when there is a
-   * device, else the scene's probe pose, else identity. */
+   * device; without one, the first pose of the scene's trajectory when it replays one (a still
+   * shows the probe where the run starts), else the scene's probe pose, else identity. */
   Eigen::Isometry3d ProbePose(const HapticDevice* device) const;
 
  private:
@@ -84,6 +85,7 @@ class SceneRuntime {
   std::vector<MaterialLook> looks_;
   SuperZBuffer buffer_;
   BuildStats build_stats_;
+  Eigen::Isometry3d rest_pose_;  // ProbePose without a device
   std::vector<MeshObject> objects_;
   std::shared_ptr<const ListContact> contact_;
 };

@@ -66,6 +66,23 @@ TEST_F(SceneRuntimeTest, AStillOfASceneWithADeviceBuildsNoDeviceNorContactRuns) 
   EXPECT_EQ(GlContext::contexts_created(), contexts_before) << "no geometry: no GL context";
 }
 
+// A still shows the probe where the run starts: the trajectory's first sample, not the scene's
+// pose (which stays the pose of a scene without a trajectory).
+TEST_F(SceneRuntimeTest, AStillPutsTheProbeAtItsTrajectorysFirstPose) {
+  constexpr const char* kProbe = "[probe]\nmesh = \"sphere\"\nposition = [1, 2, 3]\n";
+  const SceneModel replay = Load(std::string(kProbe) + kDevice);
+  const SceneRuntime still(replay, {.haptics = RuntimeHaptics::kNone});
+  const Eigen::Vector3d first(23.5, -5, 23.5);
+  EXPECT_TRUE(still.ProbePose(nullptr).translation().isApprox(first));
+  EXPECT_TRUE(still.ProbePose(nullptr).linear().isIdentity(1e-12));
+  ASSERT_FALSE(still.objects().empty());
+  EXPECT_TRUE(still.objects()[0].X_WB.translation().isApprox(first));
+
+  const SceneModel fixed = Load(kProbe);
+  const SceneRuntime fixed_still(fixed);
+  EXPECT_TRUE(fixed_still.ProbePose(nullptr).translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+}
+
 TEST_F(SceneRuntimeTest, StepsFollowTheSimulatedClock) {
   const SceneModel scene = Load(kDevice);
   const SceneRuntime runtime(scene);
