@@ -109,10 +109,12 @@ int RenderCommand(const Args& raw_args) {
   if (const auto overlap = cl.Value("--overlap")) CheckImageFile(*overlap, "--overlap");
   if (const auto deep = cl.Value("--deep")) CheckWritableFile(*deep, "--deep");
   if (const auto stats = cl.Value("--stats")) CheckWritableFile(*stats, "--stats");
+  const auto load_start = Clock::now();
   const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  const double load_seconds = Since(load_start);
   // A still: no device and no contact runs, even when the scene has them.
   const SceneRuntime runtime(
-      scene, {.build = {.progress = StderrProgress()}, .haptics = RuntimeHaptics::kNone});
+      scene, {.build = {.progress = CastProgress()}, .haptics = RuntimeHaptics::kNone});
   const Camera& camera = runtime.camera();
   const RenderSettings& settings = runtime.settings();
   const std::vector<RenderMaterial>& materials = runtime.materials();
@@ -133,8 +135,10 @@ int RenderCommand(const Args& raw_args) {
   std::printf("superz render: %dx%d, %zu segments (%.2f per covered pixel, max %zu), %.1f B/px\n",
               buffer.width, buffer.height, lists.segments, lists.mean_segments, lists.max_segments,
               lists.bytes_per_pixel);
-  std::printf("superz render: build %.3f s, composite%s %.4f s (%s mode) -> %s\n", build.seconds,
-              frames.has_geometry() ? " + probe" : "", composite_seconds,
+  std::printf("superz render: load %.3f s%s, build %.3f s, composite%s %.4f s (%s mode) -> %s\n",
+              load_seconds,
+              scene.description.surfaces.empty() ? "" : " (volume and surface meshes)",
+              build.seconds, frames.has_geometry() ? " + probe" : "", composite_seconds,
               ToString(settings.mode).c_str(), cl.Value("--out")->c_str());
   const double grid_samples = double(build.samples + build.uniform_samples + build.skipped_samples);
   std::printf(

@@ -119,9 +119,17 @@ ReportResult RunReport(const SceneModel& scene, const ReportOptions& options) {
   std::map<std::pair<int, double>, std::pair<Image, double>> references;
   ReferenceRenderer reference(camera, settings,
                               {.apply_alpha_min = true, .threads = options.threads});
+  const int total = int(std::size(kModes) * ts.size() +
+                        std::size(kCriteria) * deltas.size() * std::size(kModes) * ts.size());
+  int done = 0;
+  const auto advance = [&](const std::string& next) {
+    if (options.progress) options.progress(done, total, next);
+  };
   for (CompositeMode mode : kModes)
     for (double t : ts) {
+      advance("reference, " + ToString(mode) + " mode, t " + ReportNumber(t));
       Image image = reference.Render(materials, LooksAt(materials, t), mode);
+      ++done;
       references[{int(mode), t}] = {std::move(image), reference.last_stats().seconds};
     }
 
@@ -129,13 +137,13 @@ ReportResult RunReport(const SceneModel& scene, const ReportOptions& options) {
   std::vector<ReportRow>& rows = result.rows;
   const double sample_delta = *std::max_element(deltas.begin(), deltas.end());
   const double sample_t = SampleTransparency(ts);
-  const int total = int(std::size(kCriteria) * deltas.size() * std::size(kModes) * ts.size());
   Compositor compositor;
   Image image;
   for (SegmentCriterion c : kCriteria)
     for (double delta : deltas) {
       settings.criterion = c;
       settings.delta = delta;
+      advance("casting, " + ToString(c) + " delta " + ReportNumber(delta));
       const SceneRuntime runtime(scene, {.build = {.threads = options.threads},
                                          .settings = settings,
                                          .haptics = RuntimeHaptics::kNone});
@@ -170,7 +178,9 @@ ReportResult RunReport(const SceneModel& scene, const ReportOptions& options) {
           rows.push_back(r);
           if (c == SegmentCriterion::kLinear && delta == sample_delta && t == sample_t)
             result.samples.push_back({c, delta, mode, t, image, ref_image});
-          if (options.progress) options.progress(int(rows.size()), total);
+          ++done;
+          advance(ToString(c) + " delta " + ReportNumber(delta) + ", " + ToString(mode) +
+                  " mode, t " + ReportNumber(t));
         }
     }
   return result;

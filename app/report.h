@@ -22,8 +22,9 @@ struct ReportOptions {
   bool quick = false;
   int composite_repeats = 3;  // composite time = median of this many runs
   int threads = 0;            // build and reference threads; 0: all hardware threads
-  /** Called after each composite with (done, total); may be empty. */
-  std::function<void(int, int)> progress;
+  /** Called as the work advances: (steps done, steps in all, what comes next), a step a
+   * reference image or a composite with its comparison; may be empty. */
+  std::function<void(int, int, const std::string&)> progress;
 };
 
 /** Errors of an image against its reference, over all pixels. */

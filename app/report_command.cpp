@@ -1,9 +1,11 @@
 #include <cstdio>
+#include <memory>
 #include <thread>
 
 #include "app/command_line.h"
 #include "app/commands.h"
 #include "app/report.h"
+#include "superz/base/progress_line.h"
 #include "superz/sim/scene.h"
 
 namespace superz {
@@ -41,16 +43,16 @@ int ReportCommand(const Args& args) {
   ReportOptions options;
   options.quick = cl.Switch("--quick");
   options.composite_repeats = int(cl.Integer("--repeats", 1, 1000).value_or(3));
-  int last_percent = -1;
-  options.progress = [&](int done, int total) {
-    const int percent = done * 100 / total;
-    if (percent / 10 != last_percent / 10) std::fprintf(stderr, "superz report: %d%%\n", percent);
-    last_percent = percent;
+  std::unique_ptr<ProgressLine> line;
+  options.progress = [&](int done, int total, const std::string& next) {
+    if (!line) line = std::make_unique<ProgressLine>("report", total, "steps");
+    line->Update(done, next);
   };
   const std::string machine =
       cl.Value("--machine")
           .value_or(std::to_string(std::thread::hardware_concurrency()) + " hardware threads");
   const ReportResult result = RunReport(scene, options);
+  line.reset();
   const std::vector<ReportRow>& rows = result.rows;
   WriteReport(*cl.Value("--out"), scene, result, machine);
 

@@ -302,7 +302,7 @@ Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
   m.OpenWindow();  // first: a missing display fails before the (long) cast
 
   m.runtime = std::make_unique<SceneRuntime>(
-      scene, RuntimeOptions{.build = {.progress = StderrProgress()}});
+      scene, RuntimeOptions{.build = {.progress = CastProgress()}});
   m.looks = m.runtime->looks();
   HapticOptions haptics;
   haptics.wall_clock_deadlines = true;  // a live loop

@@ -243,7 +243,7 @@ void ListReport(const Scene& scene, double bandwidth, double bandwidth2) {
       st.delta = delta;
       st.criterion = crit;
       BuildOptions opt;
-      opt.progress = StderrProgress(10.0);
+      opt.progress = CastProgress();
       SuperZBuilder builder(scene.camera, st, opt);
       const SuperZBuffer b = builder.Build(scene.materials);
       const double build = builder.last_stats().seconds;

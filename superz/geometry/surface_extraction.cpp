@@ -4,10 +4,12 @@
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <OpenMesh/Tools/Decimater/Observer.hh>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -117,7 +119,9 @@ Mesh ExtractSurface(const ScalarVolume& field, const SurfaceOptions& options) {
   // corner 0 to corner 7 adding one axis at a time.
   static constexpr int kAxis[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
                                       {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (int k = 0; k + 1 < n.z(); ++k)
+  const double slices = std::max(1, n.z() - 1);
+  for (int k = 0; k + 1 < n.z(); ++k) {
+    if (options.progress) options.progress("extracting", k, slices);
     for (int j = 0; j + 1 < n.y(); ++j)
       for (int i = 0; i + 1 < n.x(); ++i) {
         float corner[8];
@@ -185,9 +189,11 @@ Mesh ExtractSurface(const ScalarVolume& field, const SurfaceOptions& options) {
           }
         }
       }
+  }
+  if (options.progress) options.progress("extracting", slices, slices);
   Mesh mesh(std::move(positions), std::move(triangles));
   if (options.target_triangles > 0 && int(mesh.num_triangles()) > options.target_triangles)
-    return DecimateMesh(mesh, options.target_triangles);
+    return DecimateMesh(mesh, options.target_triangles, options.progress);
   return mesh;
 }
 
@@ -207,7 +213,27 @@ Mesh ExtractLabelSurface(const LabelVolume& volume, std::uint16_t label,
   return ExtractSurface(LabelIndicator(volume, label), options);
 }
 
-Mesh DecimateMesh(const Mesh& mesh, int target_triangles) {
+namespace {
+
+// Reports a decimation's collapses; each removes two triangles, so about (n - target) / 2 in all.
+class CollapseProgress : public OpenMesh::Decimater::Observer {
+ public:
+  CollapseProgress(const std::function<void(std::string_view, double, double)>& progress,
+                   double total)
+      : Observer(std::max<std::size_t>(1, std::size_t(total / 200))),
+        progress_(progress),
+        total_(total) {}
+  void notify(std::size_t step) override { progress_("decimating", double(step), total_); }
+
+ private:
+  const std::function<void(std::string_view, double, double)>& progress_;
+  double total_;
+};
+
+}  // namespace
+
+Mesh DecimateMesh(const Mesh& mesh, int target_triangles,
+                  const std::function<void(std::string_view, double, double)>& progress) {
   if (target_triangles < 4)
     throw InputError("decimation: target_triangles must be at least 4; got " +
                      std::to_string(target_triangles));
@@ -228,7 +254,16 @@ Mesh DecimateMesh(const Mesh& mesh, int target_triangles) {
   // A small bound keeps thin shells (the skin) from folding into slots.
   decimater.module(no_flip).set_max_normal_deviation(20.0);
   decimater.initialize();
+  const double collapses =
+      std::max(1.0, (double(mesh.num_triangles()) - double(target_triangles)) / 2.0);
+  std::optional<CollapseProgress> observer;
+  if (progress) {
+    progress("decimating", 0, collapses);
+    decimater.set_observer(&observer.emplace(progress, collapses));
+  }
   decimater.decimate_to_faces(0, std::size_t(target_triangles));
+  decimater.set_observer(nullptr);
+  if (progress) progress("decimating", collapses, collapses);
   om.garbage_collection();
   std::vector<Eigen::Vector3f> positions;
   positions.reserve(om.n_vertices());

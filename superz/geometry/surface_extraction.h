@@ -5,6 +5,8 @@
 // field that falls below the iso-value at the grid's border), then OpenMesh quadric decimation.
 
 #include <cstdint>
+#include <functional>
+#include <string_view>
 
 #include "superz/geometry/mesh.h"
 #include "superz/geometry/volume.h"
@@ -16,6 +18,9 @@ struct SurfaceOptions {
   int smoothing_passes = 1;  // binomial [1 2 1]/4 filters along x, y, z before extraction
   int target_triangles = 0;  // > 0: decimate to at most this many triangles (OpenMesh quadric)
   int downsample = 1;        // > 1: extract from the smoothed field averaged over n³ blocks
+  /** Called on the calling thread as each phase ("extracting": slices of the grid,
+   * "decimating": edge collapses) advances, `done` of `total`; may be empty. */
+  std::function<void(std::string_view phase, double done, double total)> progress;
 };
 
 /** The surface {field = iso} in W (mm), triangles counter-clockwise seen from outside (where
@@ -30,7 +35,8 @@ Mesh ExtractLabelSurface(const LabelVolume& volume, std::uint16_t label,
                          const SurfaceOptions& options = {});
 
 /** Quadric-error decimation (OpenMesh) to at most target_triangles, never flipping a normal.
- * Throws InputError for a target below 4. */
-Mesh DecimateMesh(const Mesh& mesh, int target_triangles);
+ * Throws InputError for a target below 4. `progress` as SurfaceOptions::progress. */
+Mesh DecimateMesh(const Mesh& mesh, int target_triangles,
+                  const std::function<void(std::string_view, double, double)>& progress = {});
 
 }  // namespace superz

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "superz/base/check.h"
+#include "superz/base/progress_line.h"
 #include "superz/render/classification.h"
 #include "superz/render/internal/csr_splice.h"
 #include "superz/render/internal/material_sampler.h"
@@ -55,8 +56,7 @@ struct MomentSums {
     for (std::size_t j = 0; j < keep.size(); ++j) {
       if (count == 1) o_keep = std::sqrt(o_keep);  // keep^(1/2), ^(1/4), ^(1/8) in turn
       if (keep[j] == 0) continue;
-      const double run_keep =
-          count == 1 ? o_keep : std::exp(kMomentTransparencies[j] * log_keep);
+      const double run_keep = count == 1 ? o_keep : std::exp(kMomentTransparencies[j] * log_keep);
       const double w = keep[j] * (1.0 - run_keep);
       diffuse[j] += w * s.diffuse;
       specular[j] += w * s.specular;
@@ -228,19 +228,13 @@ void CheckSegmentTotal(std::size_t total) {
 
 }  // namespace
 
-std::function<void(int, int)> StderrProgress(double after_seconds) {
-  struct State {
-    Clock::time_point start = Clock::now();
-    int last_decile = -1;
-  };
-  auto state = std::make_shared<State>();
-  return [state, after_seconds](int done, int total) {
-    if (done == 0 || total == 0) return;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - state->start).count();
-    const int decile = int(10L * done / total);
-    if (elapsed < after_seconds || decile == state->last_decile) return;
-    state->last_decile = decile;
-    std::fprintf(stderr, "superz: casting %d%% (%.1f s)\n", decile * 10, elapsed);
+std::function<void(int, int)> CastProgress(std::string what) {
+  // One line per build: made at a build's first rows, ended with its last.
+  auto line = std::make_shared<std::unique_ptr<ProgressLine>>();
+  return [line, what = std::move(what)](int done, int total) {
+    if (!*line || done == 0) *line = std::make_unique<ProgressLine>(what, total, "rows");
+    (*line)->Update(done);
+    if (done >= total) line->reset();
   };
 }
 

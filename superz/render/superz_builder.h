@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "superz/render/camera.h"
@@ -27,9 +28,9 @@ struct BuildOptions {
   std::function<void(int rows_done, int rows_total)> progress;
 };
 
-/** A progress callback that prints "superz: casting NN%" to stderr every 10 % once a build has
- * run for more than `after_seconds`. */
-std::function<void(int, int)> StderrProgress(double after_seconds = 1.0);
+/** A progress callback that shows a build as a ProgressLine named `what` (base/progress_line.h:
+ * a redrawn line on a terminal, a line per tenth elsewhere, nothing for a build under a second). */
+std::function<void(int, int)> CastProgress(std::string what = "casting");
 
 struct BuildStats {
   double seconds = 0;               // wall time of the last Build or Update

@@ -1,6 +1,10 @@
 #include <array>
+#include <memory>
+#include <string>
+#include <string_view>
 
 #include "superz/base/check.h"
+#include "superz/base/progress_line.h"
 #include "superz/geometry/surface_extraction.h"
 #include "superz/geometry/volume_io.h"
 #include "superz/sim/scene.h"
@@ -114,8 +118,20 @@ SceneModel LoadScene(const SceneDescription& description) {
     options.smoothing_passes = surface.smoothing_passes;
     options.target_triangles = surface.target_triangles;
     options.downsample = surface.downsample;
+    // A line per phase: extracting a large label and decimating it can take tens of seconds.
+    std::unique_ptr<ProgressLine> line;
+    std::string phase;
+    options.progress = [&](std::string_view now, double done, double total) {
+      if (!line || phase != now) {
+        phase = now;
+        line = std::make_unique<ProgressLine>("surface '" + surface.name + "': " + phase, total,
+                                              phase == "extracting" ? "slices" : "collapses");
+      }
+      line->Update(done);
+    };
     const ScalarVolume indicator = LabelIndicator(*model.labels, std::uint16_t(surface.label));
     Mesh mesh = indicator.values().empty() ? Mesh() : ExtractSurface(indicator, options);
+    line.reset();
     if (mesh.num_triangles() == 0)
       throw InputError(description.file.string() + ": surface '" + surface.name + "': label " +
                        std::to_string(surface.label) + " is not in the volume");

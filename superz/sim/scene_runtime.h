@@ -6,7 +6,7 @@
 // frame renderer's image, the device, the proxies, the clocks). One runtime may serve several
 // states; neither a new state nor SimState::Restart casts again.
 //
-//   const SceneRuntime runtime(scene, {.build = {.progress = StderrProgress()}});
+//   const SceneRuntime runtime(scene, {.build = {.progress = CastProgress()}});
 //   SimState state(runtime);
 //   for (double t = 0; t < 1; t += 1.0 / 60) {
 //     state.StepHapticsUntil(t, [](const HapticRecord& r) { use(r.f_out_W); });

@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "superz/base/progress_line.h"
 #include "superz/sim/sim_state.h"
 
 namespace superz {
 
 Simulation::Simulation(const SceneModel& scene)
-    : runtime_(scene, {.build = {.progress = StderrProgress()}}) {}
+    : runtime_(scene, {.build = {.progress = CastProgress()}}) {}
 
 RunSummary Simulation::Run(const RunOptions& options) const {
   const SimSettings& sim = runtime_.scene().description.sim;
@@ -27,8 +29,12 @@ RunSummary Simulation::Run(const RunOptions& options) const {
     if (observer) observer->HapticStep(r);
   };
   bool stopped = false;
+  ProgressLine line("run", double(num_frames), "frames");
+  char detail[48];
   for (long frame = 0; frame < num_frames && !stopped; ++frame) {
     const double t_frame = frame * frame_period;
+    std::snprintf(detail, sizeof detail, "t = %.2f of %.2f s", t_frame, duration);
+    line.Update(double(frame), detail);
     state.StepHapticsUntil(t_frame, record, steps);
     const FrameStats& s = state.RenderFrame();
     outputs.AddFrame(frame, t_frame, s, state.frame_renderer().image());
@@ -37,6 +43,10 @@ RunSummary Simulation::Run(const RunOptions& options) const {
                       state.device() ? &state.device()->counters() : nullptr);
     stopped = options.stop && *options.stop != 0 && frame + 1 < num_frames;
   }
+  if (stopped)
+    line.Stop("interrupted");
+  else
+    line.Finish();
   return outputs.Finish(state, !stopped, std::size_t(num_frames));
 }
 

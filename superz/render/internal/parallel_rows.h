@@ -10,12 +10,14 @@
 namespace superz {
 
 /** Runs fn(y) for every y in [y0, y1) on `threads` threads (the caller is one of them), rows
- * handed out one at a time. `progress(done, total)` (may be empty) runs on the calling thread. */
+ * handed out one at a time. `progress(done, total)` (may be empty) runs on the calling thread:
+ * with 0 first, then as rows complete, with total last. */
 inline void ParallelRows(int y0, int y1, int threads, const std::function<void(int)>& fn,
                          const std::function<void(int, int)>& progress = {}) {
   const int rows = y1 - y0;
   if (rows <= 0) return;
   std::atomic<int> next{y0}, done{0};
+  if (progress) progress(0, rows);  // the start, so that a progress line times the whole
   auto work = [&](bool report) {
     for (int y; (y = next.fetch_add(1)) < y1;) {
       fn(y);
