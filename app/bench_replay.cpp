@@ -15,7 +15,6 @@
 #include "superz/base/nesting_depth.h"
 #include "superz/base/output_file.h"
 #include "superz/base/source_location.h"
-#include "superz/devices/trajectory_io.h"
 #include "superz/geometry/mesh.h"
 #include "superz/render/camera.h"
 #include "superz/render/compositor.h"
@@ -37,9 +36,9 @@ std::vector<Eigen::Isometry3d> ProbePoses(const SceneModel& scene, int frames,
                                           BenchProbePath* path) {
   std::vector<Eigen::Isometry3d> poses;
   const auto& device = scene.description.device;
-  if (scene.description.probe && device && device->kind == DeviceKind::kTrajectory) {
+  if (scene.description.probe && device && scene.trajectory) {
     *path = BenchProbePath::kTrajectory;
-    const Trajectory trajectory = ReadTrajectory(device->trajectory.string());
+    const Trajectory& trajectory = *scene.trajectory;
     for (int k = 0; k < frames; ++k) {
       const double t = trajectory.start_time() + trajectory.duration() * k / (frames - 1);
       const TrajectorySample s = trajectory.SampleAt(t);

@@ -44,7 +44,10 @@ GlContext::GlContext(int width, int height) : impl_(std::make_unique<Impl>()) {
                          0};
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!impl_->context)
-    throw std::runtime_error("OSMesa: could not create a core-profile 3.3 GL context");
+    throw std::runtime_error(
+        "OSMesa: could not create a core-profile 3.3 GL context (Mesa's llvmpipe or softpipe "
+        "provides one; check MESA_GL_VERSION_OVERRIDE and GALLIUM_DRIVER); it is needed to "
+        "rasterize the scene's probe and surfaces, a scene without them needs none");
   // Drawing goes to framebuffer objects; a 1x1 default framebuffer keeps switching between
   // contexts cheap (OSMesa re-binds the whole default buffer on every switch).
   impl_->width = std::min(width, 1);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "superz/devices/trajectory.h"
 #include "superz/geometry/mesh.h"
 #include "superz/geometry/phantom.h"
 #include "superz/geometry/volume.h"
@@ -125,7 +126,10 @@ struct SceneModel {
   std::vector<SceneMaterial> materials;  // look.field set
   std::optional<Mesh> probe_mesh;        // only with a probe
   std::vector<Mesh> surface_meshes;      // one per description.surfaces
-  Eigen::AlignedBox3d bounds;            // of the volume, mm
+  /** A trajectory device's samples, read once here: a run, its restarts and its stills use
+   * these, so that the file may change or go while the program runs. */
+  std::optional<Trajectory> trajectory;
+  Eigen::AlignedBox3d bounds;  // of the volume, mm
 };
 
 SceneModel LoadScene(const SceneDescription& description);

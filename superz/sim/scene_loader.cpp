@@ -5,6 +5,7 @@
 
 #include "superz/base/check.h"
 #include "superz/base/progress_line.h"
+#include "superz/devices/trajectory_io.h"
 #include "superz/geometry/surface_extraction.h"
 #include "superz/geometry/volume_io.h"
 #include "superz/sim/scene.h"
@@ -109,6 +110,8 @@ SceneModel LoadScene(const SceneDescription& description) {
     else
       model.probe_mesh = LoadMesh(probe->mesh_file);
   }
+  if (description.device && description.device->kind == DeviceKind::kTrajectory)
+    model.trajectory = ReadTrajectory(description.device->trajectory.string());
   for (const SurfaceSpec& surface : description.surfaces) {
     if (!surface.mesh_file.empty()) {
       model.surface_meshes.push_back(LoadMesh(surface.mesh_file));

@@ -1,6 +1,6 @@
 #include "superz/sim/scene_runtime.h"
 
-#include "superz/devices/trajectory_io.h"
+#include "superz/base/check.h"
 #include "superz/devices/trajectory_player.h"
 #include "superz/devices/virtual_device.h"
 
@@ -10,16 +10,12 @@ namespace {
 // Where the probe is when no device moves it: at its trajectory's first pose when the scene
 // replays one (so that a still shows it where the run starts), else at the scene's pose.
 Eigen::Isometry3d RestProbePose(const SceneModel& scene) {
-  const auto& device = scene.description.device;
-  if (device && device->kind == DeviceKind::kTrajectory && !device->trajectory.empty()) {
-    const Trajectory trajectory = ReadTrajectory(device->trajectory.string());
-    if (!trajectory.empty()) {
-      const TrajectorySample first = trajectory.StoredSample(0);
-      Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
-      X_WP.linear() = first.R_WD.normalized().toRotationMatrix();
-      X_WP.translation() = first.p_WD;
-      return X_WP;
-    }
+  if (scene.trajectory && !scene.trajectory->empty()) {
+    const TrajectorySample first = scene.trajectory->StoredSample(0);
+    Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+    X_WP.linear() = first.R_WD.normalized().toRotationMatrix();
+    X_WP.translation() = first.p_WD;
+    return X_WP;
   }
   return scene.description.probe ? scene.description.probe->X_WP : Eigen::Isometry3d::Identity();
 }
@@ -77,7 +73,8 @@ std::unique_ptr<HapticDevice> SceneRuntime::MakeDevice(double* duration) const {
   device.workspace_centre_W = scene_->bounds.center();
   switch (d->kind) {
     case DeviceKind::kTrajectory: {
-      Trajectory trajectory = ReadTrajectory(d->trajectory.string());
+      SUPERZ_CHECK(scene_->trajectory.has_value(), "a trajectory device's scene has its samples");
+      Trajectory trajectory = *scene_->trajectory;
       if (duration) *duration = trajectory.duration();
       PlayerOptions options;
       options.mode = d->dynamic_replay ? ReplayMode::kDynamic : ReplayMode::kKinematic;

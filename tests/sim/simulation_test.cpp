@@ -57,6 +57,30 @@ haptic_rate = 200
 frame_rate = 20
 )";
 
+// The trajectory is read once, when the scene loads: cut short or removed while the program
+// runs, it changes nothing (a restart replays the samples loaded).
+TEST_F(SimulationTest, AnInputCutOrRemovedMidRunChangesNothing) {
+  const SceneModel scene = Load(kProbeAndDevice);
+  Simulation sim(scene);
+  sim.Run({dir_ / "a", false, std::nullopt});
+  std::ofstream(dir_ / "probe.csv") << "t,x,y,z,qw,qx,qy,qz\n0,23";  // cut mid-row
+  sim.Run({dir_ / "b", false, std::nullopt});
+  fs::remove(dir_ / "probe.csv");
+  sim.Run({dir_ / "c", false, std::nullopt});
+  // Every column but the timings (*_us).
+  const auto physics = [&](const char* run) {
+    CsvTable table = ParseCsv(Read(dir_ / run / "haptics.csv"));
+    for (std::vector<std::string>& row : table.rows)
+      for (std::size_t c = 0; c < table.header.size(); ++c)
+        if (table.header[c].ends_with("_us")) row[c].clear();
+    return table.rows;
+  };
+  const auto a = physics("a");
+  EXPECT_GT(a.size(), 50u);
+  EXPECT_EQ(physics("b"), a);
+  EXPECT_EQ(physics("c"), a);
+}
+
 TEST_F(SimulationTest, SceneWithoutGeometryOrDeviceBuildsNeither) {
   const int contexts_before = GlContext::contexts_created();
   const SceneModel scene = Load("");
