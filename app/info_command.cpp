@@ -92,6 +92,21 @@ void PrintVolume(const std::filesystem::path& path, bool labels_wanted, bool int
   const Eigen::Vector3d origin = g.origin.array() + 0.0;  // a file's −0 prints as 0
   std::printf("spacing: %g %g %g mm\norigin: %g %g %g mm\n", g.spacing.x(), g.spacing.y(),
               g.spacing.z(), origin.x(), origin.y(), origin.z());
+  // RAS, as 3D Slicer shows it: columns are the world directions of the i, j, k axes.
+  std::printf("direction (RAS; columns: i, j, k axes): %s\n", MatrixText(g.direction).c_str());
+  const Eigen::AlignedBox3d box = g.Bounds();
+  const Eigen::Vector3d lo = box.min().array() + 0.0, hi = box.max().array() + 0.0;
+  std::printf("world bounds (RAS): [%g, %g] x [%g, %g] x [%g, %g] mm\n", lo.x(), hi.x(), lo.y(),
+              hi.y(), lo.z(), hi.z());
+  if (!info.segments.empty()) {
+    std::printf("segments: %zu\n", info.segments.size());
+    for (const VolumeSegment& s : info.segments) {
+      std::printf("  label %u: %s", unsigned(s.label),
+                  s.name.empty() ? "(no name)" : s.name.c_str());
+      if (s.color) std::printf(", colour %g %g %g", s.color->x(), s.color->y(), s.color->z());
+      std::printf("\n");
+    }
+  }
   const bool integer = info.data_type.find("int") != std::string::npos;
   if (integer && !intensities_wanted) {
     try {

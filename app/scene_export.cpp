@@ -21,11 +21,13 @@ using Json = nlohmann::json;
 
 constexpr const char* kFormat = "superz scene export 1";
 constexpr const char* kWorldFrame =
-    "superz's world frame W: millimetres, right-handed; not converted to RAS or LPS";
+    "superz's world frame W: millimetres, right-handed, RAS (x right, y anterior, z superior) as "
+    "3D Slicer shows it";
 constexpr const char* kGridConvention =
-    "voxel (i, j, k) has its centre at origin + spacing * (i, j, k) in W, i fastest in memory; "
-    "the NIfTI sform and qform (code 1, scanner) are diag(spacing) with the origin as "
-    "translation: no rotation, no flip, the voxel axes are W's x, y, z";
+    "voxel (i, j, k) has its centre at origin + direction * (spacing * (i, j, k)) in W, i fastest "
+    "in memory; direction (rows here) has the world directions of the i, j and k axes as its "
+    "columns; the NIfTI sform and qform (code 1, scanner) hold direction * diag(spacing) with the "
+    "origin as translation";
 constexpr const char* kCameraConvention =
     "pixel (i, j) has its centre at (i + 0.5, j + 0.5), row 0 at the top of the image (along "
     "image_up); near and far are distances from `from` along the view direction; depth is "
@@ -56,11 +58,18 @@ Json Vector(const Eigen::Vector3f& v) {
   return Json::array({Decimal(v.x()), Decimal(v.y()), Decimal(v.z())});
 }
 
+Json RowMajor3(const Eigen::Matrix3d& m) {
+  Json rows = Json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2)});
+  return rows;
+}
+
 Json Grid(const GridGeometry& g) {
   const Eigen::AlignedBox3d bounds = g.Bounds();
   return {{"dims", Json::array({g.dims.x(), g.dims.y(), g.dims.z()})},
           {"spacing", Vector(g.spacing)},
           {"origin", Vector(g.origin)},
+          {"direction", RowMajor3(g.direction)},
           {"bounds", {{"min", Vector(bounds.min())}, {"max", Vector(bounds.max())}}}};
 }
 

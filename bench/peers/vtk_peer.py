@@ -83,6 +83,10 @@ def label_volume(export_dir, volume):
     reader = vtk.vtkNIFTIImageReader()
     reader.SetFileName(os.path.join(export_dir, volume["file"]))
     reader.Update()
+    identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    if volume.get("direction", identity) != identity:
+        sys.exit(f"vtk_peer.py: {volume['file']}: the grid is turned (direction "
+                 f"{volume['direction']}); this peer handles axis-aligned grids only")
     spacing = reader.GetOutput().GetSpacing()
     if any(abs(a - b) > 1e-6 * b for a, b in zip(spacing, volume["spacing"])):
         sys.exit(f"vtk_peer.py: {volume['file']}: VTK reads spacing {spacing}, scene.json says "

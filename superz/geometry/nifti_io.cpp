@@ -1,10 +1,11 @@
 // NIfTI-1 and NIfTI-2 (.nii, .nii.gz) through niftilib's nifti2_io, which reads both versions, and
 // a NIfTI-1 writer.
 //
-// Geometry: spacing is pixdim[1..3]; the origin is the translation of the sform when
-// sform_code > 0, else of the qform when qform_code > 0, else 0. superz grids are axis aligned, so
-// any rotation or flip in the sform/qform is ignored with a warning through the warning channel
-// (once per file): the voxel axes are taken as world x, y, z.
+// Geometry: the sform when sform_code > 0 (spacing its column lengths, direction its columns
+// normalised, origin its translation), else the qform when qform_code > 0 (spacing pixdim[1..3],
+// its rotation and qfac flip as direction), else pixdim[1..3] on the identity at 0. NIfTI's world
+// is RAS like superz's. A direction that is not orthonormal (a sheared sform) is refused.
+// The writer stores the grid's direction in both sform and qform.
 
 #include <nifti2_io.h>
 
@@ -164,13 +165,12 @@ bool ToVoxelType(int datatype, VoxelType* type) {
   }
 }
 
-bool IsIdentityRotation(const nifti_dmat44& m, const double spacing[3]) {
+// The 3 x 3 part of a transform, column c divided by scale[c].
+Eigen::Matrix3d Columns(const nifti_dmat44& m, const double scale[3]) {
+  Eigen::Matrix3d d;
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      const double expected = r == c ? 1.0 : 0.0;
-      if (std::abs(m.m[r][c] / spacing[c] - expected) > 1e-4) return false;
-    }
-  return true;
+    for (int c = 0; c < 3; ++c) d(r, c) = m.m[r][c] / scale[c];
+  return d;
 }
 
 }  // namespace
@@ -200,33 +200,33 @@ DecodedVolume ReadNifti(const std::filesystem::path& path, const VolumeLoadOptio
                                 image->dim[0] >= 3 ? image->dim[3] : 1};
   const std::size_t bytes =
       CheckedPayloadBytes(path, "dim[1..3]", dims, VoxelSize(volume.type), options);
-  const double spacing[3] = {start.pixdim[0], image->dim[0] >= 2 ? start.pixdim[1] : 1.0,
-                             image->dim[0] >= 3 ? start.pixdim[2] : 1.0};
-  CheckSpacing(path, "pixdim[1..3]", spacing);
-
+  double spacing[3] = {start.pixdim[0], image->dim[0] >= 2 ? start.pixdim[1] : 1.0,
+                       image->dim[0] >= 3 ? start.pixdim[2] : 1.0};
+  CheckSpacing(path, "pixdim[1..3]", spacing);  // even under an sform: a bad pixdim is a bad file
   GridGeometry& g = volume.info.geometry;
   g.dims = Eigen::Vector3i(int(dims[0]), int(dims[1]), int(dims[2]));
-  g.spacing = Eigen::Vector3d(spacing[0], spacing[1], spacing[2]);
+  // NIfTI's world is RAS, superz's: world = transform · index, as 3D Slicer and nibabel place it.
+  // The sform's columns carry the spacing (their lengths); the qform is a rotation (a flip when
+  // qfac < 0) times pixdim.
   const nifti_dmat44* transform = nullptr;
   const char* which = "";
   if (image->sform_code > 0) {
     transform = &image->sto_xyz;
     which = "sform";
+    for (int c = 0; c < 3; ++c)
+      spacing[c] = std::hypot(transform->m[0][c], transform->m[1][c], transform->m[2][c]);
+    CheckSpacing(path, "sform (column lengths)", spacing);
   } else if (image->qform_code > 0) {
     transform = &image->qto_xyz;
     which = "qform";
   }
+  g.spacing = Eigen::Vector3d(spacing[0], spacing[1], spacing[2]);
   if (transform) {
     g.origin = Eigen::Vector3d(transform->m[0][3], transform->m[1][3], transform->m[2][3]);
     if (!g.origin.allFinite())
       ThrowVolumeError(path, std::string(which) + " translation", "a non-finite origin",
                        "finite numbers (mm)");
-    if (!IsIdentityRotation(*transform, spacing))
-      WarnOnce(path,
-               std::string("the ") + which +
-                   " rotates or flips the voxel axes; superz ignores that and takes the voxel "
-                   "axes as world x, y, z (origin = the " +
-                   which + " translation)");
+    SetDirection(path, which, Columns(*transform, spacing), g);
   }
   if (std::isfinite(image->scl_slope) && image->scl_slope != 0.0 &&
       std::isfinite(image->scl_inter)) {
@@ -305,16 +305,32 @@ void WriteNifti(const std::filesystem::path& path, const GridGeometry& g, int da
   image->xyz_units = NIFTI_UNITS_MM;
   image->scl_slope = 1.0;
   image->scl_inter = 0.0;
-  // Axis-aligned grid: identity rotation, the origin as translation, in both qform and sform.
-  image->qform_code = NIFTI_XFORM_SCANNER_ANAT;
-  image->quatern_b = image->quatern_c = image->quatern_d = 0.0;
-  image->qoffset_x = g.origin.x();
-  image->qoffset_y = g.origin.y();
-  image->qoffset_z = g.origin.z();
-  image->qfac = 1.0;
-  image->pixdim[0] = 1.0;
-  image->qto_xyz = nifti_quatern_to_dmat44(0, 0, 0, g.origin.x(), g.origin.y(), g.origin.z(),
-                                           g.spacing.x(), g.spacing.y(), g.spacing.z(), 1.0);
+  // The grid in both qform and sform: direction · diag(spacing), the origin as translation.
+  if (g.axis_aligned()) {
+    image->qform_code = NIFTI_XFORM_SCANNER_ANAT;
+    image->quatern_b = image->quatern_c = image->quatern_d = 0.0;
+    image->qoffset_x = g.origin.x();
+    image->qoffset_y = g.origin.y();
+    image->qoffset_z = g.origin.z();
+    image->qfac = 1.0;
+    image->pixdim[0] = 1.0;
+    image->qto_xyz = nifti_quatern_to_dmat44(0, 0, 0, g.origin.x(), g.origin.y(), g.origin.z(),
+                                             g.spacing.x(), g.spacing.y(), g.spacing.z(), 1.0);
+  } else {
+    nifti_dmat44 m{};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) m.m[r][c] = g.direction(r, c) * g.spacing[c];
+      m.m[r][3] = g.origin[r];
+    }
+    m.m[3][3] = 1.0;
+    image->qform_code = NIFTI_XFORM_SCANNER_ANAT;
+    double dx = 0, dy = 0, dz = 0;
+    nifti_dmat44_to_quatern(m, &image->quatern_b, &image->quatern_c, &image->quatern_d,
+                            &image->qoffset_x, &image->qoffset_y, &image->qoffset_z, &dx, &dy, &dz,
+                            &image->qfac);
+    image->pixdim[0] = image->qfac;
+    image->qto_xyz = m;
+  }
   image->qto_ijk = nifti_dmat44_inverse(image->qto_xyz);
   image->sform_code = NIFTI_XFORM_SCANNER_ANAT;
   image->sto_xyz = image->qto_xyz;

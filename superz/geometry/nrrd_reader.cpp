@@ -2,9 +2,9 @@
 // segment ("list") axis whose layers are turned into labels here.
 //
 // Geometry: with a space (space directions), the spacing of each axis is the length of its
-// direction and the origin is the space origin; a rotation in the directions is ignored with a
-// warning (superz grids are axis aligned). Without a space, "spacings" give the spacing (1 mm when
-// absent) and the origin is 0.
+// direction, the grid's direction the directions normalised and the origin the space origin, all
+// turned from the file's space (RAS, LAS or LPS; others are refused) to superz's RAS world. Without
+// a space, "spacings" give the spacing (1 mm when absent), on the identity direction at 0.
 //
 // Segment layers: segment i (keys Segment<i>_Layer, Segment<i>_LabelValue) becomes label i + 1;
 // without those keys, a voxel that is non-zero in layer l gets label l + 1. Where layers overlap
@@ -108,6 +108,63 @@ void CheckMagic(const std::filesystem::path& path) {
       if (c < 32 || c > 126) c = '?';
     ThrowVolumeError(path, "magic", "'" + found + "'", "'NRRD000X' (X = 1..5)");
   }
+}
+
+/** The flips that take the file's space to superz's world, RAS (3D Slicer's): LPS flips x and y
+ * (ITK, DICOM), LAS x. Other spaces have no anatomical meaning superz can honour. */
+Eigen::Matrix3d ToRas(const std::filesystem::path& path, int space) {
+  switch (space) {
+    case nrrdSpaceRightAnteriorSuperior:
+      return Eigen::Matrix3d::Identity();
+    case nrrdSpaceLeftAnteriorSuperior:
+      return Eigen::Vector3d(-1, 1, 1).asDiagonal();
+    case nrrdSpaceLeftPosteriorSuperior:
+      return Eigen::Vector3d(-1, -1, 1).asDiagonal();
+    default: {
+      const std::string found = space == nrrdSpaceUnknown
+                                    ? std::string("none named (a bare 'space dimension: 3')")
+                                    : std::string("'") + airEnumStr(nrrdSpace, space) + "'";
+      ThrowVolumeError(path, "space", found,
+                       "right-anterior-superior (RAS), left-anterior-superior (LAS) or "
+                       "left-posterior-superior (LPS), or no space with per-axis 'spacings'");
+    }
+  }
+}
+
+/** Segment<i>_Name / _Color / _LabelValue / _Layer, for i = 0, 1, ... while any is present: the
+ * label each segment's voxels get (i + 1 with a layer axis, else its label value). */
+std::vector<VolumeSegment> ReadSegments(const std::filesystem::path& path, const Nrrd* nrrd,
+                                        bool layered) {
+  std::vector<VolumeSegment> segments;
+  for (int i = 0; i < 65535; ++i) {
+    const std::string key = "Segment" + std::to_string(i);
+    const std::string name = KeyValue(nrrd, key + "_Name"), color = KeyValue(nrrd, key + "_Color"),
+                      value = KeyValue(nrrd, key + "_LabelValue"),
+                      layer = KeyValue(nrrd, key + "_Layer");
+    if (name.empty() && color.empty() && value.empty() && layer.empty()) break;
+    VolumeSegment segment;
+    segment.name = name;
+    if (layered) {
+      segment.label = std::uint16_t(i + 1);
+    } else {
+      char* end = nullptr;
+      const long v = value.empty() ? 1 : std::strtol(value.c_str(), &end, 10);
+      if (!value.empty() && (*end != '\0' || v < 1 || v > 65535))
+        ThrowVolumeError(path, key + "_LabelValue", "'" + value + "'", "a label in 1..65535");
+      segment.label = std::uint16_t(v);
+    }
+    if (!color.empty()) {
+      std::istringstream in(color);
+      Eigen::Vector3f rgb;
+      if (!(in >> rgb.x() >> rgb.y() >> rgb.z()) || !(in >> std::ws).eof() || !rgb.allFinite() ||
+          (rgb.array() < 0.0f).any() || (rgb.array() > 1.0f).any())
+        ThrowVolumeError(path, key + "_Color", "'" + color + "'",
+                         "three numbers in [0, 1] (red green blue)");
+      segment.color = rgb;
+    }
+    segments.push_back(std::move(segment));
+  }
+  return segments;
 }
 
 /** The axis holding segment layers of a 4-D .seg.nrrd, or -1. */
@@ -268,24 +325,21 @@ DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOption
   if (nrrd->spaceDim > 0) {
     if (nrrd->spaceDim != 3)
       ThrowVolumeError(path, "space dimension", std::to_string(nrrd->spaceDim), "3");
-    bool rotated = false;
+    const Eigen::Matrix3d to_ras = ToRas(path, nrrd->space);
+    Eigen::Matrix3d columns;
     for (int d = 0; d < 3; ++d) {
       const double* v = nrrd->axis[spatial[d]].spaceDirection;
-      const Eigen::Vector3d dir(v[0], v[1], v[2]);
-      spacing[d] = dir.norm();
-      if (spacing[d] > 0.0 && std::isfinite(spacing[d]) &&
-          (dir / spacing[d] - Eigen::Vector3d::Unit(d)).norm() > 1e-4)
-        rotated = true;
+      columns.col(d) = Eigen::Vector3d(v[0], v[1], v[2]);
+      spacing[d] = columns.col(d).norm();
     }
     CheckSpacing(path, "space directions (lengths)", spacing);
     if (!std::isnan(nrrd->spaceOrigin[0]))
       g.origin = Eigen::Vector3d(nrrd->spaceOrigin[0], nrrd->spaceOrigin[1], nrrd->spaceOrigin[2]);
     if (!g.origin.allFinite())
       ThrowVolumeError(path, "space origin", "a non-finite origin", "finite numbers (mm)");
-    if (rotated)
-      WarnOnce(path,
-               "the space directions rotate or flip the voxel axes; superz ignores that "
-               "and takes the voxel axes as world x, y, z");
+    for (int d = 0; d < 3; ++d) columns.col(d) /= spacing[d];
+    SetDirection(path, "space directions", to_ras * columns, g);
+    g.origin = to_ras * g.origin;
   } else {
     for (int d = 0; d < 3; ++d) {
       const double s = nrrd->axis[spatial[d]].spacing;
@@ -296,6 +350,7 @@ DecodedVolume ReadNrrd(const std::filesystem::path& path, const VolumeLoadOption
   g.dims = Eigen::Vector3i(int(dims[0]), int(dims[1]), int(dims[2]));
   g.spacing = Eigen::Vector3d(spacing[0], spacing[1], spacing[2]);
   volume.info.data_type = ToString(volume.type);
+  volume.info.segments = ReadSegments(path, nrrd.get(), list_axis >= 0);
   if (!with_data) return volume;
 
   nrrd = LoadDataLocked(path, payload, options);

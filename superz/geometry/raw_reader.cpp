@@ -22,6 +22,14 @@ std::string Shown(const json& value) {
   return s;
 }
 
+void ReadTriple(const std::filesystem::path& sidecar, const json& array, int index, const char* key,
+                double out[3], const char* expected) {
+  const json& v = array[std::size_t(index)];
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+    ThrowVolumeError(sidecar, key, Shown(array), expected);
+  for (int a = 0; a < 3; ++a) out[a] = v[a].get<double>();
+}
+
 void ReadTriple(const std::filesystem::path& sidecar, const json& doc, const char* key,
                 double fallback, double out[3]) {
   if (!doc.contains(key)) {
@@ -32,6 +40,21 @@ void ReadTriple(const std::filesystem::path& sidecar, const json& doc, const cha
   if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
     ThrowVolumeError(sidecar, key, Shown(v), "an array of 3 numbers");
   for (int a = 0; a < 3; ++a) out[a] = v[a].get<double>();
+}
+
+// "direction": [[i axis], [j axis], [k axis]], each the world (RAS) direction of one index axis.
+void ReadDirection(const std::filesystem::path& sidecar, const json& doc, GridGeometry& g) {
+  if (!doc.contains("direction")) return;
+  const json& v = doc["direction"];
+  const char* expected = "3 arrays of 3 numbers: the world directions of the i, j and k axes";
+  if (!v.is_array() || v.size() != 3) ThrowVolumeError(sidecar, "direction", Shown(v), expected);
+  Eigen::Matrix3d direction;
+  for (int c = 0; c < 3; ++c) {
+    double axis[3];
+    ReadTriple(sidecar, v, c, "direction", axis, expected);
+    direction.col(c) = Eigen::Vector3d(axis[0], axis[1], axis[2]);
+  }
+  SetDirection(sidecar, "direction", direction, g);
 }
 
 }  // namespace
@@ -109,6 +132,7 @@ DecodedVolume ReadRaw(const std::filesystem::path& path, const VolumeLoadOptions
   g.origin = Eigen::Vector3d(origin[0], origin[1], origin[2]);
   if (!g.origin.allFinite())
     ThrowVolumeError(sidecar, "origin", "a non-finite origin", "finite numbers (mm)");
+  ReadDirection(sidecar, doc, g);
 
   const std::uintmax_t size = std::filesystem::file_size(path);
   if (size != bytes)

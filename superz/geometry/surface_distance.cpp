@@ -227,7 +227,8 @@ class IsoSearch {
       for (int j = -1; j <= 1; ++j)
         for (int i = -1; i <= 1; ++i) {
           const double w = (2 - std::abs(i)) * (2 - std::abs(j)) * (2 - std::abs(k));
-          g -= w * occupancy_.Gradient(x + h.cwiseProduct(Vec3(i, j, k)));
+          g -= w * occupancy_.Gradient(
+                       x + occupancy_.geometry().VectorToWorld(h.cwiseProduct(Vec3(i, j, k))));
         }
     work_ += 27 * 6;
     return g.norm() > 0.0 ? g.normalized() : Vec3::Zero();
@@ -317,9 +318,12 @@ SurfacePoint NearestOnIsoSurface(const ScalarVolume& occupancy, const Vec3& p_W,
   if (grid.num_voxels() == 0) return result;  // a constant field has no surface
 
   // Sample reads `outside` beyond one voxel past the outermost centres: there the value is known.
-  const Eigen::AlignedBox3d support(
-      grid.origin - grid.spacing,
-      grid.origin + grid.spacing.cwiseProduct(grid.dims.cast<double>()));
+  // (A turned grid: the world box holding that support.)
+  const Eigen::AlignedBox3d support =
+      grid.axis_aligned()
+          ? Eigen::AlignedBox3d(grid.origin - grid.spacing,
+                                grid.origin + grid.spacing.cwiseProduct(grid.dims.cast<double>()))
+          : grid.WorldBox(Vec3::Constant(-1.0), grid.dims.cast<double>());
   const bool outside_beyond = search.Beyond(search.g_outside());
   if (!outside_beyond && support.exteriorDistance(p_W) > max_distance) return result;
 

@@ -104,10 +104,10 @@ Mesh ExtractSurface(const ScalarVolume& field, const SurfaceOptions& options) {
     return (std::uint64_t(k) * std::uint64_t(n.y()) + std::uint64_t(j)) * std::uint64_t(n.x()) +
            std::uint64_t(i);
   };
-  auto position = [&](const Eigen::Vector3d& padded_index) {
-    return (g.origin + g.spacing.cwiseProduct(padded_index - Eigen::Vector3d::Ones()))
-        .cast<float>();
+  auto position = [&](const Eigen::Vector3d& padded_index) -> Eigen::Vector3f {
+    return g.ToWorld(padded_index - Eigen::Vector3d::Ones()).cast<float>();
   };
+  const bool mirrored = g.direction.determinant() < 0.0;
   std::vector<Eigen::Vector3f> positions;
   std::vector<Eigen::Vector3i> triangles;
   std::unordered_map<std::uint64_t, int, EdgeKey> edge_vertex;
@@ -160,10 +160,13 @@ Mesh ExtractSurface(const ScalarVolume& field, const SurfaceOptions& options) {
             const Eigen::Vector3d pa = positions[a].cast<double>(),
                                   pb = positions[b].cast<double>(),
                                   pc = positions[c].cast<double>();
-            // Compare in index space: spacing is positive, so orientation is the same.
-            const Eigen::Vector3d nrm =
-                (pb - pa).cross(pc - pa).cwiseQuotient(g.spacing.cwiseProduct(g.spacing));
-            if (nrm.dot(outward) >= 0)
+            // Compare in index space: spacing is positive, so orientation is the same (a
+            // turned grid's edges are first taken back to its frame, and a flip in its direction
+            // reverses the winding in W).
+            const Eigen::Vector3d nrm = g.VectorToGrid(pb - pa)
+                                            .cross(g.VectorToGrid(pc - pa))
+                                            .cwiseQuotient(g.spacing.cwiseProduct(g.spacing));
+            if ((nrm.dot(outward) >= 0) != mirrored)
               triangles.emplace_back(a, b, c);
             else
               triangles.emplace_back(a, c, b);

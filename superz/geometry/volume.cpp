@@ -2,10 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "superz/base/check.h"
 
 namespace superz {
+
+Eigen::AlignedBox3d GridGeometry::WorldBox(const Eigen::Vector3d& lo,
+                                           const Eigen::Vector3d& hi) const {
+  if (axis_aligned()) return {ToWorld(lo), ToWorld(hi)};
+  Eigen::AlignedBox3d box;
+  for (int c = 0; c < 8; ++c)
+    box.extend(ToWorld(Eigen::Vector3d(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                       c & 4 ? hi.z() : lo.z())));
+  return box;
+}
+
+std::string DirectionProblem(const Eigen::Matrix3d& direction) {
+  if (!direction.allFinite()) return "it is not finite";
+  const double error =
+      (direction.transpose() * direction - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(error <= 1e-4)) {
+    char text[96];
+    std::snprintf(text, sizeof text,
+                  "its columns are not orthonormal (|DᵀD − I| reaches %.3g, at most 1e-4 allowed)",
+                  error);
+    return text;
+  }
+  return {};
+}
+
+std::string MatrixText(const Eigen::Matrix3d& m) {
+  std::string text = "[";
+  for (int r = 0; r < 3; ++r) {
+    char row[96];
+    std::snprintf(row, sizeof row, "%s[%.6g, %.6g, %.6g]", r ? ", " : "", m(r, 0) + 0.0,
+                  m(r, 1) + 0.0, m(r, 2) + 0.0);  // + 0.0: −0 prints as 0
+    text += row;
+  }
+  return text + "]";
+}
 
 LabelVolume::LabelVolume(GridGeometry geometry, std::vector<std::uint16_t> labels,
                          int bits_per_label)
@@ -132,7 +168,8 @@ ScalarVolume LabelIndicator(const LabelVolume& volume, std::uint16_t label) {
   GridGeometry crop;
   crop.dims = hi - lo + Eigen::Vector3i::Ones();
   crop.spacing = g.spacing;
-  crop.origin = g.origin + g.spacing.cwiseProduct(lo.cast<double>());
+  crop.direction = g.direction;
+  crop.origin = g.ToWorld(lo.cast<double>());
   std::vector<float> values(crop.num_voxels(), 0.0f);
   for (int k = 0; k < crop.dims.z(); ++k)
     for (int j = 0; j < crop.dims.y(); ++j)
@@ -152,7 +189,8 @@ ScalarVolume Downsample(const ScalarVolume& volume, int factor) {
   GridGeometry coarse;
   coarse.dims = (g.dims.array() + factor - 1) / factor;
   coarse.spacing = g.spacing * factor;
-  coarse.origin = g.origin + 0.5 * (factor - 1) * g.spacing;
+  coarse.direction = g.direction;
+  coarse.origin = g.ToWorld(Eigen::Vector3d::Constant(0.5 * (factor - 1)));
   std::vector<float> values(coarse.num_voxels(), 0.0f);
   for (int z = 0; z < coarse.dims.z(); ++z)
     for (int y = 0; y < coarse.dims.y(); ++y)

@@ -6,17 +6,25 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <string>
 #include <vector>
 
 namespace superz {
 
-/** Where a grid's voxels lie in the world W. Voxel (i, j, k) has its centre at
- * origin + spacing ⊙ (i, j, k); x varies fastest in memory. */
+/** Where a grid's voxels lie in the world W (RAS, mm, as 3D Slicer shows it). Voxel (i, j, k) has
+ * its centre at origin + direction · (spacing ⊙ (i, j, k)); x varies fastest in memory. The
+ * direction's columns are the world directions of the index axes (orthonormal: a rotation, or a
+ * rotation with a flip); the identity, the default, keeps the arithmetic of an axis-aligned grid
+ * bit for bit. The grid frame G is the world turned by the direction about the origin:
+ * p_G = directionᵀ · (p_W − origin), so index = p_G ⊘ spacing. */
 struct GridGeometry {
-  Eigen::Vector3i dims = Eigen::Vector3i::Zero();     // voxels along x, y, z
-  Eigen::Vector3d spacing = Eigen::Vector3d::Ones();  // mm
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();   // mm, centre of voxel (0, 0, 0)
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();           // voxels along i, j, k
+  Eigen::Vector3d spacing = Eigen::Vector3d::Ones();        // mm
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();         // mm, centre of voxel (0, 0, 0)
+  Eigen::Matrix3d direction = Eigen::Matrix3d::Identity();  // columns: axes i, j, k in W
 
+  /** The direction is exactly the identity: the index axes are world x, y, z. */
+  bool axis_aligned() const { return direction == Eigen::Matrix3d::Identity(); }
   std::size_t num_voxels() const {
     return std::size_t(dims.x()) * std::size_t(dims.y()) * std::size_t(dims.z());
   }
@@ -24,19 +32,44 @@ struct GridGeometry {
     return (std::size_t(k) * std::size_t(dims.y()) + std::size_t(j)) * std::size_t(dims.x()) +
            std::size_t(i);
   }
+  /** World point of continuous index coordinates q (voxel centres at integers), mm. */
+  Eigen::Vector3d ToWorld(const Eigen::Vector3d& q) const {
+    if (axis_aligned()) return origin + spacing.cwiseProduct(q);
+    return origin + direction * spacing.cwiseProduct(q);
+  }
   Eigen::Vector3d VoxelCentre(int i, int j, int k) const {
-    return origin + spacing.cwiseProduct(Eigen::Vector3d(i, j, k));
+    return ToWorld(Eigen::Vector3d(i, j, k));
+  }
+  /** A world vector (a direction, a gradient) in the grid frame G, and back. */
+  Eigen::Vector3d VectorToGrid(const Eigen::Vector3d& v_W) const {
+    return axis_aligned() ? v_W : Eigen::Vector3d(direction.transpose() * v_W);
+  }
+  Eigen::Vector3d VectorToWorld(const Eigen::Vector3d& v_G) const {
+    return axis_aligned() ? v_G : Eigen::Vector3d(direction * v_G);
   }
   /** Continuous index coordinates of a world point (voxel centres at integers). */
   Eigen::Vector3d ToIndex(const Eigen::Vector3d& p_W) const {
-    return (p_W - origin).cwiseQuotient(spacing);
+    if (axis_aligned()) return (p_W - origin).cwiseQuotient(spacing);
+    return (direction.transpose() * (p_W - origin)).cwiseQuotient(spacing);
   }
+  /** World box holding the index box [lo, hi] (continuous index coordinates), mm: the box itself
+   * for an axis-aligned grid, else the bounds of its eight turned corners. */
+  Eigen::AlignedBox3d WorldBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const;
   /** World box covered by the voxels (centres ± half a voxel), mm. */
   Eigen::AlignedBox3d Bounds() const {
+    if (!axis_aligned())
+      return WorldBox(Eigen::Vector3d::Constant(-0.5),
+                      dims.cast<double>() - Eigen::Vector3d::Constant(0.5));
     const Eigen::Vector3d half = 0.5 * spacing;
     return {origin - half, origin + spacing.cwiseProduct(dims.cast<double>()) - half};
   }
 };
+
+/** Why `direction` cannot be a grid's direction (not finite, or its columns not orthonormal to
+ * within 1e-4), or empty when it can. */
+std::string DirectionProblem(const Eigen::Matrix3d& direction);
+/** The 3 x 3 matrix as "[[a, b, c], [d, e, f], [g, h, i]]" (rows), for messages and `info`. */
+std::string MatrixText(const Eigen::Matrix3d& m);
 
 /** Integer labels (8 or 16 bit in the source; held as 16 bit). 0 is background. */
 class LabelVolume {
@@ -77,11 +110,13 @@ class ScalarVolume {
   /** Trilinear interpolation at continuous index coordinates (voxel centres at integers): what a
    * ray stepping through the grid in index space calls, without the world-to-index division. */
   float SampleIndex(const Eigen::Vector3d& q) const;
-  /** Gradient of the trilinear field by central differences half a voxel either side, per mm. */
+  /** Gradient of the trilinear field by central differences half a voxel either side, per mm,
+   * in W. */
   Eigen::Vector3d Gradient(const Eigen::Vector3d& p_W) const {
-    return GradientIndex(geometry_.ToIndex(p_W));
+    return geometry_.VectorToWorld(GradientIndex(geometry_.ToIndex(p_W)));
   }
-  /** The same gradient at continuous index coordinates, per mm. */
+  /** The same gradient at continuous index coordinates, per mm, in the grid frame G (along the
+   * index axes; GridGeometry::VectorToWorld turns it into W). */
   Eigen::Vector3d GradientIndex(const Eigen::Vector3d& q) const;
   /** Smallest and largest value held. */
   std::pair<float, float> Range() const;

@@ -89,11 +89,13 @@ MaterialClassifier::MaterialClassifier(const RenderMaterial& material,
   }
   if (g.num_voxels() == 0 || (hi.array() < lo.array()).any()) {
     bounds_.setEmpty();
+    grid_bounds_.setEmpty();
   } else {
     // Trilinear sampling is non-zero up to one voxel beyond the outer non-zero voxel centres.
-    bounds_ = Eigen::AlignedBox3d(
-        g.origin + g.spacing.cwiseProduct((lo.array() - 1).matrix().cast<double>()),
-        g.origin + g.spacing.cwiseProduct((hi.array() + 1).matrix().cast<double>()));
+    const Eigen::Vector3d q_lo = (lo.array() - 1).matrix().cast<double>(),
+                          q_hi = (hi.array() + 1).matrix().cast<double>();
+    bounds_ = g.WorldBox(q_lo, q_hi);
+    grid_bounds_ = Eigen::AlignedBox3d(g.spacing.cwiseProduct(q_lo), g.spacing.cwiseProduct(q_hi));
   }
   to_light_ = -settings.light_direction.normalized();
   step_exponent_ = settings.step / 1.0;

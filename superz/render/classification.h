@@ -66,6 +66,9 @@ class MaterialClassifier {
    * (trilinear sampling reaches that far) for a label material, the whole grid ± one voxel for a
    * transfer-function material (outside it no sample is taken). Empty for an empty field. */
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
+  /** The same support in the field's grid frame G (GridGeometry), mm: exact where the grid is
+   * turned and bounds() only holds it. */
+  const Eigen::AlignedBox3d& grid_bounds() const { return grid_bounds_; }
   const RenderMaterial& material() const { return *material_; }
 
  private:
@@ -73,9 +76,10 @@ class MaterialClassifier {
 
   const RenderMaterial* material_;
   const ScalarVolume* field_;
-  Eigen::AlignedBox3d bounds_;
-  Eigen::Vector3d to_light_;  // unit, towards the light
-  double step_exponent_;      // step / 1 mm
+  Eigen::AlignedBox3d bounds_;       // W
+  Eigen::AlignedBox3d grid_bounds_;  // G
+  Eigen::Vector3d to_light_;         // unit, towards the light
+  double step_exponent_;             // step / 1 mm
   double opacity_;
   Opacity full_;  // OpacityOfValue(1) of a label material: every interior sample
   Shading shading_;

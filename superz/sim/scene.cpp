@@ -124,9 +124,14 @@ std::vector<SceneMaterial> ParseMaterials(TomlReader& root, const VolumeSource& 
     if (!names.insert(*name).second) m.Fail("name", "duplicate material name '" + *name + "'");
     sm.look.name = *name;
     const bool has_label = m.Has("label"), has_scalar = m.Has("scalar");
-    if (has_label == has_scalar)
-      m.Fail(has_label ? "label" : "name", "expected exactly one of 'label' and 'scalar'");
-    if (has_label) {
+    if (has_label && has_scalar) m.Fail("label", "expected exactly one of 'label' and 'scalar'");
+    if (!has_label && !has_scalar && volume.phantom)
+      m.Fail("name",
+             "expected exactly one of 'label' and 'scalar' (a volume file's segments "
+             "give labels by name)");
+    if (!has_label && !has_scalar) {
+      sm.label_from_segment = true;
+    } else if (has_label) {
       sm.label = int(*m.OptionalInteger("label", 1, 65535));
     } else {
       sm.scalar = *m.OptionalString("scalar");
@@ -143,6 +148,7 @@ std::vector<SceneMaterial> ParseMaterials(TomlReader& root, const VolumeSource& 
       if (sm.look.transfer.points.empty())
         m.Fail("transfer", "a scalar material needs transfer = [[intensity, opacity], ...]");
     }
+    sm.color_given = m.Has("color");
     sm.look.color = m.Vector3("color", sm.look.color.cast<double>()).cast<float>();
     if ((sm.look.color.array() < 0).any() || (sm.look.color.array() > 1).any())
       m.Fail("color", "expected RGB components in [0, 1]");

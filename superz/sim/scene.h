@@ -38,6 +38,10 @@ struct SceneMaterial {
   RenderMaterial look;  // field filled by LoadScene
   int label = -1;       // label material: its label; -1 for a transfer-function material
   std::string scalar;   // transfer-function material: the [volume.scalar] it reads
+  /** Neither label nor scalar in the scene: the label of the volume file's segment (.seg.nrrd)
+   * of this name, set by LoadScene. */
+  bool label_from_segment = false;
+  bool color_given = false;  // the scene's colour wins over a segment's
   MaterialHaptics haptics;
   /** A phantom's material: its exact signed distance (mm, < 0 inside), the contact ground truth.
    * Empty for file volumes. Set by LoadScene. */

@@ -1,4 +1,6 @@
 #include <array>
+#include <set>
+#include <string>
 
 #include "superz/base/check.h"
 #include "superz/geometry/surface_extraction.h"
@@ -40,6 +42,37 @@ CameraSpec FrameVolume(CameraSpec camera, const Eigen::AlignedBox3d& box) {
   return camera;
 }
 
+const VolumeSegment* FindSegment(const std::vector<VolumeSegment>& segments,
+                                 const SceneMaterial& m) {
+  for (const VolumeSegment& s : segments)
+    if (m.label_from_segment ? s.name == m.look.name : int(s.label) == m.label) return &s;
+  return nullptr;
+}
+
+// A segmentation's colours (3D Slicer's .seg.nrrd) for the materials of its labels, and a label
+// for a scene material that names a segment instead; the scene's own colour wins over the file's.
+void ApplySegments(const std::filesystem::path& file, const std::vector<VolumeSegment>& segments,
+                   std::vector<SceneMaterial>& materials) {
+  for (SceneMaterial& m : materials) {
+    if (m.label < 0 && !m.label_from_segment) continue;  // a transfer-function material
+    const VolumeSegment* s = FindSegment(segments, m);
+    if (m.label_from_segment) {
+      if (!s) {
+        std::string names;
+        for (const VolumeSegment& t : segments)
+          if (!t.name.empty()) names += (names.empty() ? "'" : ", '") + t.name + "'";
+        throw InputError(
+            file.string() + ": material '" + m.look.name +
+            "' has no label and names no segment of this file (" +
+            (names.empty() ? std::string("it has no named segments") : "its segments: " + names) +
+            "); give it a label or a segment's name");
+      }
+      m.label = s->label;
+    }
+    if (s && s->color && !m.color_given) m.look.color = *s->color;
+  }
+}
+
 }  // namespace
 
 SceneModel LoadScene(const SceneDescription& description) {
@@ -72,12 +105,21 @@ SceneModel LoadScene(const SceneDescription& description) {
   } else {
     model.labels = LoadLabelVolume(source.file);
     model.bounds = model.labels->geometry().Bounds();
+    const std::vector<VolumeSegment> segments = ReadVolumeInfo(source.file).segments;
     if (model.materials.empty()) {
       std::size_t i = 0;
-      for (const auto& [label, count] : model.labels->LabelCounts())
-        if (label != 0)
-          model.materials.push_back(DefaultMaterial("label" + std::to_string(label), label, i++));
+      std::set<std::string> names;
+      for (const auto& [label, count] : model.labels->LabelCounts()) {
+        if (label == 0) continue;
+        // A segment's name when the file has one (and it is not taken), else "labelN".
+        std::string name = "label" + std::to_string(label);
+        for (const VolumeSegment& s : segments)
+          if (s.label == label && !s.name.empty() && !names.count(s.name)) name = s.name;
+        names.insert(name);
+        model.materials.push_back(DefaultMaterial(name, label, i++));
+      }
     }
+    ApplySegments(source.file, segments, model.materials);
     for (SceneMaterial& m : model.materials)
       if (m.label >= 0 && m.look.shown()) {
         auto field = std::make_shared<ScalarVolume>(LabelIndicator(*model.labels, m.label));

@@ -73,7 +73,8 @@ TEST(ExportScene, PhantomVoxelsCameraMaterialsAndOverridesReachThePeer) {
   EXPECT_EQ(j["format"], "superz scene export 1");
   EXPECT_EQ(j["overrides"], Json(overrides));
   EXPECT_THAT(j["volume"]["convention"].get<std::string>(),
-              HasSubstr("centre at origin + spacing * (i, j, k)"));
+              HasSubstr("centre at origin + direction * (spacing * (i, j, k))"));
+  EXPECT_EQ(j["volume"]["direction"], Json::parse("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]"));
   EXPECT_EQ(Vector(j["volume"]["spacing"]), scene.labels->geometry().spacing);
   EXPECT_EQ(j["volume"]["source"], "phantom knee");
 

@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -167,25 +168,116 @@ TEST(NiftiIo, ReadsByteSwappedFiles) {
   }
 }
 
-TEST(NiftiIo, WarnsAboutAndIgnoresRotation) {
-  TempDir dir;
-  const std::int64_t all[8] = {3, 2, 2, 2, 1, 1, 1, 1};
+/** A 4 x 4 x 3 uint8 file written by niftilib with label 7 at voxel (1, 2, 1); `setup` sets its
+ * sform or qform. */
+template <typename Setup>
+void WriteOriented(const std::filesystem::path& path, Setup setup) {
+  const std::int64_t all[8] = {3, 4, 4, 3, 1, 1, 1, 1};
   nifti_image* image = nifti_make_new_nim(all, DT_UINT8, 1);
-  image->sform_code = NIFTI_XFORM_SCANNER_ANAT;
-  // Flip x (as ITK's LPS -> RAS does) and translate.
-  image->sto_xyz = nifti_make_orthog_dmat44(-1, 0, 0, 0, 1, 0, 0, 0, 1);
-  image->sto_xyz.m[0][3] = 12.0;
-  image->sto_xyz.m[1][3] = -4.0;
-  image->sto_xyz.m[2][3] = 2.5;
-  ASSERT_EQ(nifti_set_filenames(image, (dir / "rot.nii").c_str(), 0, 1), 0);
+  ASSERT_NE(image, nullptr);
+  static_cast<std::uint8_t*>(image->data)[(1 * 4 + 2) * 4 + 1] = 7;
+  setup(image);
+  ASSERT_EQ(nifti_set_filenames(image, path.c_str(), 0, 1), 0);
   nifti_image_write(image);
   nifti_image_free(image);
-  ::testing::internal::CaptureStderr();
-  const LabelVolume labels = LoadLabelVolume(dir / "rot.nii");
-  const std::string warnings = ::testing::internal::GetCapturedStderr();
-  EXPECT_THAT(warnings, HasSubstr("sform rotates or flips"));
-  EXPECT_TRUE(labels.geometry().origin.isApprox(Eigen::Vector3d(12.0, -4.0, 2.5)));
-  EXPECT_TRUE(labels.geometry().spacing.isApprox(Eigen::Vector3d::Ones()));
+}
+
+/** The sform's three rows as given (nifti_make_orthog_dmat44 would orthonormalise them). */
+void SetSform(nifti_image* image, const std::array<std::array<double, 4>, 3>& rows) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) image->sto_xyz.m[r][c] = rows[r][c];
+  image->sto_xyz.m[3][0] = image->sto_xyz.m[3][1] = image->sto_xyz.m[3][2] = 0.0;
+  image->sto_xyz.m[3][3] = 1.0;
+}
+
+TEST(NiftiIo, ObliqueSformPutsAVoxelWhereSlicerDoes) {
+  TempDir dir;
+  // sform = [R(z, 30°) · diag(2, 1, 3) | (12, −4, 2.5)]; a qform that disagrees must not count.
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  WriteOriented(dir / "oblique.nii", [&](nifti_image* image) {
+    image->sform_code = NIFTI_XFORM_SCANNER_ANAT;
+    SetSform(image, {{{2 * c, -s, 0, 12.0}, {2 * s, c, 0, -4.0}, {0, 0, 3, 2.5}}});
+    image->qform_code = NIFTI_XFORM_SCANNER_ANAT;
+    image->qoffset_x = 100.0;
+  });
+  const LabelVolume labels = LoadLabelVolume(dir / "oblique.nii");
+  const GridGeometry& g = labels.geometry();
+  // By hand: (12, −4, 2.5) + 1·2·(c, s, 0) + 2·1·(−s, c, 0) + 1·3·(0, 0, 1), RAS as in Slicer.
+  const Eigen::Vector3d expected(12 + 2 * c - 2 * s, -4 + 2 * s + 2 * c, 2.5 + 3);
+  EXPECT_TRUE(g.VoxelCentre(1, 2, 1).isApprox(expected, 1e-6)) << g.VoxelCentre(1, 2, 1);
+  EXPECT_TRUE(g.spacing.isApprox(Eigen::Vector3d(2, 1, 3), 1e-6)) << g.spacing;
+  const Eigen::Vector3i voxel = g.ToIndex(expected).array().round().cast<int>();
+  EXPECT_EQ(labels.at(voxel.x(), voxel.y(), voxel.z()), 7);
+  // The label's occupancy is 1 at that world point and 1/2 half a voxel (1 mm) along i from it.
+  const ScalarVolume ind = LabelIndicator(labels, 7);
+  EXPECT_NEAR(ind.Sample(expected), 1.0, 1e-5);
+  EXPECT_NEAR(ind.Sample(expected + Eigen::Vector3d(c, s, 0)), 0.5, 1e-5);
+}
+
+TEST(NiftiIo, QformWithQfacFlipIsHonouredWithoutSform) {
+  TempDir dir;
+  // qform: 90° about z (quaternion d = sin 45°), qfac −1 (k reversed), pixdim (1.5, 1, 2).
+  WriteOriented(dir / "q.nii", [](nifti_image* image) {
+    image->sform_code = 0;
+    image->qform_code = NIFTI_XFORM_SCANNER_ANAT;
+    image->quatern_b = image->quatern_c = 0.0;
+    image->quatern_d = std::sqrt(0.5);
+    image->qfac = -1.0;
+    image->qoffset_x = 5.0;
+    image->qoffset_y = 6.0;
+    image->qoffset_z = 7.0;
+    image->dx = image->pixdim[1] = 1.5;
+    image->dy = image->pixdim[2] = 1.0;
+    image->dz = image->pixdim[3] = 2.0;
+  });
+  const LabelVolume labels = LoadLabelVolume(dir / "q.nii");
+  // i → +y, j → −x, k → −z: voxel (1, 2, 1) = (5 − 2, 6 + 1.5, 7 − 2).
+  EXPECT_TRUE(labels.geometry().VoxelCentre(1, 2, 1).isApprox(Eigen::Vector3d(3, 7.5, 5), 1e-6))
+      << labels.geometry().VoxelCentre(1, 2, 1);
+  EXPECT_LT(labels.geometry().direction.determinant(), 0.0);
+}
+
+TEST(NiftiIo, ShearedSformIsRefusedNamingTheMatrix) {
+  TempDir dir;
+  WriteOriented(dir / "shear.nii", [](nifti_image* image) {
+    image->sform_code = NIFTI_XFORM_SCANNER_ANAT;
+    SetSform(image, {{{1, 0.5, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}}});
+  });
+  try {
+    LoadLabelVolume(dir / "shear.nii");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(),
+                AllOf(HasSubstr("shear.nii: sform: found the direction [["),
+                      HasSubstr("not orthonormal"), HasSubstr("expected an orthonormal")));
+  }
+}
+
+TEST(NiftiIo, WritesTheDirectionInSformAndQform) {
+  TempDir dir;
+  GridGeometry g = SmallGrid();
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  g.direction << 1, 0, 0, 0, c, -s, 0, s, c;  // 0.4 rad about x
+  g.direction.col(0) *= -1.0;                 // and i reversed: a flip
+  std::vector<std::uint16_t> values(g.num_voxels(), 0);
+  values[g.Index(4, 3, 2)] = 2;
+  SaveNifti(dir / "turned.nii.gz", LabelVolume(g, values, 8));
+  // niftilib reads both transforms back; each is direction · diag(spacing) + origin.
+  nifti_image* image = nifti_image_read((dir / "turned.nii.gz").c_str(), 0);
+  ASSERT_NE(image, nullptr);
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(image->sto_xyz.m[r][k], g.direction(r, k) * g.spacing[k], 1e-5) << r << k;
+      EXPECT_NEAR(image->qto_xyz.m[r][k], g.direction(r, k) * g.spacing[k], 1e-5) << r << k;
+    }
+    EXPECT_NEAR(image->sto_xyz.m[r][3], g.origin[r], 1e-5);
+    EXPECT_NEAR(image->qto_xyz.m[r][3], g.origin[r], 1e-5);
+  }
+  nifti_image_free(image);
+  const LabelVolume back = LoadLabelVolume(dir / "turned.nii.gz");
+  ExpectSameGeometry(back.geometry(), g);
+  EXPECT_TRUE(back.geometry().direction.isApprox(g.direction, 1e-6));
+  EXPECT_EQ(back.at(4, 3, 2), 2);
 }
 
 TEST(NiftiIo, RejectsMissingFile) {

@@ -17,6 +17,7 @@ namespace {
 using superz::testing::RunBounded;
 using superz::testing::TempDir;
 using superz::testing::WriteBytes;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
@@ -90,18 +91,56 @@ TEST(NrrdReader, ReadsGzipEncoding) {
   EXPECT_EQ(loaded.at(9, 9, 9), 999);
 }
 
-TEST(NrrdReader, WarnsAboutRotatedSpaceDirections) {
+TEST(NrrdReader, ObliqueLpsFilePutsAVoxelWhereSlicerDoes) {
   TempDir dir;
-  WriteBytes(dir / "r.nrrd",
-             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 2\nspace: left-posterior-superior\n"
-             "space directions: (-2,0,0) (0,3,0) (0,0,1)\nspace origin: (1,2,3)\nencoding: raw\n\n"
-             "\x01\x02");
-  ::testing::internal::CaptureStderr();
-  const LabelVolume loaded = LoadLabelVolume(dir / "r.nrrd");
-  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("rotate or flip"));
-  EXPECT_TRUE(loaded.geometry().spacing.isApprox(Eigen::Vector3d(2, 3, 1)));
-  EXPECT_TRUE(loaded.geometry().origin.isApprox(Eigen::Vector3d(1, 2, 3)));
-  EXPECT_EQ(loaded.at(0, 0, 1), 2);
+  // A 3 x 3 x 2 grid in LPS turned 45° about the superior axis, label 9 at voxel (2, 1, 1).
+  std::string data(18, '\0');
+  data[(1 * 3 + 1) * 3 + 2] = 9;
+  WriteBytes(dir / "oblique.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 3 3 2\nspace: left-posterior-superior\n"
+             "space directions: (1.0606601717798212,1.0606601717798212,0) "
+             "(-0.70710678118654757,0.70710678118654757,0) (0,0,2.5)\n"
+             "space origin: (10,20,-5)\nencoding: raw\n\n" +
+                 data);
+  const LabelVolume loaded = LoadLabelVolume(dir / "oblique.nrrd");
+  const GridGeometry& g = loaded.geometry();
+  // By hand in LPS: origin + 2·i + 1·j + 1·k; Slicer shows RAS, x and y negated.
+  const Eigen::Vector3d lps =
+      Eigen::Vector3d(10, 20, -5) + 2 * Eigen::Vector3d(1.0606601717798212, 1.0606601717798212, 0) +
+      Eigen::Vector3d(-0.70710678118654757, 0.70710678118654757, 0) + Eigen::Vector3d(0, 0, 2.5);
+  const Eigen::Vector3d ras(-lps.x(), -lps.y(), lps.z());
+  EXPECT_TRUE(g.VoxelCentre(2, 1, 1).isApprox(ras, 1e-9)) << g.VoxelCentre(2, 1, 1);
+  EXPECT_TRUE(g.spacing.isApprox(Eigen::Vector3d(1.5, 1, 2.5), 1e-9)) << g.spacing;
+  const Eigen::Vector3i voxel = g.ToIndex(ras).array().round().cast<int>();
+  EXPECT_EQ(loaded.at(voxel.x(), voxel.y(), voxel.z()), 9);
+  EXPECT_TRUE(g.origin.isApprox(Eigen::Vector3d(-10, -20, -5)));
+  // The same grid stated in RAS (the LPS numbers with x and y negated) is the same grid.
+  WriteBytes(dir / "ras.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 3 3 2\nspace: RAS\n"
+             "space directions: (-1.0606601717798212,-1.0606601717798212,0) "
+             "(0.70710678118654757,-0.70710678118654757,0) (0,0,2.5)\n"
+             "space origin: (-10,-20,-5)\nencoding: raw\n\n" +
+                 data);
+  EXPECT_TRUE(
+      LoadLabelVolume(dir / "ras.nrrd").geometry().VoxelCentre(2, 1, 1).isApprox(ras, 1e-9));
+}
+
+TEST(NrrdReader, RefusesSpacesAndDirectionsItCannotHonour) {
+  TempDir dir;
+  WriteBytes(dir / "scanner.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\nspace: scanner-xyz\n"
+             "space directions: (1,0,0) (0,1,0) (0,0,1)\nencoding: raw\n\n\x01");
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "scanner.nrrd"); },
+              ThrowsMessage<InputError>(AllOf(HasSubstr("scanner.nrrd: space: found 'scanner-xyz'"),
+                                              HasSubstr("left-posterior-superior (LPS)"))));
+  WriteBytes(dir / "skew.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\nspace: LPS\n"
+             "space directions: (2,0,0) (1,1,0) (0,0,1)\nencoding: raw\n\n\x01");
+  EXPECT_THAT([&] { LoadLabelVolume(dir / "skew.nrrd"); },
+              ThrowsMessage<InputError>(AllOf(
+                  HasSubstr("skew.nrrd: space directions: found the direction [[-1, -0.707107, 0], "
+                            "[0, -0.707107, 0], [0, 0, 1]] (its columns are not orthonormal"),
+                  HasSubstr("expected an orthonormal direction matrix"))));
 }
 
 TEST(NrrdReader, ReadsThreeDimensionalSegNrrdAsLabels) {
@@ -112,6 +151,31 @@ TEST(NrrdReader, ReadsThreeDimensionalSegNrrdAsLabels) {
                  std::string("\x00\x01\x04\x01", 4));
   const LabelVolume loaded = LoadLabelVolume(dir / "s.seg.nrrd");
   EXPECT_EQ(loaded.labels(), (std::vector<std::uint16_t>{0, 1, 4, 1}));
+}
+
+TEST(NrrdReader, SegNrrdSegmentsCarryNamesAndColours) {
+  TempDir dir;
+  WriteBytes(dir / "named.seg.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 1\nkinds: domain domain domain\n"
+             "encoding: raw\nSegment0_Name:=femur\nSegment0_Color:=0.9 0.8 0.7\n"
+             "Segment0_LabelValue:=1\nSegment0_Layer:=0\nSegment1_Name:=tibia bone\n"
+             "Segment1_Color:=0.2 0.4 0.6\nSegment1_LabelValue:=4\nSegment1_Layer:=0\n\n" +
+                 std::string("\x00\x01\x04\x01", 4));
+  const VolumeFileInfo info = ReadVolumeInfo(dir / "named.seg.nrrd");
+  ASSERT_EQ(info.segments.size(), 2u);
+  EXPECT_EQ(info.segments[0].label, 1);
+  EXPECT_EQ(info.segments[0].name, "femur");
+  ASSERT_TRUE(info.segments[0].color.has_value());
+  EXPECT_TRUE(info.segments[0].color->isApprox(Eigen::Vector3f(0.9f, 0.8f, 0.7f)));
+  EXPECT_EQ(info.segments[1].label, 4);
+  EXPECT_EQ(info.segments[1].name, "tibia bone");
+  EXPECT_TRUE(info.segments[1].color->isApprox(Eigen::Vector3f(0.2f, 0.4f, 0.6f)));
+  WriteBytes(dir / "bad.seg.nrrd",
+             "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n"
+             "Segment0_Name:=a\nSegment0_Color:=0.9 red 0.7\n\n\x01");
+  EXPECT_THAT([&] { ReadVolumeInfo(dir / "bad.seg.nrrd"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "bad.seg.nrrd: Segment0_Color: found '0.9 red 0.7', expected three numbers")));
 }
 
 TEST(NrrdReader, TurnsSegmentLayersIntoLabels) {

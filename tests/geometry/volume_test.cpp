@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace superz {
 namespace {
@@ -31,6 +33,76 @@ TEST(GridGeometry, IndexAndWorldAgree) {
   EXPECT_TRUE(g.ToIndex(c).isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_TRUE(g.Bounds().min().isApprox(Eigen::Vector3d(0.75, 1.5, 2.0)));
   EXPECT_TRUE(g.Bounds().max().isApprox(Eigen::Vector3d(2.75, 6.5, 14.0)));
+}
+
+/** Turned 30° about z, then mirrored in z (a rotation with a flip), written out by hand. */
+Eigen::Matrix3d TurnedDirection() {
+  const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  Eigen::Matrix3d d;
+  d << c, -s, 0, s, c, 0, 0, 0, -1;
+  return d;
+}
+
+TEST(GridGeometry, TurnedGridPlacesVoxelsAlongItsDirection) {
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(4, 5, 6);
+  g.spacing = Eigen::Vector3d(0.5, 1.0, 2.0);
+  g.origin = Eigen::Vector3d(1.0, 2.0, 3.0);
+  g.direction = TurnedDirection();
+  EXPECT_FALSE(g.axis_aligned());
+  // Voxel (2, 0, 1): 1 mm along i = (cos 30°, sin 30°, 0), 2 mm along k = (0, 0, −1).
+  const Eigen::Vector3d expected(1.0 + std::sqrt(3.0) / 2, 2.0 + 0.5, 3.0 - 2.0);
+  EXPECT_TRUE(g.VoxelCentre(2, 0, 1).isApprox(expected, 1e-12)) << g.VoxelCentre(2, 0, 1);
+  EXPECT_TRUE(g.ToIndex(expected).isApprox(Eigen::Vector3d(2, 0, 1), 1e-12));
+  // The world box holds every corner of the voxels' box and touches the extreme ones.
+  const Eigen::AlignedBox3d box = g.Bounds();
+  double max_x = -1e9, min_z = 1e9;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d q(c & 1 ? 3.5 : -0.5, c & 2 ? 4.5 : -0.5, c & 4 ? 5.5 : -0.5);
+    const Eigen::Vector3d p = g.origin + g.direction * g.spacing.cwiseProduct(q);
+    EXPECT_TRUE(box.exteriorDistance(p) < 1e-12);
+    max_x = std::max(max_x, p.x());
+    min_z = std::min(min_z, p.z());
+  }
+  EXPECT_NEAR(box.max().x(), max_x, 1e-12);
+  EXPECT_NEAR(box.min().z(), min_z, 1e-12);
+  EXPECT_NEAR(box.min().z(), 3.0 - 5.5 * 2.0, 1e-12);
+}
+
+TEST(ScalarVolume, GradientOfATurnedGridIsInTheWorld) {
+  // f = i on a grid whose i axis points along world (cos 30°, sin 30°, 0), 0.5 mm voxels:
+  // ∇f = 2 per mm along that axis.
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(6, 6, 6);
+  g.spacing = Eigen::Vector3d(0.5, 1.0, 2.0);
+  g.direction = TurnedDirection();
+  std::vector<float> values(g.num_voxels());
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 6; ++i) values[g.Index(i, j, k)] = float(i);
+  const ScalarVolume v(g, values);
+  const Eigen::Vector3d p = g.VoxelCentre(2, 3, 3) + Eigen::Vector3d(0.1, 0.05, -0.2);
+  EXPECT_NEAR(v.Sample(p), 2.0 + (std::sqrt(3.0) / 2 * 0.1 + 0.5 * 0.05) / 0.5, 1e-5);
+  EXPECT_TRUE(v.Gradient(p).isApprox(2.0 * g.direction.col(0), 1e-5)) << v.Gradient(p);
+  // A crop keeps the direction: the indicator samples the same world field.
+  std::vector<std::uint16_t> labels(g.num_voxels(), 0);
+  labels[g.Index(3, 3, 3)] = 1;
+  const ScalarVolume ind = LabelIndicator(LabelVolume(g, labels, 8), 1);
+  EXPECT_EQ(ind.geometry().direction, g.direction);
+  EXPECT_FLOAT_EQ(ind.Sample(g.VoxelCentre(3, 3, 3)), 1.0f);
+  EXPECT_NEAR(ind.Sample(0.5 * (g.VoxelCentre(3, 3, 3) + g.VoxelCentre(3, 4, 3))), 0.5, 1e-6);
+}
+
+TEST(DirectionProblem, RefusesShearedDegenerateAndNonFiniteMatrices) {
+  EXPECT_EQ(DirectionProblem(TurnedDirection()), "");
+  Eigen::Matrix3d sheared = Eigen::Matrix3d::Identity();
+  sheared(0, 1) = 0.2;
+  EXPECT_NE(DirectionProblem(sheared).find("not orthonormal"), std::string::npos);
+  EXPECT_NE(DirectionProblem(Eigen::Matrix3d::Zero()).find("not orthonormal"), std::string::npos);
+  Eigen::Matrix3d nan = Eigen::Matrix3d::Identity();
+  nan(2, 2) = std::nan("");
+  EXPECT_EQ(DirectionProblem(nan), "it is not finite");
+  EXPECT_EQ(MatrixText(sheared), "[[1, 0.2, 0], [0, 1, 0], [0, 0, 1]]");
 }
 
 TEST(ScalarVolume, SampleIsTrilinearInside) {

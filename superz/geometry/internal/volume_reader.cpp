@@ -162,6 +162,15 @@ void CheckSpacing(const std::filesystem::path& path, std::string_view field,
     }
 }
 
+void SetDirection(const std::filesystem::path& path, std::string_view field,
+                  const Eigen::Matrix3d& direction, GridGeometry& g) {
+  const std::string problem = DirectionProblem(direction);
+  if (!problem.empty())
+    ThrowVolumeError(path, field, "the direction " + MatrixText(direction) + " (" + problem + ")",
+                     "an orthonormal direction matrix (a rotation, perhaps with a flip)");
+  g.direction = direction;
+}
+
 void SwapBytes(std::vector<unsigned char>& bytes, std::size_t voxel_size) {
   if (voxel_size <= 1) return;
   SUPERZ_CHECK(bytes.size() % voxel_size == 0, "byte count must be whole voxels");

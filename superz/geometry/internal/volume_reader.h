@@ -67,6 +67,10 @@ std::vector<unsigned char> ReadPayload(const std::filesystem::path& path, gzFile
 /** Throws unless each spacing is finite and > 0. */
 void CheckSpacing(const std::filesystem::path& path, std::string_view field,
                   const double spacing[3]);
+/** Sets g.direction, or throws "PATH: FIELD: found the direction [[..]] (why), expected an
+ * orthonormal direction matrix" when it is degenerate, sheared or not finite. */
+void SetDirection(const std::filesystem::path& path, std::string_view field,
+                  const Eigen::Matrix3d& direction, GridGeometry& g);
 /** Reverses the bytes of each voxel in place. */
 void SwapBytes(std::vector<unsigned char>& bytes, std::size_t voxel_size);
 bool HostIsLittleEndian();

@@ -4,15 +4,33 @@
 
 namespace superz {
 
+namespace {
+
+// The ray's samples inside the material's support: a turned grid clips the ray in its own frame
+// G (a rotation keeps lengths, so s is the same), where the support is an exact box.
+SampleRange SupportRange(const MaterialSampler& sampler, const Ray& ray, double step,
+                         double s_max) {
+  const GridGeometry& g = sampler.classifier().field().geometry();
+  if (g.axis_aligned()) return RaySampleRange(ray, sampler.bounds(), step, s_max);
+  Ray ray_G = ray;
+  ray_G.origin = g.VectorToGrid(ray.origin - g.origin);
+  ray_G.direction = g.VectorToGrid(ray.direction);
+  return RaySampleRange(ray_G, sampler.classifier().grid_bounds(), step, s_max);
+}
+
+}  // namespace
+
 MaterialRayCursor::MaterialRayCursor(const MaterialSampler& sampler, const Ray& ray, double step,
                                      double s_max)
     : sampler_(&sampler),
       field_(&sampler.classifier().field()),
       half_vector_(sampler.classifier().HalfVector(ray.direction)),
-      range_(RaySampleRange(ray, sampler.bounds(), step, s_max)) {
+      range_(SupportRange(sampler, ray, step, s_max)) {
   const GridGeometry& g = field_->geometry();
+  // Index-space walk; the shading's gradient comes back to W through the direction.
+  axis_aligned_ = g.axis_aligned();
   q0_ = g.ToIndex(ray.origin);
-  dq_ = (step * ray.direction).cwiseQuotient(g.spacing);
+  dq_ = (step * g.VectorToGrid(ray.direction)).cwiseQuotient(g.spacing);
   for (int a = 0; a < 3; ++a)
     inv_dq_[a] = dq_[a] != 0.0 ? 1.0 / dq_[a] : std::numeric_limits<double>::infinity();
   known_end_ = range_.k0;

@@ -34,7 +34,8 @@ class MaterialSampler {
 };
 
 /** One material's samples along one ray (the global grid of ray_samples.h), visited in increasing
- * k. Sample k sits at index-space q0 + k·dq of the material's field. */
+ * k. Sample k sits at index-space q0 + k·dq of the material's field (its grid may be turned:
+ * dq follows the ray in the grid frame). */
 class MaterialRayCursor {
  public:
   MaterialRayCursor(const MaterialSampler& sampler, const Ray& ray, double step, double s_max);
@@ -67,8 +68,9 @@ class MaterialRayCursor {
   }
   /** Shade terms at sample k. */
   void Shade(long k, SampleClass& sample) const {
-    sampler_->classifier().ShadeFromGradient(field_->GradientIndex(IndexPoint(k)), half_vector_,
-                                             sample);
+    const Eigen::Vector3d grad_G = field_->GradientIndex(IndexPoint(k));
+    sampler_->classifier().ShadeFromGradient(
+        axis_aligned_ ? grad_G : field_->geometry().VectorToWorld(grad_G), half_vector_, sample);
   }
 
  private:
@@ -79,6 +81,7 @@ class MaterialRayCursor {
   const MaterialSampler* sampler_;
   const ScalarVolume* field_;
   Eigen::Vector3d half_vector_;  // the shading's, for this ray
+  bool axis_aligned_ = true;     // the field's grid: no turn of its gradient into W
   Eigen::Vector3d q0_, dq_;      // index space: sample 0 and one step
   Eigen::Vector3d inv_dq_;       // 1 / dq (inf on an axis the ray does not move along)
   SampleRange range_;
