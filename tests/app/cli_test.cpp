@@ -86,6 +86,26 @@ TEST(Cli, InfoListsLabelsOfAVolume) {
   EXPECT_THAT(out, HasSubstr("0: 19 voxels"));
 }
 
+TEST(Cli, InfoPrintsTheDirectionWorldBoundsAndSegments) {
+  const testing::TempDir dir("cli");
+  // LPS, i along posterior (LPS +y), j along left (LPS +x): in RAS i → −y, j → −x.
+  testing::WriteBytes(dir / "turned.seg.nrrd",
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 4 1\n"
+                      "space: left-posterior-superior\nspace directions: (0,2,0) (1,0,0) (0,0,3)\n"
+                      "space origin: (10,20,30)\nencoding: raw\nSegment0_Name:=skin\n"
+                      "Segment0_Color:=0.5 0.25 1\nSegment0_LabelValue:=1\n\n" +
+                          std::string(8, '\x01'));
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"info", (dir / "turned.seg.nrrd").string()}), 0);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_THAT(out, HasSubstr("origin: -10 -20 30 mm"));
+  EXPECT_THAT(out, HasSubstr("direction (RAS; columns: i, j, k axes): [[0, -1, 0], [-1, 0, 0], "
+                             "[0, 0, 1]]"));
+  // x: −10 − j·1 for j in −0.5..3.5; y: −20 − i·2 for i in −0.5..1.5; z: 30 + 3·(−0.5..0.5).
+  EXPECT_THAT(out, HasSubstr("world bounds (RAS): [-13.5, -9.5] x [-23, -19] x [28.5, 31.5] mm"));
+  EXPECT_THAT(out, HasSubstr("label 1: skin, colour 0.5 0.25 1"));
+}
+
 TEST(Cli, InfoOfAnIntensityVolumeGivesRangePercentilesAndHistogram) {
   // 8-bit intensities 0..199 along x (a scan, not a segmentation): 200 distinct values.
   const testing::TempDir dir("cli");

@@ -19,6 +19,30 @@ void WriteRaw(const TempDir& dir, const std::string& name, const std::string& js
   WriteBytes(dir / (name + ".json"), json);
 }
 
+TEST(RawReader, SidecarDirectionTurnsTheGrid) {
+  TempDir dir;
+  // i along world +y, j along world −x, k along +z: voxel (1, 2, 0) at (1 − 2·0.5, 2 + 1·0.25, 3).
+  WriteRaw(dir, "turned.raw",
+           R"({"dims":[2,3,1],"spacing":[0.25,0.5,1],"origin":[1,2,3],"type":"uint8",)"
+           R"("direction":[[0,1,0],[-1,0,0],[0,0,1]]})",
+           std::string(6, '\0'));
+  const GridGeometry g = ReadVolumeInfo(dir / "turned.raw").geometry;
+  EXPECT_TRUE(g.VoxelCentre(1, 2, 0).isApprox(Eigen::Vector3d(0.0, 2.25, 3.0)))
+      << g.VoxelCentre(1, 2, 0);
+  WriteRaw(dir, "bad.raw", R"({"dims":[1,1,1],"type":"uint8","direction":[[1,0,0],[0,1,0]]})",
+           std::string(1, '\0'));
+  EXPECT_THAT(
+      [&] { ReadVolumeInfo(dir / "bad.raw"); },
+      ThrowsMessage<InputError>(HasSubstr("bad.raw.json: direction: found [[1,0,0],[0,1,0]], "
+                                          "expected 3 arrays of 3 numbers")));
+  WriteRaw(dir, "flat.raw",
+           R"({"dims":[1,1,1],"type":"uint8","direction":[[1,0,0],[1,0,0],[0,0,1]]})",
+           std::string(1, '\0'));
+  EXPECT_THAT([&] { ReadVolumeInfo(dir / "flat.raw"); },
+              ThrowsMessage<InputError>(HasSubstr("flat.raw.json: direction: found the direction "
+                                                  "[[1, 1, 0], [0, 0, 0], [0, 0, 1]]")));
+}
+
 TEST(RawReader, ReadsEachTypeAndEndianness) {
   TempDir dir;
   WriteRaw(dir, "u8.raw",

@@ -301,6 +301,64 @@ TEST(SceneLoader, ExtractsALabelSurfaceAsAStaticObject) {
       ::testing::ThrowsMessage<InputError>(HasSubstr("label 9 is not in the volume")));
 }
 
+/** A 3D Slicer segmentation (3-D, one layer): femur (label 1) and tibia (label 4), each named and
+ * coloured in its Segment<i>_* keys. */
+std::filesystem::path WriteNamedSegmentation(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / "knee.seg.nrrd";
+  superz::testing::WriteBytes(
+      path,
+      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 2 1\nkinds: domain domain domain\n"
+      "space: left-posterior-superior\nspace directions: (1,0,0) (0,1,0) (0,0,1)\n"
+      "space origin: (0,0,0)\nencoding: raw\nSegment0_Name:=femur\nSegment0_Color:=0.9 0.8 0.7\n"
+      "Segment0_LabelValue:=1\nSegment0_Layer:=0\nSegment1_Name:=tibia\n"
+      "Segment1_Color:=0.2 0.4 0.6\nSegment1_LabelValue:=4\nSegment1_Layer:=0\n\n" +
+          std::string("\x01\x01\x00\x04\x04\x04\x00\x01", 8));
+  return path;
+}
+
+TEST(SceneLoader, SegNrrdNamesAndColoursBecomeTheMaterials) {
+  superz::testing::TempDir dir;
+  WriteNamedSegmentation(dir.path());
+  const SceneModel scene =
+      LoadScene(ParseSceneText("[volume]\nfile = \"knee.seg.nrrd\"\n", "s.toml", dir.path()));
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_EQ(scene.materials[0].look.name, "femur");
+  EXPECT_EQ(scene.materials[0].label, 1);
+  EXPECT_TRUE(scene.materials[0].look.color.isApprox(Eigen::Vector3f(0.9f, 0.8f, 0.7f)));
+  EXPECT_EQ(scene.materials[1].look.name, "tibia");
+  EXPECT_EQ(scene.materials[1].label, 4);
+  EXPECT_TRUE(scene.materials[1].look.color.isApprox(Eigen::Vector3f(0.2f, 0.4f, 0.6f)));
+}
+
+TEST(SceneLoader, SceneMaterialsNameSegmentsAndTheirOwnValuesWin) {
+  superz::testing::TempDir dir;
+  WriteNamedSegmentation(dir.path());
+  // tibia by its segment's name (no label) with the scene's colour; femur by label, its colour
+  // from the file.
+  const SceneModel scene = LoadScene(
+      ParseSceneText("[volume]\nfile = \"knee.seg.nrrd\"\n[[material]]\nname = \"tibia\"\n"
+                     "color = [0.1, 0.2, 0.3]\n[[material]]\nname = \"bone\"\nlabel = 1\n",
+                     "s.toml", dir.path()));
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_EQ(scene.materials[0].label, 4);
+  EXPECT_TRUE(scene.materials[0].look.color.isApprox(Eigen::Vector3f(0.1f, 0.2f, 0.3f)));
+  ASSERT_TRUE(scene.materials[0].look.field);
+  EXPECT_FLOAT_EQ(scene.materials[0].look.field->Sample(Eigen::Vector3d(-1, -1, 0)), 1.0f);
+  EXPECT_EQ(scene.materials[1].look.name, "bone");
+  EXPECT_TRUE(scene.materials[1].look.color.isApprox(Eigen::Vector3f(0.9f, 0.8f, 0.7f)));
+  // A name that is no segment is refused, listing the segments.
+  EXPECT_THAT(
+      [&] {
+        LoadScene(
+            ParseSceneText("[volume]\nfile = \"knee.seg.nrrd\"\n[[material]]\n"
+                           "name = \"patella\"\n",
+                           "s.toml", dir.path()));
+      },
+      ::testing::ThrowsMessage<InputError>(
+          HasSubstr("material 'patella' has no label and names no segment of this file (its "
+                    "segments: 'femur', 'tibia')")));
+}
+
 TEST(SceneParser, DefaultSceneParses) {
   const std::filesystem::path file =
       std::filesystem::path(SUPERZ_SOURCE_DIR) / "scenes" / "default.toml";
