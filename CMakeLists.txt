@@ -15,10 +15,17 @@ option(SUPERZ_WITH_VIEWER "Interactive viewer window (GLFW)" ON)
 option(SUPERZ_BUILD_BENCHMARKS "Google Benchmark programs in bench/" ${PROJECT_IS_TOP_LEVEL})
 option(SUPERZ_BUILD_TESTS "GoogleTest suites in tests/" ${PROJECT_IS_TOP_LEVEL})
 option(SUPERZ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SUPERZ_FUZZ "libFuzzer targets in fuzz/ (Clang only; implies SUPERZ_SANITIZE)" OFF)
 option(SUPERZ_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SUPERZ_NATIVE "Optimise for this machine's CPU (-march=native); not portable" OFF)
 option(SUPERZ_INSTALL "Install rules and the superz package (find_package(superz))"
        ${PROJECT_IS_TOP_LEVEL})
+
+if(SUPERZ_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SUPERZ_FUZZ needs Clang's libFuzzer, but the C++ compiler is "
+          "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}: configure with "
+          "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 (fuzz/run.sh does)")
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
@@ -41,4 +48,7 @@ if(SUPERZ_BUILD_TESTS)
 endif()
 if(SUPERZ_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(SUPERZ_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -14,10 +14,17 @@ endif()
 if(SUPERZ_NATIVE)
   target_compile_options(superz_warnings INTERFACE -march=native)
 endif()
-if(SUPERZ_SANITIZE)
+# Undefined behaviour halts like an address error does, so that no test or fuzz run passes over
+# it. A fuzz build also instruments every superz file for libFuzzer's coverage (the targets
+# themselves link libFuzzer), so that one build serves the sanitized tests and the fuzzers.
+if(SUPERZ_SANITIZE OR SUPERZ_FUZZ)
   target_compile_options(superz_warnings INTERFACE -fsanitize=address,undefined
-                         -fno-omit-frame-pointer)
-  target_link_options(superz_warnings INTERFACE -fsanitize=address,undefined)
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(superz_warnings INTERFACE -fsanitize=address,undefined
+                      -fno-sanitize-recover=undefined)
+endif()
+if(SUPERZ_FUZZ)
+  target_compile_options(superz_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 # superz_add_library(NAME) collects this folder's *.cpp and internal/*.cpp into superz_NAME with

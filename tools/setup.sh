@@ -22,7 +22,7 @@ build=${SUPERZ_BUILD_DIR:-$root/build}
 jobs=${SUPERZ_JOBS:-$(nproc)}
 
 packages=(
-  build-essential cmake pkg-config ccache clang
+  build-essential cmake pkg-config ccache clang libclang-rt-14-dev
   libeigen3-dev libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libglfw3-dev libosmesa6-dev libgl-dev
   libtomlplusplus-dev nlohmann-json3-dev

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <functional>
@@ -38,9 +39,17 @@ inline constexpr bool kAddressSanitizer = false;
 #endif
 
 /** Runs `body` in a child process for at most `timeout_s`; with `max_address_space` > 0 the
- * child's address space is capped there (not under AddressSanitizer, which reserves terabytes). */
+ * child's address space is capped there. AddressSanitizer reserves terabytes of address space, so
+ * under it the cap cannot be applied: the test says so in its output and as a test property
+ * (address_space_cap), and checks only the time limit and the outcome. */
 inline BoundedResult RunBounded(const std::function<void()>& body, double timeout_s,
                                 std::size_t max_address_space = 0) {
+  if (max_address_space > 0 && kAddressSanitizer) {
+    const std::string note = "not applied under AddressSanitizer (" +
+                             std::to_string(max_address_space) + " bytes asked for)";
+    ::testing::Test::RecordProperty("address_space_cap", note);
+    std::printf("RunBounded: the address-space cap is %s\n", note.c_str());
+  }
   int channel[2];
   if (::pipe(channel) != 0) ADD_FAILURE() << "pipe failed";
   const auto start = std::chrono::steady_clock::now();

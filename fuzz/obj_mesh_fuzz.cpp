@@ -1,0 +1,16 @@
+// Feeds a OBJ mesh (an `mtllib` it names is looked for beside it) to LoadMesh: superz's own header
+// checks, then OpenMesh.
+#include "fuzz/fuzz_input.h"
+#include "superz/geometry/mesh.h"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  superz::fuzz::LowerInputCaps();
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace superz;
+  const auto path = fuzz::WriteScratchFile("input.obj", fuzz::AsText(data, size));
+  fuzz::ReadExpectingInputErrors([&] { LoadMesh(path); });
+  return 0;
+}
