@@ -29,6 +29,8 @@ targets=("$@")
 if ((${#targets[@]} == 0)); then
   for source in "$root"/fuzz/*_fuzz.cpp; do targets+=("$(basename "$source" .cpp)"); done
 fi
+# Leaks inside system libraries, documented there.
+export LSAN_OPTIONS=suppressions=$root/tools/lsan.supp:print_suppressions=0
 findings=$build/fuzz-findings
 mkdir -p "$findings"
 total_execs=0

@@ -22,6 +22,7 @@ cmake --build "$build" -j "$jobs"
 echo "superz sanitize: build of $build took $(($(date +%s) - start)) s on $jobs cores"
 
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1
+export LSAN_OPTIONS=suppressions=$root/tools/lsan.supp:print_suppressions=0  # system libraries
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 start=$(date +%s)
 status=0

@@ -414,5 +414,35 @@ TEST(LoadMesh, FifosAreRefusedAtOnce) {
   EXPECT_THAT(LoadError(dir / "m.obj"), HasSubstr("found a FIFO (named pipe)"));
 }
 
+// Inputs the fuzzers found (fuzz/obj_mesh_fuzz, fuzz/off_mesh_fuzz), replayed from tests/data/fuzz.
+const std::filesystem::path kFuzzFindings =
+    std::filesystem::path(SUPERZ_SOURCE_DIR) / "tests/data/fuzz";
+
+TEST(LoadMesh, AnObjFaceCornerWithoutItsVertexIsAnErrorNotOpenMeshsAssertion) {
+  // "f /12/1 3/1/1 4/1/1": OpenMesh's OBJ reader asserted !vhandles.empty() and aborted.
+  EXPECT_THAT(LoadError(kFuzzFindings / "obj_face_corner_without_vertex.obj"),
+              HasSubstr("line 13: found a face corner '3/7+1', expected V, V/T, V/T/N or V//N"));
+  TempDir dir;
+  WriteBytes(dir / "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /1 2 3\n");
+  EXPECT_THAT(LoadError(dir / "m.obj"), HasSubstr("line 4: found a face corner '/1'"));
+  WriteBytes(dir / "ok.obj",
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\nvn 0 0 1\n"
+             "f 1//1 3//1 2//1\nf 1/1 2/1 4/1\nf -4/1/1 -1/1/1 -2/1/1\nf 2 3 4\n");
+  EXPECT_EQ(LoadMesh(dir / "ok.obj").num_triangles(), 4u);
+}
+
+TEST(LoadMesh, AnOffKeywordThatOnlyHoldsOffAndBinaryIsRefused) {
+  // "OFF-100000000BINARY": superz took it for binary and left the counts to OpenMesh, which read
+  // it as ASCII and reserved 4.7 GB for them.
+  const std::string message = LoadError(kFuzzFindings / "off_keyword_holding_binary.off");
+  // (A NUL byte follows in the file, and what() ends the message there.)
+  EXPECT_THAT(message, HasSubstr("header: found 'OFF-100000000BINARY"));
+  TempDir dir;
+  for (const char* keyword : {"COFF", "NOFF", "STCN4nOFF"}) {
+    WriteBytes(dir / "k.off", std::string(keyword) + "\n900000000 1 0\n");
+    EXPECT_THAT(LoadError(dir / "k.off"), HasSubstr("vertex count")) << keyword;
+  }
+}
+
 }  // namespace
 }  // namespace superz

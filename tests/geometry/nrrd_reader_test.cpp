@@ -261,7 +261,7 @@ TEST(NrrdReader, DetachedDataFilesStayInTheHeadersFolder) {
         {"shadow.nhdr", "/etc/shadow"},
         {"sneak.nhdr", "sub/../../outside.raw"}}) {
     EXPECT_THAT(
-        [&] { LoadLabelVolume(dir / "scan" / header); },
+        [&, &header = header] { LoadLabelVolume(dir / "scan" / header); },
         ThrowsMessage<InputError>(HasSubstr(
             header + ": data file: found '" + named +
             "', outside the header's folder, expected a data file in " + (dir / "scan").string() +

@@ -1,11 +1,13 @@
 #include "superz/geometry/internal/mesh_file_check.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "superz/base/check.h"
@@ -108,6 +110,14 @@ void CheckStl(const std::filesystem::path& path, std::ifstream& in, std::uintmax
   }
 }
 
+/** [ST][C][N][4][n]OFF, the first word of an OFF file: a word that merely holds OFF (and
+ * BINARY, say) would make superz and OpenMesh read the counts differently. */
+bool IsOffKeyword(std::string_view word) {
+  for (std::string_view prefix : {"ST", "C", "N", "4", "n"})
+    if (word.substr(0, prefix.size()) == prefix) word.remove_prefix(prefix.size());
+  return word == "OFF";
+}
+
 void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax_t size,
               const InputLimits& limits) {
   ContentLines lines(in);
@@ -116,11 +126,10 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
   std::istringstream words(line);
   std::string keyword;
   words >> keyword;
-  if (keyword.find("OFF") == std::string::npos)
-    Fail(path, "header", "'" + keyword + "'", "a first word ending in OFF");
-  const bool binary = keyword.find("BINARY") != std::string::npos;
+  if (!IsOffKeyword(keyword)) Fail(path, "header", "'" + keyword + "'", "[ST][C][N][4][n]OFF");
   std::vector<std::string> counts;
   for (std::string w; words >> w;) counts.push_back(w);
+  const bool binary = !counts.empty() && counts.front() == "BINARY";
   if (counts.empty() && !binary && lines.Next(line)) {
     std::istringstream more(line);
     for (std::string w; more >> w;) counts.push_back(w);
@@ -145,6 +154,25 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
   }
 }
 
+/** An integer index with an optional minus sign (OBJ counts back from the end with it). */
+bool IsObjIndex(std::string_view text) {
+  if (!text.empty() && text.front() == '-') text.remove_prefix(1);
+  return !text.empty() &&
+         std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/** V, V/T, V/T/N or V//N: OpenMesh asserts (aborts) on a corner without its vertex index. */
+bool IsObjFaceCorner(std::string_view corner) {
+  const std::size_t first = corner.find('/');
+  if (!IsObjIndex(corner.substr(0, first))) return false;
+  if (first == std::string_view::npos) return true;
+  const std::string_view rest = corner.substr(first + 1);
+  const std::size_t second = rest.find('/');
+  const std::string_view texture = rest.substr(0, second);
+  if (second == std::string_view::npos) return IsObjIndex(texture);
+  return (texture.empty() || IsObjIndex(texture)) && IsObjIndex(rest.substr(second + 1));
+}
+
 void CheckObj(const std::filesystem::path& path, std::ifstream& in, const InputLimits& limits) {
   ContentLines lines(in);
   std::uint64_t vertices = 0, faces = 0;
@@ -162,7 +190,12 @@ void CheckObj(const std::filesystem::path& path, std::ifstream& in, const InputL
              "more than " + std::to_string(limits.max_mesh_faces) + " faces",
              "at most " + CapText("SUPERZ_MAX_MESH_FACES", limits.max_mesh_faces));
       std::uint64_t corners = 0;
-      for (std::string w; words >> w;) ++corners;
+      for (std::string w; words >> w;) {
+        if (!IsObjFaceCorner(w))
+          Fail(path, Line(lines.number()), "a face corner '" + w + "'",
+               "V, V/T, V/T/N or V//N with integer indices");
+        ++corners;
+      }
       if (corners > limits.max_face_vertices)
         Fail(path, Line(lines.number()), "a face of " + std::to_string(corners) + " vertices",
              "at most " + CapText("SUPERZ_MAX_FACE_VERTICES", limits.max_face_vertices));
