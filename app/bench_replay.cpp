@@ -230,7 +230,7 @@ BenchBaseline ReadBaseline(const std::filesystem::path& file) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a parse_error, or out_of_range for 1e400
     throw InputError(file.string() + ": not valid JSON: " + e.what());
   }
   BenchBaseline b;

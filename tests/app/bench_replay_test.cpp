@@ -171,6 +171,17 @@ TEST_F(BenchReplayTest, SceneWithoutProbeSweepsTheBuiltInOne) {
               ::testing::ThrowsMessage<InputError>(HasSubstr("--frames 1, expected at least 2")));
 }
 
+TEST(ReadBaseline, ANumberBeyondADoubleIsAnInputError) {
+  // Found by fuzz/bench_baseline_fuzz: nlohmann throws out_of_range, not parse_error, for
+  // 5.50451499999991e308, and it escaped ReadBaseline.
+  const fs::path file =
+      fs::path(SUPERZ_SOURCE_DIR) / "tests/data/fuzz/bench_baseline_number_overflow.json";
+  EXPECT_THAT([&] { ReadBaseline(file); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("bench_baseline_number_overflow.json: not valid JSON: "
+                            "[json.exception.out_of_range.406] number overflow parsing")));
+}
+
 TEST_F(BenchReplayTest, ReadBaselineNamesTheFileAndField) {
   const fs::path missing = *dir_ / "missing.json";
   EXPECT_THAT([&] { ReadBaseline(missing); },

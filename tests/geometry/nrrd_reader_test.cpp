@@ -260,8 +260,9 @@ TEST(NrrdReader, DetachedDataFilesStayInTheHeadersFolder) {
         {"abs.nhdr", (dir / "outside.raw").string()},
         {"shadow.nhdr", "/etc/shadow"},
         {"sneak.nhdr", "sub/../../outside.raw"}}) {
+    const std::string& file = header;  // (Clang 14 cannot capture a structured binding)
     EXPECT_THAT(
-        [&, &header = header] { LoadLabelVolume(dir / "scan" / header); },
+        [&] { LoadLabelVolume(dir / "scan" / file); },
         ThrowsMessage<InputError>(HasSubstr(
             header + ": data file: found '" + named +
             "', outside the header's folder, expected a data file in " + (dir / "scan").string() +
