@@ -17,7 +17,10 @@
 
 #include "superz/base/check.h"
 #include "superz/base/input_file.h"
+#include "superz/base/input_limits.h"
 #include "superz/base/output_file.h"
+#include "superz/render/internal/exr_header_check.h"
+#include "superz/render/superz_builder.h"
 
 namespace superz {
 namespace {
@@ -165,12 +168,19 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
 
 SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
   RequireRegularFile(path, "a deep EXR file");
+  CheckExrHeaders(path);
   SuperZBuffer b;
   try {
     Imf::DeepScanLineInputFile file(path.c_str());
     const Imf::Header& h = file.header();
     const Imath::Box2i dw = h.dataWindow();
-    const int W = dw.max.x - dw.min.x + 1, H = dw.max.y - dw.min.y + 1;
+    const std::int64_t w64 = std::int64_t(dw.max.x) - dw.min.x + 1,
+                       h64 = std::int64_t(dw.max.y) - dw.min.y + 1;
+    if (w64 < 1 || h64 < 1 || w64 > kMaxImageSide || h64 > kMaxImageSide)
+      throw InputError(path.string() + ": dataWindow: found " + std::to_string(w64) + "x" +
+                       std::to_string(h64) + " pixels, expected sides in 1.." +
+                       std::to_string(kMaxImageSide));
+    const int W = int(w64), H = int(h64);
     const Imf::ChannelList& ch = h.channels();
     for (const char* need : {"Z", "A"})
       if (!ch.findChannel(need))
@@ -202,6 +212,12 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
     for (unsigned c : counts) total += c;
     if (total >= std::numeric_limits<std::uint32_t>::max())
       throw InputError(path.string() + ": " + std::to_string(total) + " deep samples exceed 2^32");
+    // The samples decompress from the file: held to the cap on inflated bytes before allocating.
+    const std::uint64_t max_bytes = DefaultInputLimits().max_decompressed_bytes;
+    if (std::uint64_t(total) * sizeof(DeepRec) > max_bytes)
+      throw InputError(path.string() + ": found " + std::to_string(total) +
+                       " deep samples, expected at most " +
+                       CapText("SUPERZ_MAX_DECOMPRESSED_BYTES", max_bytes) + " bytes of them");
     std::vector<DeepRec> recs(total);
     for (DeepRec& r : recs) r = DeepRec{0, std::nanf(""), 0, 0, 0, 0, 0, 0, 0, 0, 1, {}};
     ptrs.Fill(counts, recs);
@@ -247,9 +263,12 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
       const int x = int(p % W), y = int(p / W);
       for (std::uint32_t k = b.offset[p]; k < b.offset[p + 1]; ++k) {
         const DeepRec& r = recs[k];
-        SuperZSegment s{r.z,          r.zback,
-                        r.tau,        r.diffuse,
-                        r.specular,   std::uint16_t(r.material),
+        SuperZSegment s{r.z,
+                        r.zback,
+                        r.tau,
+                        r.diffuse,
+                        r.specular,
+                        std::uint16_t(r.material),
                         std::uint16_t(std::min(r.count, 65535u))};
         for (int j = 0; j < 3; ++j) {
           s.moment.diffuse[j] = ShadeMoment::Encode(r.moment[j]);

@@ -444,5 +444,25 @@ TEST(LoadMesh, AnOffKeywordThatOnlyHoldsOffAndBinaryIsRefused) {
   }
 }
 
+TEST(LoadMesh, AnOffLineShortOfItsNumbersIsRefusedBeforeOpenMeshShiftsTheCounts) {
+  // A vertex line "1  0" of two numbers: OpenMesh, reading one stream of numbers, took a later
+  // coordinate (-13) for a face's vertex count and reserved 800 MB of handles.
+  EXPECT_THAT(LoadError(kFuzzFindings / "off_vertex_short_of_coordinates.off"),
+              HasSubstr("off_vertex_short_of_coordinates.off: line 4: found 2 numbers in a vertex, "
+                        "expected X Y Z"));
+  TempDir dir;
+  const std::string vertices = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n";
+  WriteBytes(dir / "few.off", vertices + "3 0 1\n");
+  EXPECT_THAT(LoadError(dir / "few.off"),
+              HasSubstr("line 6: found 2 vertex indices, expected 3 as the face's count says"));
+  WriteBytes(dir / "far.off", vertices + "3 0 1 3\n");
+  EXPECT_THAT(LoadError(dir / "far.off"),
+              HasSubstr("line 6: found vertex index '3', expected an integer in [0, 3)"));
+  WriteBytes(dir / "neg.off", vertices + "-13 0 1 2\n");
+  EXPECT_THAT(LoadError(dir / "neg.off"), HasSubstr("line 6: face vertex count: found '-13'"));
+  WriteBytes(dir / "ok.off", vertices + "3 0 1 2 0.5 0.5 0.5\n");  // a face colour after it
+  EXPECT_EQ(LoadMesh(dir / "ok.off").num_triangles(), 1u);
+}
+
 }  // namespace
 }  // namespace superz

@@ -10,6 +10,7 @@
 #include "superz/render/compositor.h"
 #include "superz/render/superz_builder.h"
 #include "tests/support/analytic_volumes.h"
+#include "tests/support/read_file.h"
 #include "tests/support/temp_dir.h"
 #include "tests/support/test_cameras.h"
 
@@ -89,6 +90,40 @@ TEST(DeepExr, MissingFileIsAnInputError) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("none.exr"));
   }
+}
+
+// What a header claims is held to the file before OpenEXR allocates it (fuzz/deep_exr_fuzz found
+// an attribute claiming 1.3 GB in a small file take 1.3 GB).
+TEST(DeepExr, HeadersClaimingMoreThanTheFileAreRefused) {
+  const std::vector<RenderMaterial> mats = testing::TwoBalls();
+  const SuperZBuffer a = SuperZBuilder(testing::CubeCamera(24.0, 8), RenderSettings{}).Build(mats);
+  const auto good = TempDir() / "good.exr";
+  WriteDeepExr(good, a, LooksOf(mats));
+  const std::string bytes = testing::ReadFile(good);
+  // An attribute's size field: after "NAME\0TYPE\0".
+  const auto with = [&](const std::string& attribute, std::size_t at, std::uint32_t value) {
+    std::string copy = bytes;
+    const std::size_t field = copy.find(attribute) + attribute.size() + at;
+    for (int k = 0; k < 4; ++k) copy[field + k] = char((value >> (8 * k)) & 0xff);
+    const auto path = TempDir() / "bad.exr";
+    testing::WriteBytes(path, copy);
+    return path;
+  };
+  const std::string channels("channels\0chlist\0", 16);
+  EXPECT_THAT([&] { ReadDeepExr(with(channels, 0, 1342177280u)); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr(
+                  "bad.exr: OpenEXR header: found attribute 'channels' (chlist) of 1342177280 "
+                  "bytes, expected at most the ")));
+  // A data window of 2e9 columns (its max.x, after the size and min.x, min.y): an InputError
+  // naming the file, not an allocation of 2e9 sample counts.
+  const std::string window("dataWindow\0box2i\0", 17);
+  EXPECT_THAT([&] { ReadDeepExr(with(window, 12, 2000000000u)); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("bad.exr: ")));
+  std::string cut = bytes.substr(0, 40);  // ends inside an attribute name
+  testing::WriteBytes(TempDir() / "cut.exr", cut);
+  EXPECT_THAT([&] { ReadDeepExr(TempDir() / "cut.exr"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("cut.exr: OpenEXR header: ")));
+  EXPECT_EQ(ReadDeepExr(good).num_segments(), a.num_segments());  // the file itself is fine
 }
 
 }  // namespace

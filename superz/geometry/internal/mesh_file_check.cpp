@@ -118,6 +118,14 @@ bool IsOffKeyword(std::string_view word) {
   return word == "OFF";
 }
 
+/** A decimal integer in [0, vertices). */
+bool IsVertexIndex(std::string_view text, std::uint64_t vertices) {
+  if (text.empty() || text.size() > 19 ||
+      !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  return std::stoull(std::string(text)) < vertices;
+}
+
 void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax_t size,
               const InputLimits& limits) {
   ContentLines lines(in);
@@ -141,16 +149,41 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
                  "SUPERZ_MAX_MESH_VERTICES", size / 2);
   const std::uint64_t faces = ParseCount(path, "face count", counts[1], limits.max_mesh_faces,
                                          "SUPERZ_MAX_MESH_FACES", size / 2);
-  for (std::uint64_t v = 0; v < vertices; ++v)
+  // OpenMesh reads the numbers as one stream, not line by line: a vertex line short of its three
+  // coordinates, or a face short of its indices, would shift every count after it (a face
+  // count read from a coordinate, -13 as 2^64 - 13), so each line is held to its shape here.
+  const bool plain = keyword == "OFF";  // no colour, normal or texture columns
+  for (std::uint64_t v = 0; v < vertices; ++v) {
     if (!lines.Next(line))
       Fail(path, "vertices", std::to_string(v) + " lines", std::to_string(vertices));
+    std::istringstream numbers_in(line);
+    std::size_t numbers = 0;
+    double value = 0;
+    for (std::string w; numbers_in >> w; ++numbers)
+      if (!ParseNumber(w, &value) || !std::isfinite(value))
+        Fail(path, Line(lines.number()), "'" + w + "' in a vertex", "finite numbers");
+    if (numbers < 3 || (plain && numbers != 3))
+      Fail(path, Line(lines.number()), std::to_string(numbers) + " numbers in a vertex",
+           plain ? "X Y Z" : "X Y Z and the columns the keyword announces");
+  }
   for (std::uint64_t f = 0; f < faces; ++f) {
     if (!lines.Next(line)) Fail(path, "faces", std::to_string(f) + " lines", std::to_string(faces));
     std::istringstream face(line);
     std::string n;
     face >> n;
-    ParseCount(path, Line(lines.number()) + ": face vertex count", n, limits.max_face_vertices,
-               "SUPERZ_MAX_FACE_VERTICES", size);
+    const std::uint64_t corners =
+        ParseCount(path, Line(lines.number()) + ": face vertex count", n, limits.max_face_vertices,
+                   "SUPERZ_MAX_FACE_VERTICES", size);
+    if (corners < 3) Fail(path, Line(lines.number()), "a face of " + n + " vertices", "at least 3");
+    for (std::uint64_t c = 0; c < corners; ++c) {
+      std::string index;
+      if (!(face >> index))
+        Fail(path, Line(lines.number()), std::to_string(c) + " vertex indices",
+             std::to_string(corners) + " as the face's count says");
+      if (!IsVertexIndex(index, vertices))
+        Fail(path, Line(lines.number()), "vertex index '" + index + "'",
+             "an integer in [0, " + std::to_string(vertices) + ")");
+    }
   }
 }
 
