@@ -1,4 +1,3 @@
-#include "app/cli.h"
 
 #include <gmock/gmock.h>
 #include <unistd.h>
@@ -18,6 +17,7 @@
 #include "superz/render/deep_exr.h"
 #include "tests/support/csv_table.h"
 #include "tests/support/read_file.h"
+#include "tests/support/superz_cli.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
@@ -29,12 +29,7 @@ using ::testing::Not;
 
 const fs::path kSource = SUPERZ_SOURCE_DIR;
 
-int Superz(std::vector<std::string> args) {
-  args.insert(args.begin(), "superz");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  return RunCli(int(argv.size()), argv.data());
-}
+using testing::Superz;
 
 std::string Read(const fs::path& p) { return testing::ReadFile(p); }
 

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/cli.h"
 #include "superz/base/check.h"
 #include "superz/render/srgb.h"
+#include "tests/support/superz_cli.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
@@ -93,12 +93,7 @@ TEST(ErrorHeatMap, DifferentSizesAreAnError) {
   }
 }
 
-int Superz(std::vector<std::string> args) {
-  args.insert(args.begin(), "superz");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  return RunCli(int(argv.size()), argv.data());
-}
+using testing::Superz;
 
 TEST(ErrorHeatMap, RenderWritesItBesideTheReferenceOrWhereAsked) {
   const testing::TempDir dir("error_map");

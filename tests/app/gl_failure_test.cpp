@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/cli.h"
+#include "tests/support/superz_cli.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
@@ -19,12 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-int Superz(std::vector<std::string> args) {
-  args.insert(args.begin(), "superz");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  return RunCli(int(argv.size()), argv.data());
-}
+using testing::Superz;
 
 #ifdef SUPERZ_HAS_OSMESA
 TEST(GlFailure, AProbeSceneFailsWithTheReasonAndAVolumeSceneStillRenders) {

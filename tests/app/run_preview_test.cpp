@@ -8,10 +8,10 @@
 #include <fstream>
 #include <memory>
 
-#include "app/cli.h"
 #include "tests/support/csv_table.h"
 #include "tests/support/read_file.h"
 #include "tests/support/small_knee_scene.h"
+#include "tests/support/superz_cli.h"
 #include "tests/support/temp_dir.h"
 
 namespace superz {
@@ -20,12 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-int Superz(std::vector<std::string> args) {
-  args.insert(args.begin(), "superz");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  return RunCli(int(argv.size()), argv.data());
-}
+using testing::Superz;
 
 // The GIF decoded whole by giflib.
 struct DecodedGif {
