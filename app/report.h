@@ -75,8 +75,14 @@ ReportResult RunReport(const SceneModel& scene, const ReportOptions& options);
 std::vector<double> ReportDeltas(const ReportOptions& options);
 std::vector<double> ReportTransparencies(const ReportOptions& options);
 
-/** Target of DESIGN.md: exact-mode mean opacity error at δ = 1 at most this, for every t. */
+/** Targets of exact mode at δ = 1, for every t: mean opacity error at most kExactDeltaOneTarget
+ * (DESIGN.md) and mean colour error at most kExactColourTarget (issue 15: the colour follows a
+ * transparency change, through the segments' colour moments). */
 inline constexpr double kExactDeltaOneTarget = 0.01;
+inline constexpr double kExactColourTarget = 0.003;
+inline bool MeetsExactTargets(const ReportRow& r) {
+  return r.errors.mean_opacity <= kExactDeltaOneTarget && r.errors.mean_color <= kExactColourTarget;
+}
 
 /** Writes dir/report.csv, the PNG figures, dir/index.html (the self-contained page) and
  * dir/summary.md (dir is created). `machine` describes where the times were measured. Throws

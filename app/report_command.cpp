@@ -57,16 +57,17 @@ int ReportCommand(const Args& args) {
   WriteReport(*cl.Value("--out"), scene, result, machine);
 
   std::printf(
-      "superz report: %zu combinations; exact mode at delta = %g (target mean opacity "
-      "error <= %g):\n",
-      rows.size(), ReportDeltas(options).back(), kExactDeltaOneTarget);
+      "superz report: %zu combinations; exact mode at delta = %g (targets: mean opacity "
+      "error <= %g, mean colour error <= %g):\n",
+      rows.size(), ReportDeltas(options).back(), kExactDeltaOneTarget, kExactColourTarget);
   bool pass = true;
   for (const ReportRow& r : rows) {
     if (r.mode != CompositeMode::kExact || r.delta != ReportDeltas(options).back()) continue;
-    const bool ok = r.errors.mean_opacity <= kExactDeltaOneTarget;
+    const bool ok = MeetsExactTargets(r);
     pass = pass && ok;
-    std::printf("  %-7s t=%-4g mean %.5f max %.4f  %s\n", ToString(r.criterion).c_str(),
-                r.transparency, r.errors.mean_opacity, r.errors.max_opacity, ok ? "PASS" : "FAIL");
+    std::printf("  %-7s t=%-4g opacity mean %.5f max %.4f, colour mean %.5f  %s\n",
+                ToString(r.criterion).c_str(), r.transparency, r.errors.mean_opacity,
+                r.errors.max_opacity, r.errors.mean_color, ok ? "PASS" : "FAIL");
   }
   std::printf("superz report: target %s; wrote %s\n", pass ? "PASS" : "FAIL",
               cl.Value("--out")->c_str());

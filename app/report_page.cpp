@@ -69,7 +69,7 @@ void WriteTarget(std::ostream& out, const std::vector<ReportRow>& rows) {
   table << "<table><tr><th>t</th>";
   for (SegmentCriterion c : criteria)
     table << "<th>" << ToString(c) << ": mean |A − A<sub>ref</sub>|</th><th>" << ToString(c)
-          << ": max</th>";
+          << ": max</th><th>" << ToString(c) << ": mean colour error</th>";
   table << "<th>result</th></tr>\n";
   for (double t : ts) {
     bool pass = true;
@@ -81,19 +81,21 @@ void WriteTarget(std::ostream& out, const std::vector<ReportRow>& rows) {
             r.criterion == c)
           row = &r;
       if (!row) {
-        table << "<td></td><td></td>";
+        table << "<td></td><td></td><td></td>";
         continue;
       }
-      pass = pass && row->errors.mean_opacity <= kExactDeltaOneTarget;
+      pass = pass && MeetsExactTargets(*row);
       table << "<td>" << ReportFixed(row->errors.mean_opacity, 5) << "</td><td>"
-            << ReportFixed(row->errors.max_opacity, 4) << "</td>";
+            << ReportFixed(row->errors.max_opacity, 4) << "</td><td>"
+            << ReportFixed(row->errors.mean_color, 5) << "</td>";
     }
     all_pass = all_pass && pass;
     table << "<td class=\"" << (pass ? "pass\">PASS" : "fail\">FAIL") << "</td></tr>\n";
   }
   table << "</table>\n";
   out << "<h2 id=\"target\">Target: exact mode, δ = " << ReportNumber(last_delta)
-      << ", mean |A − A<sub>ref</sub>| ≤ " << kExactDeltaOneTarget << " for every t: <span class=\""
+      << ", mean |A − A<sub>ref</sub>| ≤ " << kExactDeltaOneTarget << " and mean colour error ≤ "
+      << kExactColourTarget << " for every t: <span class=\""
       << (all_pass ? "pass\">PASS" : "fail\">FAIL") << "</span></h2>\n"
       << table.str();
 }

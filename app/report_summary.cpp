@@ -34,18 +34,21 @@ void WriteReportSummary(const std::filesystem::path& file, const ReportDocument&
 
   bool all_pass = true;
   out << "## Target: exact mode, delta = " << ReportNumber(last_delta)
-      << ", mean opacity error <= " << kExactDeltaOneTarget << " for every t\n\n";
+      << ", mean opacity error <= " << kExactDeltaOneTarget
+      << " and mean colour error <= " << kExactColourTarget << " for every t\n\n";
   if (last_delta != 1.0)
     out << "(The sweep does not reach delta = 1; the largest delta is shown.)\n\n";
-  out << "| criterion | t | mode | mean opacity error | max opacity error | result |\n"
-      << "|---|---|---|---|---|---|\n";
+  out << "| criterion | t | mode | mean opacity error | max opacity error | mean colour error | "
+         "result |\n"
+      << "|---|---|---|---|---|---|---|\n";
   for (const ReportRow& r : rows) {
     if (r.mode != CompositeMode::kExact || r.delta != last_delta) continue;
-    const bool pass = r.errors.mean_opacity <= kExactDeltaOneTarget;
+    const bool pass = MeetsExactTargets(r);
     all_pass = all_pass && pass;
     out << "| " << ToString(r.criterion) << " | " << ReportNumber(r.transparency) << " | exact | "
         << ReportFixed(r.errors.mean_opacity, 5) << " | " << ReportFixed(r.errors.max_opacity, 4)
-        << " | " << (pass ? "PASS" : "FAIL") << " |\n";
+        << " | " << ReportFixed(r.errors.mean_color, 5) << " | " << (pass ? "PASS" : "FAIL")
+        << " |\n";
   }
   out << "\nOverall: **" << (all_pass ? "PASS" : "FAIL") << "**\n\n";
 

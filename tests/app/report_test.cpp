@@ -91,6 +91,11 @@ TEST_F(ReportTest, PaperModeErrsAtPartialTransparencyExactModeDoesNot) {
   const ReportRow& exact = Row(SegmentCriterion::kLinear, 1.0, CompositeMode::kExact, 0.5);
   EXPECT_GT(paper.errors.mean_opacity, 10 * exact.errors.mean_opacity + 1e-3);
   EXPECT_LE(exact.errors.mean_opacity, kExactDeltaOneTarget);
+  // And in colour, through the segments' colour moments.
+  EXPECT_GT(paper.errors.mean_color, 5 * exact.errors.mean_color);
+  EXPECT_LE(exact.errors.mean_color, kExactColourTarget);
+  EXPECT_TRUE(MeetsExactTargets(exact));
+  EXPECT_FALSE(MeetsExactTargets(paper));
 }
 
 TEST_F(ReportTest, ListsShrinkWithDeltaAndDoNotDependOnModeOrT) {
