@@ -2,7 +2,7 @@ superz_add_library(render)
 superz_add_optional_sources(superz_render osmesa ${SUPERZ_WITH_OSMESA})
 target_link_libraries(superz_render
   PUBLIC superz::geometry Eigen3::Eigen
-  PRIVATE Threads::Threads PNG::PNG OpenEXR::OpenEXR CGAL::CGAL)
+  PRIVATE Threads::Threads PNG::PNG OpenEXR::OpenEXR OpenEXR::OpenEXRCore CGAL::CGAL)
 if(SUPERZ_WITH_OSMESA)
   target_link_libraries(superz_render PRIVATE PkgConfig::OSMESA)
   target_compile_definitions(superz_render PUBLIC SUPERZ_HAS_OSMESA=1)

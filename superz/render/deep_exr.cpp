@@ -168,7 +168,7 @@ void WriteDeepExr(const std::filesystem::path& path, const SuperZBuffer& buffer,
 
 SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
   RequireRegularFile(path, "a deep EXR file");
-  CheckExrHeaders(path);
+  CheckExrHeaders(path, kMaxImageSide);
   SuperZBuffer b;
   try {
     Imf::DeepScanLineInputFile file(path.c_str());
@@ -228,8 +228,13 @@ SuperZBuffer ReadDeepExr(const std::filesystem::path& path) {
     int materials = 1;
     if (const auto* a = h.findTypedAttribute<Imf::FloatAttribute>("superz.step"))
       b.step = a->value();
-    if (const auto* a = h.findTypedAttribute<Imf::IntAttribute>("superz.materials"))
-      materials = std::max(0, a->value());
+    if (const auto* a = h.findTypedAttribute<Imf::IntAttribute>("superz.materials")) {
+      // Material ids are 16-bit: more is a hostile count (2^31 of them took 17 GB of rectangles).
+      if (a->value() < 0 || a->value() > 65536)
+        throw InputError(path.string() + ": superz.materials: found " + std::to_string(a->value()) +
+                         ", expected 0..65536");
+      materials = a->value();
+    }
     if (!ours) {
       for (DeepRec& r : recs) {
         if (std::isnan(r.zback)) r.zback = r.z;

@@ -26,6 +26,15 @@
 
 extern char** environ;
 
+// Under AddressSanitizer: the window's GL (Mesa's GLX driver, llvmpipe) allocates from its
+// JIT-compiled code and keeps that for the process's life; those stacks have no frame that
+// LeakSanitizer can name, so no suppression can match them. The leak check is off for this
+// executable alone (ASan's other checks stay on); every other test keeps it.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+extern "C" int __lsan_is_turned_off() { return 1; }
+#endif
+#endif
 namespace superz {
 namespace {
 

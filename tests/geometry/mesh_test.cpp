@@ -438,9 +438,13 @@ TEST(LoadMesh, AnOffKeywordThatOnlyHoldsOffAndBinaryIsRefused) {
   // (A NUL byte follows in the file, and what() ends the message there.)
   EXPECT_THAT(message, HasSubstr("header: found 'OFF-100000000BINARY"));
   TempDir dir;
+  // The variants with more columns are refused: OpenMesh reads their columns by the keyword's
+  // letters (the fuzzer's NOFF of three numbers a vertex shifted the stream into 512 MB).
   for (const char* keyword : {"COFF", "NOFF", "STCN4nOFF"}) {
-    WriteBytes(dir / "k.off", std::string(keyword) + "\n900000000 1 0\n");
-    EXPECT_THAT(LoadError(dir / "k.off"), HasSubstr("vertex count")) << keyword;
+    WriteBytes(dir / "k.off", std::string(keyword) + "\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    EXPECT_THAT(LoadError(dir / "k.off"),
+                HasSubstr(std::string("header: found '") + keyword + "', expected plain OFF"))
+        << keyword;
   }
 }
 
@@ -460,8 +464,30 @@ TEST(LoadMesh, AnOffLineShortOfItsNumbersIsRefusedBeforeOpenMeshShiftsTheCounts)
               HasSubstr("line 6: found vertex index '3', expected an integer in [0, 3)"));
   WriteBytes(dir / "neg.off", vertices + "-13 0 1 2\n");
   EXPECT_THAT(LoadError(dir / "neg.off"), HasSubstr("line 6: face vertex count: found '-13'"));
+  WriteBytes(dir / "tail.off", vertices + "3 0 1 2 -1\n");  // the fuzzer's: -1 after a face
+  EXPECT_THAT(LoadError(dir / "tail.off"),
+              HasSubstr("line 6: found '-1' after a face's indices, expected a colour"));
   WriteBytes(dir / "ok.off", vertices + "3 0 1 2 0.5 0.5 0.5\n");  // a face colour after it
   EXPECT_EQ(LoadMesh(dir / "ok.off").num_triangles(), 1u);
+}
+
+TEST(LoadMesh, AnOffEdgeCountIsThereAndWithinTheFacesCorners) {
+  // "OFF 0 0" then "101000000000...": OpenMesh skips what follows the keyword, read the next
+  // line's number as a count and reserved 17 GB.
+  EXPECT_THAT(LoadError(kFuzzFindings / "off_edge_count_on_the_next_line.off"),
+              HasSubstr("header: found 'OFF 0 0', expected the keyword alone on its line (or "
+                        "with BINARY), the counts on the next"));
+  EXPECT_THAT(LoadError(kFuzzFindings / "off_counts_beside_the_keyword.off"),
+              HasSubstr("expected the keyword alone on its line"));
+  TempDir dir;
+  WriteBytes(dir / "two.off", "OFF\n3 1\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(LoadError(dir / "two.off"),
+              HasSubstr("header: found '3 1', expected vertex, face and edge counts"));
+  WriteBytes(dir / "e.off", "OFF\n3 1 9\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT(LoadError(dir / "e.off"),
+              HasSubstr("e.off: edge count: found 9, expected at most the faces' 3 corners"));
+  WriteBytes(dir / "e.off", "OFF\n3 1 3\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(LoadMesh(dir / "e.off").num_triangles(), 1u);
 }
 
 }  // namespace

@@ -92,6 +92,9 @@ TEST(DeepExr, MissingFileIsAnInputError) {
   }
 }
 
+const std::filesystem::path kFuzzFindings =
+    std::filesystem::path(SUPERZ_SOURCE_DIR) / "tests/data/fuzz";
+
 // What a header claims is held to the file before OpenEXR allocates it (fuzz/deep_exr_fuzz found
 // an attribute claiming 1.3 GB in a small file take 1.3 GB).
 TEST(DeepExr, HeadersClaimingMoreThanTheFileAreRefused) {
@@ -111,14 +114,22 @@ TEST(DeepExr, HeadersClaimingMoreThanTheFileAreRefused) {
   };
   const std::string channels("channels\0chlist\0", 16);
   EXPECT_THAT([&] { ReadDeepExr(with(channels, 0, 1342177280u)); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr(
-                  "bad.exr: OpenEXR header: found attribute 'channels' (chlist) of 1342177280 "
-                  "bytes, expected at most the ")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr("bad.exr: OpenEXR header: found ")));
+  // The fuzzer's: a channel list whose names run past its stated size, then an attribute of a
+  // 1.6 GB claimed size that Imf allocated.
+  EXPECT_THAT([&] { ReadDeepExr(kFuzzFindings / "deep_exr_channel_list_past_its_size.exr"); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("deep_exr_channel_list_past_its_size.exr: OpenEXR header: found ")));
   // A data window of 2e9 columns (its max.x, after the size and min.x, min.y): an InputError
   // naming the file, not an allocation of 2e9 sample counts.
   const std::string window("dataWindow\0box2i\0", 17);
   EXPECT_THAT([&] { ReadDeepExr(with(window, 12, 2000000000u)); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("bad.exr: ")));
+  // superz.materials of 2^31 - 1 (the fuzzer's: 17 GB of material rectangles).
+  const std::string count("superz.materials\0int\0", 21);
+  EXPECT_THAT([&] { ReadDeepExr(with(count, 4, 2147483647u)); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("bad.exr: superz.materials: found 2147483647, expected 0..65536")));
   std::string cut = bytes.substr(0, 40);  // ends inside an attribute name
   testing::WriteBytes(TempDir() / "cut.exr", cut);
   EXPECT_THAT([&] { ReadDeepExr(TempDir() / "cut.exr"); },

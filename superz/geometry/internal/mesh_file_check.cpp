@@ -135,24 +135,38 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
   std::string keyword;
   words >> keyword;
   if (!IsOffKeyword(keyword)) Fail(path, "header", "'" + keyword + "'", "[ST][C][N][4][n]OFF");
+  // The variants add columns (texture, colour, normal, a fourth coordinate, a dimension) that
+  // OpenMesh reads from the stream by the keyword's letters; superz checks plain OFF alone.
+  if (keyword != "OFF")
+    Fail(path, "header", "'" + keyword + "'",
+         "plain OFF (superz reads no colour, normal or texture columns: write the mesh as OFF, "
+         "OBJ, STL or PLY)");
+  std::string rest;
+  words >> rest;
+  if (rest == "BINARY") return;  // counts are binary too; OpenMesh checks them against the stream
+  // OpenMesh takes the counts from the line after the keyword's, whatever follows the keyword:
+  // counts beside it would be skipped and the first vertex read as counts.
+  if (!rest.empty())
+    Fail(path, "header", "'" + line + "'",
+         "the keyword alone on its line (or with BINARY), the counts on the next");
   std::vector<std::string> counts;
-  for (std::string w; words >> w;) counts.push_back(w);
-  const bool binary = !counts.empty() && counts.front() == "BINARY";
-  if (counts.empty() && !binary && lines.Next(line)) {
+  if (lines.Next(line)) {
     std::istringstream more(line);
     for (std::string w; more >> w;) counts.push_back(w);
   }
-  if (binary) return;  // counts are binary too; OpenMesh checks them against the stream
-  if (counts.size() < 2) Fail(path, "header", "'" + line + "'", "vertex, face and edge counts");
+  // All three: OpenMesh reads three numbers whatever the line holds, and reserves the third's
+  // edges (a missing one is the next line's first number: 101000000000 of them took 17 GB).
+  if (counts.size() < 3) Fail(path, "header", "'" + line + "'", "vertex, face and edge counts");
   const std::uint64_t vertices =
       ParseCount(path, "vertex count", counts[0], limits.max_mesh_vertices,
                  "SUPERZ_MAX_MESH_VERTICES", size / 2);
   const std::uint64_t faces = ParseCount(path, "face count", counts[1], limits.max_mesh_faces,
                                          "SUPERZ_MAX_MESH_FACES", size / 2);
+  const std::uint64_t edges = ParseCount(path, "edge count", counts[2], 0, nullptr, size);
+  std::uint64_t corners_in_all = 0;
   // OpenMesh reads the numbers as one stream, not line by line: a vertex line short of its three
   // coordinates, or a face short of its indices, would shift every count after it (a face
   // count read from a coordinate, -13 as 2^64 - 13), so each line is held to its shape here.
-  const bool plain = keyword == "OFF";  // no colour, normal or texture columns
   for (std::uint64_t v = 0; v < vertices; ++v) {
     if (!lines.Next(line))
       Fail(path, "vertices", std::to_string(v) + " lines", std::to_string(vertices));
@@ -162,9 +176,8 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
     for (std::string w; numbers_in >> w; ++numbers)
       if (!ParseNumber(w, &value) || !std::isfinite(value))
         Fail(path, Line(lines.number()), "'" + w + "' in a vertex", "finite numbers");
-    if (numbers < 3 || (plain && numbers != 3))
-      Fail(path, Line(lines.number()), std::to_string(numbers) + " numbers in a vertex",
-           plain ? "X Y Z" : "X Y Z and the columns the keyword announces");
+    if (numbers != 3)
+      Fail(path, Line(lines.number()), std::to_string(numbers) + " numbers in a vertex", "X Y Z");
   }
   for (std::uint64_t f = 0; f < faces; ++f) {
     if (!lines.Next(line)) Fail(path, "faces", std::to_string(f) + " lines", std::to_string(faces));
@@ -175,6 +188,7 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
         ParseCount(path, Line(lines.number()) + ": face vertex count", n, limits.max_face_vertices,
                    "SUPERZ_MAX_FACE_VERTICES", size);
     if (corners < 3) Fail(path, Line(lines.number()), "a face of " + n + " vertices", "at least 3");
+    corners_in_all += corners;
     for (std::uint64_t c = 0; c < corners; ++c) {
       std::string index;
       if (!(face >> index))
@@ -184,7 +198,22 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
         Fail(path, Line(lines.number()), "vertex index '" + index + "'",
              "an integer in [0, " + std::to_string(vertices) + ")");
     }
+    // After the indices only a colour: three or four numbers in [0, 255] (OpenMesh reads them
+    // as one); anything else it reads as more of the stream.
+    std::size_t colour = 0;
+    double value = 0;
+    for (std::string w; face >> w; ++colour)
+      if (!ParseNumber(w, &value) || !(value >= 0 && value <= 255))
+        Fail(path, Line(lines.number()), "'" + w + "' after a face's indices",
+             "a colour of numbers in [0, 255]");
+    if (colour != 0 && colour != 3 && colour != 4)
+      Fail(path, Line(lines.number()), std::to_string(colour) + " numbers after a face's indices",
+           "none, or a colour of 3 or 4");
   }
+  // Every edge borders a face corner: more is a count OpenMesh would reserve for nothing.
+  if (edges > corners_in_all)
+    Fail(path, "edge count", std::to_string(edges),
+         "at most the faces' " + std::to_string(corners_in_all) + " corners");
 }
 
 /** An integer index with an optional minus sign (OBJ counts back from the end with it). */

@@ -1,15 +1,18 @@
 #pragma once
-// An OpenEXR file's headers checked before OpenEXR reads them: OpenEXR allocates what an
-// attribute's stored size claims before it reads the value, so a 1 KB file claiming a 1.3 GB
-// attribute took 1.3 GB (found by fuzz/deep_exr_fuzz). Here every attribute must fit in what is
-// left of the file, names must end within their length limit, and the headers must end.
+// An OpenEXR file's headers checked before the C++ library (Imf, OpenEXR 3.1) reads them: Imf
+// allocates what an attribute claims before it reads the value, and reads a channel list to
+// its end whatever size its attribute states, so a small file can make it allocate gigabytes
+// (found by fuzz/deep_exr_fuzz). The check is OpenEXR's own C core (OpenEXRCore), whose header
+// parse validates every attribute against the file and which allocates through a cap here.
 
 #include <filesystem>
 
 namespace superz {
 
-/** Throws InputError naming `path`, the attribute and its size when the headers of the OpenEXR
- * file do not fit in it (or the magic number is not OpenEXR's). Reads at most the headers. */
-void CheckExrHeaders(const std::filesystem::path& path);
+/** Throws InputError naming `path` and OpenEXRCore's reason when the file's headers are not
+ * valid, ask for an image larger than `max_side` a side, or make the parse allocate more than
+ * the file's size plus a megabyte at once; or when a scan-line chunk's table claims more than
+ * the file holds, or more unpacked bytes in all than SUPERZ_MAX_DECOMPRESSED_BYTES. */
+void CheckExrHeaders(const std::filesystem::path& path, int max_side);
 
 }  // namespace superz
