@@ -27,7 +27,7 @@ OverlapPicture OverlapViewWithLegend(const OverlapImage& view) {
   const bool has_ramp = view.max_overlaps > kOverlapCodes;
   const int ramp_top = rows_bottom + 22;
   const int x0 = view.image.width;
-  const int needed = has_ramp ? ramp_top + kRampHeight + 16 : rows_bottom + 24;
+  const int needed = has_ramp ? ramp_top + kRampHeight + 16 : rows_bottom + 38;
   const int height = std::max(view.image.height, needed);
   PictureCanvas canvas(view.image.width + kOverlapLegendWidth, height, {0, 0, 0});
   canvas.DrawImage(view.image, 0, 0);
@@ -71,8 +71,9 @@ OverlapPicture OverlapViewWithLegend(const OverlapImage& view) {
       picture.swatches.push_back({overlaps, swatch_x + kSwatchWidth / 2, ramp_top + row});
     }
   } else {
-    canvas.Text(x0 + 10, rows_bottom + 12, "no ray has more than " + Segments(view.max_overlaps),
-                kTextSize, kInk);
+    // Two lines: one is wider than the strip.
+    canvas.Text(x0 + 10, rows_bottom + 12, "no ray has more than", kTextSize, kInk);
+    canvas.Text(x0 + 10, rows_bottom + 26, Segments(view.max_overlaps), kTextSize, kInk);
   }
   picture.image = canvas.ToImage();
   return picture;
