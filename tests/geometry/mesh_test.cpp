@@ -475,8 +475,13 @@ TEST(LoadMesh, AnOffEdgeCountIsThereAndWithinTheFacesCorners) {
   // "OFF 0 0" then "101000000000...": OpenMesh skips what follows the keyword, read the next
   // line's number as a count and reserved 17 GB.
   EXPECT_THAT(LoadError(kFuzzFindings / "off_edge_count_on_the_next_line.off"),
-              HasSubstr("header: found 'OFF 0 0', expected the keyword alone on its line (or "
-                        "with BINARY), the counts on the next"));
+              HasSubstr("header: found 'OFF 0 0', expected the keyword alone on its line, the "
+                        "counts on the next"));
+  TempDir binary_dir;
+  WriteBytes(binary_dir / "b.off", std::string("OFF BINARY\n\0\0\0\3\0\0\0\1\0\0\0\0", 23));
+  EXPECT_THAT(LoadError(binary_dir / "b.off"),
+              HasSubstr("header: found 'OFF BINARY', expected ASCII OFF (binary OFF states no "
+                        "byte order"));
   EXPECT_THAT(LoadError(kFuzzFindings / "off_counts_beside_the_keyword.off"),
               HasSubstr("expected the keyword alone on its line"));
   TempDir dir;

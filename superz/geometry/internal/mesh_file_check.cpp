@@ -143,12 +143,16 @@ void CheckOff(const std::filesystem::path& path, std::ifstream& in, std::uintmax
          "OBJ, STL or PLY)");
   std::string rest;
   words >> rest;
-  if (rest == "BINARY") return;  // counts are binary too; OpenMesh checks them against the stream
+  // Binary OFF states no byte order (Geomview writes big endian, OpenMesh reads the host's), so
+  // its counts cannot be checked as OpenMesh will read them: refused.
+  if (rest == "BINARY")
+    Fail(path, "header", "'" + line + "'",
+         "ASCII OFF (binary OFF states no byte order: write the mesh as ASCII OFF, OBJ, STL or "
+         "PLY)");
   // OpenMesh takes the counts from the line after the keyword's, whatever follows the keyword:
   // counts beside it would be skipped and the first vertex read as counts.
   if (!rest.empty())
-    Fail(path, "header", "'" + line + "'",
-         "the keyword alone on its line (or with BINARY), the counts on the next");
+    Fail(path, "header", "'" + line + "'", "the keyword alone on its line, the counts on the next");
   std::vector<std::string> counts;
   if (lines.Next(line)) {
     std::istringstream more(line);
