@@ -15,6 +15,9 @@ build=${SUPERZ_FUZZ_BUILD_DIR:-$root/build-fuzz}
 jobs=${SUPERZ_JOBS:-$(nproc)}
 seconds=${1:-30}
 shift || true
+# A fixed seed makes a run reproducible: the same build and time explore the same inputs, and a
+# shorter run explores a prefix of a longer one (CI's 10 s of what a 30 s run here checked).
+seed=${SUPERZ_FUZZ_SEED:-1}
 
 args=(-S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSUPERZ_FUZZ=ON
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14)
@@ -42,7 +45,7 @@ for target in "${targets[@]}"; do
   mkdir -p "$corpus"
   log=$build/fuzz-logs/$target.log
   mkdir -p "$(dirname "$log")"
-  options=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512
+  options=(-seed="$seed" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512
     -print_final_stats=1 -close_fd_mask=3 -artifact_prefix="$findings/$target-")
   [ -f "$root/fuzz/dict/$name.dict" ] && options+=(-dict="$root/fuzz/dict/$name.dict")
   rm -f "$findings/$target"-*  # what an earlier run found; the counts are this run's
