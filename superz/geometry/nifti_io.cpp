@@ -70,6 +70,42 @@ T Load(const unsigned char* bytes, bool swapped) {
   return value;
 }
 
+/** The extensions between the header (`header_bytes` long) and vox_offset, walked as niftilib
+ * will: each esize a multiple of 16, at least 16, inside vox_offset and inside the file. niftilib
+ * allocates each esize before reading it, and trusts vox_offset for the room: an offset of
+ * 3.5e15 let a 700-byte file claim an 822 MB extension. `file` is just past the header. */
+void CheckExtensions(const std::filesystem::path& path, gzFile file, std::int64_t header_bytes,
+                     std::int64_t vox_offset, bool swapped) {
+  if (vox_offset < 0)
+    ThrowVolumeError(path, "vox_offset", "a negative or non-finite offset", "an offset >= 0");
+  unsigned char extender[4] = {};
+  if (gzread(file, extender, 4) != 4 || extender[0] == 0) return;  // no extensions
+  for (std::int64_t at = header_bytes + 4; at + 16 <= vox_offset;) {
+    unsigned char head[8];
+    if (gzread(file, head, 8) != 8)
+      ThrowVolumeError(
+          path, "extension at byte " + std::to_string(at), "the end of the file",
+          "an extension's esize and ecode before vox_offset " + std::to_string(vox_offset));
+    const std::int32_t esize = Load<std::int32_t>(head, swapped);
+    if (esize < 16 || esize % 16 != 0 || esize > vox_offset - at)
+      ThrowVolumeError(
+          path, "extension at byte " + std::to_string(at), "esize " + std::to_string(esize),
+          "a multiple of 16, at least 16, ending by vox_offset " + std::to_string(vox_offset));
+    // Its bytes must be in the file before niftilib allocates room for them.
+    std::vector<unsigned char> skip(std::size_t(esize - 8) < (1u << 16) ? std::size_t(esize - 8)
+                                                                        : std::size_t(1) << 16);
+    for (std::int64_t left = esize - 8; left > 0;) {
+      const int n = gzread(file, skip.data(), unsigned(std::min<std::int64_t>(left, skip.size())));
+      if (n <= 0)
+        ThrowVolumeError(path, "extension at byte " + std::to_string(at),
+                         "esize " + std::to_string(esize) + ", past the end of the file",
+                         "an extension the file holds");
+      left -= n;
+    }
+    at += esize;
+  }
+}
+
 /** dim[0] in 1..7 and dim[1..dim[0]] >= 1, read from the stored header: niftilib indexes dim[]
  * by dim[0] (past the array for 100) and converts before checking. */
 void CheckDims(const std::filesystem::path& path, const std::int64_t dim[8],
@@ -96,10 +132,9 @@ void CheckDims(const std::filesystem::path& path, const std::int64_t dim[8],
 HeaderStart CheckNiftiHeaderStart(const std::filesystem::path& path,
                                   const VolumeLoadOptions& options) {
   unsigned char header[540] = {};
-  gzFile file = gzopen(path.c_str(), "rb");
+  GzFile file(gzopen(path.c_str(), "rb"));
   if (!file) ThrowVolumeError(path, "file", "a file that cannot be opened", "a readable file");
-  const int got = gzread(file, header, sizeof(header));
-  gzclose(file);
+  const int got = gzread(file.get(), header, sizeof(header));
   if (got < 348)
     ThrowVolumeError(path, "header", std::to_string(got < 0 ? 0 : got) + " bytes",
                      "a NIfTI header of 348 (NIfTI-1) or 540 (NIfTI-2) bytes");
@@ -125,12 +160,19 @@ HeaderStart CheckNiftiHeaderStart(const std::filesystem::path& path,
       ThrowVolumeError(path, "magic", "'" + Printable(header + 4, 4) + "'",
                        "'n+2' (single-file NIfTI-2)");
     CheckDims(path, dim, options);
+    CheckExtensions(path, file.get(), 540, Load<std::int64_t>(header + 168, swapped), swapped);
     return start;
   }
   if (std::memcmp(header + 344, "n+1\0", 4) != 0)
     ThrowVolumeError(path, "magic", "'" + Printable(header + 344, 4) + "'",
                      "'n+1' (single-file NIfTI-1)");
   CheckDims(path, dim, options);
+  const float vox_offset = Load<float>(header + 108, swapped);
+  CheckExtensions(path, file.get(), 348,
+                  std::isfinite(vox_offset) && vox_offset >= 0 && vox_offset < 9.2e18f
+                      ? std::int64_t(vox_offset)
+                      : std::int64_t(-1),
+                  swapped);
   return start;
 }
 

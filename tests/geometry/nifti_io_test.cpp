@@ -418,6 +418,27 @@ TEST(NiftiIo, SaveOnAFullDiskLeavesNoFileAndSaysSo) {
   }
 }
 
+// The fuzzer's (fuzz/nifti_fuzz): a NIfTI-2 header whose vox_offset is 3.5e15 and whose
+// extension claims 822 MB in a 573-byte file; niftilib allocated the claim before reading.
+TEST(NiftiIo, AnExtensionPastTheFileIsRefusedBeforeNiftilibAllocatesIt) {
+  const std::filesystem::path file = std::filesystem::path(SUPERZ_SOURCE_DIR) /
+                                     "tests/data/fuzz/nifti2_extension_past_the_file.nii";
+  EXPECT_THAT([&] { ReadVolumeInfo(file); },
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("nifti2_extension_past_the_file.nii: extension at byte 544: found ")));
+  // A valid extension (esize 32) reads: niftilib writes one into this file.
+  TempDir dir;
+  SaveNifti(dir / "e.nii", TestLabels(8));
+  nifti_image* image = nifti_image_read((dir / "e.nii").c_str(), 1);
+  ASSERT_NE(image, nullptr);
+  const char text[] = "superz test extension";
+  ASSERT_EQ(nifti_add_extension(image, text, int(sizeof text), NIFTI_ECODE_COMMENT), 0);
+  nifti_set_iname_offset(image, 1);
+  nifti_image_write(image);
+  nifti_image_free(image);
+  EXPECT_EQ(LoadLabelVolume(dir / "e.nii").labels(), TestLabels(8).labels());
+}
+
 TEST(NiftiIo, LoadsTheDebianBrain) {
   const std::filesystem::path brain =
       std::filesystem::path(SUPERZ_SOURCE_DIR) / "scenes/data/cache/brain";
