@@ -301,8 +301,8 @@ Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
   Impl& m = *impl_;
   m.OpenWindow();  // first: a missing display fails before the (long) cast
 
-  m.runtime = std::make_unique<SceneRuntime>(
-      scene, RuntimeOptions{.build = {.progress = CastProgress()}});
+  m.runtime =
+      std::make_unique<SceneRuntime>(scene, RuntimeOptions{.build = {.progress = CastProgress()}});
   m.looks = m.runtime->looks();
   HapticOptions haptics;
   haptics.wall_clock_deadlines = true;  // a live loop

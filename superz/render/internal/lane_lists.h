@@ -64,7 +64,7 @@ struct LaneLists {
   std::vector<float> diffuse_1, specular_1;
   std::vector<ShadeMoment> moment;
   std::vector<MomentWeights> moment_weights;  // (num_materials) scratch of ComposeShades
-  std::size_t overlapping_pixels = 0;  // pixels with a group of two or more pieces (exact)
+  std::size_t overlapping_pixels = 0;         // pixels with a group of two or more pieces (exact)
 
   /** Bit of material m in block_materials: m itself below 63; bit 63 stands for all others. */
   static constexpr std::uint64_t MaterialBit(int m) {
