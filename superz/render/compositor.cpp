@@ -250,7 +250,8 @@ const LaneLists& Compositor::exact_lanes() const {
 const LaneLooks& Compositor::lane_looks() const { return state_->looks_; }
 
 void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
-                              int x, int y, std::vector<LookedSegment>& out) {
+                              int x, int y, std::vector<LookedSegment>& out,
+                              std::span<const MomentWeights> weights) {
   out.clear();
   const std::size_t p = std::size_t(y) * buffer.width + x;
   for (std::uint32_t i = buffer.offset[p]; i < buffer.offset[p + 1]; ++i) {
@@ -265,7 +266,7 @@ void Compositor::LookSegments(const SuperZBuffer& buffer, std::span<const Materi
     // The colour per unit opacity at the look's transparency (as stored at t = 1).
     Eigen::Vector3d k;
     if (buffer.shade_moments && l.transparency < 1.0) {
-      const MomentWeights w = MomentWeightsAt(l.transparency);
+      const MomentWeights w = m < weights.size() ? weights[m] : MomentWeightsAt(l.transparency);
       const ShadeMoment sm = buffer.MomentOf(i);
       k = ShadedColor(l, ShadeAt(buffer.shade_diffuse[i] / a0, sm.diffuse, w),
                       ShadeAt(buffer.shade_specular[i] / a0, sm.specular, w));

@@ -33,6 +33,7 @@
 #include "superz/render/material_look.h"
 #include "superz/render/pixel_rect.h"
 #include "superz/render/render_settings.h"
+#include "superz/render/shade_moment.h"
 #include "superz/render/superz_buffer.h"
 
 namespace superz {
@@ -116,9 +117,12 @@ class Compositor {
                            const RenderSettings& settings, Image& image);
 
   /** The segments of pixel (x, y) with the looks applied (t = 0 segments dropped), into `out`
-   * (cleared first). Throws InputError as Composite. */
+   * (cleared first). `weights`, when given, holds MomentWeightsAt(looks[m].transparency) for each
+   * material m, so that a caller looking at many pixels computes them once; else they are
+   * computed here. Throws InputError as Composite. */
   static void LookSegments(const SuperZBuffer& buffer, std::span<const MaterialLook> looks, int x,
-                           int y, std::vector<LookedSegment>& out);
+                           int y, std::vector<LookedSegment>& out,
+                           std::span<const MomentWeights> weights = {});
 
   /** Makes the mode's look-independent data of the buffer (exact: its tidy; paper: its segment
    * opacities) and the looks' lane tables, so that no later call in that mode allocates for

@@ -18,18 +18,6 @@ inline void Over(PixelRgba& acc, double a, double r, double g, double b) {
   acc.a += w * a;
 }
 
-// Premultiplied colour and opacity of segment i after its material's look, as the compositor
-// composites it in `mode` (exact mode's fast merge is on the lanes; this is the paper merge's).
-inline PixelRgba SegmentRgba(const SuperZBuffer& buf, std::span<const MaterialLook> looks,
-                             CompositeMode mode, std::uint32_t i) {
-  const MaterialLook& look = looks[buf.material[i]];
-  const bool moment = buf.shade_moments && mode == CompositeMode::kExact;
-  const Eigen::Vector4d c = LookedSegmentRgba(
-      look, mode, buf.tau[i], buf.shade_diffuse[i], buf.shade_specular[i], buf.MomentOf(i),
-      moment ? MomentWeightsAt(look.transparency) : MomentWeights{});
-  return {c.x(), c.y(), c.z(), c.w()};
-}
-
 }  // namespace
 
 std::string MergeStats::ToString() const {
@@ -74,7 +62,20 @@ void Merger::SetBuffer(const SuperZBuffer& buffer) {
   for (std::size_t p = 0; p < buffer.num_pixels(); ++p)
     longest = std::max<std::size_t>(longest, buffer.offset[p + 1] - buffer.offset[p]);
   looked_.reserve(longest);
+  weights_.reserve(buffer.material_rects.size());
   scratch_.Reserve(longest, fragments_.capacity());
+}
+
+// Premultiplied colour and opacity of segment i after its material's look, as the compositor
+// composites it in `mode` (exact mode's fast merge is on the lanes; this is the paper merge's).
+PixelRgba Merger::SegmentRgba(const SuperZBuffer& buf, std::span<const MaterialLook> looks,
+                              CompositeMode mode, std::uint32_t i) const {
+  const std::uint16_t m = buf.material[i];
+  const bool moment = buf.shade_moments && mode == CompositeMode::kExact;
+  const Eigen::Vector4d c =
+      LookedSegmentRgba(looks[m], mode, buf.tau[i], buf.shade_diffuse[i], buf.shade_specular[i],
+                        buf.MomentOf(i), moment ? weights_[m] : MomentWeights{});
+  return {c.x(), c.y(), c.z(), c.w()};
 }
 
 PixelRgba Merger::PaperPixel(const SuperZBuffer& buf, std::span<const MaterialLook> looks,
@@ -145,7 +146,7 @@ void Merger::MergeExactOnLanes(const SuperZBuffer& buffer, std::span<const Mater
       if (MergeLanePixel(buffer, lanes, lane_looks, x, y, fragments_, settings.background, t_stop,
                          out))
         continue;
-      Compositor::LookSegments(buffer, looks, x, y, looked_);
+      Compositor::LookSegments(buffer, looks, x, y, looked_, weights_);
       const PixelRgba acc = CompositeExactPixel(looked_, fragments_, et, scratch_);
       const double w = 1.0 - acc.a;
       out[0] = float(acc.r + w * settings.background.x());
@@ -169,6 +170,9 @@ MergeStats Merger::Merge(const SuperZBuffer& buffer, std::span<const MaterialLoo
     throw InputError("merge: " + std::to_string(looks.size()) + " material looks for a buffer of " +
                      std::to_string(n_materials) + " materials");
   ValidateLooks(looks);
+  weights_.resize(looks.size());
+  for (std::size_t m = 0; m < looks.size(); ++m)
+    weights_[m] = MomentWeightsAt(looks[m].transparency);
   MergeStats stats;
   stats.merge = settings.merge;
   stats.mode = settings.mode;

@@ -27,6 +27,7 @@
 #include "superz/render/pixel_rect.h"
 #include "superz/render/rasterizer.h"
 #include "superz/render/render_settings.h"
+#include "superz/render/shade_moment.h"
 #include "superz/render/superz_buffer.h"
 
 namespace superz {
@@ -71,10 +72,14 @@ class Merger {
                          MergeStats& stats, Image& image);
   PixelRgba PaperPixel(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
                        CompositeMode mode, std::size_t p, int nf, double early_termination);
+  PixelRgba SegmentRgba(const SuperZBuffer& buffer, std::span<const MaterialLook> looks,
+                        CompositeMode mode, std::uint32_t i) const;
 
   std::vector<float> planes_;
   std::vector<LookedSegment> looked_;  // one pixel's segments with their looks
   std::vector<Fragment> fragments_;    // one pixel's fragments, front to back
+  // (looks) MomentWeightsAt of each look's transparency, once a Merge (exact mode's colours).
+  std::vector<MomentWeights> weights_;
   PixelScratch scratch_;
   Compositor compositor_;  // the exact merge's composite of its rectangle, and its lane layout
 };
