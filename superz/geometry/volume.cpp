@@ -64,83 +64,28 @@ ScalarVolume::ScalarVolume(GridGeometry geometry, std::vector<float> values, flo
   SUPERZ_CHECK(values_.size() == geometry_.num_voxels(), "value count must match the grid");
 }
 
-float ScalarVolume::SampleIndex(const Eigen::Vector3d& q) const {
+float ScalarVolume::SampleIndexNearFaces(const Eigen::Vector3d& q) const {
   const Eigen::Vector3i& n = geometry_.dims;
   if (!(q.x() > -1.0 && q.y() > -1.0 && q.z() > -1.0 && q.x() < n.x() && q.y() < n.y() &&
         q.z() < n.z()))
     return outside_;
   const int i = int(std::floor(q.x())), j = int(std::floor(q.y())), k = int(std::floor(q.z()));
-  const double fx = q.x() - i, fy = q.y() - j, fz = q.z() - k;
-  double c000, c100, c010, c110, c001, c101, c011, c111;
-  if (i >= 0 && j >= 0 && k >= 0 && i + 1 < n.x() && j + 1 < n.y() && k + 1 < n.z()) {
-    // Inside: the eight neighbours by strides, no per-voxel checks (almost every sample).
-    const std::size_t sy = std::size_t(n.x()), sz = sy * std::size_t(n.y());
-    const float* v = &values_[geometry_.Index(i, j, k)];
-    c000 = v[0], c100 = v[1], c010 = v[sy], c110 = v[sy + 1];
-    c001 = v[sz], c101 = v[sz + 1], c011 = v[sz + sy], c111 = v[sz + sy + 1];
-  } else {
-    auto at = [&](int a, int b, int c) -> double {
-      if (a < 0 || b < 0 || c < 0 || a >= n.x() || b >= n.y() || c >= n.z()) return outside_;
-      return values_[geometry_.Index(a, b, c)];
-    };
-    c000 = at(i, j, k), c100 = at(i + 1, j, k), c010 = at(i, j + 1, k);
-    c110 = at(i + 1, j + 1, k), c001 = at(i, j, k + 1), c101 = at(i + 1, j, k + 1);
-    c011 = at(i, j + 1, k + 1), c111 = at(i + 1, j + 1, k + 1);
-  }
-  const double c00 = c000 * (1 - fx) + c100 * fx;
-  const double c10 = c010 * (1 - fx) + c110 * fx;
-  const double c01 = c001 * (1 - fx) + c101 * fx;
-  const double c11 = c011 * (1 - fx) + c111 * fx;
-  const double c0 = c00 * (1 - fy) + c10 * fy;
-  const double c1 = c01 * (1 - fy) + c11 * fy;
-  return float(c0 * (1 - fz) + c1 * fz);
+  auto at = [&](int a, int b, int c) -> double {
+    if (a < 0 || b < 0 || c < 0 || a >= n.x() || b >= n.y() || c >= n.z()) return outside_;
+    return values_[geometry_.Index(a, b, c)];
+  };
+  return internal::Trilinear(at(i, j, k), at(i + 1, j, k), at(i, j + 1, k), at(i + 1, j + 1, k),
+                             at(i, j, k + 1), at(i + 1, j, k + 1), at(i, j + 1, k + 1),
+                             at(i + 1, j + 1, k + 1), q.x() - i, q.y() - j, q.z() - k);
 }
 
-Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) const {
-  // The probes q ± ½·e_a share their fraction along a, g = frac(q_a − ½), and sit one voxel
-  // apart, so their difference is the bilinear blend (over the other two axes) of
-  // (1 − g)·(v[i+1] − v[i]) + g·(v[i+2] − v[i+1]) with i = floor(q_a − ½): 3×2×2 voxels per axis,
-  // all inside the 3×3×3 block around q, read once instead of six separate trilinear samples.
-  const Eigen::Vector3i& n = geometry_.dims;
-  int lo[3], base[3];
-  double g[3], f[3];
-  bool inside = true;
-  for (int a = 0; a < 3; ++a) {
-    const double h = q[a] - 0.5, c = std::floor(h), b = std::floor(q[a]);
-    lo[a] = int(c);
-    g[a] = h - c;
-    base[a] = int(b);
-    f[a] = q[a] - b;
-    // The probe block reaches lo .. lo + 2; the bilinear axes base .. base + 1.
-    inside = inside && c >= 0.0 && c + 2.0 < n[a] && b >= 0.0 && b + 1.0 < n[a];
-  }
-  if (!inside) {  // near or beyond the grid's faces: six samples, each with its own checks
-    Eigen::Vector3d grad;
-    for (int a = 0; a < 3; ++a) {
-      Eigen::Vector3d h = Eigen::Vector3d::Zero();
-      h[a] = 0.5;
-      grad[a] = (double(SampleIndex(q + h)) - double(SampleIndex(q - h))) / geometry_.spacing[a];
-    }
-    return grad;
-  }
-  const std::ptrdiff_t stride[3] = {1, std::ptrdiff_t(n.x()), std::ptrdiff_t(n.x()) * n.y()};
+Eigen::Vector3d ScalarVolume::GradientIndexNearFaces(const Eigen::Vector3d& q) const {
+  // Six samples, each with its own checks.
   Eigen::Vector3d grad;
   for (int a = 0; a < 3; ++a) {
-    const int b = (a + 1) % 3, c = (a + 2) % 3;
-    int corner[3];
-    corner[a] = lo[a];
-    corner[b] = base[b];
-    corner[c] = base[c];
-    const float* v = &values_[geometry_.Index(corner[0], corner[1], corner[2])];
-    const std::ptrdiff_t sa = stride[a], sb = stride[b], sc = stride[c];
-    auto difference = [&](const float* p) {
-      const double v0 = p[0], v1 = p[sa], v2 = p[2 * sa];
-      return (1.0 - g[a]) * (v1 - v0) + g[a] * (v2 - v1);
-    };
-    const double d00 = difference(v), d10 = difference(v + sb), d01 = difference(v + sc),
-                 d11 = difference(v + sb + sc);
-    const double d0 = d00 * (1.0 - f[b]) + d10 * f[b], d1 = d01 * (1.0 - f[b]) + d11 * f[b];
-    grad[a] = (d0 * (1.0 - f[c]) + d1 * f[c]) / geometry_.spacing[a];
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    h[a] = 0.5;
+    grad[a] = (double(SampleIndex(q + h)) - double(SampleIndex(q - h))) / geometry_.spacing[a];
   }
   return grad;
 }

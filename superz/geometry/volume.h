@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -122,10 +123,88 @@ class ScalarVolume {
   std::pair<float, float> Range() const;
 
  private:
+  // Samples whose neighbourhood reaches the grid's faces or beyond, voxel by voxel with checks.
+  float SampleIndexNearFaces(const Eigen::Vector3d& q) const;
+  Eigen::Vector3d GradientIndexNearFaces(const Eigen::Vector3d& q) const;
+
   GridGeometry geometry_;
   std::vector<float> values_;
   float outside_ = 0.0f;
 };
+
+namespace internal {
+
+// The trilinear blend of a cell's corners c_xyz at fractions (fx, fy, fz).
+inline double Trilinear(double c000, double c100, double c010, double c110, double c001,
+                        double c101, double c011, double c111, double fx, double fy, double fz) {
+  const double c00 = c000 * (1 - fx) + c100 * fx;
+  const double c10 = c010 * (1 - fx) + c110 * fx;
+  const double c01 = c001 * (1 - fx) + c101 * fx;
+  const double c11 = c011 * (1 - fx) + c111 * fx;
+  const double c0 = c00 * (1 - fy) + c10 * fy;
+  const double c1 = c01 * (1 - fy) + c11 * fy;
+  return c0 * (1 - fz) + c1 * fz;
+}
+
+}  // namespace internal
+
+// Inline: the ray casters call these once per sample; almost every sample takes the interior path.
+inline float ScalarVolume::SampleIndex(const Eigen::Vector3d& q) const {
+  const Eigen::Vector3i& n = geometry_.dims;
+  // 0 <= q < n − 1 per axis is floor(q) >= 0 and floor(q) + 1 < n; there floor is truncation, one
+  // instruction, where std::floor takes some twenty without SSE4.1.
+  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.z() >= 0.0 && q.x() < n.x() - 1 && q.y() < n.y() - 1 &&
+        q.z() < n.z() - 1))
+    return SampleIndexNearFaces(q);
+  const int i = int(q.x()), j = int(q.y()), k = int(q.z());
+  // The eight neighbours by strides, no per-voxel checks.
+  const std::size_t sy = std::size_t(n.x()), sz = sy * std::size_t(n.y());
+  const float* v = &values_[geometry_.Index(i, j, k)];
+  return float(internal::Trilinear(v[0], v[1], v[sy], v[sy + 1], v[sz], v[sz + 1], v[sz + sy],
+                                   v[sz + sy + 1], q.x() - i, q.y() - j, q.z() - k));
+}
+
+inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) const {
+  // The probes q ± ½·e_a share their fraction along a, g = frac(q_a − ½), and sit one voxel
+  // apart, so their difference is the bilinear blend (over the other two axes) of
+  // (1 − g)·(v[i+1] − v[i]) + g·(v[i+2] − v[i+1]) with i = floor(q_a − ½): 3×2×2 voxels per axis,
+  // all inside the 3×3×3 block around q, read once instead of six separate trilinear samples.
+  const Eigen::Vector3i& n = geometry_.dims;
+  // The probe block reaches lo .. lo + 2, lo = floor(q − ½), and the bilinear axes base ..
+  // base + 1, base = floor(q): both inside for 0 <= q − ½ < n − 2, where floor is truncation.
+  if (!(q.x() >= 0.5 && q.y() >= 0.5 && q.z() >= 0.5 && q.x() - 0.5 < n.x() - 2 &&
+        q.y() - 0.5 < n.y() - 2 && q.z() - 0.5 < n.z() - 2))
+    return GradientIndexNearFaces(q);
+  int lo[3], base[3];
+  double g[3], f[3];
+  for (int a = 0; a < 3; ++a) {
+    const double h = q[a] - 0.5;
+    lo[a] = int(h);
+    g[a] = h - lo[a];
+    base[a] = int(q[a]);
+    f[a] = q[a] - base[a];
+  }
+  const std::ptrdiff_t stride[3] = {1, std::ptrdiff_t(n.x()), std::ptrdiff_t(n.x()) * n.y()};
+  Eigen::Vector3d grad;
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    int corner[3];
+    corner[a] = lo[a];
+    corner[b] = base[b];
+    corner[c] = base[c];
+    const float* v = &values_[geometry_.Index(corner[0], corner[1], corner[2])];
+    const std::ptrdiff_t sa = stride[a], sb = stride[b], sc = stride[c];
+    auto difference = [&](const float* p) {
+      const double v0 = p[0], v1 = p[sa], v2 = p[2 * sa];
+      return (1.0 - g[a]) * (v1 - v0) + g[a] * (v2 - v1);
+    };
+    const double d00 = difference(v), d10 = difference(v + sb), d01 = difference(v + sc),
+                 d11 = difference(v + sb + sc);
+    const double d0 = d00 * (1.0 - f[b]) + d10 * f[b], d1 = d01 * (1.0 - f[b]) + d11 * f[b];
+    grad[a] = (d0 * (1.0 - f[c]) + d1 * f[c]) / geometry_.spacing[a];
+  }
+  return grad;
+}
 
 /** The indicator of one label as an occupancy grid cropped to the label's bounding box plus one
  * voxel of margin (trilinear sampling of it is the partial-volume occupancy). An absent label

@@ -25,18 +25,6 @@ double StepCorrectedAlpha(double alpha0, double exponent) {
   return StepCorrectedOpacity(alpha0, exponent).alpha;
 }
 
-MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent) {
-  if (!(alpha0 > 0.0)) return {0.0, 1.0};
-  if (alpha0 >= 1.0) return {1.0, 0.0};
-  if (exponent == 1.0) return {alpha0, 1.0 - alpha0};
-  if (exponent == 0.5) {  // 1 − √(1 − α₀) = α₀ / (1 + √(1 − α₀))
-    const double keep = std::sqrt(1.0 - alpha0);
-    return {alpha0 / (1.0 + keep), keep};
-  }
-  const double log_keep = exponent * std::log1p(-alpha0);
-  return {-std::expm1(log_keep), std::exp(log_keep)};
-}
-
 void ValidateRenderSettings(const RenderSettings& s) {
   if (!(s.step > 0.0) || !std::isfinite(s.step))
     throw InputError("render.step: got " + Num(s.step) + ", expected a positive number of mm");
@@ -111,13 +99,6 @@ double MaterialClassifier::Alpha(const Eigen::Vector3d& p_W) const {
   return AlphaOfValue(field_->Sample(p_W));
 }
 
-MaterialClassifier::Opacity MaterialClassifier::OpacityOfValue(double v) const {
-  if (transfer_) return StepCorrectedOpacity(material_->transfer.Opacity(float(v)), step_exponent_);
-  if (v >= 1.0) return full_;  // the interior: no log1p/expm1 per sample
-  if (!(v > 0.0)) return {};
-  return StepCorrectedOpacity(opacity_ * v, step_exponent_);
-}
-
 double MaterialClassifier::MaxAlphaOver(float lo, float hi) const {
   if (!transfer_) return AlphaOfValue(hi);  // non-decreasing in v
   const TransferFunction& tf = material_->transfer;
@@ -130,31 +111,6 @@ double MaterialClassifier::MaxAlphaOver(float lo, float hi) const {
 void MaterialClassifier::Shade(const Eigen::Vector3d& p_W, const Eigen::Vector3d& ray_direction,
                                SampleClass& sample) const {
   ShadeFromGradient(field_->Gradient(p_W), HalfVector(ray_direction), sample);
-}
-
-void MaterialClassifier::ShadeFromGradient(const Eigen::Vector3d& grad,
-                                           const Eigen::Vector3d& half_vector,
-                                           SampleClass& sample) const {
-  const double norm = grad.norm();
-  sample.diffuse = shading_.ambient;
-  sample.specular = 0.0;
-  // A near-zero gradient (uniform interior) has no direction: ambient only.
-  if (!(norm > 1e-6)) return;
-  const Eigen::Vector3d n = -grad / norm;
-  const double nl = n.dot(to_light_);
-  if (nl > 0.0) sample.diffuse += shading_.diffuse * nl;
-  const double nh = n.dot(half_vector);
-  if (nh > 0.0 && shading_.specular > 0.0) sample.specular = shading_.specular * SpecularPower(nh);
-}
-
-double MaterialClassifier::SpecularPower(double nh) const {
-  if (integer_shininess_ < 0) return std::pow(nh, shading_.shininess);
-  // An integer exponent (the usual 20) by squaring: a few multiplies instead of a log and an exp
-  // for every shaded sample.
-  double result = 1.0, base = nh;
-  for (int e = integer_shininess_; e > 0; e >>= 1, base *= base)
-    if (e & 1) result *= base;
-  return result;
 }
 
 SampleClass MaterialClassifier::Classify(const Eigen::Vector3d& p_W,

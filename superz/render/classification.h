@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "superz/render/material.h"
 #include "superz/render/render_settings.h"
@@ -91,7 +92,7 @@ class MaterialClassifier {
 double StepCorrectedAlpha(double alpha0, double exponent);
 /** The same with its transmittance (1 − α₀)^exponent. Exponents 1 and ½ (the 1 mm and 0.5 mm
  * steps) take a square root at most instead of a log1p and an expm1. */
-MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent);
+inline MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent);
 
 /** Throws InputError naming the field when settings are out of range: step not positive and
  * finite, alpha_min, delta or early_termination outside [0, 1] or NaN. */
@@ -99,5 +100,51 @@ void ValidateRenderSettings(const RenderSettings& settings);
 /** Throws InputError when a material's opacity or transparency is outside [0, 1] or NaN, or its
  * field is missing. `index` names it in the message. */
 void ValidateMaterial(const RenderMaterial& material, int index);
+
+// Inline: the ray casters classify and shade every sample through these.
+
+inline MaterialClassifier::Opacity StepCorrectedOpacity(double alpha0, double exponent) {
+  if (!(alpha0 > 0.0)) return {0.0, 1.0};
+  if (alpha0 >= 1.0) return {1.0, 0.0};
+  if (exponent == 1.0) return {alpha0, 1.0 - alpha0};
+  if (exponent == 0.5) {  // 1 − √(1 − α₀) = α₀ / (1 + √(1 − α₀))
+    const double keep = std::sqrt(1.0 - alpha0);
+    return {alpha0 / (1.0 + keep), keep};
+  }
+  const double log_keep = exponent * std::log1p(-alpha0);
+  return {-std::expm1(log_keep), std::exp(log_keep)};
+}
+
+inline MaterialClassifier::Opacity MaterialClassifier::OpacityOfValue(double v) const {
+  if (transfer_) return StepCorrectedOpacity(material_->transfer.Opacity(float(v)), step_exponent_);
+  if (v >= 1.0) return full_;  // the interior: no log1p/expm1 per sample
+  if (!(v > 0.0)) return {};
+  return StepCorrectedOpacity(opacity_ * v, step_exponent_);
+}
+
+inline void MaterialClassifier::ShadeFromGradient(const Eigen::Vector3d& grad,
+                                                  const Eigen::Vector3d& half_vector,
+                                                  SampleClass& sample) const {
+  const double norm = grad.norm();
+  sample.diffuse = shading_.ambient;
+  sample.specular = 0.0;
+  // A near-zero gradient (uniform interior) has no direction: ambient only.
+  if (!(norm > 1e-6)) return;
+  const Eigen::Vector3d n = -grad / norm;
+  const double nl = n.dot(to_light_);
+  if (nl > 0.0) sample.diffuse += shading_.diffuse * nl;
+  const double nh = n.dot(half_vector);
+  if (nh > 0.0 && shading_.specular > 0.0) sample.specular = shading_.specular * SpecularPower(nh);
+}
+
+inline double MaterialClassifier::SpecularPower(double nh) const {
+  if (integer_shininess_ < 0) return std::pow(nh, shading_.shininess);
+  // An integer exponent (the usual 20) by squaring: a few multiplies instead of a log and an exp
+  // for every shaded sample.
+  double result = 1.0, base = nh;
+  for (int e = integer_shininess_; e > 0; e >>= 1, base *= base)
+    if (e & 1) result *= base;
+  return result;
+}
 
 }  // namespace superz

@@ -37,10 +37,11 @@ class MacroCellGrid {
   long Locate(const Eigen::Vector3d& q, Eigen::Vector3d& low) const {
     long c[3];
     for (int a = 0; a < 3; ++a) {
-      const double f = std::floor((q[a] + 1.0) * (1.0 / kCell));
+      // floor by truncation, once the cell coordinate is known to be in [0, cells).
+      const double f = (q[a] + 1.0) * (1.0 / kCell);
       if (!(f >= 0.0) || f >= double(cells_[a])) return -1;
       c[a] = long(f);
-      low[a] = f * kCell - 1.0;
+      low[a] = double(c[a]) * kCell - 1.0;
     }
     return (c[2] * cells_.y() + c[1]) * cells_.x() + c[0];
   }

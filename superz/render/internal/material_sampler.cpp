@@ -53,8 +53,13 @@ void MaterialRayCursor::LearnCell(long k) {
     const double face = dq_[a] > 0.0 ? low[a] + MacroCellGrid::kCell : low[a];
     t_exit = std::min(t_exit, (face - q0_[a]) * inv_dq_[a]);
   }
-  const double end = std::ceil(t_exit);
-  known_end_ = !(end <= double(range_.k1)) ? range_.k1 + 1 : std::max(k + 1, long(end));  // NaN too
+  if (!(t_exit <= double(range_.k1))) {  // NaN too
+    known_end_ = range_.k1 + 1;
+  } else {  // ceil by truncation (towards zero: ceil for negatives), far cheaper than std::ceil
+    long end = long(t_exit);
+    if (double(end) < t_exit) ++end;
+    known_end_ = std::max(k + 1, end);
+  }
   known_kind_ = grid.kind(cell);
   known_value_ = grid.uniform_value(cell);
 }
