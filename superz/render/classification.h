@@ -125,12 +125,13 @@ inline MaterialClassifier::Opacity MaterialClassifier::OpacityOfValue(double v) 
 inline void MaterialClassifier::ShadeFromGradient(const Eigen::Vector3d& grad,
                                                   const Eigen::Vector3d& half_vector,
                                                   SampleClass& sample) const {
-  const double norm = grad.norm();
+  const double norm2 = grad.squaredNorm();
   sample.diffuse = shading_.ambient;
   sample.specular = 0.0;
-  // A near-zero gradient (uniform interior) has no direction: ambient only.
-  if (!(norm > 1e-6)) return;
-  const Eigen::Vector3d n = -grad / norm;
+  // A near-zero gradient (uniform interior) has no direction: ambient only. Tested before the
+  // square root, so that the branch does not wait for it.
+  if (!(norm2 > 1e-12)) return;
+  const Eigen::Vector3d n = grad * (-1.0 / std::sqrt(norm2));
   const double nl = n.dot(to_light_);
   if (nl > 0.0) sample.diffuse += shading_.diffuse * nl;
   const double nh = n.dot(half_vector);
