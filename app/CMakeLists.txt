@@ -1,9 +1,11 @@
 # The superz program and what only it needs: the command line, its commands, the viewer, the
-# report, its plots and the frame benchmark.
+# report, its plots and the frame benchmark. The command line is CLI11's (header-only): the
+# program's dependency alone, never the installed libraries'.
+find_package(CLI11 CONFIG REQUIRED)
 superz_add_library(app)
 superz_add_optional_sources(superz_app glfw ${SUPERZ_WITH_VIEWER})
 target_link_libraries(superz_app
-  PUBLIC superz::sim
+  PUBLIC superz::sim CLI11::CLI11  # app/command_options.h includes CLI11
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads
           PkgConfig::CAIRO PkgConfig::PLPLOT GIF::GIF)
 # --version: the release and the build type ("unnamed" when CMAKE_BUILD_TYPE is not set).

@@ -1,9 +1,11 @@
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "app/bench_replay.h"
-#include "app/command_line.h"
+#include "app/command_options.h"
 #include "app/commands.h"
 #include "app/output_paths.h"
 #include "superz/base/check.h"
@@ -12,12 +14,8 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage =
-    R"(usage: superz bench SCENE [--baseline FILE.json] [--update-baseline] [--frames N]
-                    [--set KEY=VALUE]... [--counter-tolerance X] [--ratio-tolerance X]
-                    [--machine TEXT] [--json FILE.json]
-
-Frame-time regression check. Replays the scene's probe through the frame
+constexpr const char* kDescription =
+    R"(Frame-time regression check. Replays the scene's probe through the frame
 renderer for N frames (default 120; the scene's trajectory spread over its whole length, the
 fixed probe without a device, or the built-in probe swept across the volume when the scene has
 none) and measures in one run: per-frame rasterize, merge and total time (median, p99), a
@@ -27,52 +25,65 @@ and deterministic work counters (pixels, segments, fragments, layers summed over
 list statistics). Against a baseline: counters must match within --counter-tolerance (default
 0.02, relative) and ratios must not fall below baseline x (1 - --ratio-tolerance) (default 0.5);
 absolute times are never compared. Exits 1 on a regression, naming the metric, the value and
-the baseline.
-  --baseline FILE.json  compare with this baseline (bench/baselines/default.json)
-  --update-baseline     write the run's counters and ratios to --baseline instead
-  --machine TEXT        where the baseline was made, stored in it
-  --json FILE.json      also write the run's times (median, p99, ...), ratios and counters
-OSMesa's llvmpipe rasterizes on the calling thread (LP_NUM_THREADS=0 unless set).
-)";
+the baseline.)";
+
+constexpr const char* kFooter =
+    "OSMesa's llvmpipe rasterizes on the calling thread (LP_NUM_THREADS=0 unless set).";
 
 }  // namespace
 
 int BenchCommand(const Args& args) {
-  if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args,
-                       {"--baseline", "--frames", "--set", "--counter-tolerance",
-                        "--ratio-tolerance", "--machine", "--json"},
-                       {"--update-baseline"});
-  if (cl.positionals().size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  const auto baseline_file = cl.Value("--baseline");
-  if (cl.Switch("--update-baseline") && !baseline_file)
+  CommandOptions cli("bench", kDescription, kFooter);
+  std::string scene_file, baseline_file, machine, json_file;
+  std::vector<std::string> overrides;
+  std::optional<long> frames;
+  std::optional<double> counter_tolerance, ratio_tolerance;
+  bool update_baseline = false;
+  cli.AddScene(scene_file);
+  cli.app()
+      .add_option("--baseline", baseline_file,
+                  "compare with this baseline (bench/baselines/default.json)")
+      ->type_name("FILE.json");
+  cli.app().add_flag("--update-baseline", update_baseline,
+                     "write the run's counters and ratios to --baseline instead");
+  cli.AddInteger("--frames", frames, 2, 1000000, "frames to render (default 120)");
+  cli.AddOverrides(overrides);
+  cli.AddNumber("--counter-tolerance", counter_tolerance, 0, 1,
+                "relative difference allowed in a counter (default 0.02)");
+  cli.AddNumber("--ratio-tolerance", ratio_tolerance, 0, 1,
+                "fraction a ratio may fall below its baseline (default 0.5)");
+  cli.app()
+      .add_option("--machine", machine, "where the baseline was made, stored in it")
+      ->type_name("TEXT");
+  cli.app()
+      .add_option("--json", json_file,
+                  "also write the run's times (median, p99, ...), ratios and counters")
+      ->type_name("FILE.json");
+  if (const auto status = cli.Parse(args)) return *status;
+  if (update_baseline && baseline_file.empty())
     throw InputError("bench: --update-baseline needs --baseline FILE.json to write");
   BenchTolerances tolerances;
-  tolerances.counters = cl.Number("--counter-tolerance", 0, 1).value_or(tolerances.counters);
-  tolerances.ratios = cl.Number("--ratio-tolerance", 0, 1).value_or(tolerances.ratios);
+  tolerances.counters = counter_tolerance.value_or(tolerances.counters);
+  tolerances.ratios = ratio_tolerance.value_or(tolerances.ratios);
   // Read the baseline first: a bad file fails before minutes of work.
   BenchBaseline baseline;
-  const bool compare = baseline_file && !cl.Switch("--update-baseline");
-  if (compare) baseline = ReadBaseline(*baseline_file);
-  const auto json_file = cl.Value("--json");
-  if (json_file) CheckWritableFile(*json_file, "--json");
+  const bool compare = !baseline_file.empty() && !update_baseline;
+  if (compare) baseline = ReadBaseline(baseline_file);
+  if (!json_file.empty()) CheckWritableFile(json_file, "--json");
 
-  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   BenchOptions options;
-  options.frames = int(cl.Integer("--frames", 2, 1000000).value_or(options.frames));
+  options.frames = int(frames.value_or(options.frames));
   const BenchReplay result = RunBenchReplay(scene, options);
   std::fputs(FormatBenchTable(result, compare ? &baseline : nullptr, tolerances).c_str(), stdout);
-  if (json_file) {
-    WriteBenchJson(*json_file, result);
-    std::printf("superz bench: wrote %s\n", json_file->c_str());
+  if (!json_file.empty()) {
+    WriteBenchJson(json_file, result);
+    std::printf("superz bench: wrote %s\n", json_file.c_str());
   }
 
-  if (cl.Switch("--update-baseline")) {
-    WriteBaseline(*baseline_file, BaselineOf(result, cl.Value("--machine").value_or("")));
-    std::printf("superz bench: wrote the baseline %s\n", baseline_file->c_str());
+  if (update_baseline) {
+    WriteBaseline(baseline_file, BaselineOf(result, machine));
+    std::printf("superz bench: wrote the baseline %s\n", baseline_file.c_str());
     return 0;
   }
   if (!compare) return 0;
@@ -80,7 +91,7 @@ int BenchCommand(const Args& args) {
   for (const BenchRegression& r : regressions)
     std::fprintf(stderr, "superz bench: %s\n", r.ToString().c_str());
   std::printf("superz bench: %s against %s\n", regressions.empty() ? "no regression" : "REGRESSION",
-              baseline_file->c_str());
+              baseline_file.c_str());
   return regressions.empty() ? 0 : 1;
 }
 

@@ -1,8 +1,10 @@
 #include "app/cli.h"
 
+#include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <exception>
+#include <iterator>
 #include <string>
 
 #include "app/commands.h"
@@ -11,28 +13,29 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage = R"(superz — haptic probe simulation on super-z depth buffers
-
-usage: superz COMMAND [ARGS]   (superz COMMAND --help for each; superz --version)
-
-  info FILE                 a volume or mesh: dimensions, spacing, type, labels / faces, bounds
-  render SCENE --out IMAGE  one frame (.png, .pfm, .exr); --deep, --stats, --reference, --set
-  run SCENE --out DIR       replay the scene's trajectory: frames, frame times, summary
-  record SCENE --out CSV    record a trajectory from the virtual device
-  report SCENE --out DIR    error against run time sweeps
-  bench SCENE               frame-time regression check against a baseline
-  view SCENE                interactive window (--frames N --screenshot FILE for headless use)
-  export SCENE --out DIR    the scene's volumes (NIfTI), probe (OBJ) and scene.json for a peer
-)";
+constexpr const char* kDescription = "superz — haptic probe simulation on super-z depth buffers";
+constexpr const char* kFooter =
+    "superz COMMAND --help for each command's options and outputs; superz --version for the build.";
 
 struct Command {
   const char* name;
+  const char* summary;  // the line under "Commands:" in superz --help
   int (*run)(const Args&);
 };
 constexpr Command kCommands[] = {
-    {"info", InfoCommand},     {"render", RenderCommand}, {"run", RunCommand},
-    {"record", RecordCommand}, {"report", ReportCommand}, {"bench", BenchCommand},
-    {"view", ViewCommand},     {"export", ExportCommand},
+    {"info", "FILE: a volume or mesh: dimensions, spacing, type, labels / faces, bounds",
+     InfoCommand},
+    {"render", "SCENE --out IMAGE: one frame (.png, .pfm, .exr); --deep, --stats, --reference",
+     RenderCommand},
+    {"run", "SCENE --out DIR: replay the scene's trajectory: frames, frame times, summary",
+     RunCommand},
+    {"record", "SCENE --out CSV: record a trajectory from the virtual device", RecordCommand},
+    {"report", "SCENE --out DIR: error against run time sweeps", ReportCommand},
+    {"bench", "SCENE: frame-time regression check against a baseline", BenchCommand},
+    {"view", "SCENE: interactive window (--frames N --screenshot FILE for headless use)",
+     ViewCommand},
+    {"export", "SCENE --out DIR: the scene's volumes (NIfTI), probe (OBJ) and scene.json",
+     ExportCommand},
 };
 
 // The release and how this binary was built: what a bug report needs.
@@ -60,43 +63,62 @@ void PrintVersion() {
 
 }  // namespace
 
-bool WantsHelp(const Args& args, const char* usage) {
-  for (const std::string& a : args)
-    if (a == "--help" || a == "-h") {
-      std::fputs(usage, stdout);
-      return true;
-    }
-  return false;
-}
-
 int RunCli(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
+  CLI::App cli(kDescription, "superz");
+  cli.footer(kFooter);
+  cli.set_help_flag("-h,--help", "print this help and exit");
+  cli.get_formatter()->label("Usage", "usage");
+  cli.get_formatter()->label("SUBCOMMAND", "COMMAND [ARGS]");
+  cli.get_formatter()->column_width(14);
+  bool version = false;
+  cli.add_flag("--version", version, "the release and how this binary was built");
+  for (const Command& c : kCommands) {
+    // The command parses what follows its name itself, --help included.
+    CLI::App* command = cli.add_subcommand(c.name, c.summary)->prefix_command();
+    command->set_help_flag();
+    command->group("Commands");
   }
-  if (!std::strcmp(argv[1], "--version")) {
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(cli.help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    const std::vector<std::string> extras = cli.remaining();
+    if (!dynamic_cast<const CLI::ExtrasError*>(&e) || extras.empty())
+      std::fprintf(stderr, "superz: %s\n", e.what());
+    else if (extras[0][0] == '-')
+      std::fprintf(stderr, "superz: unknown option '%s'\n", extras[0].c_str());
+    else
+      std::fprintf(stderr, "superz: unknown command '%s'\n", extras[0].c_str());
+    std::fputs(cli.help().c_str(), stderr);
+    return 2;
+  }
+  if (version) {
     PrintVersion();
     return 0;
   }
-  const std::string name = argv[1];
-  const Args args(argv + 2, argv + argc);
-  for (const Command& c : kCommands) {
-    if (name != c.name) continue;
-    try {
-      return c.run(args);
-    } catch (const InputError& e) {
-      std::fprintf(stderr, "superz %s: %s\n", c.name, e.what());
-      return 1;
-    } catch (const NotCompiledError& e) {
-      std::fprintf(stderr, "superz %s: %s\n", c.name, e.what());
-      return 3;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "superz %s: error: %s\n", c.name, e.what());
-      return 1;
-    }
+  const std::vector<CLI::App*> chosen = cli.get_subcommands();
+  if (chosen.empty()) {
+    std::fputs(cli.help().c_str(), stderr);
+    return 2;
   }
-  std::fprintf(stderr, "superz: unknown command '%s'\n%s", name.c_str(), kUsage);
-  return 2;
+  // Each subcommand is one of kCommands.
+  const std::string name = chosen[0]->get_name();
+  const Command& command = *std::find_if(std::begin(kCommands), std::end(kCommands),
+                                         [&](const Command& c) { return name == c.name; });
+  try {
+    return command.run(chosen[0]->remaining());
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "superz %s: %s\n", name.c_str(), e.what());
+    return 1;
+  } catch (const NotCompiledError& e) {
+    std::fprintf(stderr, "superz %s: %s\n", name.c_str(), e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "superz %s: error: %s\n", name.c_str(), e.what());
+    return 1;
+  }
 }
 
 }  // namespace superz

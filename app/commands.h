@@ -1,6 +1,7 @@
 #pragma once
-// The `superz` subcommands (DESIGN.md §11). Each takes the arguments after its name, prints its
-// own --help, and returns the exit status; bad input throws InputError.
+// The `superz` subcommands (DESIGN.md §11). Each takes the arguments after its name, declares and
+// parses its own options (app/command_options.h: --help, usage errors with exit status 2), and
+// returns the exit status; bad input throws InputError.
 
 #include <string>
 #include <vector>
@@ -17,8 +18,5 @@ int ReportCommand(const Args& args);
 int BenchCommand(const Args& args);
 int ViewCommand(const Args& args);
 int ExportCommand(const Args& args);
-
-/** True when args ask for help; prints `usage` to stdout then. */
-bool WantsHelp(const Args& args, const char* usage);
 
 }  // namespace superz

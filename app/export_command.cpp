@@ -1,6 +1,8 @@
 #include <cstdio>
+#include <string>
+#include <vector>
 
-#include "app/command_line.h"
+#include "app/command_options.h"
 #include "app/commands.h"
 #include "app/scene_export.h"
 #include "superz/sim/scene.h"
@@ -8,9 +10,8 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage = R"(usage: superz export SCENE --out DIR [--set KEY=VALUE]...
-
-Writes what a peer renderer needs to see exactly what superz sees, in superz's world frame
+constexpr const char* kDescription =
+    R"(Writes what a peer renderer needs to see exactly what superz sees, in superz's world frame
 (mm), into DIR (made when missing; files there of the same names are replaced):
   labels.nii.gz        the scene's label volume (a phantom's generated labels; NIfTI-1, the
                        sform/qform diag(spacing) + origin, voxel centres at origin + spacing*index)
@@ -20,22 +21,24 @@ Writes what a peer renderer needs to see exactly what superz sees, in superz's w
   scene.json           the resolved camera, light, render settings, background, every material
                        (label or scalar, colour, opacity per mm, shading, transfer function,
                        transparency), the probe, and the conventions of each
-  --set KEY=VALUE      override a scene key first (render.width=512); recorded in scene.json
-)";
+The --set overrides are recorded in scene.json.)";
 
 }  // namespace
 
 int ExportCommand(const Args& args) {
-  if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {"--out", "--set"}, {});
-  if (cl.positionals().size() != 1 || !cl.Value("--out")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  const std::filesystem::path dir = *cl.Value("--out");
+  CommandOptions cli("export", kDescription);
+  std::string scene_file, out_dir;
+  std::vector<std::string> overrides;
+  cli.AddScene(scene_file);
+  cli.app()
+      .add_option("--out", out_dir, "the folder to write (made when missing)")
+      ->type_name("DIR")
+      ->required();
+  cli.AddOverrides(overrides);
+  if (const auto status = cli.Parse(args)) return *status;
+  const std::filesystem::path dir = out_dir;
   PrepareExportFolder(dir);  // before the scene: a phantom takes seconds to make
-  const std::vector<std::string> overrides = cl.Values("--set");
-  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], overrides));
+  const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   for (const std::filesystem::path& file : ExportScene(scene, overrides, dir))
     std::printf("superz export: %s\n", file.string().c_str());
   return 0;

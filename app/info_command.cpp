@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/command_line.h"
+#include "app/command_options.h"
 #include "app/commands.h"
 #include "superz/base/check.h"
 #include "superz/geometry/mesh.h"
@@ -16,14 +16,12 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage = R"(usage: superz info FILE [--labels | --intensities]
-
-A volume (.inr, .inr.gz, .nii, .nii.gz, .nrrd, .seg.nrrd, .raw with .raw.json): dimensions,
+constexpr const char* kDescription =
+    R"(A volume (.inr, .inr.gz, .nii, .nii.gz, .nrrd, .seg.nrrd, .raw with .raw.json): dimensions,
 spacing, origin, voxel type, then either each label with its voxel count (an integer volume of
 at most 128 distinct values, or any .seg.nrrd: a segmentation) or, for intensities, the value range, mean,
 percentiles and a histogram. --labels or --intensities chooses. A mesh (.obj, .off, .stl, .ply):
-vertices, faces, bounds and manifoldness.
-)";
+vertices, faces, bounds and manifoldness.)";
 
 // More distinct values than this in an integer volume: intensities (a CT, an MRI), not labels.
 // Segmentations hold fewer (TotalSegmentator's 117 classes with the background).
@@ -134,19 +132,20 @@ void PrintVolume(const std::filesystem::path& path, bool labels_wanted, bool int
 }  // namespace
 
 int InfoCommand(const Args& args) {
-  if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {}, {"--labels", "--intensities"});
-  if (cl.Switch("--labels") && cl.Switch("--intensities"))
-    throw InputError("--labels and --intensities: give at most one");
-  if (cl.positionals().size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  const std::filesystem::path path = cl.positionals()[0];
+  CommandOptions cli("info", kDescription);
+  std::string file;
+  bool labels = false, intensities = false;
+  cli.app().add_option("FILE", file, "a volume or mesh file")->type_name("")->required();
+  cli.app().add_flag("--labels", labels, "list an integer volume's values as labels");
+  cli.app().add_flag("--intensities", intensities,
+                     "give an integer volume's value range, percentiles and histogram");
+  if (const auto status = cli.Parse(args)) return *status;
+  if (labels && intensities) throw InputError("--labels and --intensities: give at most one");
+  const std::filesystem::path path = file;
   if (IsMeshFile(path))
     PrintMesh(path);
   else
-    PrintVolume(path, cl.Switch("--labels"), cl.Switch("--intensities"));
+    PrintVolume(path, labels, intensities);
   return 0;
 }
 

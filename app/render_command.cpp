@@ -2,8 +2,11 @@
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
-#include "app/command_line.h"
+#include "app/command_options.h"
 #include "app/commands.h"
 #include "app/error_heat_map.h"
 #include "app/output_paths.h"
@@ -27,27 +30,10 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage = R"(usage: superz render SCENE --out IMAGE [--set KEY=VALUE]...
-                     [--deep FILE.exr] [--stats FILE.json] [--reference [FILE]]
-                     [--error-map FILE.png] [--overlap FILE]
-
-Renders one frame of SCENE (with its probe at the scene pose, when it has one). IMAGE by
+constexpr const char* kDescription =
+    R"(Renders one frame of SCENE (with its probe at the scene pose, when it has one). IMAGE by
 extension: .png (8-bit sRGB, opaque over the background), .pfm or .exr (linear float, alpha kept
-in .exr).
-  --set KEY=VALUE    override a scene key (render.delta=0.3, material.skin.transparency=0.5)
-  --deep FILE.exr    also write the super-z buffer as a deep OpenEXR image (Z, ZBack, RGBA)
-  --stats FILE.json  list statistics and timings (with --reference, errors against it)
-  --reference [FILE] also render the full per-sample ray cast (with exact ray-mesh hits for the
-                     probe) in the scene's mode, report mean/max opacity error, colour error and
-                     PSNR, and write it to FILE when given (with its error map beside it,
-                     FILE's name + _error.png: ref.png -> ref_error.png)
-  --error-map FILE.png  with --reference: the signed luminance error per pixel (fast minus
-                     reference, Rec. 709 luminance of the linear colour) on a diverging map,
-                     white where they agree, red where the fast image is brighter, blue darker;
-                     its colour bar's ends are +-max |error|
-  --overlap FILE     the overlap view (the paper's Fig. 15k): segments per ray as colours, with
-                     a key on a strip to its right
-)";
+in .exr).)";
 
 using Clock = std::chrono::steady_clock;
 
@@ -79,38 +65,62 @@ std::optional<std::filesystem::path> ErrorMapFile(bool reference,
 
 }  // namespace
 
-int RenderCommand(const Args& raw_args) {
-  if (WantsHelp(raw_args, kUsage)) return 0;
-  // --reference takes an optional file: split it off before the generic parser sees it.
-  Args args;
-  bool reference = false;
-  std::optional<std::string> reference_file;
-  for (std::size_t i = 0; i < raw_args.size(); ++i) {
-    if (raw_args[i] != "--reference") {
-      args.push_back(raw_args[i]);
-      continue;
-    }
-    reference = true;
-    if (i + 1 < raw_args.size() && raw_args[i + 1].rfind("--", 0) != 0 &&
-        (raw_args[i + 1].ends_with(".png") || raw_args[i + 1].ends_with(".exr") ||
-         raw_args[i + 1].ends_with(".pfm")))
-      reference_file = raw_args[++i];
-  }
-  const CommandLine cl(args, {"--out", "--set", "--deep", "--stats", "--overlap", "--error-map"},
-                       {});
-  if (cl.positionals().size() != 1 || !cl.Value("--out")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  CheckImageFile(*cl.Value("--out"), "--out");
+int RenderCommand(const Args& args) {
+  CommandOptions cli("render", kDescription);
+  std::string scene_file, out_file, reference_text, error_map_text, deep_file, stats_file,
+      overlap_file;
+  std::vector<std::string> overrides;
+  cli.AddScene(scene_file);
+  cli.app()
+      .add_option("--out", out_file, "the frame: .png, .pfm or .exr")
+      ->type_name("IMAGE")
+      ->required();
+  cli.AddOverrides(overrides);
+  cli.app()
+      .add_option("--deep", deep_file,
+                  "also write the super-z buffer as a deep OpenEXR image (Z, ZBack, RGBA)")
+      ->type_name("FILE.exr");
+  cli.app()
+      .add_option("--stats", stats_file,
+                  "list statistics and timings (with --reference, errors against it)")
+      ->type_name("FILE.json");
+  const CLI::Option* reference_option =
+      cli.app()
+          .add_option("--reference", reference_text,
+                      "also render the full per-sample ray cast (with exact ray-mesh hits for\n"
+                      "the probe) in the scene's mode, report mean/max opacity error, colour\n"
+                      "error and PSNR, and write it to FILE when given (the argument after\n"
+                      "it, unless an option), with its error map beside it, FILE's name +\n"
+                      "_error.png: ref.png -> ref_error.png")
+          ->expected(0, 1)
+          ->type_name("[FILE]");
+  const CLI::Option* error_map_option =
+      cli.app()
+          .add_option("--error-map", error_map_text,
+                      "with --reference: the signed luminance error per pixel (fast minus\n"
+                      "reference, Rec. 709 luminance of the linear colour) on a diverging map,\n"
+                      "white where they agree, red where the fast image is brighter, blue\n"
+                      "darker; its colour bar's ends are +-max |error|")
+          ->type_name("FILE.png");
+  cli.app()
+      .add_option("--overlap", overlap_file,
+                  "the overlap view (the paper's Fig. 15k): segments per ray as colours,\n"
+                  "with a key on a strip to its right")
+      ->type_name("FILE");
+  if (const auto status = cli.Parse(args)) return *status;
+  const bool reference = reference_option->count() > 0;
+  std::optional<std::string> reference_file, error_map_file;
+  if (!reference_text.empty()) reference_file = reference_text;
+  if (error_map_option->count() > 0) error_map_file = error_map_text;
+  CheckImageFile(out_file, "--out");
   if (reference_file) CheckImageFile(*reference_file, "--reference");
   const std::optional<std::filesystem::path> error_map =
-      ErrorMapFile(reference, reference_file, cl.Value("--error-map"));
-  if (const auto overlap = cl.Value("--overlap")) CheckImageFile(*overlap, "--overlap");
-  if (const auto deep = cl.Value("--deep")) CheckWritableFile(*deep, "--deep");
-  if (const auto stats = cl.Value("--stats")) CheckWritableFile(*stats, "--stats");
+      ErrorMapFile(reference, reference_file, error_map_file);
+  if (!overlap_file.empty()) CheckImageFile(overlap_file, "--overlap");
+  if (!deep_file.empty()) CheckWritableFile(deep_file, "--deep");
+  if (!stats_file.empty()) CheckWritableFile(stats_file, "--stats");
   const auto load_start = Clock::now();
-  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   const double load_seconds = Since(load_start);
   // A still: no device and no contact runs, even when the scene has them.
   const SceneRuntime runtime(
@@ -129,7 +139,7 @@ int RenderCommand(const Args& raw_args) {
   const auto composite_start = Clock::now();
   const FrameStats& frame = state.RenderFrame();
   const double composite_seconds = Since(composite_start);
-  WriteOutputImage(*cl.Value("--out"), frames.image());
+  WriteOutputImage(out_file, frames.image());
 
   const ListStatistics lists = MeasureLists(buffer);
   std::printf("superz render: %dx%d, %zu segments (%.2f per covered pixel, max %zu), %.1f B/px\n",
@@ -139,7 +149,7 @@ int RenderCommand(const Args& raw_args) {
               load_seconds,
               scene.description.surfaces.empty() ? "" : " (volume and surface meshes)",
               build.seconds, frames.has_geometry() ? " + probe" : "", composite_seconds,
-              ToString(settings.mode).c_str(), cl.Value("--out")->c_str());
+              ToString(settings.mode).c_str(), out_file.c_str());
   const double grid_samples = double(build.samples + build.uniform_samples + build.skipped_samples);
   std::printf(
       "superz render: cast %zu rays, %.1f M grid samples: %.0f%% classified one by one, %.0f%% in "
@@ -148,12 +158,12 @@ int RenderCommand(const Args& raw_args) {
       100.0 * double(build.uniform_samples) / std::max(1.0, grid_samples),
       100.0 * double(build.skipped_samples) / std::max(1.0, grid_samples));
 
-  if (const auto deep = cl.Value("--deep")) {
-    WriteDeepExr(*deep, buffer, looks);
-    std::printf("superz render: deep buffer -> %s\n", deep->c_str());
+  if (!deep_file.empty()) {
+    WriteDeepExr(deep_file, buffer, looks);
+    std::printf("superz render: deep buffer -> %s\n", deep_file.c_str());
   }
-  if (const auto overlap = cl.Value("--overlap"))
-    WriteOutputImage(*overlap, OverlapViewWithLegend(OverlapView(buffer, looks)).image);
+  if (!overlap_file.empty())
+    WriteOutputImage(overlap_file, OverlapViewWithLegend(OverlapView(buffer, looks)).image);
 
   nlohmann::json j;
   if (reference) {
@@ -191,7 +201,7 @@ int RenderCommand(const Args& raw_args) {
                       {"psnr_db", e.psnr_db}};
   }
 
-  if (const auto stats_file = cl.Value("--stats")) {
+  if (!stats_file.empty()) {
     j["scene"] = scene.description.file.string();
     j["width"] = buffer.width;
     j["height"] = buffer.height;
@@ -214,7 +224,7 @@ int RenderCommand(const Args& raw_args) {
     j["timings"] = {{"build_seconds", build.seconds},
                     {"composite_seconds", composite_seconds},
                     {"rasterize_seconds", frame.rasterize_seconds}};
-    WriteFileAtomically(*stats_file, j.dump(2) + "\n");
+    WriteFileAtomically(stats_file, j.dump(2) + "\n");
   }
   return 0;
 }

@@ -1,8 +1,11 @@
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
 #include <thread>
+#include <vector>
 
-#include "app/command_line.h"
+#include "app/command_options.h"
 #include "app/commands.h"
 #include "app/report.h"
 #include "superz/base/progress_line.h"
@@ -11,11 +14,8 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage =
-    R"(usage: superz report SCENE --out DIR [--set KEY=VALUE]... [--quick] [--repeats N]
-                     [--machine TEXT]
-
-Error against run time (the paper's Figs. 29-32). For delta in 0, 0.1, ..., 1,
+constexpr const char* kDescription =
+    R"(Error against run time (the paper's Figs. 29-32). For delta in 0, 0.1, ..., 1,
 both criteria (linear, optical), both modes (paper, exact) and a global transparency t in
 0.1, ..., 1 given to every material: builds the lists, composites (median of N runs, one thread)
 and compares with the per-sample reference of the same mode. Writes under DIR: index.html (a
@@ -23,38 +23,44 @@ self-contained page: the Pareto view of error against composite time, list size 
 reference/composite ratio against delta, the error surfaces over delta and t, sample pictures
 and error maps, each with a caption), report.csv (one row per combination, columns documented in
 summary.md), the figures as PNG, and summary.md with the target (exact mode, delta = 1: mean
-opacity error <= 0.01 for every t) marked PASS/FAIL.
-  --set KEY=VALUE   override a scene key (render.width=128, render.step=1)
-  --quick           a small sweep for tests: delta in {0, 0.5, 1}, t in {0.5, 1}
-  --repeats N       composites timed per combination (default 3)
-  --machine TEXT    where it ran, for the summary (default: "N hardware threads")
-)";
+opacity error <= 0.01 for every t) marked PASS/FAIL.)";
 
 }  // namespace
 
 int ReportCommand(const Args& args) {
-  if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {"--out", "--set", "--repeats", "--machine"}, {"--quick"});
-  if (cl.positionals().size() != 1 || !cl.Value("--out")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  CommandOptions cli("report", kDescription);
+  std::string scene_file, out_dir,
+      machine = std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+  std::vector<std::string> overrides;
+  std::optional<long> repeats;
+  bool quick = false;
+  cli.AddScene(scene_file);
+  cli.app()
+      .add_option("--out", out_dir, "the report's folder (made when missing)")
+      ->type_name("DIR")
+      ->required();
+  cli.AddOverrides(overrides);
+  cli.app().add_flag("--quick", quick,
+                     "a small sweep for tests: delta in {0, 0.5, 1}, t in {0.5, 1}");
+  cli.AddInteger("--repeats", repeats, 1, 1000, "composites timed per combination (default 3)");
+  cli.app()
+      .add_option("--machine", machine,
+                  "where it ran, for the summary (default: \"N hardware threads\")")
+      ->type_name("TEXT");
+  if (const auto status = cli.Parse(args)) return *status;
+  const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   ReportOptions options;
-  options.quick = cl.Switch("--quick");
-  options.composite_repeats = int(cl.Integer("--repeats", 1, 1000).value_or(3));
+  options.quick = quick;
+  options.composite_repeats = int(repeats.value_or(3));
   std::unique_ptr<ProgressLine> line;
   options.progress = [&](int done, int total, const std::string& next) {
     if (!line) line = std::make_unique<ProgressLine>("report", total, "steps");
     line->Update(done, next);
   };
-  const std::string machine =
-      cl.Value("--machine")
-          .value_or(std::to_string(std::thread::hardware_concurrency()) + " hardware threads");
   const ReportResult result = RunReport(scene, options);
   line.reset();
   const std::vector<ReportRow>& rows = result.rows;
-  WriteReport(*cl.Value("--out"), scene, result, machine);
+  WriteReport(out_dir, scene, result, machine);
 
   std::printf(
       "superz report: %zu combinations; exact mode at delta = %g (targets: mean opacity "
@@ -69,8 +75,7 @@ int ReportCommand(const Args& args) {
                 ToString(r.criterion).c_str(), r.transparency, r.errors.mean_opacity,
                 r.errors.max_opacity, r.errors.mean_color, ok ? "PASS" : "FAIL");
   }
-  std::printf("superz report: target %s; wrote %s\n", pass ? "PASS" : "FAIL",
-              cl.Value("--out")->c_str());
+  std::printf("superz report: target %s; wrote %s\n", pass ? "PASS" : "FAIL", out_dir.c_str());
   return 0;
 }
 

@@ -1,7 +1,9 @@
 #include <cstdio>
 #include <optional>
+#include <string>
+#include <vector>
 
-#include "app/command_line.h"
+#include "app/command_options.h"
 #include "app/commands.h"
 #include "app/interrupt.h"
 #include "app/run_preview.h"
@@ -12,11 +14,8 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage =
-    R"(usage: superz run SCENE --out DIR [--set KEY=VALUE]... [--duration S]
-                  [--no-frames] [--no-preview] [--force]
-
-Replays the scene's device (its trajectory) through the loop on a simulated clock and writes
+constexpr const char* kDescription =
+    R"(Replays the scene's device (its trajectory) through the loop on a simulated clock and writes
 under DIR: frames/frame_NNNNN.png (one per graphics frame), last_frame.png, frames.csv (per frame:
 dirty rectangle, pixels, segments, fragments, rasterize/merge/total ms), haptics.csv (per haptic
 step: device tip and its proxy, the contact, the lists' query at the tip, force and torque,
@@ -25,10 +24,10 @@ list statistics, contacts and yields, the passivity observer, every device count
 For a person to look at, also preview.gif (every frame, looping, with a display: time, force
 vector and magnitude, the material in contact, yield and saturation events, an arrow along the
 force at the tip) and contact_sheet.png (12 evenly spaced frames with their displays, each
-labelled with its time and force); the frames themselves stay pure composites.
-  --no-preview       write neither preview.gif nor contact_sheet.png
+labelled with its time and force); the frames themselves stay pure composites.)";
 
-DIR must be new or empty. --force replaces an earlier run's outputs there: it removes the files
+constexpr const char* kFooter =
+    R"(DIR must be new or empty. --force replaces an earlier run's outputs there: it removes the files
 a run writes (frames/frame_NNNNN.png, frames.csv, haptics.csv, summary.json, last_frame.png,
 preview.gif, contact_sheet.png) and
 refuses, removing nothing, a folder that holds anything else.
@@ -36,30 +35,40 @@ refuses, removing nothing, a folder that holds anything else.
 Ctrl-C (SIGINT) or SIGTERM finishes the frame in progress, writes the outputs so far with
 "complete": false in summary.json (its "frames" say how many frame files exist) and exits 130 or
 143; a second Ctrl-C ends it at once, leaving only temporary .superz-tmp-* files beside the
-finished frames and no CSV or summary.
-)";
+finished frames and no CSV or summary.)";
 
 }  // namespace
 
 int RunCommand(const Args& args) {
-  if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {"--out", "--set", "--duration"},
-                       {"--no-frames", "--no-preview", "--force"});
-  if (cl.positionals().size() != 1 || !cl.Value("--out")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  const SceneDescription description = ParseSceneFile(cl.positionals()[0], cl.Values("--set"));
+  CommandOptions cli("run", kDescription, kFooter);
+  std::string scene_file, out_dir;
+  std::vector<std::string> overrides;
+  std::optional<double> duration;
+  bool no_frames = false, no_preview = false, force = false;
+  cli.AddScene(scene_file);
+  cli.app()
+      .add_option("--out", out_dir, "the run's folder (made when missing)")
+      ->type_name("DIR")
+      ->required();
+  cli.AddOverrides(overrides);
+  cli.AddNumber("--duration", duration, 0, 1e6,
+                "simulated seconds to run, from the start (default: the scene's\n"
+                "[sim] duration, else its trajectory's)")
+      ->type_name("S");
+  cli.app().add_flag("--no-frames", no_frames, "write no frames/frame_NNNNN.png");
+  cli.app().add_flag("--no-preview", no_preview, "write neither preview.gif nor contact_sheet.png");
+  cli.app().add_flag("--force", force, "replace an earlier run's outputs in DIR (see below)");
+  if (const auto status = cli.Parse(args)) return *status;
+  const SceneDescription description = ParseSceneFile(scene_file, overrides);
   RunOptions options;
-  options.out_dir = *cl.Value("--out");
-  options.write_frames = !cl.Switch("--no-frames");
-  options.duration = cl.Number("--duration", 0, 1e6);
-  PrepareRunFolder(options.out_dir, cl.Switch("--force"), "--out");  // before the cast
+  options.out_dir = out_dir;
+  options.write_frames = !no_frames;
+  options.duration = duration;
+  PrepareRunFolder(options.out_dir, force, "--out");  // before the cast
   const SceneModel scene = LoadScene(description);
   Simulation simulation(scene);
   std::optional<RunPreview> preview;
-  if (!cl.Switch("--no-preview"))
-    options.observer = &preview.emplace(simulation.runtime(), options.out_dir);
+  if (!no_preview) options.observer = &preview.emplace(simulation.runtime(), options.out_dir);
   const InterruptGuard interrupt;  // from here on a signal ends the run after its frame
   options.stop = interrupt.flag();
   const RunSummary s = simulation.Run(options);

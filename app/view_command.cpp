@@ -1,6 +1,9 @@
 #include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
 
-#include "app/command_line.h"
+#include "app/command_options.h"
 #include "app/commands.h"
 #include "app/viewer.h"
 #include "superz/base/check.h"
@@ -9,41 +12,47 @@
 namespace superz {
 namespace {
 
-constexpr const char* kUsage =
-    R"(usage: superz view SCENE [--set KEY=VALUE]... [--scale N]
-                   [--frames N --screenshot FILE.png]
-
-Opens a window showing the scene's super-z composite with the probe merged, the probe driven by
+constexpr const char* kDescription =
+    R"(Opens a window showing the scene's super-z composite with the probe merged, the probe driven by
 the scene's device: a trajectory replays on the wall clock; a virtual device's hand follows the
 mouse (drag with the left button: move in the image plane at the probe's depth; scroll: depth).
 Keys: 1..9 select a material, +/- change its transparency (re-composite only), space pauses,
-r restarts, Esc or q quits. The title bar shows the mode and frame times.
+r restarts, Esc or q quits. The title bar shows the mode and frame times.)";
 
-  --frames N         stop after N frames, on the simulated clock (frame i at i / sim.frame_rate)
-  --screenshot FILE  after the last frame, write the window's framebuffer as PNG (with --frames,
-                     the window is at 1 window pixel per image pixel unless --scale says)
-  --scale N          window pixels per image pixel (default: 1 headless, else the window ≥ 512)
-Headless: xvfb-run -a superz view scenes/default.toml --frames 30 --screenshot v.png
-)";
+constexpr const char* kFooter =
+    "Headless: xvfb-run -a superz view scenes/default.toml --frames 30 --screenshot v.png";
 
 }  // namespace
 
 int ViewCommand(const Args& args) {
-  if (WantsHelp(args, kUsage)) return 0;
-  const CommandLine cl(args, {"--set", "--frames", "--screenshot", "--scale"}, {});
-  if (cl.positionals().size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  CommandOptions cli("view", kDescription, kFooter);
+  std::string scene_file, screenshot;
+  std::vector<std::string> overrides;
+  std::optional<long> frames, scale;
+  cli.AddScene(scene_file);
+  cli.AddOverrides(overrides);
+  cli.AddInteger("--scale", scale, 1, 64,
+                 "window pixels per image pixel (default: 1 headless, else the\n"
+                 "window ≥ 512)");
+  cli.AddInteger("--frames", frames, 1, 100000000,
+                 "stop after N frames, on the simulated clock (frame i at\n"
+                 "i / sim.frame_rate)");
+  cli.app()
+      .add_option("--screenshot", screenshot,
+                  "after the last frame, write the window's framebuffer as PNG (with\n"
+                  "--frames, the window is at 1 window pixel per image pixel unless\n"
+                  "--scale says)")
+      ->type_name("FILE.png");
+  if (const auto status = cli.Parse(args)) return *status;
   Viewer::RequireCompiled();  // before the scene's (long) load
   ViewerOptions options;
-  options.frames = cl.Integer("--frames", 1, 100000000).value_or(0);
-  if (auto s = cl.Value("--screenshot")) options.screenshot = *s;
-  options.scale = int(cl.Integer("--scale", 1, 64).value_or(0));
+  options.frames = frames.value_or(0);
+  options.screenshot = screenshot;
+  options.scale = int(scale.value_or(0));
   if (!options.screenshot.empty() && options.frames == 0)
     throw InputError("--screenshot " + options.screenshot.string() +
                      ": needs --frames N (how many frames to render before it)");
-  const SceneModel scene = LoadScene(ParseSceneFile(cl.positionals()[0], cl.Values("--set")));
+  const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   Viewer viewer(scene, options);
   const int status = viewer.Run();
   std::printf("superz view: %s\n", viewer.StatusLine().c_str());

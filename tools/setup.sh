@@ -25,7 +25,7 @@ packages=(
   build-essential cmake pkg-config ccache clang libclang-rt-14-dev
   libeigen3-dev libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libglfw3-dev libosmesa6-dev libgl-dev
-  libtomlplusplus-dev nlohmann-json3-dev
+  libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libnifti2-dev libteem-dev libopenexr-dev zlib1g-dev libpng-dev
   libcairo2-dev fonts-dejavu-core libgif-dev
   libgtest-dev libgmock-dev libbenchmark-dev

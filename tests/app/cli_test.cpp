@@ -15,6 +15,7 @@
 
 #include "superz/geometry/volume_io.h"
 #include "superz/render/deep_exr.h"
+#include "superz/render/image.h"
 #include "tests/support/csv_table.h"
 #include "tests/support/read_file.h"
 #include "tests/support/superz_cli.h"
@@ -38,8 +39,9 @@ TEST(Cli, UnknownCommandAndOptionFail) {
   EXPECT_EQ(Superz({"frobnicate"}), 2);
   EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("unknown command 'frobnicate'"));
   ::testing::internal::CaptureStderr();
-  EXPECT_EQ(Superz({"render", "x.toml", "--out", "x.png", "--colour", "red"}), 1);
-  EXPECT_THAT(::testing::internal::GetCapturedStderr(), HasSubstr("unknown option '--colour'"));
+  EXPECT_EQ(Superz({"render", "x.toml", "--out", "x.png", "--colour", "red"}), 2);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(),
+              HasSubstr("superz render: unknown option '--colour'"));
 }
 
 TEST(Cli, VersionNamesTheReleaseAndTheBuild) {
@@ -54,12 +56,61 @@ TEST(Cli, VersionNamesTheReleaseAndTheBuild) {
 }
 
 TEST(Cli, EveryCommandHasHelp) {
-  for (const char* command :
-       {"info", "render", "run", "record", "report", "bench", "view", "export"}) {
+  // Each command's help: its usage line, the start of its description (the user documentation
+  // of what it does and writes), and one of its own options with that option's description.
+  const std::vector<std::vector<std::string>> expected = {
+      {"info", "A volume (.inr, .inr.gz", "--labels", "as labels"},
+      {"render", "Renders one frame of SCENE", "--reference [FILE]", "per-sample ray cast"},
+      {"run", "Replays the scene's device (its trajectory)", "--no-preview",
+       "write neither preview.gif nor contact_sheet.png"},
+      {"record", "Records a trajectory from the virtual device", "--seed N", "tremor's seed"},
+      {"report", "Error against run time (the paper's Figs. 29-32)", "--quick", "a small sweep"},
+      {"bench", "Frame-time regression check", "--update-baseline", "write the run's counters"},
+      {"view", "Opens a window showing the scene's super-z composite", "--screenshot FILE.png",
+       "the window's framebuffer"},
+      {"export", "Writes what a peer renderer needs", "--out DIR", "the folder to write"},
+  };
+  for (const std::vector<std::string>& e : expected) {
     ::testing::internal::CaptureStdout();
-    EXPECT_EQ(Superz({command, "--help"}), 0) << command;
-    EXPECT_THAT(::testing::internal::GetCapturedStdout(), HasSubstr("usage: superz")) << command;
+    EXPECT_EQ(Superz({e[0], "--help"}), 0) << e[0];
+    const std::string help = ::testing::internal::GetCapturedStdout();
+    EXPECT_THAT(help, HasSubstr("usage: superz " + e[0] + " ")) << e[0];
+    for (std::size_t i = 1; i < e.size(); ++i) EXPECT_THAT(help, HasSubstr(e[i])) << e[0];
   }
+  // run's help still explains the outputs and the interrupt.
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"run", "-h"}), 0);
+  const std::string run = ::testing::internal::GetCapturedStdout();
+  for (const char* text : {"haptics.csv (per haptic", "summary.json", "contact_sheet.png",
+                           "DIR must be new or empty", "Ctrl-C (SIGINT)"})
+    EXPECT_THAT(run, HasSubstr(text));
+}
+
+TEST(Cli, UsageErrorsNameTheOptionAndExit2) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"run", "s.toml", "--out", "d", "--duration", "-1"},
+       "superz run: --duration: expected a number in [0, 1e6], got '-1'"},
+      {{"view", "s.toml", "--scale", "65"},
+       "superz view: --scale: expected an integer in [1, 64], got '65'"},
+      {{"render", "s.toml", "--out"}, "superz render: --out: "},
+      {{"record", "s.toml"}, "superz record: --out is required"},
+      {{"export", "--out", "d"}, "superz export: SCENE is required"},
+      {{"bench", "a.toml", "b.toml"}, "superz bench: unexpected argument 'b.toml'"},
+      {{"info", "--lables", "a.nii"}, "superz info: unknown option '--lables'"},
+  };
+  for (const auto& [args, expected] : cases) {
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(Superz(args), 2) << expected;
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_THAT(err, HasSubstr(expected));
+    EXPECT_THAT(err, HasSubstr("usage: superz " + args[0] + " ")) << expected;
+  }
+  // Top level: an unknown command or option lists the commands.
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(Superz({"--frobnicate"}), 2);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(err, HasSubstr("superz: unknown option '--frobnicate'"));
+  EXPECT_THAT(err, ::testing::ContainsRegex("\n  export +SCENE --out DIR: the scene's volumes"));
 }
 
 TEST(Cli, InfoListsLabelsOfAVolume) {
@@ -148,6 +199,23 @@ TEST(Cli, RenderWritesTheImageAndStats) {
   ::testing::internal::GetCapturedStdout();
   EXPECT_GT(fs::file_size(dir / "a.png"), 100u);
   EXPECT_THAT(Read(dir / "a.json"), HasSubstr("\"delta\": 0.5"));
+}
+
+// --set twice on one key: both applied, in order (the second wins); --flag=value works.
+TEST(Cli, RenderAppliesEachSetInOrderAndTakesEqualsValues) {
+  const testing::TempDir dir("cli");
+  std::ofstream(dir / "s.toml") << "[volume]\nphantom = \"spheres\"\nsize = [24, 24, 24]\n"
+                                   "[render]\nwidth = 32\nheight = 32\nstep = 1.0\n";
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(Superz({"render", (dir / "s.toml").string(), "--out=" + (dir / "a.png").string(),
+                    "--set", "render.width=16", "--set=render.height=8", "--set", "render.width=12",
+                    "--stats=" + (dir / "a.json").string()}),
+            0);
+  ::testing::internal::GetCapturedStdout();
+  const auto stats = nlohmann::json::parse(Read(dir / "a.json"));
+  EXPECT_EQ(stats["width"], 12);
+  EXPECT_EQ(stats["height"], 8);
+  EXPECT_EQ(ReadImage(dir / "a.png").width, 12);
 }
 
 TEST(Cli, RenderChecksEveryOutputPathBeforeAnyWork) {

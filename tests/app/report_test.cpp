@@ -203,12 +203,12 @@ TEST_F(ReportTest, CommandChecksItsArguments) {
                        "render.nonsense=1"});
       },
       ::testing::ThrowsMessage<InputError>(HasSubstr("nonsense")));
-  EXPECT_THAT(
-      [&] {
-        ReportCommand(
-            {(*dir_ / "scene.toml").string(), "--out", (*dir_ / "x").string(), "--repeats", "0"});
-      },
-      ::testing::ThrowsMessage<InputError>(HasSubstr("--repeats")));
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(ReportCommand({(*dir_ / "scene.toml").string(), "--out", (*dir_ / "x").string(),
+                           "--repeats", "0"}),
+            2);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(),
+              HasSubstr("--repeats: expected an integer in [1, 1000], got '0'"));
 }
 
 }  // namespace
