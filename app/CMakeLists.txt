@@ -1,7 +1,7 @@
 # The superz program and what only it needs: the command line, its commands, the viewer, the
 # report, its plots and the frame benchmark. The command line is CLI11's (header-only): the
 # program's dependency alone, never the installed libraries'.
-find_package(CLI11 CONFIG REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
 superz_add_library(app)
 superz_add_optional_sources(superz_app glfw ${SUPERZ_WITH_VIEWER})
 target_link_libraries(superz_app

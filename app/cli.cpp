@@ -13,7 +13,7 @@
 namespace superz {
 namespace {
 
-constexpr const char* kDescription = "superz — haptic probe simulation on super-z depth buffers";
+constexpr const char* kDescription = "superz — haptic probe simulation on super-z depth buffers\n";
 constexpr const char* kFooter =
     "superz COMMAND --help for each command's options and outputs; superz --version for the build.";
 
@@ -83,15 +83,14 @@ int RunCli(int argc, char** argv) {
   } catch (const CLI::CallForHelp&) {
     std::fputs(cli.help().c_str(), stdout);
     return 0;
-  } catch (const CLI::ParseError& e) {
-    const std::vector<std::string> extras = cli.remaining();
-    if (!dynamic_cast<const CLI::ExtrasError*>(&e) || extras.empty())
-      std::fprintf(stderr, "superz: %s\n", e.what());
-    else if (extras[0][0] == '-')
-      std::fprintf(stderr, "superz: unknown option '%s'\n", extras[0].c_str());
-    else
-      std::fprintf(stderr, "superz: unknown command '%s'\n", extras[0].c_str());
+  } catch (const CLI::ExtrasError&) {
+    const std::string first = cli.remaining().front();
+    std::fprintf(stderr, "superz: unknown %s '%s'\n", first[0] == '-' ? "option" : "command",
+                 first.c_str());
     std::fputs(cli.help().c_str(), stderr);
+    return 2;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "superz: %s\n%s", e.what(), cli.help().c_str());
     return 2;
   }
   if (version) {

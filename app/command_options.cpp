@@ -39,17 +39,18 @@ std::string UsageWord(const CLI::Option& option) {
 class CommandHelp : public CLI::Formatter {
  public:
   std::string make_usage(const CLI::App* app, std::string name) const override {
-    std::string usage = "usage: " + name, line = usage;
-    const std::string indent(usage.size() + 1, ' ');
+    std::string usage = "usage: " + name;
+    const std::string indent(usage.size(), ' ');  // a wrapped line starts under the first word
+    std::size_t line_start = 0;
     for (const CLI::Option* option : app->get_options()) {
       if (option == app->get_help_ptr()) continue;
       const std::string word = UsageWord(*option);
-      if (line.size() + 1 + word.size() > kHelpColumns) {
-        usage += "\n" + indent.substr(1);
-        line = indent.substr(1);
+      if (usage.size() - line_start + 1 + word.size() > kHelpColumns) {
+        usage += "\n";
+        line_start = usage.size();
+        usage += indent;
       }
       usage += " " + word;
-      line += " " + word;
     }
     return usage + "\n";
   }
