@@ -5,8 +5,8 @@ find_package(CLI11 2.1 CONFIG REQUIRED)
 superz_add_library(app)
 superz_add_optional_sources(superz_app glfw ${SUPERZ_WITH_VIEWER})
 target_link_libraries(superz_app
-  PUBLIC superz::sim CLI11::CLI11  # app/command_options.h includes CLI11
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC superz::sim
+  PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads
           PkgConfig::CAIRO PkgConfig::PLPLOT GIF::GIF)
 # --version: the release and the build type ("unnamed" when CMAKE_BUILD_TYPE is not set).
 set(superz_build_type "${CMAKE_BUILD_TYPE}")

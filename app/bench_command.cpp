@@ -34,56 +34,51 @@ constexpr const char* kFooter =
 
 int BenchCommand(const Args& args) {
   CommandOptions cli("bench", kDescription, kFooter);
-  std::string scene_file, baseline_file, machine, json_file;
+  std::string scene_file;
   std::vector<std::string> overrides;
+  std::optional<std::string> baseline_file, machine, json_file;
   std::optional<long> frames;
   std::optional<double> counter_tolerance, ratio_tolerance;
   bool update_baseline = false;
   cli.AddScene(scene_file);
-  cli.app()
-      .add_option("--baseline", baseline_file,
-                  "compare with this baseline (bench/baselines/default.json)")
-      ->type_name("FILE.json");
-  cli.app().add_flag("--update-baseline", update_baseline,
-                     "write the run's counters and ratios to --baseline instead");
-  cli.AddInteger("--frames", frames, 2, 1000000, "frames to render (default 120)");
+  cli.AddValue("--baseline", baseline_file, "FILE.json",
+               "compare with this baseline (bench/baselines/default.json)");
+  cli.AddSwitch("--update-baseline", update_baseline,
+                "write the run's counters and ratios to --baseline instead");
+  cli.AddInteger("--frames", frames, 2, 1000000, "N", "frames to render (default 120)");
   cli.AddOverrides(overrides);
-  cli.AddNumber("--counter-tolerance", counter_tolerance, 0, 1,
+  cli.AddNumber("--counter-tolerance", counter_tolerance, 0, 1, "X",
                 "relative difference allowed in a counter (default 0.02)");
-  cli.AddNumber("--ratio-tolerance", ratio_tolerance, 0, 1,
+  cli.AddNumber("--ratio-tolerance", ratio_tolerance, 0, 1, "X",
                 "fraction a ratio may fall below its baseline (default 0.5)");
-  cli.app()
-      .add_option("--machine", machine, "where the baseline was made, stored in it")
-      ->type_name("TEXT");
-  cli.app()
-      .add_option("--json", json_file,
-                  "also write the run's times (median, p99, ...), ratios and counters")
-      ->type_name("FILE.json");
+  cli.AddValue("--machine", machine, "TEXT", "where the baseline was made, stored in it");
+  cli.AddValue("--json", json_file, "FILE.json",
+               "also write the run's times (median, p99, ...), ratios and counters");
   if (const auto status = cli.Parse(args)) return *status;
-  if (update_baseline && baseline_file.empty())
+  if (update_baseline && !baseline_file)
     throw InputError("bench: --update-baseline needs --baseline FILE.json to write");
   BenchTolerances tolerances;
   tolerances.counters = counter_tolerance.value_or(tolerances.counters);
   tolerances.ratios = ratio_tolerance.value_or(tolerances.ratios);
   // Read the baseline first: a bad file fails before minutes of work.
   BenchBaseline baseline;
-  const bool compare = !baseline_file.empty() && !update_baseline;
-  if (compare) baseline = ReadBaseline(baseline_file);
-  if (!json_file.empty()) CheckWritableFile(json_file, "--json");
+  const bool compare = baseline_file && !update_baseline;
+  if (compare) baseline = ReadBaseline(*baseline_file);
+  if (json_file) CheckWritableFile(*json_file, "--json");
 
   const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   BenchOptions options;
   options.frames = int(frames.value_or(options.frames));
   const BenchReplay result = RunBenchReplay(scene, options);
   std::fputs(FormatBenchTable(result, compare ? &baseline : nullptr, tolerances).c_str(), stdout);
-  if (!json_file.empty()) {
-    WriteBenchJson(json_file, result);
-    std::printf("superz bench: wrote %s\n", json_file.c_str());
+  if (json_file) {
+    WriteBenchJson(*json_file, result);
+    std::printf("superz bench: wrote %s\n", json_file->c_str());
   }
 
   if (update_baseline) {
-    WriteBaseline(baseline_file, BaselineOf(result, machine));
-    std::printf("superz bench: wrote the baseline %s\n", baseline_file.c_str());
+    WriteBaseline(*baseline_file, BaselineOf(result, machine.value_or("")));
+    std::printf("superz bench: wrote the baseline %s\n", baseline_file->c_str());
     return 0;
   }
   if (!compare) return 0;
@@ -91,7 +86,7 @@ int BenchCommand(const Args& args) {
   for (const BenchRegression& r : regressions)
     std::fprintf(stderr, "superz bench: %s\n", r.ToString().c_str());
   std::printf("superz bench: %s against %s\n", regressions.empty() ? "no regression" : "REGRESSION",
-              baseline_file.c_str());
+              baseline_file->c_str());
   return regressions.empty() ? 0 : 1;
 }
 

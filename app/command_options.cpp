@@ -1,5 +1,6 @@
 #include "app/command_options.h"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -73,30 +74,60 @@ std::string ExtrasMessage(const std::vector<std::string>& extras) {
 
 CommandOptions::CommandOptions(const std::string& name, const std::string& description,
                                const std::string& footer)
-    : name_(name), app_(description, "superz " + name) {
-  app_.formatter(std::make_shared<CommandHelp>());
-  app_.get_formatter()->column_width(24);
-  app_.footer(footer);
-  app_.set_help_flag("-h,--help", "print this help and exit");
-  app_.option_defaults()->take_last();  // an option given twice: the last one wins
+    : name_(name), app_(std::make_unique<CLI::App>(description, "superz " + name)) {
+  app_->formatter(std::make_shared<CommandHelp>());
+  app_->get_formatter()->column_width(24);
+  app_->footer(footer);
+  app_->set_help_flag("-h,--help", "print this help and exit");
+  app_->option_defaults()->take_last();  // an option given twice: the last one wins
 }
 
-CLI::Option* CommandOptions::AddScene(std::string& scene) {
-  return app_.add_option("SCENE", scene, "the scene file (.toml)")->type_name("")->required();
+CommandOptions::~CommandOptions() = default;
+
+void CommandOptions::AddPositional(const std::string& name, std::string& value,
+                                   const std::string& description) {
+  app_->add_option(name, value, description)->type_name("")->required();
 }
 
-CLI::Option* CommandOptions::AddOverrides(std::vector<std::string>& overrides) {
-  return app_
-      .add_option("--set", overrides,
-                  "override a scene key first (render.delta=0.3,\n"
-                  "material.skin.transparency=0.5); repeatable, applied in order")
+void CommandOptions::AddScene(std::string& scene) {
+  AddPositional("SCENE", scene, "the scene file (.toml)");
+}
+
+void CommandOptions::AddRequiredValue(const std::string& flag, std::string& value,
+                                      const std::string& type, const std::string& description) {
+  app_->add_option(flag, value, description)->type_name(type)->required();
+}
+
+void CommandOptions::AddValue(const std::string& flag, std::optional<std::string>& value,
+                              const std::string& type, const std::string& description) {
+  const auto keep = [&value](const std::string& text) { value = text; };
+  app_->add_option_function<std::string>(flag, keep, description)->type_name(type);
+}
+
+void CommandOptions::AddOptionalValue(const std::string& flag, std::optional<std::string>& value,
+                                      const std::string& type, const std::string& description) {
+  const auto keep = [&value](const std::string& text) { value = text; };
+  app_->add_option_function<std::string>(flag, keep, description)
+      ->expected(0, 1)
+      ->type_name("[" + type + "]");
+}
+
+void CommandOptions::AddSwitch(const std::string& flag, bool& value,
+                               const std::string& description) {
+  app_->add_flag(flag, value, description);
+}
+
+void CommandOptions::AddOverrides(std::vector<std::string>& overrides) {
+  app_->add_option("--set", overrides,
+                   "override a scene key first (render.delta=0.3,\n"
+                   "material.skin.transparency=0.5); repeatable, applied in order")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false)  // one value each time: `--set a=1 SCENE` keeps the scene
       ->take_all();
 }
 
-CLI::Option* CommandOptions::AddInteger(const std::string& flag, std::optional<long>& value,
-                                        long lo, long hi, const std::string& description) {
+void CommandOptions::AddInteger(const std::string& flag, std::optional<long>& value, long lo,
+                                long hi, const std::string& type, const std::string& description) {
   const auto parse = [&value, flag, lo, hi](const std::string& text) {
     long x = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
@@ -105,11 +136,11 @@ CLI::Option* CommandOptions::AddInteger(const std::string& flag, std::optional<l
                                            std::to_string(hi) + "], got '" + text + "'");
     value = x;
   };
-  return app_.add_option_function<std::string>(flag, parse, description)->type_name("N");
+  app_->add_option_function<std::string>(flag, parse, description)->type_name(type);
 }
 
-CLI::Option* CommandOptions::AddNumber(const std::string& flag, std::optional<double>& value,
-                                       double lo, double hi, const std::string& description) {
+void CommandOptions::AddNumber(const std::string& flag, std::optional<double>& value, double lo,
+                               double hi, const std::string& type, const std::string& description) {
   const auto parse = [&value, flag, lo, hi](const std::string& text) {
     char* end = nullptr;
     const double x = std::strtod(text.c_str(), &end);
@@ -118,19 +149,19 @@ CLI::Option* CommandOptions::AddNumber(const std::string& flag, std::optional<do
                                            Shortest(hi) + "], got '" + text + "'");
     value = x;
   };
-  return app_.add_option_function<std::string>(flag, parse, description)->type_name("X");
+  app_->add_option_function<std::string>(flag, parse, description)->type_name(type);
 }
 
 std::optional<int> CommandOptions::Parse(const Args& args) {
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // as CLI11 consumes them
   try {
-    app_.parse(reversed);
+    app_->parse(reversed);
     return std::nullopt;
   } catch (const CLI::CallForHelp&) {
-    std::fputs(app_.help().c_str(), stdout);
+    std::fputs(app_->help().c_str(), stdout);
     return 0;
   } catch (const CLI::ExtrasError&) {
-    return UsageError(ExtrasMessage(app_.remaining()));
+    return UsageError(ExtrasMessage(app_->remaining()));
   } catch (const CLI::ParseError& e) {
     return UsageError(e.what());
   }
@@ -138,7 +169,7 @@ std::optional<int> CommandOptions::Parse(const Args& args) {
 
 int CommandOptions::UsageError(const std::string& message) const {
   std::fprintf(stderr, "superz %s: %s\n%s", name_.c_str(), message.c_str(),
-               CommandHelp().make_usage(&app_, app_.get_name()).c_str());
+               CommandHelp().make_usage(app_.get(), app_->get_name()).c_str());
   return 2;
 }
 

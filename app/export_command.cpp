@@ -30,10 +30,7 @@ int ExportCommand(const Args& args) {
   std::string scene_file, out_dir;
   std::vector<std::string> overrides;
   cli.AddScene(scene_file);
-  cli.app()
-      .add_option("--out", out_dir, "the folder to write (made when missing)")
-      ->type_name("DIR")
-      ->required();
+  cli.AddRequiredValue("--out", out_dir, "DIR", "the folder to write (made when missing)");
   cli.AddOverrides(overrides);
   if (const auto status = cli.Parse(args)) return *status;
   const std::filesystem::path dir = out_dir;

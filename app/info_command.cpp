@@ -135,10 +135,10 @@ int InfoCommand(const Args& args) {
   CommandOptions cli("info", kDescription);
   std::string file;
   bool labels = false, intensities = false;
-  cli.app().add_option("FILE", file, "a volume or mesh file")->type_name("")->required();
-  cli.app().add_flag("--labels", labels, "list an integer volume's values as labels");
-  cli.app().add_flag("--intensities", intensities,
-                     "give an integer volume's value range, percentiles and histogram");
+  cli.AddPositional("FILE", file, "a volume or mesh file");
+  cli.AddSwitch("--labels", labels, "list an integer volume's values as labels");
+  cli.AddSwitch("--intensities", intensities,
+                "give an integer volume's value range, percentiles and histogram");
   if (const auto status = cli.Parse(args)) return *status;
   if (labels && intensities) throw InputError("--labels and --intensities: give at most one");
   const std::filesystem::path path = file;

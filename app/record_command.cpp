@@ -26,25 +26,25 @@ for bit (scenes/trajectories/regenerate.sh remakes every committed trajectory).)
 
 int RecordCommand(const Args& args) {
   CommandOptions cli("record", kDescription);
-  std::string scene_file, out_file, script_path;
+  std::string scene_file, out_file;
   std::vector<std::string> overrides;
+  std::optional<std::string> script_file;
   std::optional<long> seed;
   cli.AddScene(scene_file);
-  cli.app()
-      .add_option("--out", out_file, "the trajectory CSV to write")
-      ->type_name("TRAJ.csv")
-      ->required();
-  cli.app()
-      .add_option("--script", script_path,
-                  "the waypoint script (default: the scene's [device] script)")
-      ->type_name("FILE.waypoints");
-  cli.AddInteger("--seed", seed, 0, 1L << 62, "the tremor's seed (default: the script's)");
+  cli.AddRequiredValue("--out", out_file, "TRAJ.csv", "the trajectory CSV to write");
+  cli.AddValue("--script", script_file, "FILE.waypoints",
+               "the waypoint script (default: the scene's [device] script)");
+  cli.AddInteger("--seed", seed, 0, 1L << 62, "N", "the tremor's seed (default: the script's)");
   cli.AddOverrides(overrides);
   if (const auto status = cli.Parse(args)) return *status;
   CheckWritableFile(out_file, "--out");  // before any work
   const SceneDescription scene = ParseSceneFile(scene_file, overrides);
-  if (script_path.empty() && scene.device) script_path = scene.device->script.string();
-  if (script_path.empty())
+  std::string script_path;
+  if (script_file)
+    script_path = *script_file;
+  else if (scene.device && !scene.device->script.empty())
+    script_path = scene.device->script.string();
+  else
     throw InputError(scene.file.string() +
                      ": no waypoint script: give --script FILE.waypoints or [device] script");
   const WaypointScript script = ReadWaypointScript(script_path);

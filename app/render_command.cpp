@@ -67,58 +67,41 @@ std::optional<std::filesystem::path> ErrorMapFile(bool reference,
 
 int RenderCommand(const Args& args) {
   CommandOptions cli("render", kDescription);
-  std::string scene_file, out_file, reference_text, error_map_text, deep_file, stats_file,
-      overlap_file;
+  std::string scene_file, out_file;
   std::vector<std::string> overrides;
+  std::optional<std::string> deep_file, stats_file, reference_arg, error_map_file, overlap_file;
   cli.AddScene(scene_file);
-  cli.app()
-      .add_option("--out", out_file, "the frame: .png, .pfm or .exr")
-      ->type_name("IMAGE")
-      ->required();
+  cli.AddRequiredValue("--out", out_file, "IMAGE", "the frame: .png, .pfm or .exr");
   cli.AddOverrides(overrides);
-  cli.app()
-      .add_option("--deep", deep_file,
-                  "also write the super-z buffer as a deep OpenEXR image (Z, ZBack, RGBA)")
-      ->type_name("FILE.exr");
-  cli.app()
-      .add_option("--stats", stats_file,
-                  "list statistics and timings (with --reference, errors against it)")
-      ->type_name("FILE.json");
-  const CLI::Option* reference_option =
-      cli.app()
-          .add_option("--reference", reference_text,
-                      "also render the full per-sample ray cast (with exact ray-mesh hits for\n"
-                      "the probe) in the scene's mode, report mean/max opacity error, colour\n"
-                      "error and PSNR, and write it to FILE when given (the argument after\n"
-                      "it, unless an option), with its error map beside it, FILE's name +\n"
-                      "_error.png: ref.png -> ref_error.png")
-          ->expected(0, 1)
-          ->type_name("[FILE]");
-  const CLI::Option* error_map_option =
-      cli.app()
-          .add_option("--error-map", error_map_text,
-                      "with --reference: the signed luminance error per pixel (fast minus\n"
-                      "reference, Rec. 709 luminance of the linear colour) on a diverging map,\n"
-                      "white where they agree, red where the fast image is brighter, blue\n"
-                      "darker; its colour bar's ends are +-max |error|")
-          ->type_name("FILE.png");
-  cli.app()
-      .add_option("--overlap", overlap_file,
-                  "the overlap view (the paper's Fig. 15k): segments per ray as colours,\n"
-                  "with a key on a strip to its right")
-      ->type_name("FILE");
+  cli.AddValue("--deep", deep_file, "FILE.exr",
+               "also write the super-z buffer as a deep OpenEXR image (Z, ZBack, RGBA)");
+  cli.AddValue("--stats", stats_file, "FILE.json",
+               "list statistics and timings (with --reference, errors against it)");
+  cli.AddOptionalValue("--reference", reference_arg, "FILE",
+                       "also render the full per-sample ray cast (with exact ray-mesh hits for\n"
+                       "the probe) in the scene's mode, report mean/max opacity error, colour\n"
+                       "error and PSNR, and write it to FILE when given (the argument after\n"
+                       "it, unless an option), with its error map beside it, FILE's name +\n"
+                       "_error.png: ref.png -> ref_error.png");
+  cli.AddValue("--error-map", error_map_file, "FILE.png",
+               "with --reference: the signed luminance error per pixel (fast minus\n"
+               "reference, Rec. 709 luminance of the linear colour) on a diverging map,\n"
+               "white where they agree, red where the fast image is brighter, blue\n"
+               "darker; its colour bar's ends are +-max |error|");
+  cli.AddValue("--overlap", overlap_file, "FILE",
+               "the overlap view (the paper's Fig. 15k): segments per ray as colours,\n"
+               "with a key on a strip to its right");
   if (const auto status = cli.Parse(args)) return *status;
-  const bool reference = reference_option->count() > 0;
-  std::optional<std::string> reference_file, error_map_file;
-  if (!reference_text.empty()) reference_file = reference_text;
-  if (error_map_option->count() > 0) error_map_file = error_map_text;
+  const bool reference = reference_arg.has_value();
+  std::optional<std::string> reference_file;
+  if (reference && !reference_arg->empty()) reference_file = *reference_arg;
   CheckImageFile(out_file, "--out");
   if (reference_file) CheckImageFile(*reference_file, "--reference");
   const std::optional<std::filesystem::path> error_map =
       ErrorMapFile(reference, reference_file, error_map_file);
-  if (!overlap_file.empty()) CheckImageFile(overlap_file, "--overlap");
-  if (!deep_file.empty()) CheckWritableFile(deep_file, "--deep");
-  if (!stats_file.empty()) CheckWritableFile(stats_file, "--stats");
+  if (overlap_file) CheckImageFile(*overlap_file, "--overlap");
+  if (deep_file) CheckWritableFile(*deep_file, "--deep");
+  if (stats_file) CheckWritableFile(*stats_file, "--stats");
   const auto load_start = Clock::now();
   const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   const double load_seconds = Since(load_start);
@@ -158,12 +141,12 @@ int RenderCommand(const Args& args) {
       100.0 * double(build.uniform_samples) / std::max(1.0, grid_samples),
       100.0 * double(build.skipped_samples) / std::max(1.0, grid_samples));
 
-  if (!deep_file.empty()) {
-    WriteDeepExr(deep_file, buffer, looks);
-    std::printf("superz render: deep buffer -> %s\n", deep_file.c_str());
+  if (deep_file) {
+    WriteDeepExr(*deep_file, buffer, looks);
+    std::printf("superz render: deep buffer -> %s\n", deep_file->c_str());
   }
-  if (!overlap_file.empty())
-    WriteOutputImage(overlap_file, OverlapViewWithLegend(OverlapView(buffer, looks)).image);
+  if (overlap_file)
+    WriteOutputImage(*overlap_file, OverlapViewWithLegend(OverlapView(buffer, looks)).image);
 
   nlohmann::json j;
   if (reference) {
@@ -201,7 +184,7 @@ int RenderCommand(const Args& args) {
                       {"psnr_db", e.psnr_db}};
   }
 
-  if (!stats_file.empty()) {
+  if (stats_file) {
     j["scene"] = scene.description.file.string();
     j["width"] = buffer.width;
     j["height"] = buffer.height;
@@ -224,7 +207,7 @@ int RenderCommand(const Args& args) {
     j["timings"] = {{"build_seconds", build.seconds},
                     {"composite_seconds", composite_seconds},
                     {"rasterize_seconds", frame.rasterize_seconds}};
-    WriteFileAtomically(stats_file, j.dump(2) + "\n");
+    WriteFileAtomically(*stats_file, j.dump(2) + "\n");
   }
   return 0;
 }

@@ -29,24 +29,19 @@ opacity error <= 0.01 for every t) marked PASS/FAIL.)";
 
 int ReportCommand(const Args& args) {
   CommandOptions cli("report", kDescription);
-  std::string scene_file, out_dir,
-      machine = std::to_string(std::thread::hardware_concurrency()) + " hardware threads";
+  std::string scene_file, out_dir;
   std::vector<std::string> overrides;
+  std::optional<std::string> machine;
   std::optional<long> repeats;
   bool quick = false;
   cli.AddScene(scene_file);
-  cli.app()
-      .add_option("--out", out_dir, "the report's folder (made when missing)")
-      ->type_name("DIR")
-      ->required();
+  cli.AddRequiredValue("--out", out_dir, "DIR", "the report's folder (made when missing)");
   cli.AddOverrides(overrides);
-  cli.app().add_flag("--quick", quick,
-                     "a small sweep for tests: delta in {0, 0.5, 1}, t in {0.5, 1}");
-  cli.AddInteger("--repeats", repeats, 1, 1000, "composites timed per combination (default 3)");
-  cli.app()
-      .add_option("--machine", machine,
-                  "where it ran, for the summary (default: \"N hardware threads\")")
-      ->type_name("TEXT");
+  cli.AddSwitch("--quick", quick, "a small sweep for tests: delta in {0, 0.5, 1}, t in {0.5, 1}");
+  cli.AddInteger("--repeats", repeats, 1, 1000, "N",
+                 "composites timed per combination (default 3)");
+  cli.AddValue("--machine", machine, "TEXT",
+               "where it ran, for the summary (default: \"N hardware threads\")");
   if (const auto status = cli.Parse(args)) return *status;
   const SceneModel scene = LoadScene(ParseSceneFile(scene_file, overrides));
   ReportOptions options;
@@ -57,10 +52,12 @@ int ReportCommand(const Args& args) {
     if (!line) line = std::make_unique<ProgressLine>("report", total, "steps");
     line->Update(done, next);
   };
+  const std::string machine_text =
+      machine.value_or(std::to_string(std::thread::hardware_concurrency()) + " hardware threads");
   const ReportResult result = RunReport(scene, options);
   line.reset();
   const std::vector<ReportRow>& rows = result.rows;
-  WriteReport(out_dir, scene, result, machine);
+  WriteReport(out_dir, scene, result, machine_text);
 
   std::printf(
       "superz report: %zu combinations; exact mode at delta = %g (targets: mean opacity "

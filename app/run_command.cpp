@@ -46,18 +46,14 @@ int RunCommand(const Args& args) {
   std::optional<double> duration;
   bool no_frames = false, no_preview = false, force = false;
   cli.AddScene(scene_file);
-  cli.app()
-      .add_option("--out", out_dir, "the run's folder (made when missing)")
-      ->type_name("DIR")
-      ->required();
+  cli.AddRequiredValue("--out", out_dir, "DIR", "the run's folder (made when missing)");
   cli.AddOverrides(overrides);
-  cli.AddNumber("--duration", duration, 0, 1e6,
+  cli.AddNumber("--duration", duration, 0, 1e6, "S",
                 "simulated seconds to run, from the start (default: the scene's\n"
-                "[sim] duration, else its trajectory's)")
-      ->type_name("S");
-  cli.app().add_flag("--no-frames", no_frames, "write no frames/frame_NNNNN.png");
-  cli.app().add_flag("--no-preview", no_preview, "write neither preview.gif nor contact_sheet.png");
-  cli.app().add_flag("--force", force, "replace an earlier run's outputs in DIR (see below)");
+                "[sim] duration, else its trajectory's)");
+  cli.AddSwitch("--no-frames", no_frames, "write no frames/frame_NNNNN.png");
+  cli.AddSwitch("--no-preview", no_preview, "write neither preview.gif nor contact_sheet.png");
+  cli.AddSwitch("--force", force, "replace an earlier run's outputs in DIR (see below)");
   if (const auto status = cli.Parse(args)) return *status;
   const SceneDescription description = ParseSceneFile(scene_file, overrides);
   RunOptions options;

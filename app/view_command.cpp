@@ -26,28 +26,27 @@ constexpr const char* kFooter =
 
 int ViewCommand(const Args& args) {
   CommandOptions cli("view", kDescription, kFooter);
-  std::string scene_file, screenshot;
+  std::string scene_file;
   std::vector<std::string> overrides;
   std::optional<long> frames, scale;
+  std::optional<std::string> screenshot;
   cli.AddScene(scene_file);
   cli.AddOverrides(overrides);
-  cli.AddInteger("--scale", scale, 1, 64,
+  cli.AddInteger("--scale", scale, 1, 64, "N",
                  "window pixels per image pixel (default: 1 headless, else the\n"
                  "window ≥ 512)");
-  cli.AddInteger("--frames", frames, 1, 100000000,
+  cli.AddInteger("--frames", frames, 1, 100000000, "N",
                  "stop after N frames, on the simulated clock (frame i at\n"
                  "i / sim.frame_rate)");
-  cli.app()
-      .add_option("--screenshot", screenshot,
-                  "after the last frame, write the window's framebuffer as PNG (with\n"
-                  "--frames, the window is at 1 window pixel per image pixel unless\n"
-                  "--scale says)")
-      ->type_name("FILE.png");
+  cli.AddValue("--screenshot", screenshot, "FILE.png",
+               "after the last frame, write the window's framebuffer as PNG (with\n"
+               "--frames, the window is at 1 window pixel per image pixel unless\n"
+               "--scale says)");
   if (const auto status = cli.Parse(args)) return *status;
   Viewer::RequireCompiled();  // before the scene's (long) load
   ViewerOptions options;
   options.frames = frames.value_or(0);
-  options.screenshot = screenshot;
+  if (screenshot) options.screenshot = *screenshot;
   options.scale = int(scale.value_or(0));
   if (!options.screenshot.empty() && options.frames == 0)
     throw InputError("--screenshot " + options.screenshot.string() +

@@ -12,23 +12,25 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// A command with the shapes superz's commands use: SCENE, a required --out, --set, a number, an
-// integer, a switch.
+// A command with every kind of option superz's commands use.
 struct Demo {
   CommandOptions cli{"demo", "Demonstrates every kind of option.", "A closing note."};
   std::string scene, out;
   std::vector<std::string> overrides;
   std::optional<double> duration;
   std::optional<long> frames;
+  std::optional<std::string> stats, reference;
   bool force = false;
 
   Demo() {
     cli.AddScene(scene);
-    cli.app().add_option("--out", out, "the folder to write")->type_name("DIR")->required();
+    cli.AddRequiredValue("--out", out, "DIR", "the folder to write");
     cli.AddOverrides(overrides);
-    cli.AddNumber("--duration", duration, 0, 1e6, "seconds to run");
-    cli.AddInteger("--frames", frames, 2, 1000000, "frames to render");
-    cli.app().add_flag("--force", force, "replace what is there");
+    cli.AddNumber("--duration", duration, 0, 1e6, "S", "seconds to run");
+    cli.AddInteger("--frames", frames, 2, 1000000, "N", "frames to render");
+    cli.AddSwitch("--force", force, "replace what is there");
+    cli.AddValue("--stats", stats, "FILE.json", "statistics to write");
+    cli.AddOptionalValue("--reference", reference, "FILE", "also the reference");
   }
 };
 
@@ -57,6 +59,27 @@ TEST(CommandOptions, ReadsEveryKindOfOption) {
   EXPECT_EQ(demo.frames, 12);
   EXPECT_TRUE(demo.force);
   EXPECT_TRUE(demo.overrides.empty());
+  EXPECT_FALSE(demo.stats);
+  EXPECT_FALSE(demo.reference);
+}
+
+TEST(CommandOptions, AnOptionalValueIsEmptyAloneAndTheNextArgumentOtherwise) {
+  Demo alone;
+  EXPECT_EQ(Parse(alone, {"s.toml", "--out", "d", "--reference", "--stats", "a.json"}).status, -1);
+  EXPECT_EQ(alone.reference, "");
+  EXPECT_EQ(alone.stats, "a.json");
+  Demo last;
+  EXPECT_EQ(Parse(last, {"s.toml", "--out", "d", "--reference"}).status, -1);
+  EXPECT_EQ(last.reference, "");
+  Demo with_file;
+  EXPECT_EQ(Parse(with_file, {"s.toml", "--reference", "ref.png", "--out", "d"}).status, -1);
+  EXPECT_EQ(with_file.reference, "ref.png");
+  EXPECT_EQ(with_file.scene, "s.toml");
+  // The SCENE still missing at the end is not taken as the file.
+  Demo scene_last;
+  EXPECT_EQ(Parse(scene_last, {"--out", "d", "--reference", "s.toml"}).status, -1);
+  EXPECT_EQ(scene_last.reference, "");
+  EXPECT_EQ(scene_last.scene, "s.toml");
 }
 
 TEST(CommandOptions, EqualsFormGivesTheValue) {
@@ -139,13 +162,15 @@ TEST(CommandOptions, HelpHasTheUsageDescriptionEachOptionAndTheFooter) {
     EXPECT_EQ(demo.cli.Parse({"--out", "d", flag}), 0);  // help before the missing SCENE
     const std::string help = ::testing::internal::GetCapturedStdout();
     EXPECT_THAT(help, HasSubstr("usage: superz demo SCENE --out DIR [--set KEY=VALUE]... "
-                                "[--duration X] [--frames N] [--force]\n\n"
+                                "[--duration S] [--frames N] [--force]\n"
+                                "                   [--stats FILE.json] [--reference [FILE]]\n\n"
                                 "Demonstrates every kind of option.\n"));
     // Each option on its line with its description.
     for (const char* line :
          {"SCENE REQUIRED +the scene file", "--out DIR REQUIRED +the folder to write",
-          "--duration X +seconds to run", "--frames N +frames to render",
-          "--force +replace what is there", "--set KEY=VALUE \\.\\.\\. +override a scene key"})
+          "--duration S +seconds to run", "--frames N +frames to render",
+          "--force +replace what is there", "--reference \\[FILE\\] +also the reference",
+          "--set KEY=VALUE \\.\\.\\. +override a scene key"})
       EXPECT_THAT(help, ::testing::ContainsRegex(line));
     EXPECT_THAT(help, ::testing::EndsWith("A closing note.\n"));
   }
