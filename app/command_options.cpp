@@ -76,7 +76,7 @@ CommandOptions::CommandOptions(const std::string& name, const std::string& descr
                                const std::string& footer)
     : name_(name), app_(std::make_unique<CLI::App>(description, "superz " + name)) {
   app_->formatter(std::make_shared<CommandHelp>());
-  app_->get_formatter()->column_width(24);
+  app_->get_formatter()->column_width(24);  // "--out IMAGE REQUIRED" and its description
   app_->footer(footer);
   app_->set_help_flag("-h,--help", "print this help and exit");
   app_->option_defaults()->take_last();  // an option given twice: the last one wins
