@@ -40,7 +40,7 @@ std::vector<long> SheetFrames(long num_frames, int count) {
 
 RunPreview::RunPreview(const SceneRuntime& runtime, const std::filesystem::path& out_dir,
                        RunPreviewOptions options)
-    : runtime_(runtime), out_dir_(out_dir), options_(options) {
+    : runtime_(runtime), out_dir_(out_dir), options_(options), hud_(runtime.materials()) {
   if (options.sheet_frames < 1 || options.sheet_columns < 1)
     throw InputError("run preview: " + std::to_string(options.sheet_frames) + " frames in " +
                      std::to_string(options.sheet_columns) + " columns, expected both >= 1");
@@ -53,32 +53,11 @@ void RunPreview::Start(long num_frames, double frame_period) {
   sheet_indices_ = SheetFrames(num_frames, options_.sheet_frames);
 }
 
-void RunPreview::HapticStep(const HapticRecord& record) {
-  has_step_ = true;
-  last_ = record;
-  if (record.yields > 0) last_yield_t_ = record.t;
-}
+void RunPreview::HapticStep(const HapticRecord& record) { hud_.HapticStep(record); }
 
 void RunPreview::Frame(long frame, double t, const Image& image, const DeviceCounters* counters) {
   SUPERZ_CHECK(gif_ != nullptr, "RunPreview::Frame before Start");
-  if (counters && counters->saturated > saturated_seen_) {
-    saturated_seen_ = counters->saturated;
-    last_saturation_t_ = t;
-  }
-  FrameHud hud;
-  hud.t = t;
-  hud.has_device = counters != nullptr;
-  if (has_step_) {
-    hud.force_W = last_.f_out_W;
-    hud.tip_W = last_.p_WT;
-    const ProxyContact& c = last_.tip_contact;
-    if (c.in_contact && c.material >= 0 && c.material < int(runtime_.materials().size()))
-      hud.contact = runtime_.materials()[c.material].name;
-    hud.spheres_in_contact = last_.spheres_in_contact;
-  }
-  hud.yielded = t - last_yield_t_ < kHudEventHold;
-  hud.saturated = t - last_saturation_t_ < kHudEventHold;
-
+  const FrameHud hud = hud_.Frame(t, counters);
   PictureCanvas canvas(image.width, image.height + kHudHeight, {0, 0, 0});
   DrawFrameWithHud(canvas, image, hud, runtime_.camera());
   gif_->AddFrame(canvas.Rgb8(), delay_cs_);

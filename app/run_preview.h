@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/gif_writer.h"
+#include "app/hud_tracker.h"
 #include "app/run_hud.h"
 #include "superz/sim/run_observer.h"
 #include "superz/sim/scene_runtime.h"
@@ -70,11 +71,7 @@ class RunPreview final : public RunObserver {
   int delay_cs_ = 2;
   std::vector<long> sheet_indices_;
   std::vector<SheetFrame> sheet_;
-  // The haptic state as the steps leave it.
-  bool has_step_ = false;
-  HapticRecord last_;
-  double last_yield_t_ = -1e300, last_saturation_t_ = -1e300;
-  std::uint64_t saturated_seen_ = 0;
+  HudTracker hud_;
 };
 
 }  // namespace superz

@@ -16,12 +16,17 @@ constexpr const char* kUsage =
 Opens a window showing the scene's super-z composite with the probe merged, the probe driven by
 the scene's device: a trajectory replays on the wall clock; a virtual device's hand follows the
 mouse (drag with the left button: move in the image plane at the probe's depth; scroll: depth).
-Keys: 1..9 select a material, +/- change its transparency (re-composite only), space pauses,
-r restarts, Esc or q quits. The title bar shows the mode and frame times.
+A heads-up display below the frame shows the time, the force vector and its magnitude, the
+material in contact and the events (yield, saturation), with an arrow along the force at the
+probe's tip: the display of `superz run`'s preview.
+Keys: 1..9 select a material, +/- change its transparency (re-composite only), h toggles the
+heads-up display, space pauses, r restarts, Esc or q quits. The title bar shows the mode and frame
+times.
 
   --frames N         stop after N frames, on the simulated clock (frame i at i / sim.frame_rate)
   --screenshot FILE  after the last frame, write the window's framebuffer as PNG (with --frames,
-                     the window is at 1 window pixel per image pixel unless --scale says)
+                     the window is at 1 window pixel per image pixel unless --scale says; the
+                     heads-up display's strip below the frame makes it 50 pixels taller)
   --scale N          window pixels per image pixel (default: 1 headless, else the window ≥ 512)
 Headless: xvfb-run -a superz view scenes/default.toml --frames 30 --screenshot v.png
 )";

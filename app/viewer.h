@@ -1,9 +1,11 @@
 #pragma once
 // `superz view` (DESIGN.md §11): a GLFW window showing the super-z composite with the probe merged.
 // The FrameRenderer makes a CPU image every frame; the window shows it as a texture on a
-// full-window quad. The probe follows the scene's device: a trajectory replays on the clock, a
-// virtual device's hand target follows the mouse. The window's GL is called only through
-// glfwGetProcAddress pointers, never libOSMesa's exported gl* symbols (DESIGN.md §6).
+// full-window quad, with the heads-up display of `run`'s preview (run_hud.h: time, force, contact,
+// events, an arrow at the tip) drawn below and on it by the same code. The probe follows the
+// scene's device: a trajectory replays on the clock, a virtual device's hand target follows the
+// mouse. The window's GL is called only through glfwGetProcAddress pointers, never libOSMesa's
+// exported gl* symbols (DESIGN.md §6).
 //
 //   Viewer viewer(scene, {});   // opens the window, builds the lists
 //   return viewer.Run();        // until Esc/q or the window closes
@@ -17,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "app/run_hud.h"
 #include "superz/render/frame_renderer.h"
 #include "superz/sim/scene.h"
 
@@ -29,6 +32,8 @@ struct ViewerOptions {
                                      // the smallest that makes the window ≥ 512 px
   bool visible = true;               // false: a hidden window (reading it back is then driver
                                      // dependent; Xvfb needs no hiding)
+  bool hud = true;                   // the heads-up display of `run`'s preview (run_hud.h) below
+                                     // the frame, the arrow at the tip; the h key toggles it
 };
 
 /** What the window shows and how the probe moves; the keys change it. */
@@ -68,7 +73,8 @@ class Viewer {
   void SelectMaterial(int index);         // ignored outside the scene's materials
   void ChangeTransparency(double delta);  // the selected material's t, clamped to [0, 1]
   void TogglePause();
-  void Restart();  // the replay (or the virtual hand) back to its start
+  void ToggleHud();  // h: the heads-up display on or off (the window keeps its size)
+  void Restart();    // the replay (or the virtual hand) back to its start
   /** Virtual device: the hand target at window point (x, y) (window pixels, row 0 at the top)
    * at the target's current depth; `depth_mm` moves it along the view direction. */
   void DragHandTo(double x, double y);
@@ -87,6 +93,9 @@ class Viewer {
   /** The title bar line: frame time and mode. */
   std::string StatusLine() const;
   double transparency(int material) const;
+  bool hud_shown() const;
+  /** What the heads-up display showed last (default while it is off). */
+  const FrameHud& hud() const;
 
  private:
   struct Impl;

@@ -15,6 +15,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "app/hud_tracker.h"
+#include "app/picture_canvas.h"
+#include "app/run_hud.h"
 #include "app/viewer.h"
 #include "superz/base/check.h"
 #include "superz/devices/virtual_device.h"
@@ -159,6 +162,9 @@ struct Viewer::Impl {
   void MakeWindowCurrent();
   void AdvanceClock(double dt);
   void Upload(const Image& image);
+  void UploadBare(const Image& image);
+  void UploadWithHud(const Image& image);
+  void ResizeTexture(int width, int height);
   void Draw();
   void CheckGl(const char* what);
 
@@ -177,8 +183,13 @@ struct Viewer::Impl {
   GLFWwindow* window = nullptr;
   WindowGl gl;
   GLuint texture = 0;
-  std::vector<std::uint8_t> texels;  // the image as shown: 8-bit sRGB RGBA
-  std::vector<float> shown;          // the linear image those texels came from
+  int texture_width = 0, texture_height = 0;  // the frame, and the HUD strip when shown
+  std::vector<std::uint8_t> texels;           // the texture: 8-bit sRGB RGBA
+  std::vector<float> shown;  // without the HUD: the linear image those texels came from
+  bool hud = true;
+  std::unique_ptr<HudTracker> hud_tracker;    // what the HUD says, from the haptic steps
+  std::unique_ptr<PictureCanvas> hud_canvas;  // the frame with the HUD drawn on it
+  FrameHud last_hud;                          // what the HUD showed last
   bool dragging = false;
   bool quit = false;
   Clock::time_point last_step;
@@ -192,7 +203,8 @@ void Viewer::Impl::OpenWindow() {
     throw std::runtime_error("viewer: GLFW could not start (" + LastGlfwError() +
                              "); headless: xvfb-run -a superz view ...");
   glfw_initialised = true;
-  const int w = scene.description.camera.width, h = scene.description.camera.height;
+  const int w = scene.description.camera.width;
+  const int h = scene.description.camera.height + (hud ? kHudHeight : 0);
   int scale = options.scale;
   if (scale <= 0) scale = options.frames > 0 ? 1 : std::max(1, 512 / std::max(w, h));
   glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
@@ -216,15 +228,26 @@ void Viewer::Impl::OpenWindow() {
   gl.TexEnvi(kGlTextureEnv, kGlTextureEnvMode, GLint(kGlReplace));
   gl.PixelStorei(kGlUnpackAlignment, 1);
   gl.PixelStorei(kGlPackAlignment, 1);
-  texels.assign(std::size_t(w) * std::size_t(h) * 4, 0);
-  for (std::size_t i = 3; i < texels.size(); i += 4) texels[i] = 255;
-  gl.TexImage2D(kGlTexture2D, 0, GLint(kGlRgba8), w, h, 0, kGlRgba, kGlUnsignedByte, texels.data());
+  ResizeTexture(w, h);
   CheckGl("creating the texture");
+}
+
+// Texels opaque black at the new size; the next upload converts every pixel.
+void Viewer::Impl::ResizeTexture(int width, int height) {
+  texture_width = width;
+  texture_height = height;
+  texels.assign(std::size_t(width) * std::size_t(height) * 4, 0);
+  for (std::size_t i = 3; i < texels.size(); i += 4) texels[i] = 255;
+  shown.clear();
+  gl.BindTexture(kGlTexture2D, texture);
+  gl.TexImage2D(kGlTexture2D, 0, GLint(kGlRgba8), width, height, 0, kGlRgba, kGlUnsignedByte,
+                texels.data());
 }
 
 // After the state made its device anew: the clock back to 0 and the hand where the device is.
 void Viewer::Impl::Restarted() {
   status.time = 0;
+  hud_tracker->Reset();
   HapticDevice* device = state->device();
   virtual_device = dynamic_cast<VirtualDevice*>(device);
   if (!device) return;
@@ -241,10 +264,36 @@ void Viewer::Impl::MakeWindowCurrent() {
 void Viewer::Impl::AdvanceClock(double dt) {
   if (!status.paused) status.time += dt;
   // The haptic steps up to the clock, as the run loop does (its frame 0 also takes one step).
-  state->StepHapticsUntil(status.time);
+  state->StepHapticsUntil(status.time,
+                          [this](const HapticRecord& r) { hud_tracker->HapticStep(r); });
 }
 
 void Viewer::Impl::Upload(const Image& image) {
+  const int height = image.height + (hud ? kHudHeight : 0);
+  if (image.width != texture_width || height != texture_height) ResizeTexture(image.width, height);
+  if (hud)
+    UploadWithHud(image);
+  else
+    UploadBare(image);
+}
+
+// The display `run`'s preview draws (run_hud.h), drawn by the same code on the whole texture.
+void Viewer::Impl::UploadWithHud(const Image& image) {
+  if (!hud_canvas)
+    hud_canvas =
+        std::make_unique<PictureCanvas>(texture_width, texture_height, Eigen::Vector3f::Zero());
+  HapticDevice* device = state->device();
+  last_hud = hud_tracker->Frame(status.time, device ? &device->counters() : nullptr);
+  DrawFrameWithHud(*hud_canvas, image, last_hud, camera());
+  const std::vector<std::uint8_t> rgb = hud_canvas->Rgb8();
+  for (std::size_t i = 0, j = 0; i < rgb.size(); i += 3, j += 4)
+    std::memcpy(&texels[j], &rgb[i], 3);
+  gl.BindTexture(kGlTexture2D, texture);
+  gl.TexSubImage2D(kGlTexture2D, 0, 0, 0, texture_width, texture_height, kGlRgba, kGlUnsignedByte,
+                   texels.data());
+}
+
+void Viewer::Impl::UploadBare(const Image& image) {
   // Only pixels that changed are converted (the frame renderer touches its dirty rectangles).
   bool changed = shown.size() != image.rgba.size();
   if (changed) shown.assign(image.rgba.size(), -1.0f);
@@ -266,7 +315,7 @@ void Viewer::Impl::Draw() {
   gl.Viewport(0, 0, fw, fh);
   gl.ClearColor(0, 0, 0, 1);
   gl.Clear(kGlColorBufferBit);
-  const ImageArea a = FitImage(camera().width(), camera().height(), fw, fh);
+  const ImageArea a = FitImage(texture_width, texture_height, fw, fh);
   gl.Viewport(a.x0, fh - a.y0 - a.height, a.width, a.height);  // GL's y goes up
   gl.Enable(kGlTexture2D);
   gl.BindTexture(kGlTexture2D, texture);
@@ -299,11 +348,13 @@ void Viewer::RequireCompiled() {}
 Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
     : impl_(std::make_unique<Impl>(scene, options)) {
   Impl& m = *impl_;
+  m.hud = options.hud;
   m.OpenWindow();  // first: a missing display fails before the (long) cast
 
   m.runtime =
       std::make_unique<SceneRuntime>(scene, RuntimeOptions{.build = {.progress = CastProgress()}});
   m.looks = m.runtime->looks();
+  m.hud_tracker = std::make_unique<HudTracker>(m.runtime->materials());
   HapticOptions haptics;
   haptics.wall_clock_deadlines = true;  // a live loop
   m.state = std::make_unique<SimState>(*m.runtime, haptics);
@@ -329,6 +380,7 @@ Viewer::Viewer(const SceneModel& scene, const ViewerOptions& options)
     Viewer* v = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
     if (c == 'q' || c == 'Q') v->impl_->quit = true;
     if (c == 'r' || c == 'R') v->Restart();
+    if (c == 'h' || c == 'H') v->ToggleHud();
     if (c == '+' || c == '=') v->ChangeTransparency(0.1);
     if (c == '-' || c == '_') v->ChangeTransparency(-0.1);
     if (c >= '1' && c <= '9') v->SelectMaterial(int(c - '1'));
@@ -409,6 +461,17 @@ void Viewer::ChangeTransparency(double delta) {
 
 void Viewer::TogglePause() { impl_->status.paused = !impl_->status.paused; }
 
+void Viewer::ToggleHud() {
+  Impl& m = *impl_;
+  m.hud = !m.hud;
+  // The window keeps its size: the image shows letterboxed until the next upload redraws it.
+  m.MakeWindowCurrent();
+  m.Upload(m.state->frame_renderer().image());
+}
+
+bool Viewer::hud_shown() const { return impl_->hud; }
+const FrameHud& Viewer::hud() const { return impl_->last_hud; }
+
 void Viewer::Restart() {
   impl_->state->Restart();
   impl_->Restarted();
@@ -420,9 +483,10 @@ void Viewer::DragHandTo(double x, double y) {
   int ww = 1, wh = 1;
   glfwGetWindowSize(m.window, &ww, &wh);
   const Camera& camera = m.camera();
-  const ImageArea a = FitImage(camera.width(), camera.height(), ww, wh);
-  m.hand_W = camera.Unproject((x - a.x0) * camera.width() / a.width,
-                              (y - a.y0) * camera.height() / a.height, camera.Depth(m.hand_W));
+  // The frame is the texture's top: texture pixels are image pixels.
+  const ImageArea a = FitImage(m.texture_width, m.texture_height, ww, wh);
+  m.hand_W = camera.Unproject((x - a.x0) * m.texture_width / a.width,
+                              (y - a.y0) * m.texture_height / a.height, camera.Depth(m.hand_W));
   m.virtual_device->SetHandTarget(m.hand_W, m.virtual_device->rotation());
 }
 

@@ -21,6 +21,9 @@ bool Viewer::Step() { NotCompiled(); }
 void Viewer::SelectMaterial(int) { NotCompiled(); }
 void Viewer::ChangeTransparency(double) { NotCompiled(); }
 void Viewer::TogglePause() { NotCompiled(); }
+void Viewer::ToggleHud() { NotCompiled(); }
+bool Viewer::hud_shown() const { NotCompiled(); }
+const FrameHud& Viewer::hud() const { NotCompiled(); }
 void Viewer::Restart() { NotCompiled(); }
 void Viewer::DragHandTo(double, double) { NotCompiled(); }
 void Viewer::MoveHandInDepth(double) { NotCompiled(); }

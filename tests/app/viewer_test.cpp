@@ -173,6 +173,7 @@ class ViewerTest : public ::testing::Test {
 
 TEST_F(ViewerTest, ScreenshotIsTheFrameRenderersImageWithTheProbe) {
   ViewerOptions options;
+  options.hud = false;  // the bare frame
   options.frames = 3;
   options.screenshot = *dir_ / "v.png";
   Viewer viewer(*scene_, options);
@@ -217,8 +218,77 @@ TEST_F(ViewerTest, ScreenshotIsTheFrameRenderersImageWithTheProbe) {
   EXPECT_LT(linear(0, 63, 2), 3 * std::max(linear(0, 63, 0), linear(0, 63, 1)) + 1e-3);
 }
 
+// The probe pushed into the knee: the heads-up display has a force to show.
+TEST_F(ViewerTest, HeadsUpDisplayAddsItsStripAndArrowAndNothingElse) {
+  std::ofstream(*dir_ / "press.csv") << "t,x,y,z,qw,qx,qy,qz\n"
+                                        "0,23.5,-5,40,1,0,0,0\n"
+                                        "0.5,23.5,18,20,1,0,0,0\n";
+  std::string text = kScene;
+  text.replace(text.find("probe.csv"), 9, "press.csv");
+  std::ofstream(*dir_ / "press.toml") << text;
+  const SceneModel scene = LoadScene(ParseSceneFile(*dir_ / "press.toml"));
+  ViewerOptions options;
+  options.frames = 10;  // to t = 0.45 s, the tip 16 mm deep in y
+  options.screenshot = *dir_ / "hud.png";
+  Viewer viewer(scene, options);
+  EXPECT_TRUE(viewer.hud_shown());
+  ASSERT_EQ(viewer.Run(), 0);
+  const FrameHud& hud = viewer.hud();
+  EXPECT_TRUE(hud.has_device);
+  EXPECT_NEAR(hud.t, 0.45, 1e-12);
+  EXPECT_FALSE(hud.contact.empty());
+  EXPECT_GT(hud.force_W.norm(), 0.1);  // N
+
+  const Image png = ReadImage(options.screenshot);
+  ASSERT_EQ(png.width, 64);
+  ASSERT_EQ(png.height, 64 + kHudHeight);
+  const Image& frame = viewer.frame_renderer().image();
+  // Above the strip: the frame, pixel for pixel, except where the arrow may lie (within its
+  // longest length and head of the tip); there, at least one pixel is the arrow's.
+  const Camera camera(scene.description.camera);
+  const Eigen::Vector3d tip = camera.Project(hud.tip_W);
+  const double arrow_reach = kHudArrowMax + 12;
+  int worst = 0, changed_near_tip = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      int d = 0;
+      for (int c = 0; c < 3; ++c)
+        d = std::max(d, std::abs(int(LinearToSrgb8(png.pixel(x, y)[c])) -
+                                 int(LinearToSrgb8(frame.pixel(x, y)[c]))));
+      if (std::hypot(x + 0.5 - tip.x(), y + 0.5 - tip.y()) > arrow_reach)
+        worst = std::max(worst, d);
+      else if (d > 8)
+        ++changed_near_tip;
+    }
+  EXPECT_LE(worst, 1);
+  EXPECT_GT(changed_near_tip, 10);
+  // The strip: a dark grey ground with light text on it.
+  int grey = 0, light = 0;
+  for (int y = 64; y < png.height; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const int r = LinearToSrgb8(png.pixel(x, y)[0]);
+      grey += r < 40 && r == LinearToSrgb8(png.pixel(x, y)[2]);
+      light += r > 150;
+    }
+  EXPECT_GT(grey, 64 * kHudHeight / 2);
+  EXPECT_GT(light, 20);
+
+  // h: the bare frame, letterboxed in the window as it was (64 wide: 25 rows above and below).
+  viewer.ToggleHud();
+  EXPECT_FALSE(viewer.hud_shown());
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> window = viewer.ReadFramebuffer(&w, &h);
+  ASSERT_EQ(w, 64);
+  ASSERT_EQ(h, 64 + kHudHeight);
+  const std::vector<std::uint8_t> framed(
+      window.begin() + std::ptrdiff_t(kHudHeight / 2) * 64 * 4,
+      window.begin() + std::ptrdiff_t(kHudHeight / 2 + 64) * 64 * 4);
+  EXPECT_LE(MaxDifference(framed, frame), 1);
+}
+
 TEST_F(ViewerTest, TransparencyReCompositesAndTheWindowFollows) {
   ViewerOptions options;
+  options.hud = false;
   options.frames = 100;
   Viewer viewer(*scene_, options);
   ASSERT_TRUE(viewer.Step());
@@ -272,6 +342,7 @@ TEST_F(ViewerTest, VirtualDeviceFollowsTheDragAndTheScroll) {
   const SceneModel scene = LoadScene(ParseSceneFile(*dir_ / "virtual.toml"));
   ViewerOptions options;
   options.frames = 1000;
+  options.hud = false;
   options.scale = 2;  // window pixels are half image pixels
   Viewer viewer(scene, options);
   EXPECT_THAT(viewer.status().mode, HasSubstr("virtual"));
@@ -314,7 +385,7 @@ TEST_F(ViewerTest, ViewCommandWritesTheScreenshot) {
   ASSERT_TRUE(fs::exists(png));
   const Image image = ReadImage(png);
   EXPECT_EQ(image.width, 64);
-  EXPECT_EQ(image.height, 64);
+  EXPECT_EQ(image.height, 64 + kHudHeight);   // the heads-up display is on by default
   EXPECT_EQ(GlContext::contexts_alive(), 0);  // the rasterizer's context went with the viewer
 
   try {
