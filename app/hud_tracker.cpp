@@ -8,7 +8,7 @@ void HudTracker::HapticStep(const HapticRecord& record) {
   if (record.yields > 0) last_yield_t_ = record.t;
 }
 
-FrameHud HudTracker::Frame(double t, const DeviceCounters* counters) {
+FrameHud HudTracker::Frame(double t, const Eigen::Vector3d& tip_W, const DeviceCounters* counters) {
   if (counters && counters->saturated > saturated_seen_) {
     saturated_seen_ = counters->saturated;
     last_saturation_t_ = t;
@@ -16,9 +16,9 @@ FrameHud HudTracker::Frame(double t, const DeviceCounters* counters) {
   FrameHud hud;
   hud.t = t;
   hud.has_device = counters != nullptr;
+  hud.tip_W = tip_W;
   if (has_step_) {
     hud.force_W = last_.f_out_W;
-    hud.tip_W = last_.p_WT;
     const ProxyContact& c = last_.tip_contact;
     if (c.in_contact && c.material >= 0 && c.material < int(materials_.size()))
       hud.contact = materials_[std::size_t(c.material)].name;

@@ -5,7 +5,7 @@
 //
 //   HudTracker tracker(runtime.materials());
 //   state.StepHapticsUntil(t, [&](const HapticRecord& r) { tracker.HapticStep(r); });
-//   DrawFrameWithHud(canvas, image, tracker.Frame(t, counters), camera);
+//   DrawFrameWithHud(canvas, image, tracker.Frame(t, X_WP.translation(), counters), camera);
 
 #include <cstdint>
 #include <vector>
@@ -23,9 +23,10 @@ class HudTracker {
   explicit HudTracker(const std::vector<RenderMaterial>& materials) : materials_(materials) {}
 
   void HapticStep(const HapticRecord& record);
-  /** The display of a frame at time t, s; `counters` as they stand after its steps (null
-   * without a device: no forces). */
-  FrameHud Frame(double t, const DeviceCounters* counters);
+  /** The display of a frame at time t, s, that drew the probe's tip at tip_W (mm, W: the arrow
+   * starts there); `counters` as they stand after its steps (null without a device: no
+   * forces). */
+  FrameHud Frame(double t, const Eigen::Vector3d& tip_W, const DeviceCounters* counters);
   /** Forgets every step and event: the clock and the device's counters start again. */
   void Reset();
 

@@ -105,6 +105,14 @@ void PictureCanvas::Line(double x0, double y0, double x1, double y1, const Eigen
   cairo_fill(cr);
 }
 
+void PictureCanvas::PushClip(double x, double y, double w, double h) {
+  cairo_save(cr_.get());
+  cairo_rectangle(cr_.get(), x, y, w, h);
+  cairo_clip(cr_.get());
+}
+
+void PictureCanvas::PopClip() { cairo_restore(cr_.get()); }
+
 void PictureCanvas::Text(double x, double y, std::string_view text, double size,
                          const Eigen::Vector3f& colour, TextAlign align) {
   const std::string s(text);

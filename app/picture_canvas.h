@@ -40,6 +40,9 @@ class PictureCanvas {
   /** A line `line_width` pixels wide; with `arrow_head` > 0, a head that long at (x1, y1). */
   void Line(double x0, double y0, double x1, double y1, const Eigen::Vector3f& colour,
             double line_width, double arrow_head = 0.0);
+  /** Until the matching PopClip, drawing lands only inside this rectangle (nested: inside both). */
+  void PushClip(double x, double y, double w, double h);
+  void PopClip();
   /** `text` (UTF-8) in DejaVu Sans `size` pixels high, its baseline at y, aligned to x. */
   void Text(double x, double y, std::string_view text, double size, const Eigen::Vector3f& colour,
             TextAlign align = TextAlign::kLeft);

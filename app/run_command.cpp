@@ -25,7 +25,8 @@ list statistics, contacts and yields, the passivity observer, every device count
 For a person to look at, also preview.gif (every frame, looping, with a display: time, force
 vector and magnitude, the material in contact, yield and saturation events, an arrow along the
 force at the tip) and contact_sheet.png (12 evenly spaced frames with their displays, each
-labelled with its time and force); the frames themselves stay pure composites.
+labelled with its time and force); the frames themselves stay pure composites. A scene's
+[preview] side_camera adds a second view, from its own lists, right of each frame in both.
   --no-preview       write neither preview.gif nor contact_sheet.png
 
 DIR must be new or empty. --force replaces an earlier run's outputs there: it removes the files

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "superz/base/check.h"
 #include "superz/render/output_image.h"
@@ -44,38 +45,54 @@ RunPreview::RunPreview(const SceneRuntime& runtime, const std::filesystem::path&
   if (options.sheet_frames < 1 || options.sheet_columns < 1)
     throw InputError("run preview: " + std::to_string(options.sheet_frames) + " frames in " +
                      std::to_string(options.sheet_columns) + " columns, expected both >= 1");
+  if (const auto& side = runtime.scene().description.side_camera) {
+    side_ = std::make_unique<SideView>(runtime, *side);
+    std::printf("superz run: side camera: built its lists in %.2f s (%zu segments)\n",
+                side_->build_stats().seconds, side_->build_stats().segments);
+  }
+}
+
+std::vector<HudView> RunPreview::Views(const Image& image, const Image* side) const {
+  std::vector<HudView> views{{&image, &runtime_.camera()}};
+  if (side_) views.push_back({side, &side_->camera()});
+  return views;
 }
 
 void RunPreview::Start(long num_frames, double frame_period) {
   const Camera& camera = runtime_.camera();
-  gif_ = std::make_unique<GifWriter>(preview_file(), camera.width(), camera.height() + kHudHeight);
+  const int width = camera.width() + (side_ ? kHudViewGap + side_->camera().width() : 0);
+  gif_ = std::make_unique<GifWriter>(preview_file(), width, camera.height() + kHudHeight);
   delay_cs_ = std::max(2, int(std::lround(100.0 * frame_period)));
   sheet_indices_ = SheetFrames(num_frames, options_.sheet_frames);
 }
 
 void RunPreview::HapticStep(const HapticRecord& record) { hud_.HapticStep(record); }
 
-void RunPreview::Frame(long frame, double t, const Image& image, const DeviceCounters* counters) {
+void RunPreview::Frame(long frame, double t, const Image& image, const Eigen::Isometry3d& X_WP,
+                       const DeviceCounters* counters) {
   SUPERZ_CHECK(gif_ != nullptr, "RunPreview::Frame before Start");
-  const FrameHud hud = hud_.Frame(t, counters);
-  PictureCanvas canvas(image.width, image.height + kHudHeight, {0, 0, 0});
-  DrawFrameWithHud(canvas, image, hud, runtime_.camera());
+  const FrameHud hud = hud_.Frame(t, X_WP.translation(), counters);
+  const Image* side = side_ ? &side_->Render(X_WP) : nullptr;
+  const std::vector<HudView> views = Views(image, side);
+  PictureCanvas canvas(HudViewsWidth(views), image.height + kHudHeight, {0, 0, 0});
+  DrawFramesWithHud(canvas, views, hud);
   gif_->AddFrame(canvas.Rgb8(), delay_cs_);
   if (std::binary_search(sheet_indices_.begin(), sheet_indices_.end(), frame))
-    sheet_.push_back({image, hud});
+    sheet_.push_back({image, side ? *side : Image(), hud});
 }
 
 void RunPreview::Finish() {
   if (gif_) gif_->Close();
   if (sheet_.empty()) return;
   const Image& first = sheet_.front().image;
-  const ContactSheetLayout l = SheetLayout(int(sheet_.size()), first.width, first.height, options_);
+  const int width = HudViewsWidth(Views(first, &sheet_.front().side));
+  const ContactSheetLayout l = SheetLayout(int(sheet_.size()), width, first.height, options_);
   PictureCanvas sheet(l.width, l.height, kSheetBackground);
   for (std::size_t i = 0; i < sheet_.size(); ++i) {
     const int x = kSheetPad + int(i % l.columns) * (l.cell_width + kSheetPad);
     const int y = kSheetPad + int(i / l.columns) * (l.cell_height + kSheetPad);
-    PictureCanvas cell(first.width, first.height + kHudHeight, {0, 0, 0});
-    DrawFrameWithHud(cell, sheet_[i].image, sheet_[i].hud, runtime_.camera());
+    PictureCanvas cell(width, first.height + kHudHeight, {0, 0, 0});
+    DrawFramesWithHud(cell, Views(sheet_[i].image, &sheet_[i].side), sheet_[i].hud);
     sheet.DrawImage(cell.ToImage(), x, y, l.scale);
     sheet.Text(x, y + l.cell_height - 5, HudSummary(sheet_[i].hud), 11, kInk);
   }

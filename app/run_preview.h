@@ -6,6 +6,8 @@
 //                      runs above 50 Hz play at 50 frames a second)
 //   contact_sheet.png  a grid of evenly spaced frames (the first and the last among them), each
 //                      with its display, labelled with its time and force
+// A scene's [preview] side_camera puts its view right of each frame (side_view.h: its own lists,
+// cast once when the preview is made).
 
 #include <filesystem>
 #include <memory>
@@ -14,6 +16,7 @@
 #include "app/gif_writer.h"
 #include "app/hud_tracker.h"
 #include "app/run_hud.h"
+#include "app/side_view.h"
 #include "superz/sim/run_observer.h"
 #include "superz/sim/scene_runtime.h"
 
@@ -44,29 +47,37 @@ std::vector<long> SheetFrames(long num_frames, int count);
 
 class RunPreview final : public RunObserver {
  public:
-  /** Writes into out_dir (which the run creates). `runtime` must outlive the preview. */
+  /** Writes into out_dir (which the run creates). `runtime` must outlive the preview. Casts the
+   * side view's lists when the scene has a side camera, and says how long that took. */
   RunPreview(const SceneRuntime& runtime, const std::filesystem::path& out_dir,
              RunPreviewOptions options = {});
 
   void Start(long num_frames, double frame_period) override;
   void HapticStep(const HapticRecord& record) override;
-  void Frame(long frame, double t, const Image& image, const DeviceCounters* counters) override;
+  void Frame(long frame, double t, const Image& image, const Eigen::Isometry3d& X_WP,
+             const DeviceCounters* counters) override;
   /** Closes preview.gif and writes contact_sheet.png; throws InputError naming a file on a
    * write error. */
   void Finish();
 
   std::filesystem::path preview_file() const { return out_dir_ / "preview.gif"; }
   std::filesystem::path sheet_file() const { return out_dir_ / "contact_sheet.png"; }
+  /** Null without a side camera. */
+  const SideView* side_view() const { return side_.get(); }
 
  private:
   struct SheetFrame {
     Image image;
+    Image side;  // empty without a side view
     FrameHud hud;
   };
+  /** The frame's views: the main camera's, then the side camera's when there is one. */
+  std::vector<HudView> Views(const Image& image, const Image* side) const;
 
   const SceneRuntime& runtime_;
   std::filesystem::path out_dir_;
   RunPreviewOptions options_;
+  std::unique_ptr<SideView> side_;  // null without a side camera
   std::unique_ptr<GifWriter> gif_;
   int delay_cs_ = 2;
   std::vector<long> sheet_indices_;

@@ -283,7 +283,8 @@ void Viewer::Impl::UploadWithHud(const Image& image) {
     hud_canvas =
         std::make_unique<PictureCanvas>(texture_width, texture_height, Eigen::Vector3f::Zero());
   HapticDevice* device = state->device();
-  last_hud = hud_tracker->Frame(status.time, device ? &device->counters() : nullptr);
+  last_hud = hud_tracker->Frame(status.time, state->ProbePose().translation(),
+                                device ? &device->counters() : nullptr);
   DrawFrameWithHud(*hud_canvas, image, last_hud, camera());
   const std::vector<std::uint8_t> rgb = hud_canvas->Rgb8();
   for (std::size_t i = 0, j = 0; i < rgb.size(); i += 3, j += 4)

@@ -3,6 +3,8 @@
 // sheet): Simulation::Run calls an observer, when given one, with each haptic step and each
 // frame. The frames it sees are the pure composites that frames/ holds.
 
+#include <Eigen/Geometry>
+
 #include "superz/devices/force_safety.h"
 #include "superz/render/image.h"
 #include "superz/sim/haptic_step.h"
@@ -16,9 +18,10 @@ class RunObserver {
   virtual void Start(long num_frames, double frame_period) = 0;
   /** A haptic step's record, the one haptics.csv writes. */
   virtual void HapticStep(const HapticRecord& record) = 0;
-  /** Frame `frame` at time t, s, was rendered into `image`; `counters` as they stand after the
-   * frame's steps (null without a device). */
-  virtual void Frame(long frame, double t, const Image& image, const DeviceCounters* counters) = 0;
+  /** Frame `frame` at time t, s, was rendered into `image` with the probe at X_WP (mm, W);
+   * `counters` as they stand after the frame's steps (null without a device). */
+  virtual void Frame(long frame, double t, const Image& image, const Eigen::Isometry3d& X_WP,
+                     const DeviceCounters* counters) = 0;
 };
 
 }  // namespace superz

@@ -162,11 +162,8 @@ std::vector<SceneMaterial> ParseMaterials(TomlReader& root, const VolumeSource& 
   return materials;
 }
 
-void ParseCamera(TomlReader& root, SceneDescription& scene) {
-  auto t = root.Table("camera");
-  if (!t) return;
-  scene.camera_given = true;
-  CameraSpec& c = scene.camera;
+// A [camera] table's keys, over `c`'s values.
+void ReadCamera(std::optional<TomlReader>& t, CameraSpec& c) {
   const std::string projection = t->String("projection", "orthographic");
   if (projection == "orthographic")
     c.projection = Projection::kOrthographic;
@@ -182,6 +179,27 @@ void ParseCamera(TomlReader& root, SceneDescription& scene) {
   c.fov_deg = t->NumberIn("fov_deg", c.fov_deg, 1e-3, 179);
   c.near = t->NumberIn("near", c.near, 0, 1e6);
   c.far = t->NumberIn("far", c.far, 1e-6, 1e7);
+  t->RejectUnknownKeys();
+}
+
+void ParseCamera(TomlReader& root, SceneDescription& scene) {
+  auto t = root.Table("camera");
+  if (!t) return;
+  scene.camera_given = true;
+  ReadCamera(t, scene.camera);
+}
+
+// After [render]: the side camera's image is as large as the main one's.
+void ParsePreview(TomlReader& root, SceneDescription& scene) {
+  auto t = root.Table("preview");
+  if (!t) return;
+  if (auto side = t->Table("side_camera")) {
+    CameraSpec c;
+    ReadCamera(side, c);
+    c.width = scene.camera.width;
+    c.height = scene.camera.height;
+    scene.side_camera = c;
+  }
   t->RejectUnknownKeys();
 }
 
@@ -342,6 +360,7 @@ SceneDescription Parse(toml::table& root_table, const std::string& file_name,
   scene.materials = ParseMaterials(root, scene.volume);
   ParseCamera(root, scene);
   ParseRender(root, scene);
+  ParsePreview(root, scene);
   scene.probe = ParseProbe(root, base);
   scene.surfaces = ParseSurfaces(root, base);
   scene.device = ParseDevice(root, base);

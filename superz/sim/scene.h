@@ -106,6 +106,9 @@ struct SceneDescription {
   CameraSpec camera;
   bool camera_given = false;  // false: framed on the volume by LoadScene
   RenderSettings render;
+  /** [preview] side_camera: a second view beside the main one in `run`'s preview and contact
+   * sheet (its own lists, cast once; the frames stay the main camera's). Same size as camera. */
+  std::optional<CameraSpec> side_camera;
   std::optional<ProbeSpec> probe;     // absent (and no surfaces): no geometry, no GL context
   std::vector<SurfaceSpec> surfaces;  // static polygonal objects
   std::optional<SceneDevice> device;  // absent: no haptic loop

@@ -142,6 +142,14 @@ SceneModel LoadScene(const SceneDescription& description) {
     model.description.camera = FrameVolume(description.camera, model.bounds);
   Camera check(model.description.camera);  // throws for a degenerate camera
   (void)check;
+  if (description.side_camera) {
+    try {
+      Camera side(*description.side_camera);
+      (void)side;
+    } catch (const InputError& e) {
+      throw InputError(description.file.string() + ": preview.side_camera: " + e.what());
+    }
+  }
 
   if (const auto& probe = description.probe) {
     if (probe->mesh == "probe")

@@ -39,7 +39,7 @@ RunSummary Simulation::Run(const RunOptions& options) const {
     const FrameStats& s = state.RenderFrame();
     outputs.AddFrame(frame, t_frame, s, state.frame_renderer().image());
     if (observer)
-      observer->Frame(frame, t_frame, state.frame_renderer().image(),
+      observer->Frame(frame, t_frame, state.frame_renderer().image(), state.ProbePose(),
                       state.device() ? &state.device()->counters() : nullptr);
     stopped = options.stop && *options.stop != 0 && frame + 1 < num_frames;
   }

@@ -8,6 +8,9 @@
 #include <fstream>
 #include <memory>
 
+#include "superz/render/camera.h"
+#include "superz/render/srgb.h"
+#include "superz/sim/scene.h"
 #include "tests/support/csv_table.h"
 #include "tests/support/read_file.h"
 #include "tests/support/small_knee_scene.h"
@@ -62,9 +65,11 @@ class RunPreviewCli : public ::testing::Test {
                                        "0,23.5,-5,40,1,0,0,0\n"
                                        "0.25,23.5,10,30,1,0,0,0\n"
                                        "0.5,23.5,18,20,1,0,0,0\n";
-    std::string scene = testing::SmallKneeScene(32);
-    scene.replace(scene.find("height = 32"), 11, "height = 40");
-    std::ofstream(dir_ / "s.toml") << scene << R"(
+    view_ = testing::SmallKneeScene(32);
+    view_.replace(view_.find("height = 32"), 11, "height = 40");
+    std::ofstream(dir_ / "s.toml") << view_ << kMaterials << kDevice;
+  }
+  static constexpr const char* kMaterials = R"(
 [[material]]
 name = "femur"
 label = 1
@@ -73,6 +78,8 @@ haptics = { stiffness = 0.3 }
 name = "tibia"
 label = 2
 haptics = { stiffness = 0.3 }
+)";
+  static constexpr const char* kDevice = R"(
 [device]
 kind = "trajectory"
 trajectory = "tip.csv"
@@ -80,8 +87,8 @@ trajectory = "tip.csv"
 haptic_rate = 200
 frame_rate = 30
 )";
-  }
   testing::TempDir dir_{"preview"};
+  std::string view_;  // [volume], [camera], [render]
 };
 
 TEST_F(RunPreviewCli, PreviewHasEveryFrameAndTheSheetItsGrid) {
@@ -119,6 +126,87 @@ TEST_F(RunPreviewCli, NoPreviewWritesNeither) {
   EXPECT_TRUE(fs::exists(dir_ / "out/summary.json"));
   EXPECT_FALSE(fs::exists(dir_ / "out/preview.gif"));
   EXPECT_FALSE(fs::exists(dir_ / "out/contact_sheet.png"));
+}
+
+// The knee seen from -x beside the main view from -y, the probe (a mesh: merged by OSMesa in both)
+// pressing in along +y.
+TEST_F(RunPreviewCli, SideCameraShowsItsOwnViewBesideTheFramesWhichStayTheSame) {
+  const std::string main_from = "from = [23.5, -100.0, 23.5]";
+  const std::string side_from = "from = [-100.0, 23.5, 23.5]";
+  ASSERT_NE(view_.find(main_from), std::string::npos);
+  const std::string probe = "\n[probe]\nmesh = \"probe\"\nradius = 1.0\n";
+  std::ofstream(dir_ / "side.toml")
+      << view_ << kMaterials << kDevice << probe << "[preview]\nside_camera = { " << side_from
+      << ", at = [23.5, 23.5, 23.5], view_width = 60.0 }\n";
+  std::ofstream(dir_ / "main.toml") << view_ << kMaterials << kDevice << probe;
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(Superz({"run", (dir_ / "side.toml").string(), "--out", (dir_ / "side").string()}), 0);
+  ASSERT_EQ(Superz({"run", (dir_ / "main.toml").string(), "--out", (dir_ / "main").string()}), 0);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_THAT(out, HasSubstr("side camera: built its lists in"));
+  EXPECT_EQ(out.find("side camera"), out.rfind("side camera"));  // once, by the first run
+
+  // Twice as wide, the gap between.
+  const DecodedGif preview(dir_ / "side/preview.gif");
+  EXPECT_EQ(preview.gif->ImageCount, 16);
+  EXPECT_EQ(preview.gif->SWidth, 2 * 32 + kHudViewGap);
+  EXPECT_EQ(preview.gif->SHeight, 40 + kHudHeight);
+  // The frames are the main camera's, byte for byte as without the side camera.
+  for (const char* frame : {"frame_00000.png", "frame_00007.png", "frame_00015.png"})
+    EXPECT_EQ(testing::ReadFile(dir_ / "side/frames" / frame),
+              testing::ReadFile(dir_ / "main/frames" / frame))
+        << frame;
+
+  // The last frame (t = 0.5 s) on the contact sheet: its right half is a still render from the
+  // side camera with the probe where the frame had it (the trajectory's end, [23.5, 18, 20]),
+  // except along the force arrow drawn from the tip (the force of haptics.csv's last step).
+  const testing::CsvTable haptics = testing::ParseCsv(testing::ReadFile(dir_ / "side/haptics.csv"));
+  const std::vector<std::string>& last = haptics.rows.back();
+  auto value = [&](const char* column) { return std::stod(last[haptics.Column(column)]); };
+  const Eigen::Vector3d tip_W(23.5, 18.0, 20.0);
+  const Eigen::Vector3d force_W(value("fx_out"), value("fy_out"), value("fz_out"));
+  ASSERT_GT(force_W.norm(), 0.1);  // pressing: the arrow is there
+  std::string still = view_;
+  still.replace(still.find(main_from), main_from.size(), side_from);
+  std::ofstream(dir_ / "still.toml")
+      << still << kMaterials << probe << "position = [23.5, 18.0, 20.0]\n";
+  ASSERT_EQ(
+      Superz({"render", (dir_ / "still.toml").string(), "--out", (dir_ / "still.png").string()}),
+      0);
+  const Image expected = ReadImage(dir_ / "still.png");
+  ASSERT_EQ(expected.width, 32);
+  ASSERT_EQ(expected.height, 40);
+  const Image sheet = ReadImage(dir_ / "side/contact_sheet.png");
+  const ContactSheetLayout l = SheetLayout(12, 2 * 32 + kHudViewGap, 40, {});
+  ASSERT_EQ(l.scale, 1.0);
+  ASSERT_EQ(sheet.width, l.width);
+  const int x0 = kSheetPad + 3 * (l.cell_width + kSheetPad) + 32 + kHudViewGap;
+  const int y0 = kSheetPad + 2 * (l.cell_height + kSheetPad);
+  // The arrow: from the tip along the force across the image, at most kHudArrowMax long.
+  const Camera camera(LoadScene(ParseSceneFile(dir_ / "still.toml")).description.camera);
+  const Eigen::Vector2d tip = camera.Project(tip_W).head<2>();
+  const Eigen::Vector2d across(force_W.dot(camera.right()), -force_W.dot(camera.up()));
+  const Eigen::Vector2d end =
+      tip + across.normalized() * std::min(kHudArrowMax, kHudArrowPixelsPerNewton * across.norm());
+  auto near_arrow = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d d = end - tip;
+    const double s = std::clamp((p - tip).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (p - (tip + s * d)).norm() < 8;  // the head is 10 px, its outline 4 px wide
+  };
+  int worst = 0, compared = 0, probe_pixels = 0;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 32; ++x) {
+      if (near_arrow({x + 0.5, y + 0.5})) continue;
+      ++compared;
+      const float* want = expected.pixel(x, y);
+      probe_pixels += want[2] > 2 * want[0];  // the probe's blue
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(int(LinearToSrgb8(sheet.pixel(x0 + x, y0 + y)[c])) -
+                                         int(LinearToSrgb8(want[c]))));
+    }
+  EXPECT_GT(compared, 32 * 40 / 2);
+  EXPECT_GT(probe_pixels, 3);  // the comparison covers some of the probe
+  EXPECT_LE(worst, 1);
 }
 
 TEST(RunPreview, ThumbnailsOfLargeFramesAreScaledDown) {

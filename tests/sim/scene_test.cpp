@@ -64,6 +64,32 @@ TEST(SceneParser, ReadsEveryGivenKey) {
   EXPECT_FALSE(s.device.has_value()) << "no [device]: no haptic loop";
 }
 
+TEST(SceneParser, SideCameraTakesTheCameraKeysAndTheImageSize) {
+  const std::string side =
+      "\n[preview]\nside_camera = { projection = \"perspective\", from = [-90, 16, 16], "
+      "at = [16, 16, 16], fov_deg = 40 }\n";
+  EXPECT_FALSE(ParseSceneText(kScene, "scene.toml", ".").side_camera.has_value());
+  const SceneDescription s = ParseSceneText(kScene + side, "scene.toml", ".");
+  ASSERT_TRUE(s.side_camera.has_value());
+  EXPECT_EQ(s.side_camera->projection, Projection::kPerspective);
+  EXPECT_EQ(s.side_camera->from, Eigen::Vector3d(-90, 16, 16));
+  EXPECT_DOUBLE_EQ(s.side_camera->fov_deg, 40);
+  EXPECT_EQ(s.side_camera->width, 64);  // [render]'s
+  EXPECT_EQ(s.side_camera->height, 48);
+  EXPECT_THAT(ErrorOf(kScene + side, {"preview.side_camera.fov=3"}),
+              HasSubstr("unknown key 'preview.side_camera.fov'"));
+  EXPECT_THAT(ErrorOf(std::string(kScene) + "\n[preview]\nside = 1\n"),
+              HasSubstr("unknown key 'preview.side'"));
+  // A degenerate one is refused when the scene loads, naming it.
+  EXPECT_THAT(
+      [&] {
+        LoadScene(ParseSceneText(kScene + side, "scene.toml", ".",
+                                 {"preview.side_camera.at=[-90, 16, 16]"}));
+      },
+      ::testing::ThrowsMessage<InputError>(
+          HasSubstr("scene.toml: preview.side_camera: camera: 'from' [-90, 16, 16] and 'at'")));
+}
+
 TEST(SceneParser, UnknownKeyNamesFileLineAndKey) {
   const std::string text = std::string(kScene) + "colour = 3\n";
   EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:17:1: unknown key 'render.colour'"));
