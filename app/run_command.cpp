@@ -27,11 +27,12 @@ vector and magnitude, the material in contact, yield and saturation events, an a
 force at the tip) and contact_sheet.png (12 evenly spaced frames with their displays, each
 labelled with its time and force); the frames themselves stay pure composites. A scene's
 [preview] side_camera adds a second view, from its own lists, right of each frame in both.
-  --no-preview       write neither preview.gif nor contact_sheet.png
+With an ffmpeg program on PATH, also preview.mp4 (the preview's frames as H.264, else MPEG-4).
+  --no-preview       write none of preview.gif, contact_sheet.png and preview.mp4
 
 DIR must be new or empty. --force replaces an earlier run's outputs there: it removes the files
 a run writes (frames/frame_NNNNN.png, frames.csv, haptics.csv, summary.json, last_frame.png,
-preview.gif, contact_sheet.png) and
+preview.gif, contact_sheet.png, preview.mp4) and
 refuses, removing nothing, a folder that holds anything else.
 
 Ctrl-C (SIGINT) or SIGTERM finishes the frame in progress, writes the outputs so far with

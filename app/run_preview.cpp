@@ -64,6 +64,17 @@ void RunPreview::Start(long num_frames, double frame_period) {
   gif_ = std::make_unique<GifWriter>(preview_file(), width, camera.height() + kHudHeight);
   delay_cs_ = std::max(2, int(std::lround(100.0 * frame_period)));
   sheet_indices_ = SheetFrames(num_frames, options_.sheet_frames);
+  const auto ffmpeg = FindOnPath("ffmpeg");
+  if (!ffmpeg) {
+    std::fprintf(stderr, "superz run: preview.mp4 skipped: ffmpeg is not on PATH\n");
+    return;
+  }
+  try {  // optional: the run goes on without it
+    mp4_ = std::make_unique<Mp4Writer>(*ffmpeg, mp4_file(), width, camera.height() + kHudHeight,
+                                       1.0 / frame_period);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "superz run: warning: preview.mp4 not written: %s\n", e.what());
+  }
 }
 
 void RunPreview::HapticStep(const HapticRecord& record) { hud_.HapticStep(record); }
@@ -76,13 +87,16 @@ void RunPreview::Frame(long frame, double t, const Image& image, const Eigen::Is
   const std::vector<HudView> views = Views(image, side);
   PictureCanvas canvas(HudViewsWidth(views), image.height + kHudHeight, {0, 0, 0});
   DrawFramesWithHud(canvas, views, hud);
-  gif_->AddFrame(canvas.Rgb8(), delay_cs_);
+  const std::vector<std::uint8_t> rgb = canvas.Rgb8();
+  gif_->AddFrame(rgb, delay_cs_);
+  if (mp4_) mp4_->AddFrame(rgb);
   if (std::binary_search(sheet_indices_.begin(), sheet_indices_.end(), frame))
     sheet_.push_back({image, side ? *side : Image(), hud});
 }
 
 void RunPreview::Finish() {
   if (gif_) gif_->Close();
+  FinishMp4();
   if (sheet_.empty()) return;
   const Image& first = sheet_.front().image;
   const int width = HudViewsWidth(Views(first, &sheet_.front().side));
@@ -97,6 +111,18 @@ void RunPreview::Finish() {
     sheet.Text(x, y + l.cell_height - 5, HudSummary(sheet_[i].hud), 11, kInk);
   }
   WriteOutputImage(sheet_file(), sheet.ToImage());
+}
+
+void RunPreview::FinishMp4() {
+  if (!mp4_) return;
+  const std::string error = mp4_->Close();
+  if (error.empty())
+    std::printf("superz run: %s (%ld frames, %s)\n", mp4_file().filename().c_str(), mp4_->frames(),
+                mp4_->encoder().c_str());
+  else
+    std::fprintf(stderr, "superz run: warning: %s not written: %s\n", mp4_file().c_str(),
+                 error.c_str());
+  mp4_.reset();
 }
 
 }  // namespace superz

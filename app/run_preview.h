@@ -6,6 +6,8 @@
 //                      runs above 50 Hz play at 50 frames a second)
 //   contact_sheet.png  a grid of evenly spaced frames (the first and the last among them), each
 //                      with its display, labelled with its time and force
+//   preview.mp4        the same frames as H.264 (or MPEG-4) at the frame rate, when an `ffmpeg`
+//                      program is on PATH (mp4_writer.h); else a note says it was skipped
 // A scene's [preview] side_camera puts its view right of each frame (side_view.h: its own lists,
 // cast once when the preview is made).
 
@@ -15,6 +17,7 @@
 
 #include "app/gif_writer.h"
 #include "app/hud_tracker.h"
+#include "app/mp4_writer.h"
 #include "app/run_hud.h"
 #include "app/side_view.h"
 #include "superz/sim/run_observer.h"
@@ -57,11 +60,13 @@ class RunPreview final : public RunObserver {
   void Frame(long frame, double t, const Image& image, const Eigen::Isometry3d& X_WP,
              const DeviceCounters* counters) override;
   /** Closes preview.gif and writes contact_sheet.png; throws InputError naming a file on a
-   * write error. */
+   * write error. Then finishes preview.mp4: a failure of ffmpeg is a warning, the other files
+   * stay. */
   void Finish();
 
   std::filesystem::path preview_file() const { return out_dir_ / "preview.gif"; }
   std::filesystem::path sheet_file() const { return out_dir_ / "contact_sheet.png"; }
+  std::filesystem::path mp4_file() const { return out_dir_ / "preview.mp4"; }
   /** Null without a side camera. */
   const SideView* side_view() const { return side_.get(); }
 
@@ -73,12 +78,14 @@ class RunPreview final : public RunObserver {
   };
   /** The frame's views: the main camera's, then the side camera's when there is one. */
   std::vector<HudView> Views(const Image& image, const Image* side) const;
+  void FinishMp4();
 
   const SceneRuntime& runtime_;
   std::filesystem::path out_dir_;
   RunPreviewOptions options_;
   std::unique_ptr<SideView> side_;  // null without a side camera
   std::unique_ptr<GifWriter> gif_;
+  std::unique_ptr<Mp4Writer> mp4_;  // null without ffmpeg
   int delay_cs_ = 2;
   std::vector<long> sheet_indices_;
   std::vector<SheetFrame> sheet_;

@@ -17,9 +17,9 @@ namespace fs = std::filesystem;
 
 // Every name a run writes at the top of its folder (run_outputs.h).
 // With the program's preview (app/run_preview.h), which `superz run` writes beside them.
-constexpr std::array<std::string_view, 6> kRunFiles = {"frames.csv",   "haptics.csv",
-                                                       "summary.json", "last_frame.png",
-                                                       "preview.gif",  "contact_sheet.png"};
+constexpr std::array<std::string_view, 7> kRunFiles = {
+    "frames.csv",  "haptics.csv",       "summary.json", "last_frame.png",
+    "preview.gif", "contact_sheet.png", "preview.mp4"};
 constexpr std::string_view kFramesFolder = "frames";
 
 bool IsTemporary(const std::string& name) { return name.starts_with(kOutputTempPrefix); }
@@ -106,7 +106,7 @@ void PrepareRunFolder(const fs::path& dir, bool force, const std::string& flag) 
       throw InputError(dir.string() + ": " + flag +
                        ": --force removes only what a superz run writes (frames/frame_NNNNN.png, "
                        "frames.csv, haptics.csv, summary.json, last_frame.png, preview.gif, "
-                       "contact_sheet.png), and the folder "
+                       "contact_sheet.png, preview.mp4), and the folder "
                        "also holds " +
                        Listing(c.foreign) + "; nothing was removed");
     for (const fs::path& relative : c.run_files) {

@@ -12,7 +12,7 @@
 namespace superz {
 
 /** Whether `relative`, a path inside a run's folder, names a file a run writes: frames.csv,
- * haptics.csv, summary.json, last_frame.png, preview.gif, contact_sheet.png,
+ * haptics.csv, summary.json, last_frame.png, preview.gif, contact_sheet.png, preview.mp4,
  * frames/frame_NNNNN.png, or an OutputFile
  * temporary (base/output_file.h) left by a killed run, at the top or in frames/. */
 bool IsRunOutput(const std::filesystem::path& relative);

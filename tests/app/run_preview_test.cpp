@@ -1,5 +1,8 @@
 #include "app/run_preview.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 #include <gif_lib.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "superz/render/camera.h"
 #include "superz/render/srgb.h"
@@ -207,6 +211,102 @@ TEST_F(RunPreviewCli, SideCameraShowsItsOwnViewBesideTheFramesWhichStayTheSame) 
   EXPECT_GT(compared, 32 * 40 / 2);
   EXPECT_GT(probe_pixels, 3);  // the comparison covers some of the probe
   EXPECT_LE(worst, 1);
+}
+
+// PATH set to `value` while it lives, then back.
+class ScopedPath {
+ public:
+  explicit ScopedPath(const std::string& value) {
+    if (const char* old = std::getenv("PATH")) old_ = old;
+    setenv("PATH", value.c_str(), 1);
+  }
+  ~ScopedPath() {
+    if (old_)
+      setenv("PATH", old_->c_str(), 1);
+    else
+      unsetenv("PATH");
+  }
+
+ private:
+  std::optional<std::string> old_;
+};
+
+// What a command prints on stdout (popen: a test's own fixed command line).
+std::string Output(const std::string& command) {
+  std::string out;
+  if (FILE* p = popen(command.c_str(), "r")) {
+    char buffer[256];
+    while (std::fgets(buffer, sizeof buffer, p)) out += buffer;
+    pclose(p);
+  }
+  return out;
+}
+
+TEST_F(RunPreviewCli, Mp4ThroughFfmpegHasEveryFramePaddedToEvenSides) {
+  if (!FindOnPath("ffmpeg")) GTEST_SKIP() << "no ffmpeg on PATH (apt-get install ffmpeg)";
+  std::string scene = view_;
+  scene.replace(scene.find("width = 32"), 10, "width = 31");  // odd: padded to 32
+  std::ofstream(dir_ / "odd.toml") << scene << kMaterials << kDevice;
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(Superz({"run", (dir_ / "odd.toml").string(), "--out", (dir_ / "out").string()}), 0);
+  EXPECT_THAT(::testing::internal::GetCapturedStdout(), HasSubstr("preview.mp4 (16 frames, "));
+  ASSERT_TRUE(fs::is_regular_file(dir_ / "out/preview.mp4"));
+  for (const auto& entry : fs::directory_iterator(dir_ / "out"))
+    EXPECT_FALSE(entry.path().filename().string().starts_with(".superz-tmp")) << entry.path();
+  if (!FindOnPath("ffprobe")) return;  // ffmpeg's own reader says what the file holds
+  const std::string probe = Output(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames,width,height,pix_fmt,r_frame_rate -of default=nw=1 '" +
+      (dir_ / "out/preview.mp4").string() + "'");
+  EXPECT_THAT(probe, HasSubstr("width=32\n"));
+  EXPECT_THAT(probe, HasSubstr("height=" + std::to_string(40 + kHudHeight) + "\n"));
+  EXPECT_THAT(probe, HasSubstr("pix_fmt=yuv420p\n"));
+  EXPECT_THAT(probe, HasSubstr("r_frame_rate=30/1\n"));
+  EXPECT_THAT(probe, HasSubstr("nb_read_frames=16\n"));
+}
+
+TEST_F(RunPreviewCli, WithoutFfmpegOnPathTheRunSaysSoAndWritesTheRest) {
+  const testing::TempDir empty("no_ffmpeg");
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  int status = -1;
+  {
+    const ScopedPath path(empty.path().string());
+    status = Superz({"run", (dir_ / "s.toml").string(), "--out", (dir_ / "out").string()});
+  }
+  ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(status, 0);
+  EXPECT_THAT(err, HasSubstr("preview.mp4 skipped: ffmpeg is not on PATH"));
+  EXPECT_FALSE(fs::exists(dir_ / "out/preview.mp4"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/preview.gif"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/summary.json"));
+}
+
+// An ffmpeg that fails at once: the frames it never reads end in EPIPE, not a SIGPIPE that kills
+// the run; a warning names its exit status and the other outputs stay.
+TEST_F(RunPreviewCli, AnFfmpegThatFailsIsAWarning) {
+  const testing::TempDir bin("fake_ffmpeg");
+  const fs::path fake = bin.path() / "ffmpeg";
+  std::ofstream(fake) << "#!/bin/sh\nexit 3\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  int status = -1;
+  {
+    const ScopedPath path(bin.path().string());
+    status = Superz({"run", (dir_ / "s.toml").string(), "--out", (dir_ / "out").string()});
+  }
+  ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(status, 0);
+  EXPECT_THAT(err, HasSubstr("warning: " + (dir_ / "out/preview.mp4").string() +
+                             " not written: ffmpeg exited with status 3"));
+  EXPECT_FALSE(fs::exists(dir_ / "out/preview.mp4"));
+  for (const auto& entry : fs::directory_iterator(dir_ / "out"))
+    EXPECT_FALSE(entry.path().filename().string().starts_with(".superz-tmp")) << entry.path();
+  EXPECT_TRUE(fs::exists(dir_ / "out/preview.gif"));
+  EXPECT_TRUE(fs::exists(dir_ / "out/contact_sheet.png"));
 }
 
 TEST(RunPreview, ThumbnailsOfLargeFramesAreScaledDown) {

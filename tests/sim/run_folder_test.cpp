@@ -44,8 +44,9 @@ class RunFolderTest : public ::testing::Test {
     fs::create_directories(out_ / "frames");
     for (int i = 0; i < 10; ++i)
       testing::WriteBytes(out_ / "frames" / ("frame_0000" + std::to_string(i) + ".png"), "png");
-    for (const char* name : {"frames.csv", "haptics.csv", "summary.json", "last_frame.png",
-                             "preview.gif", "contact_sheet.png", ".superz-tmp-123-0-haptics.csv"})
+    for (const char* name :
+         {"frames.csv", "haptics.csv", "summary.json", "last_frame.png", "preview.gif",
+          "contact_sheet.png", "preview.mp4", ".superz-tmp-123-0-haptics.csv"})
       testing::WriteBytes(out_ / name, "x");
     testing::WriteBytes(out_ / "frames" / ".superz-tmp-123-1-frame_00010.png", "");
   }
@@ -56,7 +57,7 @@ class RunFolderTest : public ::testing::Test {
 TEST(IsRunOutput, NamesExactlyWhatARunWrites) {
   for (const char* name :
        {"frames.csv", "haptics.csv", "summary.json", "last_frame.png", "preview.gif",
-        "contact_sheet.png", "frames/frame_00000.png", "frames/frame_123456.png",
+        "contact_sheet.png", "preview.mp4", "frames/frame_00000.png", "frames/frame_123456.png",
         ".superz-tmp-9-0-summary.json", "frames/.superz-tmp-9-1-frame_00001.png"})
     EXPECT_TRUE(IsRunOutput(name)) << name;
   for (const char* name : {"notes.txt", "frames", "frames/frame_0001.png", "frames/frame_0000a.png",
@@ -78,7 +79,7 @@ TEST_F(RunFolderTest, AnEarlierRunIsRefusedWithoutForceAndNothingRemoved) {
   EXPECT_EQ(ErrorOf([&] { PrepareRunFolder(out_, false, "--out"); }),
             out_.string() +
                 ": --out: the run's folder is not empty (it holds '.superz-tmp-123-0-haptics.csv', "
-                "'contact_sheet.png' and 16 more); give a new or empty folder, or --force to "
+                "'contact_sheet.png' and 17 more); give a new or empty folder, or --force to "
                 "replace an earlier run's outputs there");
   EXPECT_EQ(Files(out_), before);
 }
@@ -100,7 +101,7 @@ TEST_F(RunFolderTest, ForceRefusesAFolderWithFilesSuperzDidNotWrite) {
             out_.string() +
                 ": --out: --force removes only what a superz run writes (frames/frame_NNNNN.png, "
                 "frames.csv, haptics.csv, summary.json, last_frame.png, preview.gif, "
-                "contact_sheet.png), and the folder also "
+                "contact_sheet.png, preview.mp4), and the folder also "
                 "holds 'frames/other.png', 'frames.csv.link' and 1 more; nothing was removed");
   EXPECT_EQ(Files(out_), before);
 }
