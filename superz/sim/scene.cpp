@@ -11,6 +11,7 @@
 #include "superz/base/text_fields.h"
 #include "superz/devices/device_spec.h"
 #include "superz/geometry/volume_io.h"
+#include "superz/sim/internal/material_overrides.h"
 #include "superz/sim/internal/toml_reader.h"
 
 namespace superz {
@@ -84,8 +85,8 @@ VolumeSource ParseVolume(TomlReader& root, const std::filesystem::path& base) {
   return v;
 }
 
-Shading ParseShading(TomlReader& m) {
-  Shading s;
+// The keys given override `s` (a default material's values, or the defaults).
+Shading ParseShading(TomlReader& m, Shading s) {
   if (auto t = m.Table("shading")) {
     s.ambient = t->NumberIn("ambient", s.ambient, 0, 1);
     s.diffuse = t->NumberIn("diffuse", s.diffuse, 0, 1);
@@ -96,8 +97,7 @@ Shading ParseShading(TomlReader& m) {
   return s;
 }
 
-MaterialHaptics ParseHaptics(TomlReader& m) {
-  MaterialHaptics h;
+MaterialHaptics ParseHaptics(TomlReader& m, MaterialHaptics h) {
   if (auto t = m.Table("haptics")) {
     h.stiffness = t->NumberIn("stiffness", h.stiffness, 0, 1e6);
     h.damping = t->NumberIn("damping", h.damping, 0, 1e6);
@@ -106,6 +106,18 @@ MaterialHaptics ParseHaptics(TomlReader& m) {
     t->RejectUnknownKeys();
   }
   return h;
+}
+
+// What a material looks and feels like: the keys given override sm's values.
+void ReadMaterialLook(TomlReader& m, SceneMaterial& sm) {
+  sm.color_given = sm.color_given || m.Has("color");
+  sm.look.color = m.Vector3("color", sm.look.color.cast<double>()).cast<float>();
+  if ((sm.look.color.array() < 0).any() || (sm.look.color.array() > 1).any())
+    m.Fail("color", "expected RGB components in [0, 1]");
+  sm.look.opacity = m.NumberIn("opacity", sm.look.opacity, 0, 1);
+  sm.look.transparency = m.NumberIn("transparency", sm.look.transparency, 0, 1);
+  sm.look.shading = ParseShading(m, sm.look.shading);
+  sm.haptics = ParseHaptics(m, sm.haptics);
 }
 
 std::vector<SceneMaterial> ParseMaterials(TomlReader& root, const VolumeSource& volume) {
@@ -148,14 +160,7 @@ std::vector<SceneMaterial> ParseMaterials(TomlReader& root, const VolumeSource& 
       if (sm.look.transfer.points.empty())
         m.Fail("transfer", "a scalar material needs transfer = [[intensity, opacity], ...]");
     }
-    sm.color_given = m.Has("color");
-    sm.look.color = m.Vector3("color", sm.look.color.cast<double>()).cast<float>();
-    if ((sm.look.color.array() < 0).any() || (sm.look.color.array() > 1).any())
-      m.Fail("color", "expected RGB components in [0, 1]");
-    sm.look.opacity = m.NumberIn("opacity", sm.look.opacity, 0, 1);
-    sm.look.transparency = m.NumberIn("transparency", sm.look.transparency, 0, 1);
-    sm.look.shading = ParseShading(m);
-    sm.haptics = ParseHaptics(m);
+    ReadMaterialLook(m, sm);
     m.RejectUnknownKeys();
     materials.push_back(std::move(sm));
   }
@@ -351,10 +356,16 @@ SimSettings ParseSim(TomlReader& root) {
 SceneDescription Parse(toml::table& root_table, const std::string& file_name,
                        const std::filesystem::path& base,
                        const std::vector<std::string>& overrides) {
-  auto overridden = std::make_shared<std::set<std::string>>();
-  for (const std::string& o : overrides) overridden->insert(ApplyOverride(root_table, o));
-  TomlReader root(root_table, file_name, "", overridden);
   SceneDescription scene;
+  auto overridden = std::make_shared<std::set<std::string>>();
+  for (const std::string& o : overrides) {
+    // Without [[material]] the materials come from the volume: LoadScene applies these to them.
+    if (o.starts_with("material.") && !root_table.contains("material"))
+      scene.material_overrides.push_back(o);
+    else
+      overridden->insert(ApplyOverride(root_table, o));
+  }
+  TomlReader root(root_table, file_name, "", overridden);
   scene.file = file_name;
   scene.volume = ParseVolume(root, base);
   scene.materials = ParseMaterials(root, scene.volume);
@@ -388,6 +399,36 @@ toml::table ParseToml(const std::string& text, const std::string& file_name) {
 }
 
 }  // namespace
+
+void ApplyMaterialOverrides(const std::vector<std::string>& overrides, const std::string& file,
+                            std::vector<SceneMaterial>& materials) {
+  if (overrides.empty()) return;
+  // The materials as [[material]] entries holding only their names, for ApplyOverride to address
+  // (and to list when it finds no such name) and a reader to check, as in a scene file.
+  toml::array entries;
+  for (const SceneMaterial& m : materials) entries.push_back(toml::table{{"name", m.look.name}});
+  toml::table root;
+  root.insert("material", std::move(entries));
+  auto overridden = std::make_shared<std::set<std::string>>();
+  for (const std::string& o : overrides) overridden->insert(ApplyOverride(root, o));
+  // Label, scalar and transfer come from the volume.
+  const std::set<std::string> keys = {"name",         "color",   "opacity",
+                                      "transparency", "shading", "haptics"};
+  for (const toml::node& entry : *root["material"].as_array())
+    for (const auto& [key, value] : *entry.as_table())
+      if (!keys.count(std::string(key.str())))
+        throw InputError("--set material." + entry.as_table()->get_as<std::string>("name")->get() +
+                         "." + std::string(key.str()) +
+                         ": a material the volume gives (the scene has no [[material]]) takes "
+                         "color, opacity, transparency, shading and haptics");
+  TomlReader reader(root, file, "", overridden);
+  std::vector<TomlReader> tables = reader.TableArray("material");
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    tables[i].OptionalString("name");
+    ReadMaterialLook(tables[i], materials[i]);
+    tables[i].RejectUnknownKeys();
+  }
+}
 
 SceneDescription ParseSceneText(const std::string& text, const std::string& file_name,
                                 const std::filesystem::path& base_dir,

@@ -113,6 +113,10 @@ struct SceneDescription {
   std::vector<SurfaceSpec> surfaces;  // static polygonal objects
   std::optional<SceneDevice> device;  // absent: no haptic loop
   SimSettings sim;
+  /** `--set material.NAME.KEY=VALUE` of a scene without [[material]]: its materials come from
+   * the volume (a .seg.nrrd's segments, a phantom's or the labels' defaults), so LoadScene
+   * applies these to them by name once they exist. */
+  std::vector<std::string> material_overrides;
 };
 
 /** Parses a scene file; `overrides` are `--set KEY=VALUE` assignments applied first. Throws

@@ -9,6 +9,7 @@
 #include "superz/devices/trajectory_io.h"
 #include "superz/geometry/surface_extraction.h"
 #include "superz/geometry/volume_io.h"
+#include "superz/sim/internal/material_overrides.h"
 #include "superz/sim/scene.h"
 
 namespace superz {
@@ -92,6 +93,8 @@ SceneModel LoadScene(const SceneDescription& description) {
       for (std::size_t i = 0; i < phantom.materials.size(); ++i)
         model.materials.push_back(
             DefaultMaterial(phantom.materials[i].name, phantom.materials[i].label, i));
+    ApplyMaterialOverrides(description.material_overrides, description.file.string(),
+                           model.materials);
     for (SceneMaterial& m : model.materials) {
       if (m.label < 0) continue;
       const PhantomMaterial* found = nullptr;
@@ -124,6 +127,8 @@ SceneModel LoadScene(const SceneDescription& description) {
       }
     }
     ApplySegments(source.file, segments, model.materials);
+    ApplyMaterialOverrides(description.material_overrides, description.file.string(),
+                           model.materials);
     for (SceneMaterial& m : model.materials)
       if (m.label >= 0 && m.look.shown()) {
         auto field = std::make_shared<ScalarVolume>(LabelIndicator(*model.labels, m.label));

@@ -356,6 +356,71 @@ TEST(SceneLoader, SegNrrdNamesAndColoursBecomeTheMaterials) {
   EXPECT_TRUE(scene.materials[1].look.color.isApprox(Eigen::Vector3f(0.2f, 0.4f, 0.6f)));
 }
 
+// --set addresses the materials a .seg.nrrd's segments make (the scene lists none) by name, with
+// the checks and messages of a scene's [[material]], once LoadScene has made them.
+TEST(SceneLoader, SetAddressesTheSegmentsMaterials) {
+  superz::testing::TempDir dir;
+  WriteNamedSegmentation(dir.path());
+  const std::string text = "[volume]\nfile = \"knee.seg.nrrd\"\n";
+  auto load = [&](const std::vector<std::string>& overrides) {
+    return LoadScene(ParseSceneText(text, "s.toml", dir.path(), overrides));
+  };
+  const SceneModel scene =
+      load({"material.tibia.transparency=0.5", "material.femur.color=[0.1, 0.2, 0.3]",
+            "material.femur.haptics.stiffness=0.25"});
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_EQ(scene.materials[1].look.name, "tibia");
+  EXPECT_EQ(scene.materials[1].label, 4);
+  EXPECT_DOUBLE_EQ(scene.materials[1].look.transparency, 0.5);
+  EXPECT_TRUE(scene.materials[1].look.color.isApprox(Eigen::Vector3f(0.2f, 0.4f, 0.6f)));
+  // The command line wins over the file's colour; what it does not name keeps its default.
+  EXPECT_TRUE(scene.materials[0].look.color.isApprox(Eigen::Vector3f(0.1f, 0.2f, 0.3f)));
+  EXPECT_DOUBLE_EQ(scene.materials[0].haptics.stiffness, 0.25);
+  EXPECT_DOUBLE_EQ(scene.materials[0].haptics.damping, MaterialHaptics().damping);
+  EXPECT_DOUBLE_EQ(scene.materials[0].look.transparency, 1.0);
+  // Hidden by --set: not classified at all, as a hidden scene material.
+  EXPECT_TRUE(load({"material.tibia.transparency=0"}).materials[1].look.field == nullptr);
+
+  auto error = [&](const std::string& assignment) {
+    try {
+      load({assignment});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("material.patella.transparency=0.5"),
+            "--set material.patella.transparency: no material named 'patella'; the scene's are: "
+            "femur, tibia");
+  EXPECT_THAT(error("material.tibia.transparency=2"),
+              HasSubstr("--set material.tibia.transparency: expected a number in [0, 1], got 2"));
+  EXPECT_THAT(error("material.tibia.haptics.stifness=2"),
+              HasSubstr("unknown key 'material.tibia.haptics.stifness'"));
+  EXPECT_THAT(error("material.tibia.label=1"),
+              HasSubstr("--set material.tibia.label: a material the volume gives"));
+}
+
+// A phantom's default materials alike.
+TEST(SceneLoader, SetAddressesAPhantomsDefaultMaterials) {
+  const SceneModel scene =
+      LoadScene(ParseSceneText("[volume]\nphantom = \"knee\"\nsize = [16, 16, 16]\n", "s.toml", ".",
+                               {"material.skin.transparency=0", "material.femur.opacity=0.25"}));
+  bool skin = false, femur = false;
+  for (const SceneMaterial& m : scene.materials) {
+    if (m.look.name == "skin") {
+      skin = true;
+      EXPECT_EQ(m.look.transparency, 0.0);
+      EXPECT_TRUE(m.look.field == nullptr);
+    }
+    if (m.look.name == "femur") {
+      femur = true;
+      EXPECT_EQ(m.look.opacity, 0.25);
+      EXPECT_TRUE(m.look.field != nullptr);
+    }
+  }
+  EXPECT_TRUE(skin && femur);
+}
+
 TEST(SceneLoader, SceneMaterialsNameSegmentsAndTheirOwnValuesWin) {
   superz::testing::TempDir dir;
   WriteNamedSegmentation(dir.path());
