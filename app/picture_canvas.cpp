@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "app/srgb8_encoder.h"
 #include "superz/base/check.h"
 #include "superz/render/srgb.h"
 
@@ -59,8 +60,8 @@ void PictureCanvas::DrawImage(const Image& image, int x, int y, double scale) {
     std::uint32_t* out = Row(source.get(), row);
     for (int col = 0; col < image.width; ++col) {
       const float* p = image.pixel(col, row);
-      out[col] = std::uint32_t(LinearToSrgb8(p[0])) << 16 |
-                 std::uint32_t(LinearToSrgb8(p[1])) << 8 | LinearToSrgb8(p[2]);
+      out[col] = std::uint32_t(EncodeSrgb8(p[0])) << 16 | std::uint32_t(EncodeSrgb8(p[1])) << 8 |
+                 EncodeSrgb8(p[2]);
     }
   }
   cairo_surface_mark_dirty(source.get());
