@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "app/srgb8_encoder.h"
 #include "superz/base/check.h"
 #include "superz/render/srgb.h"
 
@@ -59,8 +60,8 @@ void PictureCanvas::DrawImage(const Image& image, int x, int y, double scale) {
     std::uint32_t* out = Row(source.get(), row);
     for (int col = 0; col < image.width; ++col) {
       const float* p = image.pixel(col, row);
-      out[col] = std::uint32_t(LinearToSrgb8(p[0])) << 16 |
-                 std::uint32_t(LinearToSrgb8(p[1])) << 8 | LinearToSrgb8(p[2]);
+      out[col] = std::uint32_t(EncodeSrgb8(p[0])) << 16 | std::uint32_t(EncodeSrgb8(p[1])) << 8 |
+                 EncodeSrgb8(p[2]);
     }
   }
   cairo_surface_mark_dirty(source.get());
@@ -104,6 +105,14 @@ void PictureCanvas::Line(double x0, double y0, double x1, double y1, const Eigen
   cairo_close_path(cr);
   cairo_fill(cr);
 }
+
+void PictureCanvas::PushClip(double x, double y, double w, double h) {
+  cairo_save(cr_.get());
+  cairo_rectangle(cr_.get(), x, y, w, h);
+  cairo_clip(cr_.get());
+}
+
+void PictureCanvas::PopClip() { cairo_restore(cr_.get()); }
 
 void PictureCanvas::Text(double x, double y, std::string_view text, double size,
                          const Eigen::Vector3f& colour, TextAlign align) {

@@ -24,12 +24,14 @@ list statistics, contacts and yields, the passivity observer, every device count
 For a person to look at, also preview.gif (every frame, looping, with a display: time, force
 vector and magnitude, the material in contact, yield and saturation events, an arrow along the
 force at the tip) and contact_sheet.png (12 evenly spaced frames with their displays, each
-labelled with its time and force); the frames themselves stay pure composites.)";
+labelled with its time and force); the frames themselves stay pure composites. A scene's
+[preview] side_camera adds a second view, from its own lists, right of each frame in both.
+With an ffmpeg program on PATH, also preview.mp4 (the preview's frames as H.264, else MPEG-4).)";
 
 constexpr const char* kFooter =
     R"(DIR must be new or empty. --force replaces an earlier run's outputs there: it removes the files
 a run writes (frames/frame_NNNNN.png, frames.csv, haptics.csv, summary.json, last_frame.png,
-preview.gif, contact_sheet.png) and
+preview.gif, contact_sheet.png, preview.mp4) and
 refuses, removing nothing, a folder that holds anything else.
 
 Ctrl-C (SIGINT) or SIGTERM finishes the frame in progress, writes the outputs so far with
@@ -52,7 +54,8 @@ int RunCommand(const Args& args) {
                 "simulated seconds to run, from the start (default: the scene's\n"
                 "[sim] duration, else its trajectory's)");
   cli.AddSwitch("--no-frames", no_frames, "write no frames/frame_NNNNN.png");
-  cli.AddSwitch("--no-preview", no_preview, "write neither preview.gif nor contact_sheet.png");
+  cli.AddSwitch("--no-preview", no_preview,
+                "write none of preview.gif, contact_sheet.png and preview.mp4");
   cli.AddSwitch("--force", force, "replace an earlier run's outputs in DIR (see below)");
   if (const auto status = cli.Parse(args)) return *status;
   const SceneDescription description = ParseSceneFile(scene_file, overrides);

@@ -106,10 +106,17 @@ struct SceneDescription {
   CameraSpec camera;
   bool camera_given = false;  // false: framed on the volume by LoadScene
   RenderSettings render;
+  /** [preview] side_camera: a second view beside the main one in `run`'s preview and contact
+   * sheet (its own lists, cast once; the frames stay the main camera's). Same size as camera. */
+  std::optional<CameraSpec> side_camera;
   std::optional<ProbeSpec> probe;     // absent (and no surfaces): no geometry, no GL context
   std::vector<SurfaceSpec> surfaces;  // static polygonal objects
   std::optional<SceneDevice> device;  // absent: no haptic loop
   SimSettings sim;
+  /** `--set material.NAME.KEY=VALUE` of a scene without [[material]]: its materials come from
+   * the volume (a .seg.nrrd's segments, a phantom's or the labels' defaults), so LoadScene
+   * applies these to them by name once they exist. */
+  std::vector<std::string> material_overrides;
 };
 
 /** Parses a scene file; `overrides` are `--set KEY=VALUE` assignments applied first. Throws

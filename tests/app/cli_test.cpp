@@ -62,7 +62,7 @@ TEST(Cli, EveryCommandHasHelp) {
       {"info", "A volume (.inr, .inr.gz", "--labels", "as labels"},
       {"render", "Renders one frame of SCENE", "--reference [FILE]", "per-sample ray cast"},
       {"run", "Replays the scene's device (its trajectory)", "--no-preview",
-       "write neither preview.gif nor contact_sheet.png"},
+       "write none of preview.gif, contact_sheet.png and preview.mp4"},
       {"record", "Records a trajectory from the virtual device", "--seed N", "tremor's seed"},
       {"report", "Error against run time (the paper's Figs. 29-32)", "--quick", "a small sweep"},
       {"bench", "Frame-time regression check", "--update-baseline", "write the run's counters"},

@@ -64,6 +64,32 @@ TEST(SceneParser, ReadsEveryGivenKey) {
   EXPECT_FALSE(s.device.has_value()) << "no [device]: no haptic loop";
 }
 
+TEST(SceneParser, SideCameraTakesTheCameraKeysAndTheImageSize) {
+  const std::string side =
+      "\n[preview]\nside_camera = { projection = \"perspective\", from = [-90, 16, 16], "
+      "at = [16, 16, 16], fov_deg = 40 }\n";
+  EXPECT_FALSE(ParseSceneText(kScene, "scene.toml", ".").side_camera.has_value());
+  const SceneDescription s = ParseSceneText(kScene + side, "scene.toml", ".");
+  ASSERT_TRUE(s.side_camera.has_value());
+  EXPECT_EQ(s.side_camera->projection, Projection::kPerspective);
+  EXPECT_EQ(s.side_camera->from, Eigen::Vector3d(-90, 16, 16));
+  EXPECT_DOUBLE_EQ(s.side_camera->fov_deg, 40);
+  EXPECT_EQ(s.side_camera->width, 64);  // [render]'s
+  EXPECT_EQ(s.side_camera->height, 48);
+  EXPECT_THAT(ErrorOf(kScene + side, {"preview.side_camera.fov=3"}),
+              HasSubstr("unknown key 'preview.side_camera.fov'"));
+  EXPECT_THAT(ErrorOf(std::string(kScene) + "\n[preview]\nside = 1\n"),
+              HasSubstr("unknown key 'preview.side'"));
+  // A degenerate one is refused when the scene loads, naming it.
+  EXPECT_THAT(
+      [&] {
+        LoadScene(ParseSceneText(kScene + side, "scene.toml", ".",
+                                 {"preview.side_camera.at=[-90, 16, 16]"}));
+      },
+      ::testing::ThrowsMessage<InputError>(
+          HasSubstr("scene.toml: preview.side_camera: camera: 'from' [-90, 16, 16] and 'at'")));
+}
+
 TEST(SceneParser, UnknownKeyNamesFileLineAndKey) {
   const std::string text = std::string(kScene) + "colour = 3\n";
   EXPECT_THAT(ErrorOf(text), HasSubstr("scene.toml:17:1: unknown key 'render.colour'"));
@@ -328,6 +354,71 @@ TEST(SceneLoader, SegNrrdNamesAndColoursBecomeTheMaterials) {
   EXPECT_EQ(scene.materials[1].look.name, "tibia");
   EXPECT_EQ(scene.materials[1].label, 4);
   EXPECT_TRUE(scene.materials[1].look.color.isApprox(Eigen::Vector3f(0.2f, 0.4f, 0.6f)));
+}
+
+// --set addresses the materials a .seg.nrrd's segments make (the scene lists none) by name, with
+// the checks and messages of a scene's [[material]], once LoadScene has made them.
+TEST(SceneLoader, SetAddressesTheSegmentsMaterials) {
+  superz::testing::TempDir dir;
+  WriteNamedSegmentation(dir.path());
+  const std::string text = "[volume]\nfile = \"knee.seg.nrrd\"\n";
+  auto load = [&](const std::vector<std::string>& overrides) {
+    return LoadScene(ParseSceneText(text, "s.toml", dir.path(), overrides));
+  };
+  const SceneModel scene =
+      load({"material.tibia.transparency=0.5", "material.femur.color=[0.1, 0.2, 0.3]",
+            "material.femur.haptics.stiffness=0.25"});
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_EQ(scene.materials[1].look.name, "tibia");
+  EXPECT_EQ(scene.materials[1].label, 4);
+  EXPECT_DOUBLE_EQ(scene.materials[1].look.transparency, 0.5);
+  EXPECT_TRUE(scene.materials[1].look.color.isApprox(Eigen::Vector3f(0.2f, 0.4f, 0.6f)));
+  // The command line wins over the file's colour; what it does not name keeps its default.
+  EXPECT_TRUE(scene.materials[0].look.color.isApprox(Eigen::Vector3f(0.1f, 0.2f, 0.3f)));
+  EXPECT_DOUBLE_EQ(scene.materials[0].haptics.stiffness, 0.25);
+  EXPECT_DOUBLE_EQ(scene.materials[0].haptics.damping, MaterialHaptics().damping);
+  EXPECT_DOUBLE_EQ(scene.materials[0].look.transparency, 1.0);
+  // Hidden by --set: not classified at all, as a hidden scene material.
+  EXPECT_TRUE(load({"material.tibia.transparency=0"}).materials[1].look.field == nullptr);
+
+  auto error = [&](const std::string& assignment) {
+    try {
+      load({assignment});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("material.patella.transparency=0.5"),
+            "--set material.patella.transparency: no material named 'patella'; the scene's are: "
+            "femur, tibia");
+  EXPECT_THAT(error("material.tibia.transparency=2"),
+              HasSubstr("--set material.tibia.transparency: expected a number in [0, 1], got 2"));
+  EXPECT_THAT(error("material.tibia.haptics.stifness=2"),
+              HasSubstr("unknown key 'material.tibia.haptics.stifness'"));
+  EXPECT_THAT(error("material.tibia.label=1"),
+              HasSubstr("--set material.tibia.label: a material the volume gives"));
+}
+
+// A phantom's default materials alike.
+TEST(SceneLoader, SetAddressesAPhantomsDefaultMaterials) {
+  const SceneModel scene =
+      LoadScene(ParseSceneText("[volume]\nphantom = \"knee\"\nsize = [16, 16, 16]\n", "s.toml", ".",
+                               {"material.skin.transparency=0", "material.femur.opacity=0.25"}));
+  bool skin = false, femur = false;
+  for (const SceneMaterial& m : scene.materials) {
+    if (m.look.name == "skin") {
+      skin = true;
+      EXPECT_EQ(m.look.transparency, 0.0);
+      EXPECT_TRUE(m.look.field == nullptr);
+    }
+    if (m.look.name == "femur") {
+      femur = true;
+      EXPECT_EQ(m.look.opacity, 0.25);
+      EXPECT_TRUE(m.look.field != nullptr);
+    }
+  }
+  EXPECT_TRUE(skin && femur);
 }
 
 TEST(SceneLoader, SceneMaterialsNameSegmentsAndTheirOwnValuesWin) {
