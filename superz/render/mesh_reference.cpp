@@ -204,6 +204,7 @@ Image RenderReferenceWithGeometry(const Camera& camera, const RenderSettings& se
     std::vector<Keyed> keyed;
     std::vector<VolumeSample> samples;
     std::vector<SurfaceHit> hits;
+    std::vector<RayDirectionTerms> terms(samplers.size());
     for (int y = y_begin; y < region.y1; y += y_step) {
       for (int x = region.x0; x < region.x1; ++x) {
         const Ray ray = camera.PixelCentreRay(x, y);
@@ -211,7 +212,7 @@ Image RenderReferenceWithGeometry(const Camera& camera, const RenderSettings& se
         keyed.clear();
         for (std::size_t c = 0; c < samplers.size(); ++c) {
           const MaterialLook& look = looks[std::size_t(index[c])];
-          MaterialRayCursor cursor(samplers[c], ray, settings.step, s_max);
+          MaterialRayCursor cursor(samplers[c], ray, settings.step, s_max, terms[c]);
           for (long k = cursor.range().k0; k <= cursor.range().k1; ++k) {
             const long next = cursor.NextCandidate(k);
             if (next != k) {  // [k, next) all below alpha_min

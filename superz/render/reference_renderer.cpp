@@ -62,6 +62,7 @@ Image ReferenceRenderer::Render(const std::vector<RenderMaterial>& materials,
   ParallelRows(0, H, ResolveThreads(options_.threads), [&](int y) {
     std::vector<MaterialRayCursor> cursors;
     cursors.reserve(act.size());
+    std::vector<RayDirectionTerms> terms(act.size());
     std::size_t n_samples = 0;
     for (int x = 0; x < W; ++x) {
       const Ray ray = camera_.PixelCentreRay(x, y);
@@ -69,7 +70,8 @@ Image ReferenceRenderer::Render(const std::vector<RenderMaterial>& materials,
       long k_lo = std::numeric_limits<long>::max(), k_hi = -1;
       cursors.clear();
       for (std::size_t i = 0; i < act.size(); ++i) {
-        const SampleRange& r = cursors.emplace_back(*act[i].sampler, ray, step, s_max).range();
+        const SampleRange& r =
+            cursors.emplace_back(*act[i].sampler, ray, step, s_max, terms[i]).range();
         if (r.empty()) continue;
         k_lo = std::min(k_lo, r.k0);
         k_hi = std::max(k_hi, r.k1);

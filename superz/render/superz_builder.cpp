@@ -82,9 +82,9 @@ static_assert(kMomentTransparencies[0] == 0.5 && kMomentTransparencies[1] == 0.2
 // Casts one material along one ray and appends its segments (sorted by z_front) to `out`, with
 // their shade moments if `moments`.
 void CastRay(const MaterialSampler& sampler, std::uint16_t m, const Ray& ray, double s_max,
-             const RenderSettings& st, bool moments, std::vector<SuperZSegment>& out,
-             CastCounts& counts) {
-  MaterialRayCursor cursor(sampler, ray, st.step, s_max);
+             const RenderSettings& st, bool moments, RayDirectionTerms& terms,
+             std::vector<SuperZSegment>& out, CastCounts& counts) {
+  MaterialRayCursor cursor(sampler, ray, st.step, s_max, terms);
   const SampleRange& range = cursor.range();
   if (range.empty()) return;
   bool open = false;
@@ -283,6 +283,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
         RowOut& row = rows[y];
         row.counts.assign(W, 0);
         std::vector<SuperZSegment> pixel;
+        std::vector<RayDirectionTerms> terms(cls.size());
         for (int x = 0; x < W; ++x) {
           const Ray ray = camera_.PixelCentreRay(x, y);
           const double s_max = RayFarDistance(camera_, ray);
@@ -290,8 +291,8 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
           for (std::size_t m = 0; m < cls.size(); ++m) {
             if (!cls[m]) continue;
             ++row.rays;
-            CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, settings_.color_moment, pixel,
-                    row.cast);
+            CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, settings_.color_moment,
+                    terms[m], pixel, row.cast);
           }
           // Each material's run is sorted; a stable sort keeps ties in material order.
           std::stable_sort(pixel.begin(), pixel.end(), SegmentBefore);
@@ -380,13 +381,14 @@ void SuperZBuilder::Update(SuperZBuffer& buffer, const std::vector<RenderMateria
         [&](int y) {
           RowOut& row = rows[y];
           row.counts.assign(rect.width(), 0);
+          RayDirectionTerms terms;
           for (int x = rect.x0; x < rect.x1; ++x) {
             const std::size_t before = row.segs.size();
             if (cls) {
               const Ray ray = camera_.PixelCentreRay(x, y);
               ++row.rays;
               CastRay(*cls, m, ray, RayFarDistance(camera_, ray), settings_, buffer.shade_moments,
-                      row.segs, row.cast);
+                      terms, row.segs, row.cast);
             }
             row.counts[x - rect.x0] = std::uint32_t(row.segs.size() - before);
           }

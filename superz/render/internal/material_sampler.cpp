@@ -10,8 +10,8 @@ namespace {
 // G (a rotation keeps lengths, so s is the same), where the support is an exact box.
 SampleRange SupportRange(const MaterialSampler& sampler, const Ray& ray, double step,
                          double s_max) {
+  if (sampler.axis_aligned()) return RaySampleRange(ray, sampler.bounds(), step, s_max);
   const GridGeometry& g = sampler.classifier().field().geometry();
-  if (g.axis_aligned()) return RaySampleRange(ray, sampler.bounds(), step, s_max);
   Ray ray_G = ray;
   ray_G.origin = g.VectorToGrid(ray.origin - g.origin);
   ray_G.direction = g.VectorToGrid(ray.direction);
@@ -20,19 +20,31 @@ SampleRange SupportRange(const MaterialSampler& sampler, const Ray& ray, double 
 
 }  // namespace
 
+const RayDirectionTerms& RayDirectionTerms::For(const MaterialSampler& sampler,
+                                                const Eigen::Vector3d& direction, double step) {
+  if (direction == direction_ && step == step_) return *this;
+  const GridGeometry& g = sampler.classifier().field().geometry();
+  half_vector = sampler.classifier().HalfVector(direction);
+  dq = (step * g.VectorToGrid(direction)).cwiseQuotient(g.spacing);
+  for (int a = 0; a < 3; ++a)
+    inv_dq[a] = dq[a] != 0.0 ? 1.0 / dq[a] : std::numeric_limits<double>::infinity();
+  direction_ = direction;
+  step_ = step;
+  return *this;
+}
+
 MaterialRayCursor::MaterialRayCursor(const MaterialSampler& sampler, const Ray& ray, double step,
-                                     double s_max)
+                                     double s_max, RayDirectionTerms& terms)
     : sampler_(&sampler),
       field_(&sampler.classifier().field()),
-      half_vector_(sampler.classifier().HalfVector(ray.direction)),
+      axis_aligned_(sampler.axis_aligned()),
       range_(SupportRange(sampler, ray, step, s_max)) {
-  const GridGeometry& g = field_->geometry();
   // Index-space walk; the shading's gradient comes back to W through the direction.
-  axis_aligned_ = g.axis_aligned();
-  q0_ = g.ToIndex(ray.origin);
-  dq_ = (step * g.VectorToGrid(ray.direction)).cwiseQuotient(g.spacing);
-  for (int a = 0; a < 3; ++a)
-    inv_dq_[a] = dq_[a] != 0.0 ? 1.0 / dq_[a] : std::numeric_limits<double>::infinity();
+  const RayDirectionTerms& t = terms.For(sampler, ray.direction, step);
+  half_vector_ = t.half_vector;
+  dq_ = t.dq;
+  inv_dq_ = t.inv_dq;
+  q0_ = field_->geometry().ToIndex(ray.origin);
   known_end_ = range_.k0;
 }
 

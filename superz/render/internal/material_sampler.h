@@ -22,15 +22,37 @@ class MaterialSampler {
   /** Samples whose opacity is below `skip_below` (or zero) may be skipped: the builder passes
    * render.alpha_min (such samples close segments like empty ones), the reference 0 or the same. */
   MaterialSampler(const RenderMaterial& material, const RenderSettings& settings, double skip_below)
-      : classifier_(material, settings), grid_(classifier_, skip_below) {}
+      : classifier_(material, settings),
+        grid_(classifier_, skip_below),
+        axis_aligned_(classifier_.field().geometry().axis_aligned()) {}
 
   const MaterialClassifier& classifier() const { return classifier_; }
   const MacroCellGrid& grid() const { return grid_; }
   const Eigen::AlignedBox3d& bounds() const { return classifier_.bounds(); }
+  /** Whether the field's grid is not turned (its gradients need no turn into W). */
+  bool axis_aligned() const { return axis_aligned_; }
 
  private:
   MaterialClassifier classifier_;
   MacroCellGrid grid_;
+  bool axis_aligned_;
+};
+
+/** What a cursor needs of a ray's direction alone, for one material, kept from ray to ray by one
+ * caller (one per material and thread): every ray of an orthographic camera shares it, so its
+ * divisions and square root are taken once instead of once a ray. */
+class RayDirectionTerms {
+ public:
+  /** The terms for rays along `direction` (unit, W), computed again only when it changed. */
+  const RayDirectionTerms& For(const MaterialSampler& sampler, const Eigen::Vector3d& direction,
+                               double step);
+
+  Eigen::Vector3d half_vector;  // the shading's
+  Eigen::Vector3d dq, inv_dq;   // one step in index space, and 1 / dq (inf where dq is 0)
+
+ private:
+  Eigen::Vector3d direction_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double step_ = 0.0;
 };
 
 /** One material's samples along one ray (the global grid of ray_samples.h), visited in increasing
@@ -38,7 +60,9 @@ class MaterialSampler {
  * dq follows the ray in the grid frame). */
 class MaterialRayCursor {
  public:
-  MaterialRayCursor(const MaterialSampler& sampler, const Ray& ray, double step, double s_max);
+  /** `terms`: the caller's for this material (RayDirectionTerms::For is called here). */
+  MaterialRayCursor(const MaterialSampler& sampler, const Ray& ray, double step, double s_max,
+                    RayDirectionTerms& terms);
 
   const SampleRange& range() const { return range_; }
   /** The first sample k' >= k that may reach the threshold (range().k1 + 1 when none is left);
