@@ -23,6 +23,7 @@ FrameHud HudTracker::Frame(double t, const Eigen::Vector3d& tip_W, const DeviceC
     if (c.in_contact && c.material >= 0 && c.material < int(materials_.size()))
       hud.contact = materials_[std::size_t(c.material)].name;
     hud.spheres_in_contact = last_.spheres_in_contact;
+    hud.spheres_inside = last_.spheres_inside;
   }
   hud.yielded = t - last_yield_t_ < kHudEventHold;
   hud.saturated = t - last_saturation_t_ < kHudEventHold;

@@ -39,6 +39,19 @@ std::string HudSummary(const FrameHud& hud) {
   return text;
 }
 
+std::string ContactLine(const FrameHud& hud) {
+  auto spheres = [](int n) { return std::to_string(n) + (n == 1 ? " sphere" : " spheres"); };
+  std::string line;
+  if (!hud.contact.empty())
+    line = "contact: " + hud.contact + " (" + spheres(hud.spheres_in_contact) + ")";
+  else if (hud.spheres_in_contact > 0)  // the shaft presses, the tip is free
+    line = "contact: shaft (" + spheres(hud.spheres_in_contact) + ")";
+  if (hud.spheres_inside > 0)
+    line += (line.empty() ? "" : "; ") + std::string("inside punctured tissue (") +
+            spheres(hud.spheres_inside) + ")";
+  return line.empty() ? "no contact" : line;
+}
+
 int HudViewsWidth(std::span<const HudView> views) {
   int width = 0;
   for (const HudView& v : views) width += v.frame->width;
@@ -71,11 +84,7 @@ void DrawFramesWithHud(PictureCanvas& canvas, std::span<const HudView> views, co
   std::snprintf(force, sizeof force, "F (%.3f, %.3f, %.3f) N", hud.force_W.x(), hud.force_W.y(),
                 hud.force_W.z());
   canvas.Text(6, y0 + 29, force, kTextSize, kInk);
-  const std::string contact =
-      hud.contact.empty()
-          ? "no contact"
-          : "contact: " + hud.contact + " (" + std::to_string(hud.spheres_in_contact) + " spheres)";
-  canvas.Text(6, y0 + 44, contact, kTextSize, kInk);
+  canvas.Text(6, y0 + 44, ContactLine(hud), kTextSize, kInk);
   double right = width - 6;
   if (hud.saturated) {
     canvas.Text(right, y0 + 14, "SATURATED", kTextSize, kSaturated, TextAlign::kRight);

@@ -21,10 +21,11 @@ struct FrameHud {
   bool has_device = false;                            // false: no forces to show
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  // N, the force the device output
   Eigen::Vector3d tip_W = Eigen::Vector3d::Zero();    // mm, the probe's tip as the frame drew it
-  std::string contact;  // the material the tip's proxy presses on; empty: none
-  int spheres_in_contact = 0;
-  bool yielded = false;    // a puncture within the last kHudEventHold s
-  bool saturated = false;  // the device scaled a force down to its maximum, same window
+  std::string contact;         // the material the tip's proxy presses on; empty: none
+  int spheres_in_contact = 0;  // of the probe's contact spheres, those whose proxy presses
+  int spheres_inside = 0;      // those inside tissue they punctured (its drag)
+  bool yielded = false;        // a puncture within the last kHudEventHold s
+  bool saturated = false;      // the device scaled a force down to its maximum, same window
 };
 
 /** How long an event stays on the display after it happened, s (a frame alone is too brief). */
@@ -45,6 +46,11 @@ struct HudView {
 
 /** The width of `views` side by side, kHudViewGap apart, pixels. */
 int HudViewsWidth(std::span<const HudView> views);
+
+/** What the probe touches: "contact: skin (2 spheres)" (the tip's proxy presses on skin), "contact:
+ * shaft (1 sphere)" (only other spheres press), "inside punctured tissue (3 spheres)" (their drag),
+ * both joined by "; ", or "no contact". */
+std::string ContactLine(const FrameHud& hud);
 
 /** "t 1.234 s   |F| 0.423 N": the contact sheet's label of a frame. */
 std::string HudSummary(const FrameHud& hud);

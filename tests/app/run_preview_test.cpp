@@ -61,6 +61,23 @@ TEST(RunPreview, HudSummaryGivesTimeAndForce) {
   EXPECT_EQ(HudSummary(hud), "t 1.250 s");
 }
 
+// A force with "no contact" beside it reads as a bug: the shaft's spheres and punctured tissue's
+// drag are named too.
+TEST(RunPreview, ContactLineNamesEverySourceOfForce) {
+  FrameHud hud;
+  EXPECT_EQ(ContactLine(hud), "no contact");
+  hud.spheres_in_contact = 1;
+  EXPECT_EQ(ContactLine(hud), "contact: shaft (1 sphere)");
+  hud.contact = "skin";
+  hud.spheres_in_contact = 2;
+  EXPECT_EQ(ContactLine(hud), "contact: skin (2 spheres)");
+  hud.spheres_inside = 3;
+  EXPECT_EQ(ContactLine(hud), "contact: skin (2 spheres); inside punctured tissue (3 spheres)");
+  hud.contact.clear();
+  hud.spheres_in_contact = 0;
+  EXPECT_EQ(ContactLine(hud), "inside punctured tissue (3 spheres)");
+}
+
 // A 48³ knee at 32×40 px with the tip (no probe mesh: no GL) pressing into it over 0.5 s.
 class RunPreviewCli : public ::testing::Test {
  protected:
