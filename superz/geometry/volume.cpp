@@ -62,6 +62,11 @@ std::map<std::uint16_t, std::size_t> LabelVolume::LabelCounts() const {
 ScalarVolume::ScalarVolume(GridGeometry geometry, std::vector<float> values, float outside)
     : geometry_(std::move(geometry)), values_(std::move(values)), outside_(outside) {
   SUPERZ_CHECK(values_.size() == geometry_.num_voxels(), "value count must match the grid");
+  const Eigen::Vector3d n = geometry_.dims.cast<double>();
+  trilinear_end_ = n.array() - 1.0;
+  gradient_end_ = n.array() - 1.5;
+  stride_y_ = std::size_t(geometry_.dims.x());
+  stride_z_ = stride_y_ * std::size_t(geometry_.dims.y());
 }
 
 float ScalarVolume::SampleIndexNearFaces(const Eigen::Vector3d& q) const {

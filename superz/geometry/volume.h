@@ -130,6 +130,11 @@ class ScalarVolume {
   GridGeometry geometry_;
   std::vector<float> values_;
   float outside_ = 0.0f;
+  // The per-sample tests' limits and the strides, from dims once (a grid's dims never change):
+  // trilinear samples read no voxel outside for 0 <= q < trilinear_end_, gradients for
+  // 0.5 <= q < gradient_end_.
+  Eigen::Vector3d trilinear_end_ = Eigen::Vector3d::Zero(), gradient_end_ = Eigen::Vector3d::Zero();
+  std::size_t stride_y_ = 0, stride_z_ = 0;
 };
 
 namespace internal {
@@ -150,16 +155,15 @@ inline double Trilinear(double c000, double c100, double c010, double c110, doub
 
 // Inline: the ray casters call these once per sample; almost every sample takes the interior path.
 inline float ScalarVolume::SampleIndex(const Eigen::Vector3d& q) const {
-  const Eigen::Vector3i& n = geometry_.dims;
   // 0 <= q < n − 1 per axis is floor(q) >= 0 and floor(q) + 1 < n; there floor is truncation, one
   // instruction, where std::floor takes some twenty without SSE4.1.
-  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.z() >= 0.0 && q.x() < n.x() - 1 && q.y() < n.y() - 1 &&
-        q.z() < n.z() - 1))
+  if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.z() >= 0.0 && q.x() < trilinear_end_.x() &&
+        q.y() < trilinear_end_.y() && q.z() < trilinear_end_.z()))
     return SampleIndexNearFaces(q);
   const int i = int(q.x()), j = int(q.y()), k = int(q.z());
   // The eight neighbours by strides, no per-voxel checks.
-  const std::size_t sy = std::size_t(n.x()), sz = sy * std::size_t(n.y());
-  const float* v = &values_[geometry_.Index(i, j, k)];
+  const std::size_t sy = stride_y_, sz = stride_z_;
+  const float* v = &values_[std::size_t(k) * sz + std::size_t(j) * sy + std::size_t(i)];
   return float(internal::Trilinear(v[0], v[1], v[sy], v[sy + 1], v[sz], v[sz + 1], v[sz + sy],
                                    v[sz + sy + 1], q.x() - i, q.y() - j, q.z() - k));
 }
@@ -169,11 +173,10 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
   // apart, so their difference is the bilinear blend (over the other two axes) of
   // (1 − g)·(v[i+1] − v[i]) + g·(v[i+2] − v[i+1]) with i = floor(q_a − ½): 3×2×2 voxels per axis,
   // all inside the 3×3×3 block around q, read once instead of six separate trilinear samples.
-  const Eigen::Vector3i& n = geometry_.dims;
   // The probe block reaches lo .. lo + 2, lo = floor(q − ½), and the bilinear axes base ..
   // base + 1, base = floor(q): both inside for 0 <= q − ½ < n − 2, where floor is truncation.
-  if (!(q.x() >= 0.5 && q.y() >= 0.5 && q.z() >= 0.5 && q.x() - 0.5 < n.x() - 2 &&
-        q.y() - 0.5 < n.y() - 2 && q.z() - 0.5 < n.z() - 2))
+  if (!(q.x() >= 0.5 && q.y() >= 0.5 && q.z() >= 0.5 && q.x() < gradient_end_.x() &&
+        q.y() < gradient_end_.y() && q.z() < gradient_end_.z()))
     return GradientIndexNearFaces(q);
   int lo[3], base[3];
   double g[3], f[3];
@@ -184,7 +187,7 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
     base[a] = int(q[a]);
     f[a] = q[a] - base[a];
   }
-  const std::ptrdiff_t stride[3] = {1, std::ptrdiff_t(n.x()), std::ptrdiff_t(n.x()) * n.y()};
+  const std::ptrdiff_t stride[3] = {1, std::ptrdiff_t(stride_y_), std::ptrdiff_t(stride_z_)};
   // One axis's four differences (rows of the other two axes at base and base + 1) side by side
   // in single precision, the way the voxels are held: a third of the instructions of four scalar
   // ones in double, and within 1e-7 of them.
@@ -194,7 +197,8 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
     corner[a] = lo[a];
     corner[b] = base[b];
     corner[c] = base[c];
-    const float* v = &values_[geometry_.Index(corner[0], corner[1], corner[2])];
+    const float* v = &values_[std::size_t(corner[2]) * stride_z_ +
+                              std::size_t(corner[1]) * stride_y_ + std::size_t(corner[0])];
     const std::ptrdiff_t sa = stride[a], r1 = stride[b], r2 = stride[c], r3 = r1 + r2;
     const Float4 v0 = {v[0], v[r1], v[r2], v[r3]};
     const Float4 v1 = {v[sa], v[sa + r1], v[sa + r2], v[sa + r3]};
