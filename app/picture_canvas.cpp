@@ -6,7 +6,6 @@
 #include <cmath>
 #include <string>
 
-#include "app/srgb8_encoder.h"
 #include "superz/base/check.h"
 #include "superz/render/srgb.h"
 

@@ -300,7 +300,7 @@ void Viewer::Impl::UploadBare(const Image& image) {
   if (changed) shown.assign(image.rgba.size(), -1.0f);
   for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
     if (std::memcmp(&shown[i], &image.rgba[i], 3 * sizeof(float)) == 0) continue;
-    for (int c = 0; c < 3; ++c) texels[i + c] = LinearToSrgb8(image.rgba[i + c]);
+    for (int c = 0; c < 3; ++c) texels[i + c] = EncodeSrgb8(image.rgba[i + c]);
     std::memcpy(&shown[i], &image.rgba[i], 3 * sizeof(float));
     changed = true;
   }

@@ -14,6 +14,11 @@ double SrgbToLinear(double srgb);
 /** 8-bit sRGB of a linear value (clamped to [0, 1]), rounded to the nearest code: the bytes the
  * PNG writer stores. */
 std::uint8_t LinearToSrgb8(double linear);
+/** LinearToSrgb8 of a float, the same code for every float (NaN: 0), without a pow: a binary
+ * search among the 255 linear values at which the code steps up, found once by bisection over the
+ * floats' bit patterns (the code only grows with the value). For what encodes every pixel of
+ * every frame: the viewer's texture, the preview's pictures. */
+std::uint8_t EncodeSrgb8(float linear);
 /** The linear value of an 8-bit sRGB code. */
 double Srgb8ToLinear(std::uint8_t code);
 

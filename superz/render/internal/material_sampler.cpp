@@ -22,12 +22,13 @@ SampleRange SupportRange(const MaterialSampler& sampler, const Ray& ray, double 
 
 const RayDirectionTerms& RayDirectionTerms::For(const MaterialSampler& sampler,
                                                 const Eigen::Vector3d& direction, double step) {
-  if (direction == direction_ && step == step_) return *this;
+  if (&sampler == sampler_ && direction == direction_ && step == step_) return *this;
   const GridGeometry& g = sampler.classifier().field().geometry();
   half_vector = sampler.classifier().HalfVector(direction);
   dq = (step * g.VectorToGrid(direction)).cwiseQuotient(g.spacing);
   for (int a = 0; a < 3; ++a)
     inv_dq[a] = dq[a] != 0.0 ? 1.0 / dq[a] : std::numeric_limits<double>::infinity();
+  sampler_ = &sampler;
   direction_ = direction;
   step_ = step;
   return *this;

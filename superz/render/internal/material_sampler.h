@@ -40,10 +40,11 @@ class MaterialSampler {
 
 /** What a cursor needs of a ray's direction alone, for one material, kept from ray to ray by one
  * caller (one per material and thread): every ray of an orthographic camera shares it, so its
- * divisions and square root are taken once instead of once a ray. */
+ * divisions and square root are taken once instead of once a ray. Computed again whenever the
+ * sampler, the direction or the step differs from the last call's. */
 class RayDirectionTerms {
  public:
-  /** The terms for rays along `direction` (unit, W), computed again only when it changed. */
+  /** The terms for `sampler`'s rays along `direction` (unit, W). */
   const RayDirectionTerms& For(const MaterialSampler& sampler, const Eigen::Vector3d& direction,
                                double step);
 
@@ -51,7 +52,8 @@ class RayDirectionTerms {
   Eigen::Vector3d dq, inv_dq;   // one step in index space, and 1 / dq (inf where dq is 0)
 
  private:
-  Eigen::Vector3d direction_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const MaterialSampler* sampler_ = nullptr;
+  Eigen::Vector3d direction_ = Eigen::Vector3d::Zero();
   double step_ = 0.0;
 };
 

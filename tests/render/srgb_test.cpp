@@ -1,4 +1,4 @@
-#include "app/srgb8_encoder.h"
+#include "superz/render/srgb.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,6 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-
-#include "superz/render/srgb.h"
 
 namespace superz {
 namespace {
