@@ -65,6 +65,7 @@ ScalarVolume::ScalarVolume(GridGeometry geometry, std::vector<float> values, flo
   const Eigen::Vector3d n = geometry_.dims.cast<double>();
   trilinear_end_ = n.array() - 1.0;
   gradient_end_ = n.array() - 1.5;
+  gradient_end_.x() -= 1.0;
   stride_y_ = std::size_t(geometry_.dims.x());
   stride_z_ = stride_y_ * std::size_t(geometry_.dims.y());
 }

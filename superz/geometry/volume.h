@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <string>
 #include <vector>
@@ -131,7 +132,7 @@ class ScalarVolume {
   float outside_ = 0.0f;
   // The per-sample tests' limits and the strides, from dims once (a grid's dims never change):
   // trilinear samples read no voxel outside for 0 <= q < trilinear_end_, gradients for
-  // 0.5 <= q < gradient_end_.
+  // 0.5 <= q < gradient_end_ (a voxel nearer the far x-face: their x-rows read four voxels).
   Eigen::Vector3d trilinear_end_ = Eigen::Vector3d::Zero(), gradient_end_ = Eigen::Vector3d::Zero();
   std::size_t stride_y_ = 0, stride_z_ = 0;
 };
@@ -173,7 +174,8 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
   // (1 − g)·(v[i+1] − v[i]) + g·(v[i+2] − v[i+1]) with i = floor(q_a − ½): 3×2×2 voxels per axis,
   // all inside the 3×3×3 block around q, read once instead of six separate trilinear samples.
   // The probe block reaches lo .. lo + 2, lo = floor(q − ½), and the bilinear axes base ..
-  // base + 1, base = floor(q): both inside for 0 <= q − ½ < n − 2, where floor is truncation.
+  // base + 1, base = floor(q): both inside for 0 <= q − ½ < n − 2, where floor is truncation
+  // (and x-rows read four voxels from lo: gradient_end_ keeps the fourth inside too).
   if (!(q.x() >= 0.5 && q.y() >= 0.5 && q.z() >= 0.5 && q.x() < gradient_end_.x() &&
         q.y() < gradient_end_.y() && q.z() < gradient_end_.z()))
     return GradientIndexNearFaces(q);
@@ -186,28 +188,59 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
     base[a] = int(q[a]);
     f[a] = q[a] - base[a];
   }
-  const std::ptrdiff_t stride[3] = {1, std::ptrdiff_t(stride_y_), std::ptrdiff_t(stride_z_)};
-  // One axis's four differences (rows of the other two axes at base and base + 1) side by side
-  // in single precision, the way the voxels are held: a third of the instructions of four scalar
-  // ones in double, and within 1e-7 of them.
+  // Each axis's four differences (rows of the other two axes at base and base + 1) side by side
+  // in single precision, the way the voxels are held, from whole x-rows read at once (SSE2 has
+  // no gather): a fraction of the instructions of voxel-by-voxel reads, and within 1e-7 of
+  // differences in double.
   using Float4 = float __attribute__((vector_size(16)));
-  auto along = [&](int a, int b, int c) {
-    int corner[3];
-    corner[a] = lo[a];
-    corner[b] = base[b];
-    corner[c] = base[c];
-    const float* v = &values_[std::size_t(corner[2]) * stride_z_ +
-                              std::size_t(corner[1]) * stride_y_ + std::size_t(corner[0])];
-    const std::ptrdiff_t sa = stride[a], r1 = stride[b], r2 = stride[c], r3 = r1 + r2;
-    const Float4 v0 = {v[0], v[r1], v[r2], v[r3]};
-    const Float4 v1 = {v[sa], v[sa + r1], v[sa + r2], v[sa + r3]};
-    const Float4 v2 = {v[2 * sa], v[2 * sa + r1], v[2 * sa + r2], v[2 * sa + r3]};
-    const float ga = float(g[a]);
-    const Float4 d = (1.0f - ga) * (v1 - v0) + ga * (v2 - v1);  // d00, d10, d01, d11
-    const double d0 = d[0] * (1.0 - f[b]) + d[1] * f[b], d1 = d[2] * (1.0 - f[b]) + d[3] * f[b];
-    return (d0 * (1.0 - f[c]) + d1 * f[c]) / geometry_.spacing[a];
+  using Float2 = float __attribute__((vector_size(8)));
+  const std::size_t sy = stride_y_, sz = stride_z_;
+  const float* values = values_.data();
+  auto at = [&](int i, int j, int k) {
+    return values + (std::size_t(k) * sz + std::size_t(j) * sy + std::size_t(i));
   };
-  return {along(0, 1, 2), along(1, 2, 0), along(2, 0, 1)};
+  auto row4 = [](const float* p) {
+    Float4 r;
+    std::memcpy(&r, p, sizeof r);
+    return r;
+  };
+  // Voxels (i, i + 1) of two rows as one vector: p[0], p[1], p[d], p[d + 1].
+  auto pairs = [](const float* p, std::size_t d) {
+    Float2 a, b;
+    std::memcpy(&a, p, sizeof a);
+    std::memcpy(&b, p + d, sizeof b);
+    return __builtin_shufflevector(a, b, 0, 1, 2, 3);
+  };
+  auto difference = [](Float4 v0, Float4 v1, Float4 v2, double fraction) {
+    const float ga = float(fraction);
+    return (1.0f - ga) * (v1 - v0) + ga * (v2 - v1);
+  };
+  // d over (b, c) at (base, base), (base + 1, base), (base, base + 1), (base + 1, base + 1),
+  // blended over b then c, in double.
+  auto blend = [](Float4 d, double fb, double fc, double spacing) {
+    const double d0 = d[0] * (1.0 - fb) + d[1] * fb, d1 = d[2] * (1.0 - fb) + d[3] * fb;
+    return (d0 * (1.0 - fc) + d1 * fc) / spacing;
+  };
+  // Along x: four x-rows from lo (y, z at base and base + 1), turned into columns x = lo .. lo + 2.
+  const float* px = at(lo[0], base[1], base[2]);
+  const Float4 r0 = row4(px), r1 = row4(px + sy), r2 = row4(px + sz), r3 = row4(px + sz + sy);
+  const Float4 t0 = __builtin_shufflevector(r0, r1, 0, 4, 1, 5),
+               t1 = __builtin_shufflevector(r2, r3, 0, 4, 1, 5),
+               t2 = __builtin_shufflevector(r0, r1, 2, 6, 3, 7),
+               t3 = __builtin_shufflevector(r2, r3, 2, 6, 3, 7);
+  const Float4 dx = difference(__builtin_shufflevector(t0, t1, 0, 1, 4, 5),
+                               __builtin_shufflevector(t0, t1, 2, 3, 6, 7),
+                               __builtin_shufflevector(t2, t3, 0, 1, 4, 5), g[0]);
+  // Along y: x pairs at base, z at base and base + 1, for y = lo .. lo + 2 (lanes (x, z) turned
+  // into (z, x) order).
+  const float* py = at(base[0], lo[1], base[2]);
+  const Float4 dy_xz = difference(pairs(py, sz), pairs(py + sy, sz), pairs(py + 2 * sy, sz), g[1]);
+  const Float4 dy = __builtin_shufflevector(dy_xz, dy_xz, 0, 2, 1, 3);
+  // Along z: x pairs at base, y at base and base + 1, for z = lo .. lo + 2.
+  const float* pz = at(base[0], base[1], lo[2]);
+  const Float4 dz = difference(pairs(pz, sy), pairs(pz + sz, sy), pairs(pz + 2 * sz, sy), g[2]);
+  return {blend(dx, f[1], f[2], geometry_.spacing[0]), blend(dy, f[2], f[0], geometry_.spacing[1]),
+          blend(dz, f[0], f[1], geometry_.spacing[2])};
 }
 
 /** The indicator of one label as an occupancy grid cropped to the label's bounding box plus one
