@@ -53,15 +53,30 @@ struct MomentSums {
   bool Faded() const { return keep[2] == 0; }  // the deepest-reaching level: every level faded
   // `count` samples of transmittance `o_keep` each (log_keep: their count·log) and shades s.
   void Accumulate(double o_keep, double log_keep, long count, const SampleClass& s, double faint) {
+    if (count == 1) return AccumulateOne(o_keep, s, faint);
     for (std::size_t j = 0; j < keep.size(); ++j) {
-      if (count == 1) o_keep = std::sqrt(o_keep);  // keep^(1/2), ^(1/4), ^(1/8) in turn
       if (keep[j] == 0) continue;
-      const double run_keep = count == 1 ? o_keep : std::exp(kMomentTransparencies[j] * log_keep);
+      const double run_keep = std::exp(kMomentTransparencies[j] * log_keep);
       const double w = keep[j] * (1.0 - run_keep);
       diffuse[j] += w * s.diffuse;
       specular[j] += w * s.specular;
       keep[j] *= run_keep;
       if (keep[j] < faint) keep[j] = 0;
+    }
+  }
+  // One sample, the cast's commonest case, without branches: a faded level (keep 0) takes
+  // w = 0 and stays 0, as skipping it would.
+  void AccumulateOne(double o_keep, const SampleClass& s, double faint) {
+    std::array<double, 3> run_keep;
+    run_keep[0] = std::sqrt(o_keep);  // keep^(1/2), ^(1/4), ^(1/8)
+    run_keep[1] = std::sqrt(run_keep[0]);
+    run_keep[2] = std::sqrt(run_keep[1]);
+    for (std::size_t j = 0; j < keep.size(); ++j) {
+      const double w = keep[j] * (1.0 - run_keep[j]);
+      diffuse[j] += w * s.diffuse;
+      specular[j] += w * s.specular;
+      const double next = keep[j] * run_keep[j];
+      keep[j] = next < faint ? 0.0 : next;
     }
   }
   // The differences from the shades per unit opacity at t = 1, k1d and k1s.
