@@ -10,11 +10,31 @@
 namespace superz {
 namespace {
 
-// Voxels a cell's samples may read along one axis: trilinear reads floor(q) and floor(q) + 1 for
-// q in [c·C − 1, (c + 1)·C − 1), so voxels c·C − 1 .. (c + 1)·C − 1; the gradient's probes at
-// q ± 0.5 one more either side.
-int FirstVoxel(long c) { return int(c * MacroCellGrid::kCell - 2); }
-int LastVoxel(long c) { return int((c + 1) * MacroCellGrid::kCell); }
+// Voxels a cell's samples read along one axis: trilinear reads floor(q) and floor(q) + 1 for
+// q in [c·C − 1, (c + 1)·C − 1), so voxels c·C − 1 .. (c + 1)·C − 1 (what decides emptiness);
+// the gradient's probes at q ± 0.5 one more either side (what a uniform cell must hold too).
+int FirstVoxel(long c) { return int(c * MacroCellGrid::kCell - 1); }
+int LastVoxel(long c) { return int((c + 1) * MacroCellGrid::kCell - 1); }
+
+// Whether every voxel the gradients of cell (cx, cy, cz) read, one wider than its samples' on
+// each side, holds `value` (those outside the grid hold the field's outside value).
+bool GradientBlockHolds(const ScalarVolume& field, long cx, long cy, long cz, float value) {
+  const Eigen::Vector3i& n = field.geometry().dims;
+  const long c[3] = {cx, cy, cz};
+  long first[3], last[3];
+  bool reaches_outside = false;
+  for (int a = 0; a < 3; ++a) {
+    first[a] = FirstVoxel(c[a]) - 1;
+    last[a] = LastVoxel(c[a]) + 1;
+    reaches_outside |= first[a] < 0 || last[a] >= n[a];
+  }
+  if (reaches_outside && field.outside() != value) return false;
+  for (long k = std::max(first[2], 0L); k <= std::min(last[2], long(n.z()) - 1); ++k)
+    for (long j = std::max(first[1], 0L); j <= std::min(last[1], long(n.y()) - 1); ++j)
+      for (long i = std::max(first[0], 0L); i <= std::min(last[0], long(n.x()) - 1); ++i)
+        if (field.at(int(i), int(j), int(k)) != value) return false;
+  return true;
+}
 
 using Range = std::pair<float, float>;  // smallest, largest
 
@@ -55,6 +75,7 @@ MacroCellGrid::MacroCellGrid(const MaterialClassifier& classifier, double thresh
   const GridGeometry& g = field.geometry();
   if (g.num_voxels() == 0) return;
   for (int a = 0; a < 3; ++a) cells_[a] = (g.dims[a] + 1) / kCell + 1;  // covers q up to n
+  end_ = (cells_ * kCell).cast<double>().array() - 1.0;
   const std::vector<float>& v = field.values();
   Eigen::Vector3i dims = g.dims;
   std::vector<Range> range = ReduceAxis(
@@ -68,14 +89,17 @@ MacroCellGrid::MacroCellGrid(const MaterialClassifier& classifier, double thresh
   }
   kind_.resize(range.size());
   value_.resize(range.size());
-  for (std::size_t c = 0; c < range.size(); ++c) {
-    const auto [lo, hi] = range[c];
-    const double a = classifier.MaxAlphaOver(lo, hi);
-    kind_[c] = !(a > 0.0) || a < threshold ? CellKind::kEmpty
-               : lo == hi                  ? CellKind::kUniform
-                                           : CellKind::kMixed;
-    value_[c] = lo;
-  }
+  std::size_t c = 0;
+  for (long cz = 0; cz < cells_.z(); ++cz)
+    for (long cy = 0; cy < cells_.y(); ++cy)
+      for (long cx = 0; cx < cells_.x(); ++cx, ++c) {
+        const auto [lo, hi] = range[c];
+        const double a = classifier.MaxAlphaOver(lo, hi);
+        kind_[c] = !(a > 0.0) || a < threshold                             ? CellKind::kEmpty
+                   : lo == hi && GradientBlockHolds(field, cx, cy, cz, lo) ? CellKind::kUniform
+                                                                           : CellKind::kMixed;
+        value_[c] = lo;
+      }
 }
 
 std::size_t MacroCellGrid::CountOf(CellKind kind) const {

@@ -28,20 +28,23 @@ class MacroCellGrid {
   MacroCellGrid() = default;
   /** Classifies every cell from the smallest and largest voxel value its samples read (trilinear
    * samples lie between them): empty when MaxAlphaOver(lo, hi) is zero or below `threshold`,
-   * uniform when lo == hi. The voxels taken are those the samples' central-difference gradients
-   * read (one voxel wider than trilinear needs), so rounding at a cell's face hides nothing. */
+   * uniform when lo == hi and the voxels its samples' central-difference gradients read, one
+   * wider on each side, hold that value too. Both hold for the points whose floor(q) lies in
+   * [low, low + kCell), as Locate finds them; a ray walking the grid keeps a margin at a cell's
+   * exit face, where rounding could carry a sample across. */
   MacroCellGrid(const MaterialClassifier& classifier, double threshold);
 
   /** Cell holding index-space point q (voxel centres at integers), or -1 outside the grid; `low`
-   * gets its index-space box's lower corner (the box is [low, low + kCell) per axis). */
+   * gets its index-space box's lower corner (the box is [low, low + kCell) per axis). The cell is
+   * the one whose voxels q's trilinear sample reads: it is found from floor(q), exactly. */
   long Locate(const Eigen::Vector3d& q, Eigen::Vector3d& low) const {
     long c[3];
     for (int a = 0; a < 3; ++a) {
-      // floor by truncation, once the cell coordinate is known to be in [0, cells).
-      const double f = (q[a] + 1.0) * (1.0 / kCell);
-      if (!(f >= 0.0) || f >= double(cells_[a])) return -1;
-      c[a] = long(f);
-      low[a] = double(c[a]) * kCell - 1.0;
+      if (!(q[a] >= -1.0 && q[a] < end_[a])) return -1;
+      long v = long(q[a]);  // floor by truncation, one down for q in (−1, 0)
+      if (double(v) > q[a]) --v;
+      c[a] = (v + 1) / kCell;
+      low[a] = double(c[a] * kCell - 1);
     }
     return (c[2] * cells_.y() + c[1]) * cells_.x() + c[0];
   }
@@ -57,8 +60,9 @@ class MacroCellGrid {
   // Cell c along an axis covers q in [c·kCell − 1, (c + 1)·kCell − 1): the grid spans [−1, n],
   // where trilinear samples can be non-zero.
   Eigen::Vector3i cells_ = Eigen::Vector3i::Zero();
-  std::vector<CellKind> kind_;  // (cells)
-  std::vector<float> value_;    // (cells): a uniform cell's value
+  Eigen::Vector3d end_ = Eigen::Vector3d::Constant(-1.0);  // cells · kCell − 1: the grid's far end
+  std::vector<CellKind> kind_;                             // (cells)
+  std::vector<float> value_;                               // (cells): a uniform cell's value
 };
 
 }  // namespace superz

@@ -26,8 +26,10 @@ const RayDirectionTerms& RayDirectionTerms::For(const MaterialSampler& sampler,
   const GridGeometry& g = sampler.classifier().field().geometry();
   half_vector = sampler.classifier().HalfVector(direction);
   dq = (step * g.VectorToGrid(direction)).cwiseQuotient(g.spacing);
-  for (int a = 0; a < 3; ++a)
+  for (int a = 0; a < 3; ++a) {
     inv_dq[a] = dq[a] != 0.0 ? 1.0 / dq[a] : std::numeric_limits<double>::infinity();
+    exit_margin[a] = dq[a] != 0.0 ? 1e-9 * std::abs(inv_dq[a]) : 0.0;
+  }
   sampler_ = &sampler;
   direction_ = direction;
   step_ = step;
@@ -45,6 +47,7 @@ MaterialRayCursor::MaterialRayCursor(const MaterialSampler& sampler, const Ray& 
   half_vector_ = t.half_vector;
   dq_ = t.dq;
   inv_dq_ = t.inv_dq;
+  exit_margin_ = t.exit_margin;
   q0_ = field_->geometry().ToIndex(ray.origin);
   known_end_ = range_.k0;
 }
@@ -64,7 +67,7 @@ void MaterialRayCursor::LearnCell(long k) {
   for (int a = 0; a < 3; ++a) {
     if (dq_[a] == 0.0) continue;
     const double face = dq_[a] > 0.0 ? low[a] + MacroCellGrid::kCell : low[a];
-    t_exit = std::min(t_exit, (face - q0_[a]) * inv_dq_[a]);
+    t_exit = std::min(t_exit, (face - q0_[a]) * inv_dq_[a] - exit_margin_[a]);
   }
   if (!(t_exit <= double(range_.k1))) {  // NaN too
     known_end_ = range_.k1 + 1;

@@ -50,6 +50,9 @@ class RayDirectionTerms {
 
   Eigen::Vector3d half_vector;  // the shading's
   Eigen::Vector3d dq, inv_dq;   // one step in index space, and 1 / dq (inf where dq is 0)
+  // Steps kept short of a cell's exit face per axis: 1e-9 voxels, far above the rounding of a
+  // sample's position, so that no sample counted in a cell lies across its face.
+  Eigen::Vector3d exit_margin;
 
  private:
   const MaterialSampler* sampler_ = nullptr;
@@ -110,6 +113,7 @@ class MaterialRayCursor {
   bool axis_aligned_ = true;     // the field's grid: no turn of its gradient into W
   Eigen::Vector3d q0_, dq_;      // index space: sample 0 and one step
   Eigen::Vector3d inv_dq_;       // 1 / dq (inf on an axis the ray does not move along)
+  Eigen::Vector3d exit_margin_;  // RayDirectionTerms::exit_margin
   SampleRange range_;
   // The cell last learnt: samples before known_end_ (from the last query on) are of its kind.
   long known_end_ = std::numeric_limits<long>::min();
