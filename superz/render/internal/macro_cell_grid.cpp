@@ -76,17 +76,30 @@ MacroCellGrid::MacroCellGrid(const MaterialClassifier& classifier, double thresh
   if (g.num_voxels() == 0) return;
   for (int a = 0; a < 3; ++a) cells_[a] = (g.dims[a] + 1) / kCell + 1;  // covers q up to n
   end_ = (cells_ * kCell).cast<double>().array() - 1.0;
+  // x then y slice by slice, so that the one array at voxel resolution along two axes is a
+  // slice's (a few kB, where the whole field's first pass was a fresh allocation of megabytes to
+  // fault in); then z.
   const std::vector<float>& v = field.values();
-  Eigen::Vector3i dims = g.dims;
-  std::vector<Range> range = ReduceAxis(
-      [&](std::size_t i) {
-        return Range{v[i], v[i]};
-      },
-      dims, 0, cells_[0], field.outside());
-  for (int a = 1; a < 3; ++a) {
-    const std::vector<Range> in = std::move(range);
-    range = ReduceAxis([&](std::size_t i) { return in[i]; }, dims, a, cells_[a], field.outside());
+  const float outside = field.outside();
+  const std::size_t slice_voxels = std::size_t(g.dims.x()) * std::size_t(g.dims.y());
+  const std::size_t slice_cells = std::size_t(cells_.x()) * std::size_t(cells_.y());
+  std::vector<Range> xy(slice_cells * std::size_t(g.dims.z()));
+  for (int z = 0; z < g.dims.z(); ++z) {
+    const float* slice = v.data() + std::size_t(z) * slice_voxels;
+    Eigen::Vector3i dims(g.dims.x(), g.dims.y(), 1);
+    const std::vector<Range> rows = ReduceAxis(
+        [&](std::size_t i) {
+          return Range{slice[i], slice[i]};
+        },
+        dims, 0, cells_.x(), outside);
+    const std::vector<Range> cells =
+        ReduceAxis([&](std::size_t i) { return rows[i]; }, dims, 1, cells_.y(), outside);
+    std::copy(cells.begin(), cells.end(),
+              xy.begin() + std::ptrdiff_t(std::size_t(z) * slice_cells));
   }
+  Eigen::Vector3i dims(cells_.x(), cells_.y(), g.dims.z());
+  const std::vector<Range> range =
+      ReduceAxis([&](std::size_t i) { return xy[i]; }, dims, 2, cells_.z(), outside);
   kind_.resize(range.size());
   value_.resize(range.size());
   std::size_t c = 0;
