@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include "superz/render/pixel_rect.h"
@@ -19,20 +20,28 @@ struct SuperZSegment {
   ShadeMoment moment;  // kept by a buffer with shade_moments only
 };
 
-/** Calls f(x.z_front...), f(x.z_back...), …, f(x.count...) over the per-segment fields of every
- * argument (of a SuperZBuffer its arrays, of a SuperZSegment its values), in that order: the one
- * place that lists them, for code that treats every field alike (append, reserve, splice, copy).
- * The optional shade moment is not among them (SuperZBuffer::shade_moments).
- */
+/** Calls f(I<0>, x.z_front...), f(I<1>, x.z_back...), …, f(I<6>, x.count...) over the
+ * per-segment fields of every argument (of a SuperZBuffer its arrays, of a SuperZSegment its
+ * values), in that order, I<j> being std::integral_constant<int, j>: the one place that lists
+ * them, for code that treats every field alike (append, reserve, splice, copy) or one field at a
+ * time (`if constexpr` on the index). The optional shade moment is not among them
+ * (SuperZBuffer::shade_moments). */
+template <typename F, typename... Segments>
+void ForEachIndexedSegmentField(F&& f, Segments&&... x) {
+  f(std::integral_constant<int, 0>{}, x.z_front...);
+  f(std::integral_constant<int, 1>{}, x.z_back...);
+  f(std::integral_constant<int, 2>{}, x.tau...);
+  f(std::integral_constant<int, 3>{}, x.shade_diffuse...);
+  f(std::integral_constant<int, 4>{}, x.shade_specular...);
+  f(std::integral_constant<int, 5>{}, x.material...);
+  f(std::integral_constant<int, 6>{}, x.count...);
+}
+inline constexpr int kSegmentFields = 7;
+
+/** The same without the index: f(x.z_front...), …, f(x.count...). */
 template <typename F, typename... Segments>
 void ForEachSegmentField(F&& f, Segments&&... x) {
-  f(x.z_front...);
-  f(x.z_back...);
-  f(x.tau...);
-  f(x.shade_diffuse...);
-  f(x.shade_specular...);
-  f(x.material...);
-  f(x.count...);
+  ForEachIndexedSegmentField([&f](auto, auto&&... field) { f(field...); }, x...);
 }
 
 struct SuperZBuffer {

@@ -334,24 +334,48 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   }
   CheckSegmentTotal(total);
   b.ReserveSegments(total);
-  b.offset.resize(b.num_pixels() + 1);
-  std::size_t p = 0, i = 0;
-  b.offset[0] = 0;
-  for (int y = 0; y < H; ++y) {
-    const RowOut& r = rows[y];
-    std::size_t j = 0;
-    for (int x = 0; x < W; ++x, ++p) {
-      for (std::uint32_t c = 0; c < r.counts[x]; ++c, ++j) {
-        const SuperZSegment& s = r.segs[j];
-        b.AppendSegment(s);
-        PixelRect& rect = b.material_rects[s.material];
-        rect = rect.Union({x, y, x + 1, y + 1});
+  // The offsets and material rectangles, then each per-segment array, one job each on both cores:
+  // on a first build most of the copy's time is the first touch of the buffer's fresh pages, and
+  // this way both cores take it.
+  auto offsets_and_rects = [&] {
+    b.offset.resize(b.num_pixels() + 1);
+    std::size_t p = 0, i = 0;
+    b.offset[0] = 0;
+    for (int y = 0; y < H; ++y) {
+      const RowOut& r = rows[y];
+      std::size_t j = 0;
+      for (int x = 0; x < W; ++x, ++p) {
+        for (std::uint32_t c = 0; c < r.counts[x]; ++c, ++j) {
+          PixelRect& rect = b.material_rects[r.segs[j].material];
+          rect = rect.Union({x, y, x + 1, y + 1});
+        }
+        i += r.counts[x];
+        b.offset[p + 1] = std::uint32_t(i);
       }
-      i += r.counts[x];
-      b.offset[p + 1] = std::uint32_t(i);
     }
-    std::vector<SuperZSegment>().swap(rows[y].segs);
-  }
+  };
+  ParallelRows(0, kSegmentFields + 2, ThreadCount(options_), [&](int job) {
+    if (job == kSegmentFields) return offsets_and_rects();
+    if (job == kSegmentFields + 1) {
+      if (b.shade_moments)
+        for (const RowOut& r : rows)
+          for (const SuperZSegment& s : r.segs) b.moment.push_back(s.moment);
+      return;
+    }
+    ForEachIndexedSegmentField(
+        [&](auto index, auto& array) {
+          if (index != job) return;
+          for (const RowOut& r : rows)
+            for (const SuperZSegment& s : r.segs)
+              ForEachIndexedSegmentField(
+                  [&](auto field, const auto& value) {
+                    if constexpr (decltype(field)::value == decltype(index)::value)
+                      array.push_back(value);
+                  },
+                  s);
+        },
+        b);
+  });
   stats_.segments = total;
   stats_.recast_rect = PixelRect::Full(W, H);
   stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
