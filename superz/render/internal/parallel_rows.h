@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <functional>
+#include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -11,26 +14,43 @@ namespace superz {
 
 /** Runs fn(y) for every y in [y0, y1) on `threads` threads (the caller is one of them), rows
  * handed out one at a time. `progress(done, total)` (may be empty) runs on the calling thread:
- * with 0 first, then as rows complete, with total last. */
+ * with 0 first, then as rows complete, with total last. An exception from fn (or progress) on
+ * any thread stops the handing out of rows and is rethrown here once every thread has stopped
+ * (the first one thrown; the others are dropped), instead of ending the process. */
 inline void ParallelRows(int y0, int y1, int threads, const std::function<void(int)>& fn,
                          const std::function<void(int, int)>& progress = {}) {
   const int rows = y1 - y0;
   if (rows <= 0) return;
   std::atomic<int> next{y0}, done{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
   if (progress) progress(0, rows);  // the start, so that a progress line times the whole
   auto work = [&](bool report) {
-    for (int y; (y = next.fetch_add(1)) < y1;) {
-      fn(y);
-      const int d = done.fetch_add(1) + 1;
-      if (report && progress) progress(d, rows);
+    try {
+      for (int y; (y = next.fetch_add(1)) < y1;) {
+        fn(y);
+        const int d = done.fetch_add(1) + 1;
+        if (report && progress) progress(d, rows);
+      }
+    } catch (...) {
+      next.store(y1);  // no more rows for anyone
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
     }
   };
   const int extra = std::max(0, std::min(threads, rows) - 1);
   std::vector<std::thread> pool;
   pool.reserve(extra);
-  for (int i = 0; i < extra; ++i) pool.emplace_back(work, false);
+  for (int i = 0; i < extra; ++i) {
+    try {
+      pool.emplace_back(work, false);
+    } catch (const std::system_error&) {  // no thread to be had: fewer of them do the rows
+      break;
+    }
+  }
   work(true);
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   if (progress) progress(rows, rows);
 }
 
