@@ -68,6 +68,7 @@ ScalarVolume::ScalarVolume(GridGeometry geometry, std::vector<float> values, flo
   gradient_end_.x() -= 1.0;
   stride_y_ = std::size_t(geometry_.dims.x());
   stride_z_ = stride_y_ * std::size_t(geometry_.dims.y());
+  inverse_spacing_ = geometry_.spacing.cwiseInverse();
 }
 
 float ScalarVolume::SampleIndexNearFaces(const Eigen::Vector3d& q) const {

@@ -135,6 +135,7 @@ class ScalarVolume {
   // 0.5 <= q < gradient_end_ (a voxel nearer the far x-face: their x-rows read four voxels).
   Eigen::Vector3d trilinear_end_ = Eigen::Vector3d::Zero(), gradient_end_ = Eigen::Vector3d::Zero();
   std::size_t stride_y_ = 0, stride_z_ = 0;
+  Eigen::Vector3d inverse_spacing_ = Eigen::Vector3d::Ones();  // a multiply, not a division
 };
 
 namespace internal {
@@ -217,9 +218,9 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
   };
   // d over (b, c) at (base, base), (base + 1, base), (base, base + 1), (base + 1, base + 1),
   // blended over b then c, in double.
-  auto blend = [](Float4 d, double fb, double fc, double spacing) {
+  auto blend = [](Float4 d, double fb, double fc, double inverse_spacing) {
     const double d0 = d[0] * (1.0 - fb) + d[1] * fb, d1 = d[2] * (1.0 - fb) + d[3] * fb;
-    return (d0 * (1.0 - fc) + d1 * fc) / spacing;
+    return (d0 * (1.0 - fc) + d1 * fc) * inverse_spacing;
   };
   // Along x: four x-rows from lo (y, z at base and base + 1), turned into columns x = lo .. lo + 2.
   const float* px = at(lo[0], base[1], base[2]);
@@ -239,8 +240,8 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
   // Along z: x pairs at base, y at base and base + 1, for z = lo .. lo + 2.
   const float* pz = at(base[0], base[1], lo[2]);
   const Float4 dz = difference(pairs(pz, sy), pairs(pz + sz, sy), pairs(pz + 2 * sz, sy), g[2]);
-  return {blend(dx, f[1], f[2], geometry_.spacing[0]), blend(dy, f[2], f[0], geometry_.spacing[1]),
-          blend(dz, f[0], f[1], geometry_.spacing[2])};
+  return {blend(dx, f[1], f[2], inverse_spacing_[0]), blend(dy, f[2], f[0], inverse_spacing_[1]),
+          blend(dz, f[0], f[1], inverse_spacing_[2])};
 }
 
 /** The indicator of one label as an occupancy grid cropped to the label's bounding box plus one
