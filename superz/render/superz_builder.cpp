@@ -49,6 +49,9 @@ struct CastCounts {
 // its transmittance keep^t (a square root of the level before) and its shade sums.
 struct MomentSums {
   std::array<double, 3> keep, diffuse, specular;
+  // One sample's transmittance at each level, for the sample transmittance roots_of_ (NaN: none).
+  std::array<double, 3> run_keep;
+  double roots_of_ = std::numeric_limits<double>::quiet_NaN();
   void Restart() { keep.fill(1.0), diffuse.fill(0.0), specular.fill(0.0); }
   bool Faded() const { return keep[2] == 0; }  // the deepest-reaching level: every level faded
   // `count` samples of transmittance `o_keep` each (log_keep: their count·log) and shades s.
@@ -67,10 +70,12 @@ struct MomentSums {
   // One sample, the cast's commonest case, without branches: a faded level (keep 0) takes
   // w = 0 and stays 0, as skipping it would.
   void AccumulateOne(double o_keep, const SampleClass& s, double faint) {
-    std::array<double, 3> run_keep;
-    run_keep[0] = std::sqrt(o_keep);  // keep^(1/2), ^(1/4), ^(1/8)
-    run_keep[1] = std::sqrt(run_keep[0]);
-    run_keep[2] = std::sqrt(run_keep[1]);
+    if (o_keep != roots_of_) {  // a label's interior repeats one transmittance: its roots kept
+      run_keep[0] = std::sqrt(o_keep);  // keep^(1/2), ^(1/4), ^(1/8)
+      run_keep[1] = std::sqrt(run_keep[0]);
+      run_keep[2] = std::sqrt(run_keep[1]);
+      roots_of_ = o_keep;
+    }
     for (std::size_t j = 0; j < keep.size(); ++j) {
       const double w = keep[j] * (1.0 - run_keep[j]);
       diffuse[j] += w * s.diffuse;
