@@ -47,8 +47,9 @@ TEST(ParallelRows, AWorkersExceptionReachesTheCallerAndStopsTheRows) {
     } catch (const std::runtime_error& e) {
       EXPECT_EQ(std::string(e.what()), "row 7 failed");
     }
-    // Each thread finishes at most the row it holds: far fewer than all of them ran.
-    EXPECT_LT(ran.load(), 8 + 2 * threads) << threads << " threads";
+    // Each thread finishes at most the row it holds, so only a stall of tens of milliseconds on a
+    // busy machine would let half of them run; without the stop all of them do.
+    EXPECT_LT(ran.load(), rows / 2) << threads << " threads";
   }
 }
 

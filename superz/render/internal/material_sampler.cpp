@@ -71,6 +71,8 @@ void MaterialRayCursor::LearnCell(long k) {
   }
   if (!(t_exit <= double(range_.k1))) {  // NaN too
     known_end_ = range_.k1 + 1;
+  } else if (!(t_exit > double(k))) {  // at the face already (or a margin beyond any long)
+    known_end_ = k + 1;
   } else {  // ceil by truncation (towards zero: ceil for negatives), far cheaper than std::ceil
     long end = long(t_exit);
     if (double(end) < t_exit) ++end;

@@ -6,7 +6,6 @@
 #include <exception>
 #include <functional>
 #include <mutex>
-#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -16,7 +15,7 @@ namespace superz {
  * handed out one at a time. `progress(done, total)` (may be empty) runs on the calling thread:
  * with 0 first, then as rows complete, with total last. An exception from fn (or progress) on
  * any thread stops the handing out of rows and is rethrown here once every thread has stopped
- * (the first one thrown; the others are dropped), instead of ending the process. */
+ * (the first one recorded; the others are dropped), instead of ending the process. */
 inline void ParallelRows(int y0, int y1, int threads, const std::function<void(int)>& fn,
                          const std::function<void(int, int)>& progress = {}) {
   const int rows = y1 - y0;
@@ -44,7 +43,7 @@ inline void ParallelRows(int y0, int y1, int threads, const std::function<void(i
   for (int i = 0; i < extra; ++i) {
     try {
       pool.emplace_back(work, false);
-    } catch (const std::system_error&) {  // no thread to be had: fewer of them do the rows
+    } catch (...) {  // no thread to be had (system_error, bad_alloc): fewer of them do the rows
       break;
     }
   }
