@@ -67,8 +67,8 @@ struct MomentSums {
       if (keep[j] < faint) keep[j] = 0;
     }
   }
-  // One sample, the cast's commonest case, without branches: a faded level (keep 0) takes
-  // w = 0 and stays 0, as skipping it would.
+  // One sample, the cast's commonest case, with no branch per level: a faded level (keep 0)
+  // takes w = 0 and stays 0, as skipping it would.
   void AccumulateOne(double o_keep, const SampleClass& s, double faint) {
     if (o_keep != roots_of_) {  // a label's interior repeats one transmittance: its roots kept
       run_keep[0] = std::sqrt(o_keep);  // keep^(1/2), ^(1/4), ^(1/8)
