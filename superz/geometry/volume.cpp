@@ -68,7 +68,7 @@ ScalarVolume::ScalarVolume(GridGeometry geometry, std::vector<float> values, flo
   gradient_end_.x() -= 1.0;
   stride_y_ = std::size_t(geometry_.dims.x());
   stride_z_ = stride_y_ * std::size_t(geometry_.dims.y());
-  inverse_spacing_ = geometry_.spacing.cwiseInverse();
+  for (int a = 0; a < 3; ++a) inverse_spacing_[a] = float(1.0 / geometry_.spacing[a]);
 }
 
 float ScalarVolume::SampleIndexNearFaces(const Eigen::Vector3d& q) const {
@@ -81,9 +81,9 @@ float ScalarVolume::SampleIndexNearFaces(const Eigen::Vector3d& q) const {
     if (a < 0 || b < 0 || c < 0 || a >= n.x() || b >= n.y() || c >= n.z()) return outside_;
     return values_[geometry_.Index(a, b, c)];
   };
-  return internal::Trilinear(at(i, j, k), at(i + 1, j, k), at(i, j + 1, k), at(i + 1, j + 1, k),
-                             at(i, j, k + 1), at(i + 1, j, k + 1), at(i, j + 1, k + 1),
-                             at(i + 1, j + 1, k + 1), q.x() - i, q.y() - j, q.z() - k);
+  auto pair = [&](int b, int c) { return internal::Double2{at(i, b, c), at(i + 1, b, c)}; };
+  return internal::Trilinear(pair(j, k), pair(j + 1, k), pair(j, k + 1), pair(j + 1, k + 1),
+                             q.x() - i, q.y() - j, q.z() - k);
 }
 
 Eigen::Vector3d ScalarVolume::GradientIndexNearFaces(const Eigen::Vector3d& q) const {

@@ -135,21 +135,24 @@ class ScalarVolume {
   // 0.5 <= q < gradient_end_ (a voxel nearer the far x-face: their x-rows read four voxels).
   Eigen::Vector3d trilinear_end_ = Eigen::Vector3d::Zero(), gradient_end_ = Eigen::Vector3d::Zero();
   std::size_t stride_y_ = 0, stride_z_ = 0;
-  Eigen::Vector3d inverse_spacing_ = Eigen::Vector3d::Ones();  // a multiply, not a division
+  // 1 / spacing in (x, y, z, 0) lanes: the gradient multiplies, not divides.
+  using Float4 = float __attribute__((vector_size(16)));
+  Float4 inverse_spacing_ = {1.0f, 1.0f, 1.0f, 0.0f};
 };
 
 namespace internal {
 
-// The trilinear blend of a cell's corners c_xyz at fractions (fx, fy, fz).
-inline double Trilinear(double c000, double c100, double c010, double c110, double c001,
-                        double c101, double c011, double c111, double fx, double fy, double fz) {
-  const double c00 = c000 * (1 - fx) + c100 * fx;
-  const double c10 = c010 * (1 - fx) + c110 * fx;
-  const double c01 = c001 * (1 - fx) + c101 * fx;
-  const double c11 = c011 * (1 - fx) + c111 * fx;
-  const double c0 = c00 * (1 - fy) + c10 * fy;
-  const double c1 = c01 * (1 - fy) + c11 * fy;
-  return c0 * (1 - fz) + c1 * fz;
+using Double2 = double __attribute__((vector_size(16)));
+
+// The trilinear blend of a cell's corners at fractions (fx, fy, fz), given as the x-pairs
+// (c0yz, c1yz) of its four x-edges: blended over z, then y, then x, two lanes at a time. Each
+// blend a + f·(b − a) of float corners in double stays within them once rounded to float, and
+// equal corners give their value exactly (what the macro cells' empty and uniform claims need).
+inline float Trilinear(Double2 y0z0, Double2 y1z0, Double2 y0z1, Double2 y1z1, double fx, double fy,
+                       double fz) {
+  const Double2 y0 = y0z0 + fz * (y0z1 - y0z0), y1 = y1z0 + fz * (y1z1 - y1z0);
+  const Double2 x = y0 + fy * (y1 - y0);
+  return float(x[0] + fx * (x[1] - x[0]));
 }
 
 }  // namespace internal
@@ -162,11 +165,16 @@ inline float ScalarVolume::SampleIndex(const Eigen::Vector3d& q) const {
         q.y() < trilinear_end_.y() && q.z() < trilinear_end_.z()))
     return SampleIndexNearFaces(q);
   const int i = int(q.x()), j = int(q.y()), k = int(q.z());
-  // The eight neighbours by strides, no per-voxel checks.
+  // The eight neighbours by strides, no per-voxel checks, as four x-pairs widened to double.
   const std::size_t sy = stride_y_, sz = stride_z_;
   const float* v = &values_[std::size_t(k) * sz + std::size_t(j) * sy + std::size_t(i)];
-  return float(internal::Trilinear(v[0], v[1], v[sy], v[sy + 1], v[sz], v[sz + 1], v[sz + sy],
-                                   v[sz + sy + 1], q.x() - i, q.y() - j, q.z() - k));
+  auto pair = [](const float* p) {
+    float __attribute__((vector_size(8))) r;
+    std::memcpy(&r, p, sizeof r);
+    return __builtin_convertvector(r, internal::Double2);
+  };
+  return internal::Trilinear(pair(v), pair(v + sy), pair(v + sz), pair(v + sz + sy), q.x() - i,
+                             q.y() - j, q.z() - k);
 }
 
 inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) const {
@@ -191,9 +199,8 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
   }
   // Each axis's four differences (rows of the other two axes at base and base + 1) side by side
   // in single precision, the way the voxels are held, from whole x-rows read at once (SSE2 has
-  // no gather): a fraction of the instructions of voxel-by-voxel reads, and within 1e-7 of
-  // differences in double.
-  using Float4 = float __attribute__((vector_size(16)));
+  // no gather): a fraction of the instructions of voxel-by-voxel reads, and within a few 1e-7
+  // (relative) of the same blends in double.
   using Float2 = float __attribute__((vector_size(8)));
   const std::size_t sy = stride_y_, sz = stride_z_;
   const float* values = values_.data();
@@ -216,12 +223,6 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
     const float ga = float(fraction);
     return (1.0f - ga) * (v1 - v0) + ga * (v2 - v1);
   };
-  // d over (b, c) at (base, base), (base + 1, base), (base, base + 1), (base + 1, base + 1),
-  // blended over b then c, in double.
-  auto blend = [](Float4 d, double fb, double fc, double inverse_spacing) {
-    const double d0 = d[0] * (1.0 - fb) + d[1] * fb, d1 = d[2] * (1.0 - fb) + d[3] * fb;
-    return (d0 * (1.0 - fc) + d1 * fc) * inverse_spacing;
-  };
   // Along x: four x-rows from lo (y, z at base and base + 1), turned into columns x = lo .. lo + 2.
   const float* px = at(lo[0], base[1], base[2]);
   const Float4 r0 = row4(px), r1 = row4(px + sy), r2 = row4(px + sz), r3 = row4(px + sz + sy);
@@ -240,8 +241,22 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
   // Along z: x pairs at base, y at base and base + 1, for z = lo .. lo + 2.
   const float* pz = at(base[0], base[1], lo[2]);
   const Float4 dz = difference(pairs(pz, sy), pairs(pz + sz, sy), pairs(pz + 2 * sz, sy), g[2]);
-  return {blend(dx, f[1], f[2], inverse_spacing_[0]), blend(dy, f[2], f[0], inverse_spacing_[1]),
-          blend(dz, f[0], f[1], inverse_spacing_[2])};
+  // Each axis's d over its other two axes (b, c) at (base, base), (base + 1, base), (base,
+  // base + 1), (base + 1, base + 1), turned into four vectors of (x, y, z) lanes and blended over
+  // b, then c, all three axes at once.
+  const Float4 zero = {}, xy01 = __builtin_shufflevector(dx, dy, 0, 4, 1, 5),
+               xy23 = __builtin_shufflevector(dx, dy, 2, 6, 3, 7),
+               z01 = __builtin_shufflevector(dz, zero, 0, 4, 1, 5),
+               z23 = __builtin_shufflevector(dz, zero, 2, 6, 3, 7);
+  const Float4 e0 = __builtin_shufflevector(xy01, z01, 0, 1, 4, 5),
+               e1 = __builtin_shufflevector(xy01, z01, 2, 3, 6, 7),
+               e2 = __builtin_shufflevector(xy23, z23, 0, 1, 4, 5),
+               e3 = __builtin_shufflevector(xy23, z23, 2, 3, 6, 7);
+  const Float4 fb = {float(f[1]), float(f[2]), float(f[0]), 0.0f},
+               fc = {float(f[2]), float(f[0]), float(f[1]), 0.0f};
+  const Float4 near_c = e0 + fb * (e1 - e0), far_c = e2 + fb * (e3 - e2);
+  const Float4 grad = (near_c + fc * (far_c - near_c)) * inverse_spacing_;
+  return {grad[0], grad[1], grad[2]};
 }
 
 /** The indicator of one label as an occupancy grid cropped to the label's bounding box plus one
