@@ -296,6 +296,11 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   const std::vector<std::unique_ptr<MaterialSampler>> cls =
       Samplers(materials, settings_, ThreadCount(options_));
 
+  // A pixel outside a material's projected support casts no ray for it: its ray misses the
+  // support box, which a ray's set-up would find at some hundred instructions.
+  std::vector<PixelRect> reach(cls.size());
+  for (std::size_t m = 0; m < cls.size(); ++m)
+    if (cls[m]) reach[m] = ProjectBox(cls[m]->bounds());
   std::vector<RowOut> rows(H);
   ParallelRows(
       0, H, ThreadCount(options_),
@@ -309,7 +314,7 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
           const double s_max = RayFarDistance(camera_, ray);
           pixel.clear();
           for (std::size_t m = 0; m < cls.size(); ++m) {
-            if (!cls[m]) continue;
+            if (!cls[m] || !reach[m].Contains(x, y)) continue;
             ++row.rays;
             CastRay(*cls[m], std::uint16_t(m), ray, s_max, settings_, settings_.color_moment,
                     terms[m], pixel, row.cast);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "superz/base/check.h"
+#include "superz/render/classification.h"
 #include "superz/render/compositor.h"
 #include "superz/render/reference_renderer.h"
 #include "tests/support/analytic_volumes.h"
@@ -138,6 +139,10 @@ TEST(SuperZBuilder, EmptySpaceIsSkipped) {
   // Full rays would take 32² × (640 mm / 0.5 mm) samples.
   EXPECT_LT(builder.last_stats().samples, 32u * 32u * 20u);
   EXPECT_LT(b.material_rects[0].area(), 32 * 32 / 4);
+  // Nor are rays set up for the pixels outside the ball's projected box.
+  const PixelRect reach = builder.ProjectBox(MaterialClassifier(mats[0], st).bounds());
+  EXPECT_EQ(builder.last_stats().rays, std::size_t(reach.area()));
+  EXPECT_LT(reach.area(), 32 * 32 / 4);
 }
 
 TEST(SuperZBuilder, PerspectiveDeltaZeroEqualsReference) {
