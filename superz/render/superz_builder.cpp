@@ -248,14 +248,51 @@ void CheckSegmentTotal(std::size_t total) {
 
 }  // namespace
 
+namespace {
+
+// One line per build: made at a build's first rows, finished with its last. A line still open
+// when the next build starts or the callback goes (the build threw) stopped short.
+class CastLine {
+ public:
+  using MakeLine = std::function<std::unique_ptr<ProgressLine>(int total)>;
+  explicit CastLine(MakeLine make) : make_(std::move(make)) {}
+  ~CastLine() { StopOpen(); }
+  void Update(int done, int total) {
+    if (!line_ || done == 0) {
+      StopOpen();
+      line_ = make_(total);
+    }
+    line_->Update(done);
+    if (done >= total) line_.reset();  // finished: the line says its time
+  }
+
+ private:
+  void StopOpen() {
+    if (line_) line_->Stop("the build failed");
+    line_.reset();
+  }
+  MakeLine make_;
+  std::unique_ptr<ProgressLine> line_;
+};
+
+std::function<void(int, int)> CastProgressOf(CastLine::MakeLine make) {
+  auto line = std::make_shared<CastLine>(std::move(make));
+  return [line](int done, int total) { line->Update(done, total); };
+}
+
+}  // namespace
+
 std::function<void(int, int)> CastProgress(std::string what) {
-  // One line per build: made at a build's first rows, ended with its last.
-  auto line = std::make_shared<std::unique_ptr<ProgressLine>>();
-  return [line, what = std::move(what)](int done, int total) {
-    if (!*line || done == 0) *line = std::make_unique<ProgressLine>(what, total, "rows");
-    (*line)->Update(done);
-    if (done >= total) line->reset();
-  };
+  return CastProgressOf([what = std::move(what)](int total) {
+    return std::make_unique<ProgressLine>(what, total, "rows");
+  });
+}
+
+std::function<void(int, int)> CastProgress(std::string what, ProgressOutput output,
+                                           ProgressLine::Clock clock) {
+  return CastProgressOf([what = std::move(what), output, clock = std::move(clock)](int total) {
+    return std::make_unique<ProgressLine>(what, total, "rows", output, clock);
+  });
 }
 
 SuperZBuilder::SuperZBuilder(const Camera& camera, const RenderSettings& settings,

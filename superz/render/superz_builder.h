@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "superz/base/progress_line.h"
 #include "superz/render/camera.h"
 #include "superz/render/material.h"
 #include "superz/render/pixel_rect.h"
@@ -29,8 +30,12 @@ struct BuildOptions {
 };
 
 /** A progress callback that shows a build as a ProgressLine named `what` (base/progress_line.h:
- * a redrawn line on a terminal, a line per tenth elsewhere, nothing for a build under a second). */
+ * a redrawn line on a terminal, a line per tenth elsewhere, nothing for a build under a second).
+ * A build that ends short of its last row (it failed) leaves its line saying so, not 100%. */
 std::function<void(int, int)> CastProgress(std::string what = "casting");
+/** The same to `output`, timed by `clock` (ProgressLine's), rather than the process's output. */
+std::function<void(int, int)> CastProgress(std::string what, ProgressOutput output,
+                                           ProgressLine::Clock clock = {});
 
 struct BuildStats {
   double seconds = 0;               // wall time of the last Build or Update

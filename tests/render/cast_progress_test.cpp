@@ -1,0 +1,74 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "superz/render/superz_builder.h"
+
+namespace superz {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// CastProgress's lines, written as plain lines to a file on a clock the test moves.
+class CastProgressTest : public ::testing::Test {
+ protected:
+  std::function<void(int, int)> Progress() {
+    return CastProgress("casting", {.file = file_, .terminal = false}, [this] { return now_; });
+  }
+  std::string Written() {
+    std::fflush(file_);
+    std::rewind(file_);
+    std::string text;
+    for (int c; (c = std::fgetc(file_)) != EOF;) text += char(c);
+    return text;
+  }
+  void TearDown() override { std::fclose(file_); }
+
+  std::FILE* file_ = std::tmpfile();
+  double now_ = 100.0;
+};
+
+TEST_F(CastProgressTest, AFinishedBuildSaysItsTime) {
+  auto progress = Progress();
+  progress(0, 10);
+  now_ += 2;
+  progress(5, 10);
+  progress(10, 10);
+  progress = {};
+  const std::string text = Written();
+  EXPECT_THAT(text, HasSubstr("casting 100% in 2.0 s"));
+  EXPECT_THAT(text, Not(HasSubstr("stopped")));
+}
+
+TEST_F(CastProgressTest, AFailedBuildSaysItStoppedNotAHundredPercent) {
+  // ParallelRows rethrows a row's exception without a last report: the callback goes with the
+  // builder while the line is still open.
+  auto progress = Progress();
+  progress(0, 10);
+  now_ += 2;
+  progress(4, 10);
+  progress = {};
+  const std::string text = Written();
+  EXPECT_THAT(text, HasSubstr("casting  40% stopped after 2.0 s: the build failed"));
+  EXPECT_THAT(text, Not(HasSubstr("100%")));
+}
+
+TEST_F(CastProgressTest, ABuildAfterAFailedOneStopsItsLine) {
+  auto progress = Progress();
+  progress(0, 10);
+  now_ += 2;
+  progress(3, 10);
+  progress(0, 10);  // the next build starts: the first failed at 3 rows
+  now_ += 3;
+  progress(5, 10);
+  progress(10, 10);
+  const std::string text = Written();
+  EXPECT_THAT(text, HasSubstr("casting  30% stopped after 2.0 s: the build failed"));
+  EXPECT_THAT(text, HasSubstr("casting 100% in 3.0 s"));
+}
+
+}  // namespace
+}  // namespace superz
