@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <memory>
 #include <string>
 #include <thread>
@@ -18,6 +21,7 @@
 #include "superz/render/internal/material_sampler.h"
 #include "superz/render/internal/parallel_rows.h"
 #include "superz/render/internal/ray_samples.h"
+#include "superz/render/internal/worker_pool.h"
 
 namespace superz {
 namespace {
@@ -240,6 +244,15 @@ std::vector<std::unique_ptr<MaterialSampler>> Samplers(const std::vector<RenderM
   return samplers;
 }
 
+// Hands the allocator's free pages back to the system. Rows' segments come from malloc's arenas
+// (glibc raises its mmap threshold to the size of blocks it has freed), where freeing them
+// alone would leave their pages resident while the buffer's arrays, mapped apart, fill.
+void ReleaseFreedMemory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 void CheckSegmentTotal(std::size_t total) {
   if (total >= std::numeric_limits<std::uint32_t>::max())
     throw InputError("super-z buffer: " + std::to_string(total) +
@@ -383,12 +396,14 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   b.ReserveSegments(total);
   // The offsets and material rectangles, then each per-segment array, one job each on both cores:
   // on a first build most of the copy's time is the first touch of the buffer's fresh pages, and
-  // this way both cores take it.
-  auto offsets_and_rects = [&] {
-    b.offset.resize(b.num_pixels() + 1);
-    std::size_t p = 0, i = 0;
-    b.offset[0] = 0;
-    for (int y = 0; y < H; ++y) {
+  // this way both cores take it. Band by band of rows, each band's segments freed once copied, so
+  // that the copy's peak stays near the buffer's size, not twice it (δ = 0 makes a segment a
+  // sample).
+  b.offset.resize(b.num_pixels() + 1);
+  b.offset[0] = 0;
+  auto offsets_and_rects = [&](int y0, int y1) {
+    std::size_t p = std::size_t(y0) * std::size_t(W), i = b.offset[p];
+    for (int y = y0; y < y1; ++y) {
       const RowOut& r = rows[y];
       std::size_t j = 0;
       for (int x = 0; x < W; ++x, ++p) {
@@ -401,28 +416,47 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
       }
     }
   };
-  ParallelRows(0, kSegmentFields + 2, ThreadCount(options_), [&](int job) {
-    if (job == kSegmentFields) return offsets_and_rects();
+  auto copy = [&](int job, int y0, int y1) {
+    if (job == kSegmentFields) return offsets_and_rects(y0, y1);
     if (job == kSegmentFields + 1) {
       if (b.shade_moments)
-        for (const RowOut& r : rows)
-          for (const SuperZSegment& s : r.segs) b.moment.push_back(s.moment);
+        for (int y = y0; y < y1; ++y)
+          for (const SuperZSegment& s : rows[y].segs) b.moment.push_back(s.moment);
       return;
     }
     ForEachIndexedSegmentField(
         [&](auto index, auto& array) {
           if (index != job) return;
-          for (const RowOut& r : rows)
-            for (const SuperZSegment& s : r.segs)
+          for (int y = y0; y < y1; ++y)
+            for (const SuperZSegment& s : rows[y].segs)
               ForEachIndexedSegmentField(
                   [&](auto field, const auto& value) {
                     if constexpr (decltype(field)::value == decltype(index)::value)
-                      array.push_back(value);
+                      array.push_back(value);  // reserved: no allocation, no throw
                   },
                   s);
         },
         b);
-  });
+  };
+  constexpr int kJobs = kSegmentFields + 2, kBands = 16;
+  constexpr std::size_t kReleaseBytes = std::size_t(64) << 20;  // a trim costs ~1 ms
+  std::size_t freed = 0;
+  WorkerPool& pool = WorkerPool::Shared();
+  const int workers = std::min(ThreadCount(options_), pool.size());
+  for (int band = 0; band < kBands; ++band) {
+    const int y0 = H * band / kBands, y1 = H * (band + 1) / kBands;
+    pool.Run(workers, [&](int w) {
+      for (int job = w; job < kJobs; job += workers) copy(job, y0, y1);
+    });
+    for (int y = y0; y < y1; ++y) {
+      freed += rows[y].segs.capacity() * sizeof(SuperZSegment);
+      rows[y].segs = std::vector<SuperZSegment>();
+    }
+    if (freed >= kReleaseBytes) {
+      ReleaseFreedMemory();
+      freed = 0;
+    }
+  }
   stats_.segments = total;
   stats_.recast_rect = PixelRect::Full(W, H);
   stats_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
