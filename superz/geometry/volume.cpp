@@ -82,8 +82,10 @@ float ScalarVolume::SampleIndexNearFaces(const Eigen::Vector3d& q) const {
     return values_[geometry_.Index(a, b, c)];
   };
   auto pair = [&](int b, int c) { return internal::Double2{at(i, b, c), at(i + 1, b, c)}; };
+  // q − floor(q) rounds to 1 for q just below 0; Trilinear's bounds hold for fractions below 1.
+  auto fraction = [](double f) { return std::min(f, 0x1.fffffffffffffp-1); };
   return internal::Trilinear(pair(j, k), pair(j + 1, k), pair(j, k + 1), pair(j + 1, k + 1),
-                             q.x() - i, q.y() - j, q.z() - k);
+                             fraction(q.x() - i), fraction(q.y() - j), fraction(q.z() - k));
 }
 
 Eigen::Vector3d ScalarVolume::GradientIndexNearFaces(const Eigen::Vector3d& q) const {

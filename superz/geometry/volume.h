@@ -144,10 +144,11 @@ namespace internal {
 
 using Double2 = double __attribute__((vector_size(16)));
 
-// The trilinear blend of a cell's corners at fractions (fx, fy, fz), given as the x-pairs
-// (c0yz, c1yz) of its four x-edges: blended over z, then y, then x, two lanes at a time. Each
-// blend a + f·(b − a) of float corners in double stays within them once rounded to float, and
-// equal corners give their value exactly (what the macro cells' empty and uniform claims need).
+// The trilinear blend of a cell's corners at fractions (fx, fy, fz) in [0, 1), given as the
+// x-pairs (c0yz, c1yz) of its four x-edges: blended over z, then y, then x, two lanes at a time.
+// Each blend a + f·(b − a) in double, f < 1, stays within a and b, so the result rounded to float
+// stays within the corners, and equal finite corners give their value exactly (what the macro
+// cells' empty and uniform claims need).
 inline float Trilinear(Double2 y0z0, Double2 y1z0, Double2 y0z1, Double2 y1z1, double fx, double fy,
                        double fz) {
   const Double2 y0 = y0z0 + fz * (y0z1 - y0z0), y1 = y1z0 + fz * (y1z1 - y1z0);
@@ -200,7 +201,7 @@ inline Eigen::Vector3d ScalarVolume::GradientIndex(const Eigen::Vector3d& q) con
   // Each axis's four differences (rows of the other two axes at base and base + 1) side by side
   // in single precision, the way the voxels are held, from whole x-rows read at once (SSE2 has
   // no gather): a fraction of the instructions of voxel-by-voxel reads, and within a few 1e-7
-  // (relative) of the same blends in double.
+  // of the same blends in double, relative to the voxel differences blended.
   using Float2 = float __attribute__((vector_size(8)));
   const std::size_t sy = stride_y_, sz = stride_z_;
   const float* values = values_.data();

@@ -259,18 +259,16 @@ void CheckSegmentTotal(std::size_t total) {
                      " segments exceed the 2^32 limit; raise delta or lower the image size");
 }
 
-}  // namespace
-
-namespace {
-
-// One line per build: made at a build's first rows, finished with its last. A line still open
-// when the next build starts or the callback goes (the build threw) stopped short.
+// One line per build: made at a build's first rows, finished with its last, stopped short when
+// the build reports its failure (done < 0: ParallelRows does as a row throws) or, failing that,
+// when the next build starts or the callback goes.
 class CastLine {
  public:
   using MakeLine = std::function<std::unique_ptr<ProgressLine>(int total)>;
   explicit CastLine(MakeLine make) : make_(std::move(make)) {}
   ~CastLine() { StopOpen(); }
   void Update(int done, int total) {
+    if (done < 0) return StopOpen();
     if (!line_ || done == 0) {
       StopOpen();
       line_ = make_(total);
@@ -327,15 +325,16 @@ PixelRect SuperZBuilder::ProjectBox(const Eigen::AlignedBox3d& box) const {
     // A corner at or behind the eye (perspective) projects nowhere sensible: take everything.
     if (camera_.spec().projection == Projection::kPerspective && q.z() + camera_.spec().near <= 0)
       return full;
+    if (!q.allFinite()) return full;  // an unbounded box (a hand-written region)
     x0 = std::min(x0, q.x());
     y0 = std::min(y0, q.y());
     x1 = std::max(x1, q.x());
     y1 = std::max(y1, q.y());
   }
+  if (!(x0 > -1e9 && x1 < 1e9 && y0 > -1e9 && y1 < 1e9)) return full;  // before the int casts
   // One pixel of margin: a pixel is hit when its centre ray crosses the box.
-  PixelRect r{int(std::floor(x0)) - 1, int(std::floor(y0)) - 1, int(std::ceil(x1)) + 1,
-              int(std::ceil(y1)) + 1};
-  if (!(x0 > -1e9 && x1 < 1e9 && y0 > -1e9 && y1 < 1e9)) return full;
+  const PixelRect r{int(std::floor(x0)) - 1, int(std::floor(y0)) - 1, int(std::ceil(x1)) + 1,
+                    int(std::ceil(y1)) + 1};
   return r.Intersect(full);
 }
 
@@ -394,11 +393,11 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   }
   CheckSegmentTotal(total);
   b.ReserveSegments(total);
-  // The offsets and material rectangles, then each per-segment array, one job each on both cores:
-  // on a first build most of the copy's time is the first touch of the buffer's fresh pages, and
-  // this way both cores take it. Band by band of rows, each band's segments freed once copied, so
-  // that the copy's peak stays near the buffer's size, not twice it (δ = 0 makes a segment a
-  // sample).
+  // The offsets and material rectangles, then each per-segment array, one job each, shared out
+  // over the worker threads: on a first build most of the copy's time is the first touch of the
+  // buffer's fresh pages, and this way every core takes its part. Band by band of rows, each band's
+  // segments freed once copied, so that the copy's peak stays near the buffer's size, not twice it
+  // (δ = 0 makes a segment a sample).
   b.offset.resize(b.num_pixels() + 1);
   b.offset[0] = 0;
   auto offsets_and_rects = [&](int y0, int y1) {
@@ -441,13 +440,17 @@ SuperZBuffer SuperZBuilder::Build(const std::vector<RenderMaterial>& materials) 
   constexpr int kJobs = kSegmentFields + 2, kBands = 16;
   constexpr std::size_t kReleaseBytes = std::size_t(64) << 20;  // a trim costs ~1 ms
   std::size_t freed = 0;
-  WorkerPool& pool = WorkerPool::Shared();
-  const int workers = std::min(ThreadCount(options_), pool.size());
+  int workers = std::min(ThreadCount(options_), kJobs);
+  if (workers > 1) workers = std::min(workers, WorkerPool::Shared().size());
   for (int band = 0; band < kBands; ++band) {
     const int y0 = H * band / kBands, y1 = H * (band + 1) / kBands;
-    pool.Run(workers, [&](int w) {
+    auto share = [&](int w) {
       for (int job = w; job < kJobs; job += workers) copy(job, y0, y1);
-    });
+    };
+    if (workers == 1)
+      share(0);
+    else
+      WorkerPool::Shared().Run(workers, share);
     for (int y = y0; y < y1; ++y) {
       freed += rows[y].segs.capacity() * sizeof(SuperZSegment);
       rows[y].segs = std::vector<SuperZSegment>();

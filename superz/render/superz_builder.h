@@ -25,13 +25,15 @@ inline constexpr int kMaxImageSide = 8192;
 
 struct BuildOptions {
   int threads = 0;  // worker threads; 0: std::thread::hardware_concurrency()
-  /** Called on the calling thread as rows complete (rows_done, rows_total); may be empty. */
+  /** Called on the calling thread as rows complete (rows_done, rows_total), with rows_done −1
+   * when the build fails, just before it throws; may be empty. */
   std::function<void(int rows_done, int rows_total)> progress;
 };
 
 /** A progress callback that shows a build as a ProgressLine named `what` (base/progress_line.h:
  * a redrawn line on a terminal, a line per tenth elsewhere, nothing for a build under a second).
- * A build that ends short of its last row (it failed) leaves its line saying so, not 100%. */
+ * A build that fails leaves its line saying so, not 100%. One callback serves one builder at a
+ * time: its copies share the line. */
 std::function<void(int, int)> CastProgress(std::string what = "casting");
 /** The same to `output`, timed by `clock` (ProgressLine's), rather than the process's output. */
 std::function<void(int, int)> CastProgress(std::string what, ProgressOutput output,
@@ -54,7 +56,8 @@ class SuperZBuilder {
   SuperZBuilder(const Camera& camera, const RenderSettings& settings, BuildOptions options = {});
 
   /** Casts every shown material (transparency > 0). Material m's segments carry material = m.
-   * Throws InputError for a bad material (ValidateMaterial) or more than 65535 materials. */
+   * Throws InputError for a bad material (ValidateMaterial) or more than 65535 materials. Not to
+   * be called from a job of WorkerPool::Shared(), whose threads its copy uses. */
   SuperZBuffer Build(const std::vector<RenderMaterial>& materials);
 
   /** Sub-object update: re-casts material `index` (its field or placement may have changed; the

@@ -131,6 +131,20 @@ TEST(ScalarVolume, SampleBlendsToOutsideBeyondTheGrid) {
   EXPECT_FLOAT_EQ(other.Sample(Eigen::Vector3d(0, 0, 0.5)), 2.0f);
 }
 
+TEST(ScalarVolume, SamplesStayWithinTheirCornersJustBelowTheGrid) {
+  // q − floor(q) rounds to 1 just below 0: taken as a fraction, the blend of a far outside value
+  // with the voxel's cancels to 0, below both (the macro cells' bounds rely on never leaving them).
+  GridGeometry g;
+  g.dims = Eigen::Vector3i(2, 2, 2);
+  const float voxel = std::ldexp(1.0f, -30), outside = std::ldexp(1.0f, 30);
+  const ScalarVolume v(g, std::vector<float>(8, voxel), outside);
+  for (const double tiny : {-1e-17, -1e-300, -std::ldexp(1.0, -60)}) {
+    const float s = v.SampleIndex(Eigen::Vector3d(tiny, 0.5, 0.5));
+    EXPECT_GE(s, voxel) << tiny;
+    EXPECT_LE(s, outside) << tiny;
+  }
+}
+
 TEST(ScalarVolume, GradientOfLinearFieldPerMm) {
   const ScalarVolume v = LinearField();
   const GridGeometry& g = v.geometry();

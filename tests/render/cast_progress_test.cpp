@@ -25,7 +25,10 @@ class CastProgressTest : public ::testing::Test {
     for (int c; (c = std::fgetc(file_)) != EOF;) text += char(c);
     return text;
   }
-  void TearDown() override { std::fclose(file_); }
+  void SetUp() override { ASSERT_NE(file_, nullptr); }
+  void TearDown() override {
+    if (file_) std::fclose(file_);
+  }
 
   std::FILE* file_ = std::tmpfile();
   double now_ = 100.0;
@@ -53,6 +56,19 @@ TEST_F(CastProgressTest, AFailedBuildSaysItStoppedNotAHundredPercent) {
   progress = {};
   const std::string text = Written();
   EXPECT_THAT(text, HasSubstr("casting  40% stopped after 2.0 s: the build failed"));
+  EXPECT_THAT(text, Not(HasSubstr("100%")));
+}
+
+TEST_F(CastProgressTest, AReportedFailureStopsTheLineAtOnce) {
+  auto progress = Progress();
+  progress(0, 10);
+  now_ += 2;
+  progress(6, 10);
+  progress(-1, 10);  // ParallelRows, as a row throws
+  now_ += 30;        // the callback lives on (a benchmark's, kept for the next build)
+  progress = {};
+  const std::string text = Written();
+  EXPECT_THAT(text, HasSubstr("casting  60% stopped after 2.0 s: the build failed"));
   EXPECT_THAT(text, Not(HasSubstr("100%")));
 }
 

@@ -53,6 +53,27 @@ TEST(ParallelRows, AWorkersExceptionReachesTheCallerAndStopsTheRows) {
   }
 }
 
+TEST(ParallelRows, AFailureIsReportedToProgressBeforeTheThrow) {
+  // done = −1 last, never the total; an exception from progress then is dropped for the row's.
+  for (const int threads : {1, 2}) {
+    std::vector<int> reported;
+    EXPECT_THROW(ParallelRows(
+                     0, 50, threads,
+                     [&](int y) {
+                       if (y == 20) throw std::runtime_error("row 20 failed");
+                     },
+                     [&](int done, int) {
+                       reported.push_back(done);
+                       if (done < 0) throw std::logic_error("progress failed too");
+                     }),
+                 std::runtime_error);
+    ASSERT_GE(reported.size(), 2u);
+    EXPECT_EQ(reported.front(), 0);
+    EXPECT_EQ(reported.back(), -1) << threads << " threads";
+    for (int d : reported) EXPECT_LT(d, 50);
+  }
+}
+
 TEST(ParallelRows, EmptyRangeRunsNothing) {
   bool called = false;
   ParallelRows(

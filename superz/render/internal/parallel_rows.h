@@ -15,7 +15,8 @@ namespace superz {
  * handed out one at a time. `progress(done, total)` (may be empty) runs on the calling thread:
  * with 0 first, then as rows complete, with total last. An exception from fn (or progress) on
  * any thread stops the handing out of rows and is rethrown here once every thread has stopped
- * (the first one recorded; the others are dropped), instead of ending the process. */
+ * (the first one recorded; the others are dropped), instead of ending the process; progress
+ * hears of it first as done = −1 (what it throws then is dropped). */
 inline void ParallelRows(int y0, int y1, int threads, const std::function<void(int)>& fn,
                          const std::function<void(int, int)>& progress = {}) {
   const int rows = y1 - y0;
@@ -49,7 +50,15 @@ inline void ParallelRows(int y0, int y1, int threads, const std::function<void(i
   }
   work(true);
   for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  if (failure) {
+    if (progress) {
+      try {
+        progress(-1, rows);
+      } catch (...) {  // the row's exception is the one to report
+      }
+    }
+    std::rethrow_exception(failure);
+  }
   if (progress) progress(rows, rows);
 }
 
