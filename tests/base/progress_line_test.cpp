@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/support/captured_file.h"
+
 namespace superz {
 namespace {
 
@@ -17,7 +19,7 @@ class ProgressLineTest : public ::testing::Test {
  protected:
   ProgressOutput Output(bool terminal, int width = 80) {
     ProgressOutput out;
-    out.file = file_;
+    out.file = out_.file();
     out.terminal = terminal;
     out.width = width;
     return out;
@@ -25,16 +27,9 @@ class ProgressLineTest : public ::testing::Test {
   ProgressLine::Clock Clock() {
     return [this] { return now_; };
   }
-  std::string Written() {
-    std::fflush(file_);
-    std::rewind(file_);
-    std::string text;
-    for (int c; (c = std::fgetc(file_)) != EOF;) text += char(c);
-    return text;
-  }
-  void TearDown() override { std::fclose(file_); }
+  std::string Written() const { return out_.Written(); }
 
-  std::FILE* file_ = std::tmpfile();
+  testing::CapturedFile out_;
   double now_ = 100.0;
 };
 

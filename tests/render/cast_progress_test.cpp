@@ -5,6 +5,7 @@
 #include <string>
 
 #include "superz/render/superz_builder.h"
+#include "tests/support/captured_file.h"
 
 namespace superz {
 namespace {
@@ -16,21 +17,12 @@ using ::testing::Not;
 class CastProgressTest : public ::testing::Test {
  protected:
   std::function<void(int, int)> Progress() {
-    return CastProgress("casting", {.file = file_, .terminal = false}, [this] { return now_; });
+    return CastProgress("casting", {.file = out_.file(), .terminal = false},
+                        [this] { return now_; });
   }
-  std::string Written() {
-    std::fflush(file_);
-    std::rewind(file_);
-    std::string text;
-    for (int c; (c = std::fgetc(file_)) != EOF;) text += char(c);
-    return text;
-  }
-  void SetUp() override { ASSERT_NE(file_, nullptr); }
-  void TearDown() override {
-    if (file_) std::fclose(file_);
-  }
+  std::string Written() const { return out_.Written(); }
 
-  std::FILE* file_ = std::tmpfile();
+  testing::CapturedFile out_;
   double now_ = 100.0;
 };
 
