@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
+#include <cmath>
 #include <string>
 
 #include "tests/support/captured_file.h"

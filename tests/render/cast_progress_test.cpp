@@ -1,7 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
+#include <functional>
 #include <string>
 
 #include "superz/render/superz_builder.h"
@@ -39,8 +39,8 @@ TEST_F(CastProgressTest, AFinishedBuildSaysItsTime) {
 }
 
 TEST_F(CastProgressTest, AFailedBuildSaysItStoppedNotAHundredPercent) {
-  // ParallelRows rethrows a row's exception without a last report: the callback goes with the
-  // builder while the line is still open.
+  // A failure the callback never heard of (ParallelRows reports it as −1; a caller that throws
+  // between builds does not): the callback goes with the builder while the line is still open.
   auto progress = Progress();
   progress(0, 10);
   now_ += 2;
